@@ -1,0 +1,36 @@
+// `lfg4d doctor`: what this installation runs on, so a slow or broken setup is easy to diagnose.
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/version.hpp>
+#include <spdlog/version.h>
+
+#include <iostream>
+#include <thread>
+
+#include "app/commands.h"
+#include "recon/model/runtime_info.h"
+
+namespace lfg::app {
+
+void add_doctor(CLI::App& root) {
+  auto* cmd = root.add_subcommand("doctor", "Print the BLAS, threads, GL contexts and library versions in use");
+  cmd->callback([] {
+    const auto torch = torch_runtime_info();
+    std::cout << "lfg4d " << LFG_VERSION << "\n"
+              << "cores:         " << std::thread::hardware_concurrency() << "\n"
+              << "torch threads: " << torch.intra_op_threads << "\n"
+              << "BLAS:          " << loaded_blas() << "\n";
+    const double gflops = measure_sgemm_gflops(1024);
+    std::cout << "sgemm 1024:    " << static_cast<int>(gflops) << " GFLOP/s"
+              << (gflops < 20 ? "  (slow: install libopenblas0-pthread; the reference BLAS is ~10x slower)" : "") << "\n";
+    std::cout << "LibTorch:      " << torch.torch_version << "\n"
+              << "OpenCV:        " << CV_VERSION << "\n"
+              << "Eigen:         " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION << "\n"
+              << "spdlog:        " << SPDLOG_VER_MAJOR << "." << SPDLOG_VER_MINOR << "." << SPDLOG_VER_PATCH << "\n"
+              << "nlohmann-json: " << NLOHMANN_JSON_VERSION_MAJOR << "." << NLOHMANN_JSON_VERSION_MINOR << "."
+              << NLOHMANN_JSON_VERSION_PATCH << "\n";
+    std::cout << "parallel:\n" << torch.parallel_info;
+  });
+}
+
+}  // namespace lfg::app

@@ -1,0 +1,30 @@
+#pragma once
+// Each subcommand lives in its own app/cmd_*.cpp and registers itself here. Callbacks throw
+// lfg::Error for failures (exit 1); CLI11 reports bad usage (exit 2).
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace lfg::app {
+
+void add_synth(CLI::App& root);
+void add_predict(CLI::App& root);
+void add_fuse(CLI::App& root);
+void add_run(CLI::App& root);
+void add_render(CLI::App& root);
+void add_figure(CLI::App& root);
+void add_view(CLI::App& root);
+void add_eval(CLI::App& root);
+void add_train(CLI::App& root);
+void add_bench(CLI::App& root);
+void add_doctor(CLI::App& root);
+
+// For a subcommand whose implementation has not landed yet: says so and fails (exit 1).
+[[noreturn]] void not_built(const std::string& name);
+
+// Parses "WxH" (e.g. 518x294); throws CLI::ValidationError on anything else.
+struct Size {
+  int width = 0, height = 0;
+};
+Size parse_size(const std::string& text);
+
+}  // namespace lfg::app

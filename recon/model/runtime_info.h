@@ -1,0 +1,27 @@
+#pragma once
+// What LibTorch runs on, for `lfg4d doctor` and benchmark headers; no torch headers here.
+#include <string>
+
+namespace lfg {
+
+struct TorchRuntimeInfo {
+  std::string torch_version;
+  int intra_op_threads = 0;
+  std::string parallel_info;  // at::get_parallel_info(): OpenMP, MKL, ...
+};
+TorchRuntimeInfo torch_runtime_info();
+
+// Sets LibTorch's intra-op threads (0 = all cores).
+void set_torch_threads(int threads);
+
+// The BLAS library this process has loaded (resolved path of libblas.so.3 or an OpenBLAS/MKL
+// library), or "none loaded".
+std::string loaded_blas();
+
+}  // namespace lfg
+
+namespace lfg {
+// Achieved GFLOP/s of an n x n float matmul through LibTorch (best of a few runs): the baseline
+// every model benchmark is reported against.
+double measure_sgemm_gflops(int n = 1024);
+}  // namespace lfg

@@ -1,0 +1,73 @@
+#pragma once
+// NumPy .npy arrays and .npz archives, so predictions and ground truth move between lfg4d and
+// Python (numpy.load). Writes stored (uncompressed) ZIP members with CRC-32 and ZIP64 when needed;
+// reads stored and deflated members (numpy.savez and savez_compressed).
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "recon/error.h"
+
+namespace lfg {
+
+// dtype codes as numpy writes them.
+template <class T> constexpr const char* npy_dtype();
+template <> constexpr const char* npy_dtype<float>() { return "<f4"; }
+template <> constexpr const char* npy_dtype<double>() { return "<f8"; }
+template <> constexpr const char* npy_dtype<int32_t>() { return "<i4"; }
+template <> constexpr const char* npy_dtype<int64_t>() { return "<i8"; }
+template <> constexpr const char* npy_dtype<uint8_t>() { return "|u1"; }
+template <> constexpr const char* npy_dtype<uint16_t>() { return "<u2"; }
+template <> constexpr const char* npy_dtype<bool>() { return "|b1"; }
+
+struct NpyArray {
+  std::string dtype;           // e.g. "<f4"
+  std::vector<int64_t> shape;  // C order
+  std::vector<uint8_t> data;   // raw little-endian bytes
+
+  int64_t count() const;
+  size_t item_size() const;
+  template <class T> bool is() const { return dtype == npy_dtype<T>(); }
+  // Copies the values out, converting any numeric dtype to T (so a float64 array from Python
+  // still loads as float32).
+  template <class T> std::vector<T> values() const;
+};
+
+NpyArray read_npy(const std::filesystem::path& path);
+std::string npy_bytes(const NpyArray& array);
+
+using NpzArchive = std::map<std::string, NpyArray>;
+NpzArchive read_npz(const std::filesystem::path& path);
+
+class NpzWriter {
+ public:
+  void add(const std::string& name, NpyArray array);
+  template <class T>
+  void add(const std::string& name, std::vector<int64_t> shape, const T* values) {
+    NpyArray a{npy_dtype<T>(), std::move(shape), {}};
+    a.data.resize(static_cast<size_t>(a.count()) * sizeof(T));
+    if (!a.data.empty()) std::memcpy(a.data.data(), values, a.data.size());
+    add(name, std::move(a));
+  }
+  template <class T>
+  void add(const std::string& name, std::vector<int64_t> shape, const std::vector<T>& values) {
+    add(name, std::move(shape), values.data());
+  }
+  void add_string(const std::string& name, const std::string& text);  // |u1 bytes (UTF-8)
+  // Writes the archive atomically (temporary file, then rename).
+  void write(const std::filesystem::path& path) const;
+
+ private:
+  std::vector<std::pair<std::string, NpyArray>> arrays_;
+};
+
+// Helpers for readers of an archive: each throws lfg::Error naming the file and the array.
+const NpyArray& npz_require(const NpzArchive& npz, const std::string& name, const std::string& file);
+void npz_check_shape(const NpyArray& a, const std::vector<int64_t>& shape, const std::string& name,
+                     const std::string& file);  // -1 in shape matches any size
+std::string npz_string(const NpyArray& a);
+
+}  // namespace lfg

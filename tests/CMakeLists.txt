@@ -1,0 +1,32 @@
+# One test executable per area (tests/<area>/*.cpp); GL tests carry the label "gl" (ctest -LE gl skips them).
+include(GoogleTest)
+add_library(lfg_test_common STATIC common/test_support.cpp)
+target_link_libraries(lfg_test_common PUBLIC lfg_recon GTest::gtest)
+target_include_directories(lfg_test_common PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(lfg_test_common PUBLIC LFG_SHARED_DIR="${LFG_SHARED_DIR}"
+                           LFG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+function(lfg_test_area area)
+  cmake_parse_arguments(ARG "" "LABEL" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${area} ${sources})
+  target_link_libraries(test_${area} PRIVATE lfg_test_common ${ARG_LIBS} GTest::gtest_main)
+  set(props "")
+  if(ARG_LABEL)
+    set(props PROPERTIES LABELS ${ARG_LABEL})
+  endif()
+  gtest_discover_tests(test_${area} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60 ${props})
+endfunction()
+
+lfg_test_area(recon LIBS lfg_recon)
+lfg_test_area(model LIBS lfg_model)
+lfg_test_area(splat LIBS lfg_splat)
+lfg_test_area(render LIBS lfg_render LABEL gl)
+lfg_test_area(ui LIBS lfg_ui)
+lfg_test_area(app LIBS lfg_recon)
+if(TARGET test_app)
+  add_dependencies(test_app lfg4d)  # these tests run the command line itself
+endif()

@@ -1,0 +1,45 @@
+#include "tests/common/test_support.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace lfg::test {
+namespace fs = std::filesystem;
+
+fs::path shared_dir() {
+  if (const char* env = std::getenv("LFG_SHARED_DIR")) return env;
+  return LFG_SHARED_DIR;
+}
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("lfg4d-test-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  static const bool cleanup_registered = [] {
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(fs::temp_directory_path() / ("lfg4d-test-" + std::to_string(::getpid())), ec);
+    });
+    return true;
+  }();
+  (void)cleanup_registered;
+  return dir;
+}
+
+fs::path lfg4d_binary() { return fs::path(LFG_BINARY_DIR) / "lfg4d"; }
+
+int run_command(const std::string& command_line, std::string* output) {
+  FILE* pipe = ::popen((command_line + " 2>&1").c_str(), "r");
+  if (!pipe) return -1;
+  std::string text;
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
+  const int status = ::pclose(pipe);
+  if (output) *output = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace lfg::test
