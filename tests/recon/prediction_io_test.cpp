@@ -1,0 +1,146 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "recon/npz.h"
+#include "recon/prediction_io.h"
+#include "recon/semantics.h"
+#include "tests/common/test_support.h"
+
+using namespace lfg;
+
+namespace {
+
+// Two windows of 2 observed + 1 future frame at 4x3 pixels, every field filled with distinct values.
+Prediction small_prediction() {
+  Prediction p;
+  p.width = 4;
+  p.height = 3;
+  p.observed = 2;
+  p.future = 1;
+  p.model = "test-model";
+  for (int w = 0; w < 2; ++w)
+    for (int i = 0; i < 3; ++i) {
+      PredictedFrame f;
+      f.window = w;
+      f.frame_index = w + i;
+      f.time = 0.1 * f.frame_index;
+      f.is_future = i == 2;
+      f.predicted_from = f.is_future ? w + 1 : -1;
+      f.cam_to_world.topRightCorner<3, 1>() = Eigen::Vector3f(0, 0, static_cast<float>(f.frame_index));
+      f.intrinsics = {3, 3, 2, 1.5f};
+      for (size_t px = 0; px < p.pixels(); ++px) {
+        f.local_points.insert(f.local_points.end(), {0.1f * px, -0.2f, 1.0f + px});
+        f.confidence.push_back(px / 12.0f);
+        f.motion.push_back(px % 2 ? 0.9f : 0.1f);
+        for (int c = 0; c < kNumClasses; ++c) f.semantics.push_back(c == static_cast<int>(px % kNumClasses) ? 0.7f : 0.05f);
+        f.image.insert(f.image.end(), {static_cast<uint8_t>(px), 10, 20});
+      }
+      update_world_points(f);
+      p.frames.push_back(f);
+    }
+  return p;
+}
+
+}  // namespace
+
+TEST(PredictionIo, RoundTripKeepsEveryField) {
+  const auto dir = test::scratch_dir("prediction_roundtrip");
+  const Prediction p = small_prediction();
+  save_prediction(p, dir / "p.npz");
+  const Prediction q = load_prediction(dir / "p.npz");
+  ASSERT_EQ(q.frames.size(), p.frames.size());
+  EXPECT_EQ(q.width, 4);
+  EXPECT_EQ(q.height, 3);
+  EXPECT_EQ(q.observed, 2);
+  EXPECT_EQ(q.future, 1);
+  EXPECT_EQ(q.model, "test-model");
+  EXPECT_EQ(q.num_windows(), 2);
+  for (size_t i = 0; i < p.frames.size(); ++i) {
+    const auto &a = p.frames[i], &b = q.frames[i];
+    EXPECT_EQ(a.window, b.window);
+    EXPECT_EQ(a.frame_index, b.frame_index);
+    EXPECT_DOUBLE_EQ(a.time, b.time);
+    EXPECT_EQ(a.is_future, b.is_future);
+    EXPECT_EQ(a.predicted_from, b.predicted_from);
+    EXPECT_TRUE(a.cam_to_world.isApprox(b.cam_to_world));
+    EXPECT_EQ(a.local_points, b.local_points);
+    EXPECT_EQ(a.world_points, b.world_points);
+    EXPECT_EQ(a.confidence, b.confidence);
+    EXPECT_EQ(a.semantics, b.semantics);
+    EXPECT_EQ(a.motion, b.motion);
+    EXPECT_EQ(a.image, b.image);
+    EXPECT_FLOAT_EQ(b.intrinsics.fx, 3);
+    EXPECT_FLOAT_EQ(b.intrinsics.cy, 1.5f);
+  }
+}
+
+TEST(PredictionIo, WorldPointsArePoseTimesLocal) {
+  PredictedFrame f;
+  f.local_points = {1, 2, 3};
+  f.cam_to_world << 0, -1, 0, 10, 1, 0, 0, 20, 0, 0, 1, 30, 0, 0, 0, 1;
+  update_world_points(f);
+  EXPECT_EQ(f.world_points, (std::vector<float>{8, 21, 33}));
+}
+
+TEST(PredictionIo, IntrinsicsFitRecoversPinhole) {
+  const int w = 20, h = 10;
+  std::vector<float> pts;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float z = 2.0f + 0.1f * x;
+      pts.insert(pts.end(), {(x - 9.5f) / 15.0f * z, (y - 4.5f) / 16.0f * z, z});
+    }
+  const Intrinsics k = fit_intrinsics(pts, w, h);
+  EXPECT_NEAR(k.fx, 15, 1e-3);
+  EXPECT_NEAR(k.fy, 16, 1e-3);
+  EXPECT_NEAR(k.cx, 9.5, 1e-3);
+  EXPECT_NEAR(k.cy, 4.5, 1e-3);
+}
+
+TEST(PredictionIo, OtherFormatVersionIsRefusedByName) {
+  const auto dir = test::scratch_dir("prediction_version");
+  NpzWriter w;
+  w.add<int32_t>("format_version", {}, std::vector<int32_t>{99});
+  w.add<float>("camera_poses", {1, 4, 4}, std::vector<float>(16, 0));
+  w.write(dir / "old.npz");
+  try {
+    load_prediction(dir / "old.npz");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("old.npz"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("version 99"), std::string::npos);
+  }
+}
+
+TEST(PredictionIo, MismatchedShapeIsNamed) {
+  const auto dir = test::scratch_dir("prediction_shape");
+  NpzWriter w;
+  w.add<float>("camera_poses", {2, 4, 4}, std::vector<float>(32, 0));
+  w.add<float>("local_points", {2, 3, 4, 3}, std::vector<float>(72, 1));
+  w.add<float>("conf", {2, 3, 5}, std::vector<float>(30, 1));
+  w.write(dir / "bad.npz");
+  try {
+    load_prediction(dir / "bad.npz");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'conf'"), std::string::npos) << e.what();
+  }
+}
+
+// numpy.load must open what lfg4d writes: the point of the format.
+TEST(PredictionIo, NumpyLoadsOurArchive) {
+  if (test::run_command("/usr/bin/python3 -c 'import numpy'") != 0) GTEST_SKIP() << "python3-numpy not installed";
+  const auto dir = test::scratch_dir("prediction_numpy");
+  save_prediction(small_prediction(), dir / "p.npz");
+  std::string out;
+  const int rc = test::run_command(
+      "/usr/bin/python3 -c \"import numpy as n; d=n.load('" + (dir / "p.npz").string() +
+          "'); print(d['points'].shape, d['points'].dtype, d['segmentation'].shape, d['is_future'].tolist(), "
+          "float(d['points'][1,2,3,2]))\"",
+      &out);
+  ASSERT_EQ(rc, 0) << out;
+  // frame 1 (window 0, frame_index 1) is translated by z=1; pixel (x=3,y=2) = index 11 has local z 12.
+  EXPECT_NE(out.find("(6, 3, 4, 3) float32 (6, 3, 4) [False, False, True, False, False, True] 13.0"), std::string::npos)
+      << out;
+}
