@@ -68,6 +68,7 @@ endfunction()
 
 add_subdirectory(recon)
 add_subdirectory(recon/model)
+add_subdirectory(recon/train)
 add_subdirectory(splat)
 add_subdirectory(render)
 add_subdirectory(ui)

@@ -23,8 +23,13 @@ endfunction()
 
 lfg_test_area(recon LIBS lfg_recon)
 lfg_test_area(model LIBS lfg_model)
+lfg_test_area(train LIBS lfg_train ${TORCH_LIBRARIES})
+if(TARGET test_train)
+  target_include_directories(test_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})  # tests reach the internal losses.h
+endif()
 lfg_test_area(splat LIBS lfg_splat)
 lfg_test_area(render LIBS lfg_render LABEL gl)
+lfg_test_area(render_nogl LIBS lfg_render)
 lfg_test_area(ui LIBS lfg_ui)
 lfg_test_area(app LIBS lfg_recon)
 if(TARGET test_app)

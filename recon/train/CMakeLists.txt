@@ -1,0 +1,6 @@
+# The LFG distillation trainer: losses, data from the synthetic world or teacher files, the training
+# loop with checkpoints. Torch headers only in .cpp files and in the internal headers they share
+# (losses.h); the public headers (trainer.h, train_config.h) are torch-free.
+lfg_library(lfg_train)
+target_link_libraries(lfg_train PUBLIC lfg_model PRIVATE ${TORCH_LIBRARIES})
+target_include_directories(lfg_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -1,0 +1,96 @@
+#pragma once
+// The LFG distillation objective (paper Sec. 3.5 and supplement A) on LibTorch tensors. Internal to
+// lfg_train: it includes torch headers, so only lfg_train's .cpp files and its tests include it.
+//
+// Layout: B clips of F = N observed + M future frames; frame f < N is observed. Every geometric
+// quantity is normalised before it is compared (the paper normalises "all geometric outputs"):
+//  - the target point maps and target camera translations are divided by the mean distance of the
+//    valid target local points of each clip (pi3's normalisation);
+//  - the prediction is aligned to the normalised target by the closed-form optimal scale s* of the
+//    depth-weighted least-squares problem min_s sum |s p - g|^2 / z_g^2 over valid pixels, one s*
+//    per clip for all its frames and its camera translations.
+// So the point, confidence and pose losses do not change when either side is scaled globally.
+#include <torch/types.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace lfg::train {
+
+// Student outputs, the raw values of the network heads.
+struct StudentOutputs {
+  torch::Tensor local_points;  // [B,F,H,W,3] camera-frame points (depth > 0)
+  torch::Tensor conf;          // [B,F,H,W] confidence logits
+  torch::Tensor poses;         // [B,F,4,4] camera-to-world
+  torch::Tensor segmentation;  // [B,F,H,W,7] class logits; undefined when the model has no head
+  torch::Tensor motion;        // [B,F,H,W] moving logits; undefined when the model has no head
+};
+
+// Teacher targets (the synthetic world's ground truth, or teacher files).
+struct TeacherTargets {
+  torch::Tensor local_points;  // [B,F,H,W,3]
+  torch::Tensor valid;         // [B,F,H,W] float 1 where the teacher's geometry counts (0 on sky)
+  torch::Tensor poses;         // [B,F,4,4] camera-to-world
+  torch::Tensor semantics;     // [B,F,H,W,7] class probabilities; undefined: no segmentation loss
+  torch::Tensor motion;        // [B,F,H,W] moving probability; undefined: no motion loss
+};
+
+// Paper Sec. 4.1 and supplement A.
+struct LossWeights {
+  double points = 1.0;
+  double confidence = 0.05;
+  double pose = 0.1;
+  double translation = 1.0;     // lambda_trans inside the pose loss
+  double segmentation = 1.0;
+  double motion = 1.0;
+  double future = 10.0;         // omega on every loss of a future frame
+  double huber_delta = 0.1;     // Huber delta on normalised relative translations
+  double conf_threshold = 0.05; // confidence target: depth-normalised point error below this
+  // road, vehicle, person, traffic light, traffic sign, sky, background
+  std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
+};
+
+// Which terms are on; the paper's stages switch them on in order.
+struct ActiveLosses {
+  bool points = true, confidence = true, pose = true, segmentation = false, motion = false;
+};
+
+// One scalar tensor per term, each already combined as current + omega * future and multiplied by
+// its weight; total is their sum. A term that is off is a zero tensor.
+struct LossTerms {
+  torch::Tensor total, points, confidence, pose, segmentation, motion;
+  static const std::vector<std::string>& names();  // "points", "confidence", ... (not "total")
+  std::vector<double> values() const;              // in names() order
+};
+
+// Per-clip normalisation and alignment: target mean distance [B] and optimal scale s* [B].
+struct ScaleAlignment {
+  torch::Tensor target_scale, student_scale;
+};
+ScaleAlignment align_scales(const torch::Tensor& student_points, const TeacherTargets& targets);
+
+// Depth-weighted L1 point loss and confidence BCE per frame; the target is normalised, the student
+// aligned by s*.
+torch::Tensor point_loss(const StudentOutputs& student, const TeacherTargets& targets, const ScaleAlignment& align);
+torch::Tensor confidence_loss(const StudentOutputs& student, const TeacherTargets& targets,
+                              const ScaleAlignment& align, double threshold);
+// Class-weighted BCE: each pixel's per-class BCE terms are weighted by the class weight of its
+// target (soft targets: the target-probability-weighted mean of the class weights), averaged over
+// pixels (not divided by the weights, so a weight scales the loss directly).
+torch::Tensor segmentation_loss(const torch::Tensor& logits, const torch::Tensor& target,
+                                const std::array<double, 7>& class_weights);
+torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target);
+
+// Relative pose loss over all frame pairs i < j: geodesic angle (radians) between the relative
+// rotations plus translation * Huber on the normalised relative translations. Returns
+// [B, pairs] and fills pair_is_future (pairs touching a future frame) when given.
+torch::Tensor pose_pair_loss(const StudentOutputs& student, const TeacherTargets& targets,
+                             const ScaleAlignment& align, const LossWeights& weights, int observed,
+                             std::vector<bool>* pair_is_future = nullptr);
+
+// The whole objective for clips with `observed` observed frames.
+LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets, const LossWeights& weights,
+                   const ActiveLosses& active, int observed);
+
+}  // namespace lfg::train
