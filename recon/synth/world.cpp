@@ -1,0 +1,372 @@
+// Ray casting of the synthetic street: poses the objects at a time, culls them per screen tile and
+// writes one exact ground-truth sample per pixel.
+#include "recon/synth/world.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "recon/error.h"
+#include "recon/synth/intersect.h"
+#include "recon/synth/shading.h"
+#include "recon/synth/street.h"
+
+namespace lfg {
+namespace {
+
+using synth::Mat3;
+using synth::Vec3;
+using synth::Material;
+using synth::Object;
+using synth::Part;
+using synth::Shape;
+using synth::Street;
+
+constexpr float kHorizontalFov = 75.0f * 3.14159265f / 180.0f;
+constexpr float kNearDepth = 0.05f;
+constexpr int kTile = 16;  // pixels per side of a culling tile
+constexpr float kGroundBeyondPath = 700.0f;  // the ground ends this far past the ego's last position
+
+// World axes (OpenCV-like: x right, y down, z along the road) from street axes (X along, Y left, Z up).
+const Mat3 kWorldFromStreet = (Mat3() << 0, -1, 0, 0, 0, -1, 1, 0, 0).finished();
+
+Mat3 rotation_z(float a) { return Eigen::AngleAxisf(a, Vec3::UnitZ()).toRotationMatrix(); }
+Mat3 rotation_y(float a) { return Eigen::AngleAxisf(a, Vec3::UnitY()).toRotationMatrix(); }
+
+struct PosedObject {
+  const Object* object = nullptr;
+  Mat3 rotation;  // object frame to street frame
+  Vec3 position;
+  std::vector<Part> parts;  // swinging parts moved to their pose at this time
+};
+
+std::vector<PosedObject> pose_objects(const Street& street, double t) {
+  std::vector<PosedObject> posed(street.objects.size());
+  for (size_t i = 0; i < street.objects.size(); ++i) {
+    const Object& o = street.objects[i];
+    PosedObject& p = posed[i];
+    p.object = &o;
+    p.rotation = rotation_z(o.heading);
+    p.position = o.start + static_cast<float>(o.speed * t) * Vec3(std::cos(o.heading), std::sin(o.heading), 0);
+    p.parts = o.parts;
+    for (Part& part : p.parts) {
+      if (part.swing == 0) continue;
+      const Mat3 r = rotation_y(part.swing * static_cast<float>(std::sin(o.gait * t + part.swing_phase)));
+      part.center = part.pivot + r * (part.center - part.pivot);
+      part.axes = r * part.axes;
+    }
+  }
+  return posed;
+}
+
+struct Ray {
+  Vec3 origin, direction;  // street frame; t scales direction (for camera rays t is the depth)
+};
+
+struct Nearest {
+  float t;
+  int object = -1;  // index into the posed objects; -1 for the ground or nothing
+  int part = -1;
+  bool ground = false;
+  Material ground_material = Material::Asphalt;
+  Vec3 local{0, 0, 0}, local_normal{0, 0, 1}, normal{0, 0, 1};  // part frame, part frame, street frame
+};
+
+// The ground: road at Z = 0 between the curbs, sidewalk (and everything beyond) at the curb height,
+// the curb faces between them.
+void trace_ground(const Street& street, float ground_end, const Ray& r, float t_min, Nearest& best) {
+  auto try_plane = [&](float z, bool road) {
+    if (std::abs(r.direction.z()) < 1e-9f) return;
+    const float t = (z - r.origin.z()) / r.direction.z();
+    if (t <= t_min || t >= best.t) return;
+    const Vec3 p = r.origin + t * r.direction;
+    if ((std::abs(p.y()) < synth::kRoadHalfWidth) != road || p.x() > ground_end) return;
+    best.t = t;
+    best.ground = true;
+    best.object = -1;
+    best.ground_material = road ? Material::Asphalt : Material::Sidewalk;
+    best.normal = Vec3::UnitZ();
+  };
+  try_plane(0.0f, true);
+  try_plane(synth::kCurbHeight, false);
+  for (float side : {-1.0f, 1.0f}) {
+    if (std::abs(r.direction.y()) < 1e-9f) continue;
+    const float t = (side * synth::kRoadHalfWidth - r.origin.y()) / r.direction.y();
+    if (t <= t_min || t >= best.t) continue;
+    const Vec3 p = r.origin + t * r.direction;
+    if (p.z() < 0 || p.z() > synth::kCurbHeight || p.x() > ground_end) continue;
+    best.t = t;
+    best.ground = true;
+    best.object = -1;
+    best.ground_material = Material::Curb;
+    best.normal = Vec3(0, -side, 0);
+  }
+}
+
+void trace_object(const PosedObject& posed, int index, const Ray& r, float t_min, Nearest& best) {
+  const Vec3 o = posed.rotation.transpose() * (r.origin - posed.position);
+  const Vec3 d = posed.rotation.transpose() * r.direction;
+  const Vec3 inv_d = d.cwiseInverse();
+  if (synth::enter_aabb(o, inv_d, posed.object->bounds_min, posed.object->bounds_max, t_min, best.t) < 0) return;
+  for (size_t k = 0; k < posed.parts.size(); ++k) {
+    const Part& part = posed.parts[k];
+    const Vec3 op = part.axes.transpose() * (o - part.center), dp = part.axes.transpose() * d;
+    synth::ShapeHit hit;
+    bool found = false;
+    switch (part.shape) {
+      case Shape::Box: found = synth::intersect_box(op, dp, part.half, t_min, best.t, hit); break;
+      case Shape::Cylinder: found = synth::intersect_cylinder(op, dp, part.half, t_min, best.t, hit); break;
+      case Shape::Ellipsoid: found = synth::intersect_ellipsoid(op, dp, part.half, t_min, best.t, hit); break;
+    }
+    if (!found) continue;
+    best.t = hit.t;
+    best.object = index;
+    best.part = static_cast<int>(k);
+    best.ground = false;
+    best.local = op + hit.t * dp;
+    best.local_normal = hit.normal.normalized();
+    best.normal = posed.rotation * (part.axes * best.local_normal);
+  }
+}
+
+struct Camera {
+  Vec3 center;  // street frame
+  Mat3 axes;    // columns: camera x (right), y (down), z (forward) in the street frame
+};
+
+Camera camera_at(const synth::EgoPath& ego, double t) {
+  const float h = ego.heading(t), p = ego.pitch;
+  const Vec3 forward(std::cos(h) * std::cos(p), std::sin(h) * std::cos(p), -std::sin(p));
+  const Vec3 right(std::sin(h), -std::cos(h), 0);
+  Camera c;
+  c.center = Vec3(ego.x(t), ego.y(t), ego.camera_height);
+  c.axes.col(0) = right;
+  c.axes.col(1) = forward.cross(right);
+  c.axes.col(2) = forward;
+  return c;
+}
+
+// Per tile of the image, the objects whose bounds may cover it, in object order.
+std::vector<std::vector<int>> cull_into_tiles(const std::vector<PosedObject>& posed, const Camera& cam, const Intrinsics& k,
+                                              int width, int height) {
+  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  std::vector<std::vector<int>> tiles(static_cast<size_t>(tiles_x) * tiles_y);
+  for (size_t i = 0; i < posed.size(); ++i) {
+    const PosedObject& p = posed[i];
+    float u0 = 1e9f, u1 = -1e9f, v0 = 1e9f, v1 = -1e9f;
+    int behind = 0;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner((c & 1) ? p.object->bounds_max.x() : p.object->bounds_min.x(),
+                        (c & 2) ? p.object->bounds_max.y() : p.object->bounds_min.y(),
+                        (c & 4) ? p.object->bounds_max.z() : p.object->bounds_min.z());
+      const Vec3 q = cam.axes.transpose() * (p.position + p.rotation * corner - cam.center);
+      if (q.z() < kNearDepth) {
+        ++behind;
+        continue;
+      }
+      const float u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+    if (behind == 8) continue;
+    if (behind > 0) u0 = v0 = -1e9f, u1 = v1 = 1e9f;  // straddles the camera plane: any tile may see it
+    const int tx0 = std::max(0, static_cast<int>(std::floor((u0 - 1) / kTile)));
+    const int tx1 = std::min(tiles_x - 1, static_cast<int>(std::floor(std::min(u1 + 1, 1e8f) / kTile)));
+    const int ty0 = std::max(0, static_cast<int>(std::floor((v0 - 1) / kTile)));
+    const int ty1 = std::min(tiles_y - 1, static_cast<int>(std::floor(std::min(v1 + 1, 1e8f) / kTile)));
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) tiles[static_cast<size_t>(ty) * tiles_x + tx].push_back(static_cast<int>(i));
+  }
+  return tiles;
+}
+
+}  // namespace
+
+struct SynthWorld::Impl {
+  SynthOptions options;
+  Street street;
+  Intrinsics k;
+  Vec3 origin;  // street-frame position of the world origin (ground under the first camera)
+  float ground_end = 0;
+  std::vector<SynthObject> objects;
+
+  Vec3 to_world(const Vec3& street_point) const { return kWorldFromStreet * (street_point - origin); }
+};
+
+SynthWorld::SynthWorld(const SynthOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (options.frames <= 0) throw Error("synthetic clip: frames must be positive (got " + std::to_string(options.frames) + ")");
+  if (options.width <= 0 || options.height <= 0)
+    throw Error("synthetic clip: size must be positive (got " + std::to_string(options.width) + "x" +
+                std::to_string(options.height) + ")");
+  if (!(options.hz > 0)) throw Error("synthetic clip: hz must be positive");
+  Impl& m = *impl_;
+  m.options = options;
+  const double duration = options.frames / options.hz;
+  m.street = synth::build_street(options.seed, duration);
+  const float f = 0.5f * options.width / std::tan(kHorizontalFov / 2);
+  m.k = Intrinsics{f, f, 0.5f * (options.width - 1), 0.5f * (options.height - 1)};
+  m.origin = Vec3(m.street.ego.x(0), m.street.ego.y(0), 0);
+  m.ground_end = m.street.ego.x(duration) + kGroundBeyondPath;
+  for (const Object& o : m.street.objects) m.objects.push_back(o.info);
+}
+
+SynthWorld::~SynthWorld() = default;
+SynthWorld::SynthWorld(SynthWorld&&) noexcept = default;
+SynthWorld& SynthWorld::operator=(SynthWorld&&) noexcept = default;
+
+const SynthOptions& SynthWorld::options() const { return impl_->options; }
+Intrinsics SynthWorld::intrinsics() const { return impl_->k; }
+
+const std::vector<SynthObject>& SynthWorld::objects() const { return impl_->objects; }
+
+Eigen::Matrix4f SynthWorld::camera_pose(double time) const {
+  const Camera c = camera_at(impl_->street.ego, time);
+  Eigen::Matrix4f pose = Eigen::Matrix4f::Identity();
+  pose.topLeftCorner<3, 3>() = kWorldFromStreet * c.axes;
+  pose.topRightCorner<3, 1>() = impl_->to_world(c.center);
+  return pose;
+}
+
+SynthHit SynthWorld::trace(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, double time) const {
+  const Impl& m = *impl_;
+  const Vec3 unit = direction.normalized();
+  const Ray ray{kWorldFromStreet.transpose() * origin + m.origin, kWorldFromStreet.transpose() * unit};
+  const auto posed = pose_objects(m.street, time);
+  Nearest best;
+  best.t = kSkyDepth * 4;
+  trace_ground(m.street, m.ground_end, ray, 1e-3f, best);
+  for (size_t i = 0; i < posed.size(); ++i) trace_object(posed[i], static_cast<int>(i), ray, 1e-3f, best);
+  SynthHit hit;
+  if (!best.ground && best.object < 0) return hit;
+  hit.sky = false;
+  hit.distance = best.t;
+  hit.point = m.to_world(ray.origin + best.t * ray.direction);
+  if (best.ground) {
+    hit.semantic = best.ground_material == Material::Asphalt ? SemanticClass::Road : SemanticClass::Background;
+  } else {
+    const PosedObject& p = posed[best.object];
+    hit.semantic = p.parts[best.part].semantic;
+    hit.instance = p.object->info.instance;
+    hit.moving = p.object->info.moving;
+  }
+  return hit;
+}
+
+PredictedFrame SynthWorld::render_frame(int frame) const {
+  const Impl& m = *impl_;
+  const int w = m.options.width, h = m.options.height;
+  const double time = frame_time(frame);
+  const Camera cam = camera_at(m.street.ego, time);
+  const auto posed = pose_objects(m.street, time);
+  const auto tiles = cull_into_tiles(posed, cam, m.k, w, h);
+  const int tiles_x = (w + kTile - 1) / kTile;
+
+  PredictedFrame out;
+  out.window = 0;
+  out.frame_index = frame;
+  out.time = time;
+  out.cam_to_world = camera_pose(time);
+  out.intrinsics = m.k;
+  const size_t n = static_cast<size_t>(w) * h;
+  out.local_points.resize(n * 3);
+  out.confidence.resize(n);
+  out.semantics.assign(n * kNumClasses, 0.0f);
+  out.motion.resize(n);
+  out.instance.resize(n);
+  out.image.resize(n * 3);
+
+  auto render_row = [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t px = static_cast<size_t>(y) * w + x;
+      const Vec3 dir_cam((x - m.k.cx) / m.k.fx, (y - m.k.cy) / m.k.fy, 1.0f);
+      const Ray ray{cam.center, cam.axes * dir_cam};
+      Nearest best;
+      best.t = kSkyDepth;
+      trace_ground(m.street, m.ground_end, ray, kNearDepth, best);
+      for (int i : tiles[static_cast<size_t>(y / kTile) * tiles_x + x / kTile])
+        trace_object(posed[i], i, ray, kNearDepth, best);
+      const float ray_length = ray.direction.norm();
+      const Vec3 view = ray.direction / ray_length;
+      Vec3 color;
+      SemanticClass semantic = SemanticClass::Sky;
+      int32_t instance = 0;
+      bool moving = false;
+      if (!best.ground && best.object < 0) {
+        color = synth::shade_sky(m.street, view);
+      } else {
+        synth::SurfacePoint s;
+        s.street = ray.origin + best.t * ray.direction;
+        s.normal = best.normal;
+        s.view = view;
+        s.distance = best.t * ray_length;
+        s.footprint = s.distance / m.k.fx / std::max(std::abs(view.dot(best.normal)), 0.05f);
+        if (best.ground) {
+          s.material = best.ground_material;
+          s.local = s.street;
+          s.local_normal = best.normal;
+          semantic = best.ground_material == Material::Asphalt ? SemanticClass::Road : SemanticClass::Background;
+        } else {
+          const PosedObject& p = posed[best.object];
+          const Part& part = p.parts[best.part];
+          s.material = part.material;
+          s.part = &part;
+          s.local = best.local;
+          s.local_normal = best.local_normal;
+          semantic = part.semantic;
+          instance = p.object->info.instance;
+          moving = p.object->info.moving;
+        }
+        color = synth::shade_surface(m.street, s);
+      }
+      const float depth = best.ground || best.object >= 0 ? best.t : kSkyDepth;
+      for (int c = 0; c < 3; ++c) {
+        out.local_points[px * 3 + c] = dir_cam[c] * depth;
+        out.image[px * 3 + c] = synth::encode_srgb(color[c]);
+      }
+      out.confidence[px] = semantic == SemanticClass::Sky ? 0.0f : 1.0f;
+      out.semantics[px * kNumClasses + static_cast<int>(semantic)] = 1.0f;
+      out.motion[px] = moving ? 1.0f : 0.0f;
+      out.instance[px] = instance;
+    }
+  };
+  // Rows are independent, so splitting them over threads cannot change the result.
+  const int threads = std::max(1, std::min(m.options.threads, h));
+  if (threads == 1) {
+    for (int y = 0; y < h; ++y) render_row(y);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        for (int y = t; y < h; y += threads) render_row(y);
+      });
+    for (auto& th : pool) th.join();
+  }
+  update_world_points(out);
+  return out;
+}
+
+SynthClip render_synthetic_clip(const SynthOptions& options) {
+  SynthWorld world(options);
+  SynthClip clip;
+  clip.K = world.intrinsics();
+  clip.objects = world.objects();
+  Prediction& gt = clip.gt;
+  gt.kind = Prediction::Kind::GroundTruth;
+  gt.width = options.width;
+  gt.height = options.height;
+  gt.observed = options.frames;
+  gt.future = 0;
+  gt.model = "lfg4d synth";
+  gt.options = nlohmann::json{{"seed", options.seed}, {"frames", options.frames}, {"hz", options.hz},
+                              {"width", options.width}, {"height", options.height}}
+                   .dump();
+  gt.frames.reserve(options.frames);
+  for (int i = 0; i < options.frames; ++i) {
+    gt.frames.push_back(world.render_frame(i));
+    clip.frames.push_back(cv::Mat(options.height, options.width, CV_8UC3, gt.frames.back().image.data()).clone());
+  }
+  return clip;
+}
+
+}  // namespace lfg
