@@ -5,7 +5,13 @@
 
 namespace lfg::ui {
 
-void PlaybackClock::seek(double t) { time_ = std::clamp(t, start_, end_); }
+void PlaybackClock::seek(double t) { time_ = std::clamp(t, start_, std::max(start_, end_)); }
+
+void PlaybackClock::set_range(double start, double end) {
+  start_ = start;
+  end_ = std::max(start, end);
+  seek(time_);
+}
 
 void PlaybackClock::tick(double dt) {
   if (!playing_) return;

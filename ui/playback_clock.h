@@ -5,7 +5,11 @@ namespace lfg::ui {
 
 class PlaybackClock {
  public:
-  PlaybackClock(double start, double end) : start_(start), end_(end), time_(start) {}
+  PlaybackClock(double start = 0, double end = 0) : start_(start), end_(end), time_(start) {}
+  // New bounds (a newly loaded scene); the cursor is clamped into them.
+  void set_range(double start, double end);
+  double start() const { return start_; }
+  double end() const { return end_; }
   void play() { playing_ = true; }
   void pause() { playing_ = false; }
   void toggle() { playing_ = !playing_; }

@@ -1,0 +1,91 @@
+#include "ui/timeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace lfg::ui {
+
+Timeline::Timeline(std::vector<TimelineTick> ticks) : ticks_(std::move(ticks)) {
+  std::stable_sort(ticks_.begin(), ticks_.end(), [](const TimelineTick& a, const TimelineTick& b) {
+    if (std::abs(a.time - b.time) > kTimeEpsilon) return a.time < b.time;
+    return !a.is_future && b.is_future;
+  });
+  for (const auto& tick : ticks_) {
+    tick_times_.push_back(tick.time);
+    tick_future_.push_back(tick.is_future);
+  }
+  for (const auto& tick : ticks_)
+    if (times_.empty() || tick.time - times_.back() > kTimeEpsilon) times_.push_back(tick.time);
+
+  std::vector<double> gaps;
+  for (size_t i = 1; i < times_.size(); ++i) gaps.push_back(times_[i] - times_[i - 1]);
+  if (!gaps.empty()) {
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    period_ = gaps[gaps.size() / 2];
+  }
+
+  std::map<int, WindowSpan> spans;
+  for (const auto& tick : ticks_) {
+    auto [it, fresh] = spans.try_emplace(tick.window, WindowSpan{tick.window, tick.time, tick.time, tick.time});
+    WindowSpan& span = it->second;
+    span.start = std::min(span.start, tick.time);
+    span.end = std::max(span.end, tick.time);
+    if (!tick.is_future) span.observed_end = fresh ? tick.time : std::max(span.observed_end, tick.time);
+  }
+  for (auto& [window, span] : spans) windows_.push_back(span);
+}
+
+Timeline Timeline::from_scene(const Scene4D& scene) {
+  std::vector<TimelineTick> ticks;
+  if (!scene.cameras.empty()) {
+    for (const auto& cam : scene.cameras)
+      ticks.push_back({cam.time, cam.frame_index, cam.is_future, cam.predicted_from, cam.window});
+  } else {
+    for (const auto& frame : scene.dynamic_frames)
+      ticks.push_back({frame.time, frame.frame_index, frame.is_future, frame.predicted_from, 0});
+  }
+  return Timeline(std::move(ticks));
+}
+
+int latest_index(const std::vector<double>& times, const std::vector<bool>& is_future, double t,
+                 FramePreference prefer) {
+  auto after = std::upper_bound(times.begin(), times.end(), t + kTimeEpsilon);
+  if (after == times.begin()) return -1;
+  int last = static_cast<int>(after - times.begin()) - 1;
+  int first = last;
+  while (first > 0 && times[last] - times[first - 1] <= kTimeEpsilon) --first;
+  // Among items at the latest time: the first observed one, or the most recent prediction.
+  const bool want_future = prefer == FramePreference::Predicted;
+  if (want_future) {
+    for (int i = last; i >= first; --i)
+      if (is_future[i]) return i;
+    return last;
+  }
+  for (int i = first; i <= last; ++i)
+    if (!is_future[i]) return i;
+  return last;
+}
+
+int Timeline::latest_at(double t, FramePreference prefer) const {
+  return latest_index(tick_times_, tick_future_, t, prefer);
+}
+
+double Timeline::step_from(double t, int direction) const {
+  if (direction > 0) {
+    auto it = std::upper_bound(times_.begin(), times_.end(), t + kTimeEpsilon);
+    return it == times_.end() ? t : *it;
+  }
+  auto it = std::lower_bound(times_.begin(), times_.end(), t - kTimeEpsilon);
+  return it == times_.begin() ? t : *(it - 1);
+}
+
+double Timeline::nearest_time(double t) const {
+  if (times_.empty()) return t;
+  auto it = std::lower_bound(times_.begin(), times_.end(), t);
+  if (it == times_.end()) return times_.back();
+  if (it == times_.begin()) return *it;
+  return (t - *(it - 1) <= *it - t) ? *(it - 1) : *it;
+}
+
+}  // namespace lfg::ui

@@ -1,0 +1,70 @@
+#pragma once
+// The frames of a scene laid out on a time axis: one tick per frame (observed or predicted), the spans
+// of the model's windows, and "latest value at the cursor" lookups (Rerun's model). Plain C++, no ImGui.
+#include <vector>
+
+#include "recon/scene.h"
+
+namespace lfg::ui {
+
+// Times within this of each other are the same instant (clip times come from frame rates).
+inline constexpr double kTimeEpsilon = 1e-6;
+
+struct TimelineTick {
+  double time = 0;
+  int frame_index = 0;
+  bool is_future = false;
+  int predicted_from = -1;  // future frames: the last observed frame of their window
+  int window = 0;
+};
+
+// One model window on the axis: observed frames in [start, observed_end], predicted ones after it.
+struct WindowSpan {
+  int window = 0;
+  double start = 0, observed_end = 0, end = 0;
+};
+
+// Which frame wins when an observed and a predicted frame share the latest time at the cursor.
+enum class FramePreference { Observed, Predicted };
+
+// Latest item at or before T among TIMES / IS_FUTURE (sorted by time; observed before predicted at
+// equal times), ties broken by PREFER: the first observed item, or the most recent prediction.
+// -1 before the first item. Shared by ticks, cameras, dynamic frames and instance poses.
+int latest_index(const std::vector<double>& times, const std::vector<bool>& is_future, double t,
+                 FramePreference prefer);
+
+class Timeline {
+ public:
+  Timeline() = default;
+  explicit Timeline(std::vector<TimelineTick> ticks);
+  // Ticks from the scene's cameras (its trajectory); from its dynamic frames when it has no cameras.
+  static Timeline from_scene(const Scene4D& scene);
+
+  const std::vector<TimelineTick>& ticks() const { return ticks_; }  // sorted by (time, is_future)
+  const std::vector<WindowSpan>& windows() const { return windows_; }
+  bool empty() const { return ticks_.empty(); }
+  // The axis runs from the first tick to one frame period after the last, so the last frame is
+  // on screen for as long as the others when playing.
+  double start() const { return ticks_.empty() ? 0 : ticks_.front().time; }
+  double end() const { return ticks_.empty() ? 0 : ticks_.back().time + period_; }
+  double period() const { return period_; }  // median spacing of distinct tick times
+
+  // Index of the latest tick at or before T (ties between observed and predicted frames broken by
+  // PREFER); -1 before the first tick.
+  int latest_at(double t, FramePreference prefer = FramePreference::Observed) const;
+  // The next distinct tick time after T (direction +1) or the previous one before T (-1); T itself
+  // when there is none in that direction.
+  double step_from(double t, int direction) const;
+  // The tick time closest to T (T when the timeline is empty).
+  double nearest_time(double t) const;
+
+ private:
+  std::vector<TimelineTick> ticks_;
+  std::vector<double> tick_times_;
+  std::vector<bool> tick_future_;
+  std::vector<double> times_;  // distinct tick times, increasing
+  std::vector<WindowSpan> windows_;
+  double period_ = 0;
+};
+
+}  // namespace lfg::ui

@@ -1,0 +1,56 @@
+#pragma once
+// The viewer's state apart from GL objects: timeline, layer settings, camera mode, selection, and
+// the keyboard shortcuts that act on them. One table of shortcuts feeds both the key handling and the
+// help overlay, so the overlay cannot drift from what the keys do.
+#include <vector>
+
+#include "ui/selection.h"
+#include "ui/timeline_state.h"
+#include "ui/view_settings.h"
+
+namespace lfg::ui {
+
+enum class Action {
+  TogglePlay,
+  StepBack,
+  StepForward,
+  ToggleFollow,
+  ToggleLoop,
+  Faster,
+  Slower,
+  ToggleSplats,
+  CycleColor,
+  ResetView,
+  Screenshot,
+  ToggleHelp,
+};
+
+// Keys the viewer binds, independent of the windowing library.
+enum class Key { Space, Left, Right, F, L, Equal, Minus, P, C, R, S, H, F1 };
+
+struct Shortcut {
+  Key key;
+  const char* label;  // as the help overlay prints it
+  Action action;
+  const char* what;
+};
+const std::vector<Shortcut>& shortcuts();
+
+struct ViewerState {
+  TimelineState timeline;
+  LayerSettings layers;
+  CameraMode camera_mode = CameraMode::Orbit;
+  CameraMode mode_before_follow = CameraMode::Orbit;
+  FrameOverlay overlay = FrameOverlay::None;
+  Selection selection;
+  bool show_help = false;
+  // One-shot requests the window loop carries out (they need GL or the camera).
+  bool reset_view_requested = false;
+  bool screenshot_requested = false;
+};
+
+void apply(Action action, ViewerState& state);
+// The action bound to KEY, or false when it is not bound.
+bool action_for(Key key, Action* action);
+
+}  // namespace lfg::ui

@@ -1,0 +1,45 @@
+#include "ui/visibility.h"
+
+#include <algorithm>
+
+namespace lfg::ui {
+
+namespace {
+
+template <typename Item>
+int latest_of(const std::vector<Item>& items, double t, FramePreference prefer) {
+  std::vector<double> times;
+  std::vector<bool> future;
+  times.reserve(items.size());
+  for (const auto& item : items) {
+    times.push_back(item.time);
+    future.push_back(item.is_future);
+  }
+  return latest_index(times, future, t, prefer);
+}
+
+}  // namespace
+
+VisibleAt visible_at(const Scene4D& scene, double t, FramePreference prefer, double instance_hold) {
+  VisibleAt v;
+  v.camera = latest_of(scene.cameras, t, prefer);
+  v.dynamic_frame = latest_of(scene.dynamic_frames, t, prefer);
+  if (v.camera >= 0) {
+    v.is_future = scene.cameras[v.camera].is_future;
+    v.predicted_from = scene.cameras[v.camera].predicted_from;
+  } else if (v.dynamic_frame >= 0) {
+    v.is_future = scene.dynamic_frames[v.dynamic_frame].is_future;
+    v.predicted_from = scene.dynamic_frames[v.dynamic_frame].predicted_from;
+  }
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const auto& inst = scene.instances[i];
+    if (inst.times.empty() || t > inst.times.back() + instance_hold + kTimeEpsilon) continue;
+    std::vector<bool> future = inst.is_future;
+    future.resize(inst.times.size(), false);
+    const int pose = latest_index(inst.times, future, t, prefer);
+    if (pose >= 0) v.instances.push_back({static_cast<int>(i), pose, future[pose]});
+  }
+  return v;
+}
+
+}  // namespace lfg::ui
