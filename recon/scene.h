@@ -18,13 +18,14 @@ struct PointCloud {
   std::vector<uint8_t> label;                 // semantic class 0..6
   std::vector<float> confidence;              // mean confidence in [0,1]
   std::vector<uint16_t> observations;         // how many frame pixels fell into this point
+  std::vector<uint16_t> frame_count;          // how many distinct frames saw this point
 
   size_t size() const { return position.size(); }
   bool empty() const { return position.empty(); }
   void clear();
   void reserve(size_t n);
   void push_back(const Eigen::Vector3f& p, const std::array<uint8_t, 3>& rgb, uint8_t cls, float conf,
-                 uint16_t seen = 1);
+                 uint16_t seen = 1, uint16_t frames = 1);
 };
 
 // One frame's camera on the trajectory, observed or predicted.
@@ -68,10 +69,14 @@ struct WindowAlignment {
   double scale = 1;
   double residual = 0;  // robust RMS of the fit on the overlap (world units)
   int correspondences = 0;
+  int segment = 0;      // increases after a window that could not be chained (fusion's --allow-gaps)
 };
 
 struct Scene4D {
   PointCloud static_cloud;
+  // Static points of the predicted (future) frames, fused apart from the observed ones so a user can
+  // compare what LFG predicted with what it later saw.
+  PointCloud predicted_cloud;
   std::vector<DynamicFrame> dynamic_frames;  // sorted by time; observed and predicted
   std::vector<DynamicInstance> instances;
   std::vector<SceneCamera> cameras;          // trajectory, sorted by (time, is_future)

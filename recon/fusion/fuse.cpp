@@ -1,0 +1,266 @@
+#include "recon/fusion/fuse.h"
+
+#include <algorithm>
+#include <map>
+
+#include "recon/error.h"
+#include "recon/fusion/aligned_frame.h"
+#include "recon/fusion/voxel_grid.h"
+#include "recon/semantics.h"
+
+namespace lfg::fusion {
+namespace {
+
+constexpr uint8_t kGrey[3] = {128, 128, 128};
+constexpr uint8_t kUnknownLabel = static_cast<uint8_t>(SemanticClass::Background);
+
+std::string frame_name(const PredictedFrame& f) {
+  return "frame " + std::to_string(f.frame_index) + " of window " + std::to_string(f.window) + (f.is_future ? " (predicted)" : "");
+}
+
+const uint8_t* rgb_of(const PredictedFrame& f, size_t i) { return f.image.empty() ? kGrey : &f.image[3 * i]; }
+uint8_t label_of(const AlignedFrame& a, size_t i) { return a.labels.empty() ? kUnknownLabel : a.labels[i]; }
+float confidence_of(const PredictedFrame& f, size_t i) { return f.confidence.empty() ? 1.0f : f.confidence[i]; }
+
+// The observed frames to fuse: each source frame once, from the earliest window holding it, by time.
+std::vector<const PredictedFrame*> observed_frames(const Prediction& p) {
+  std::map<int, const PredictedFrame*> first;
+  for (const auto& f : p.frames)
+    if (!f.is_future) {
+      auto it = first.find(f.frame_index);
+      if (it == first.end() || f.window < it->second->window) first[f.frame_index] = &f;
+    }
+  std::vector<const PredictedFrame*> out;
+  for (const auto& [index, f] : first) out.push_back(f);
+  std::stable_sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->time < b->time; });
+  return out;
+}
+
+float median_depth(const Prediction& p, const std::vector<const PredictedFrame*>& frames, const ChainResult& chain,
+                   float min_confidence) {
+  std::vector<float> depths;
+  const size_t n = p.pixels();
+  const size_t step = std::max<size_t>(1, n * frames.size() / 200000);
+  for (const auto* f : frames) {
+    const float s = static_cast<float>(chain.window_to_world[f->window].scale);
+    for (size_t i = 0; i < n; i += step) {
+      const float z = f->local_points[3 * i + 2];
+      if (std::isfinite(z) && z > 0 && confidence_of(*f, i) >= min_confidence) depths.push_back(z * s);
+    }
+  }
+  if (depths.empty()) return 0;
+  auto mid = depths.begin() + static_cast<long>(depths.size() / 2);
+  std::nth_element(depths.begin(), mid, depths.end());
+  return *mid;
+}
+
+SceneCamera camera_of(const Prediction& p, const AlignedFrame& a) {
+  const PredictedFrame& f = *a.source;
+  SceneCamera c;
+  c.window = f.window;
+  c.frame_index = f.frame_index;
+  c.time = f.time;
+  c.is_future = f.is_future;
+  c.predicted_from = f.predicted_from;
+  c.cam_to_world = a.cam_to_world;
+  c.intrinsics = a.intrinsics;
+  c.width = p.width;
+  c.height = p.height;
+  if (!f.image.empty() && !f.is_future)
+    c.image = cv::Mat(p.height, p.width, CV_8UC3, const_cast<uint8_t*>(f.image.data())).clone();
+  return c;
+}
+
+// Moving pixels of one frame: clusters (as tracker input, world frame) and the frame's point set.
+struct MovingPart {
+  std::vector<ObservedObject> objects;
+  std::vector<PointCloud> clouds;  // per object, voxel-downsampled, then the unclustered rest
+};
+
+MovingPart moving_part(const AlignedFrame& a, const std::vector<uint8_t>& moving, float voxel, const ClusterOptions& co) {
+  const PredictedFrame& f = *a.source;
+  FrameGeometry g{a.width, a.height, a.world.data(), a.depth.data(), a.labels.empty() ? nullptr : a.labels.data()};
+  auto clusters = cluster_pixels(g, moving, co);
+  MovingPart part;
+  std::vector<uint8_t> clustered(a.pixels(), 0);
+  for (auto& c : clusters) {
+    ObservedObject o;
+    o.centroid = c.centroid;
+    o.radius = c.radius;
+    o.label = c.label;
+    o.points.reserve(c.pixels.size());
+    VoxelGrid grid(voxel);
+    for (uint32_t i : c.pixels) {
+      const Eigen::Map<const Eigen::Vector3f> p(&a.world[3 * i]);
+      std::array<uint8_t, 3> rgb;
+      std::copy_n(rgb_of(f, i), 3, rgb.begin());
+      o.points.push_back(p, rgb, label_of(a, i), confidence_of(f, i));
+      grid.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i));
+      clustered[i] = 1;
+    }
+    part.objects.push_back(std::move(o));
+    part.clouds.push_back(grid.to_cloud());
+  }
+  VoxelGrid rest(voxel);
+  for (size_t i = 0; i < a.pixels(); ++i)
+    if (moving[i] && !clustered[i]) rest.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i));
+  part.clouds.push_back(rest.to_cloud());
+  return part;
+}
+
+DynamicFrame dynamic_frame(const PredictedFrame& f, const MovingPart& part, const std::vector<int>& track_of) {
+  DynamicFrame d;
+  d.frame_index = f.frame_index;
+  d.time = f.time;
+  d.is_future = f.is_future;
+  d.predicted_from = f.predicted_from;
+  for (size_t k = 0; k < part.clouds.size(); ++k) {
+    const PointCloud& c = part.clouds[k];
+    const int track = k < track_of.size() ? track_of[k] : -1;
+    for (size_t i = 0; i < c.size(); ++i) {
+      d.points.push_back(c.position[i], c.color[i], c.label[i], c.confidence[i], c.observations[i], c.frame_count[i]);
+      d.instance.push_back(track);
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+void validate_prediction(const Prediction& p) {
+  if (p.frames.empty()) throw Error("the prediction holds no frames");
+  if (p.width <= 0 || p.height <= 0)
+    throw Error("the prediction has no image size (" + std::to_string(p.width) + "x" + std::to_string(p.height) + ")");
+  const size_t n = p.pixels();
+  for (const auto& f : p.frames) {
+    auto check = [&](size_t have, size_t want, const char* what, bool optional) {
+      if ((optional && have == 0) || have == want) return;
+      throw Error(frame_name(f) + ": " + what + " has " + std::to_string(have) + " values, expected " + std::to_string(want));
+    };
+    check(f.local_points.size(), 3 * n, "local_points", false);
+    check(f.world_points.size(), 3 * n, "world_points", false);
+    check(f.confidence.size(), n, "confidence", true);
+    check(f.semantics.size(), n * kNumClasses, "semantics", true);
+    check(f.motion.size(), n, "motion", true);
+    check(f.image.size(), 3 * n, "image", true);
+  }
+}
+
+Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* report_out) {
+  validate_prediction(p);
+  FuseReport report;
+  const ChainResult chain = chain_windows(p, o.filter, o.chain);
+  report.warnings = chain.warnings;
+  report.segments = chain.segment.empty() ? 1 : *std::max_element(chain.segment.begin(), chain.segment.end()) + 1;
+
+  const auto observed = observed_frames(p);
+  if (observed.empty()) throw Error("the prediction holds no observed frame");
+  Scene4D scene;
+  scene.windows = chain.alignments;
+  for (auto& w : scene.windows) w.segment = chain.segment[w.window];
+  scene.voxel_size = o.voxel_size;
+  if (!(scene.voxel_size > 0)) {
+    const float median = median_depth(p, observed, chain, o.filter.min_confidence);
+    if (!(median > 0)) throw Error("the prediction holds no usable pixel (every depth is non-finite, non-positive or below the confidence threshold)");
+    scene.voxel_size = o.voxel_fraction * median;
+  }
+  scene.has_semantics = std::all_of(observed.begin(), observed.end(), [](auto* f) { return f->has_semantics(); });
+  const bool head = std::all_of(observed.begin(), observed.end(), [](auto* f) { return f->has_motion(); });
+  MotionSource source = o.motion;
+  if (source == MotionSource::Auto) source = head ? MotionSource::Head : MotionSource::Geometry;
+  if (source == MotionSource::Head && !head) throw Error("the prediction has no motion maps (choose the geometric motion fallback)");
+  scene.has_motion = source != MotionSource::None;
+  report.motion_source = source == MotionSource::Head ? "motion head" : source == MotionSource::Geometry ? "geometry (no motion head)" : "none";
+
+  auto align = [&](const PredictedFrame& f, FilterCounts& counts) {
+    return align_frame(f, p.width, p.height, chain.window_to_world[f.window], o.filter, counts);
+  };
+  std::vector<std::vector<uint32_t>> fallback;
+  if (source == MotionSource::Geometry) {
+    std::vector<double> times;
+    for (auto* f : observed) times.push_back(f->time);
+    FilterCounts ignored;
+    auto result = geometric_motion(static_cast<int>(observed.size()), [&](int k) { return align(*observed[k], ignored); },
+                                   times, o.fallback);
+    fallback = std::move(result.moving_pixels);
+  }
+
+  const size_t n = p.pixels();
+  VoxelGrid statics(scene.voxel_size);
+  ObjectTracker tracker(scene.voxel_size, o.tracking);
+  std::vector<uint8_t> moving(n);
+  auto moving_mask = [&](const AlignedFrame& a, const std::vector<uint32_t>* list) {
+    std::fill(moving.begin(), moving.end(), 0);
+    const PredictedFrame& f = *a.source;
+    if (list) {
+      for (uint32_t i : *list) moving[i] = a.keep[i];
+    } else if (source == MotionSource::Head && f.has_motion()) {
+      for (size_t i = 0; i < n; ++i) moving[i] = a.keep[i] && f.motion[i] > o.chain.max_motion;
+    }
+  };
+  auto fuse_static = [&](VoxelGrid& grid, const AlignedFrame& a) {
+    const PredictedFrame& f = *a.source;
+    grid.begin_frame();
+    for (size_t i = 0; i < n; ++i)
+      if (a.keep[i] && !moving[i])
+        if (!grid.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i))) ++report.out_of_grid;
+  };
+
+  for (size_t k = 0; k < observed.size(); ++k) {
+    FilterCounts counts;
+    const AlignedFrame a = align(*observed[k], counts);
+    if (counts.kept == 0) report.warnings.push_back(frame_name(*observed[k]) + ": no usable pixel (" + counts.summary() + ")");
+    report.observed += counts;
+    moving_mask(a, fallback.empty() ? nullptr : &fallback[k]);
+    fuse_static(statics, a);
+    scene.cameras.push_back(camera_of(p, a));
+    const size_t moving_count = static_cast<size_t>(std::count(moving.begin(), moving.end(), 1));
+    report.moving_pixels += moving_count;
+    if (moving_count == 0) continue;
+    const MovingPart part = moving_part(a, moving, scene.voxel_size, o.clusters);
+    const auto track_of = tracker.add_frame(observed[k]->frame_index, observed[k]->time, part.objects);
+    scene.dynamic_frames.push_back(dynamic_frame(*observed[k], part, track_of));
+  }
+  report.observed_frames = static_cast<int>(observed.size());
+  if (report.observed.kept == 0) throw Error("the prediction holds no usable pixel: " + report.observed.summary());
+
+  if (o.fuse_future) {
+    VoxelGrid predicted(scene.voxel_size);
+    for (const auto& f : p.frames) {
+      if (!f.is_future) continue;
+      FilterCounts counts;
+      const AlignedFrame a = align(f, counts);
+      report.future += counts;
+      ++report.future_frames;
+      moving_mask(a, nullptr);  // the geometric fallback needs observed neighbours: predicted frames stay static
+      fuse_static(predicted, a);
+      scene.cameras.push_back(camera_of(p, a));
+      if (std::count(moving.begin(), moving.end(), 1) == 0) continue;
+      const MovingPart part = moving_part(a, moving, scene.voxel_size, o.clusters);
+      std::vector<int> track_of;
+      for (const auto& obj : part.objects) track_of.push_back(tracker.match(obj.centroid, obj.radius, f.time));
+      scene.dynamic_frames.push_back(dynamic_frame(f, part, track_of));
+    }
+    scene.predicted_cloud = predicted.to_cloud();
+  }
+  scene.static_cloud = statics.to_cloud();
+
+  std::vector<int> instance_of_track;
+  scene.instances = tracker.instances(instance_of_track);
+  for (auto& d : scene.dynamic_frames)
+    for (auto& id : d.instance) id = id >= 0 ? instance_of_track[id] : -1;
+
+  auto order = [](double t, bool future, int from) { return std::make_tuple(t, future, from); };
+  std::stable_sort(scene.cameras.begin(), scene.cameras.end(), [&](const SceneCamera& a, const SceneCamera& b) {
+    return order(a.time, a.is_future, a.predicted_from) < order(b.time, b.is_future, b.predicted_from);
+  });
+  std::stable_sort(scene.dynamic_frames.begin(), scene.dynamic_frames.end(), [&](const DynamicFrame& a, const DynamicFrame& b) {
+    return order(a.time, a.is_future, a.predicted_from) < order(b.time, b.is_future, b.predicted_from);
+  });
+  if (report.out_of_grid > 0)
+    report.warnings.push_back(std::to_string(report.out_of_grid) + " points lay beyond the voxel grid's range and were dropped");
+  if (report_out) *report_out = std::move(report);
+  return scene;
+}
+
+}  // namespace lfg::fusion

@@ -1,0 +1,53 @@
+#pragma once
+// Prediction (or ground truth) -> Scene4D: windows chained into one world frame, pixels filtered,
+// static pixels of all observed frames fused into a voxel cloud, moving pixels kept per time step,
+// grouped into tracked rigid instances, and each window's predicted frames fused apart
+// (Scene4D::predicted_cloud, future DynamicFrames) so predictions can be compared with what was
+// later observed.
+//
+// Observed frames that several windows share are fused once, from the earliest window that has them
+// (its camera is the trajectory's). Moving pixels come from the motion head (motion > max_motion) or,
+// when the prediction has none, from the geometric fallback (motion_fallback.h).
+#include <string>
+#include <vector>
+
+#include "recon/fusion/clusters.h"
+#include "recon/fusion/filters.h"
+#include "recon/fusion/motion_fallback.h"
+#include "recon/fusion/object_tracker.h"
+#include "recon/fusion/window_chain.h"
+#include "recon/prediction.h"
+#include "recon/scene.h"
+
+namespace lfg::fusion {
+
+enum class MotionSource { Auto, Head, Geometry, None };  // Auto: the head when every frame has it, else geometry
+
+struct FuseOptions {
+  FilterOptions filter;
+  ChainOptions chain;               // chain.max_motion also decides which pixels are moving
+  float voxel_size = 0;             // world units; 0 = voxel_fraction * median depth of the observed frames
+  float voxel_fraction = 0.005f;
+  bool fuse_future = true;
+  MotionSource motion = MotionSource::Auto;
+  ClusterOptions clusters;
+  ObjectTrackOptions tracking;
+  MotionFallbackOptions fallback;
+};
+
+struct FuseReport {
+  FilterCounts observed, future;    // per-rule pixel counts
+  size_t moving_pixels = 0, out_of_grid = 0;
+  int observed_frames = 0, future_frames = 0, segments = 1;
+  std::string motion_source;        // "motion head", "geometry (no motion head)", "none"
+  std::vector<std::string> warnings;
+};
+
+// Throws lfg::Error for an empty or inconsistent prediction, a window without overlap (unless
+// options.chain.allow_gaps) and a prediction without a single usable pixel.
+Scene4D fuse_prediction(const Prediction& prediction, const FuseOptions& options, FuseReport* report = nullptr);
+
+// Checks sizes of every per-frame map against the prediction's W x H; throws naming the frame and map.
+void validate_prediction(const Prediction& prediction);
+
+}  // namespace lfg::fusion

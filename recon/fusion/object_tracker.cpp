@@ -1,0 +1,173 @@
+#include "recon/fusion/object_tracker.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "recon/fusion/point_index.h"
+#include "recon/fusion/sim3.h"
+#include "recon/fusion/voxel_grid.h"
+
+namespace lfg::fusion {
+
+struct ObjectTracker::Track {
+  explicit Track(float voxel) : model(voxel) {}
+  VoxelGrid model;                        // object frame
+  std::unique_ptr<PointIndex> index;      // over the model's points
+  std::vector<double> times;
+  std::vector<int> frame_index;
+  std::vector<Eigen::Matrix4f> poses;     // object to world
+  Eigen::Vector3f last_centroid = Eigen::Vector3f::Zero(), velocity = Eigen::Vector3f::Zero();
+  double last_time = 0;
+  float radius = 0;
+  int missed = 0;
+  std::array<int, 7> votes{};
+
+  Eigen::Vector3f predicted(double t) const { return last_centroid + velocity * static_cast<float>(t - last_time); }
+  void integrate(const PointCloud& world, const Eigen::Matrix4f& object_to_world) {
+    const Eigen::Matrix4f inv = object_to_world.inverse();
+    model.begin_frame();
+    for (size_t i = 0; i < world.size(); ++i) {
+      const Eigen::Vector3f p = inv.topLeftCorner<3, 3>() * world.position[i] + inv.topRightCorner<3, 1>();
+      model.add(p.data(), world.color[i].data(), world.label[i], world.confidence[i]);
+    }
+    index = std::make_unique<PointIndex>(model.to_cloud().position);
+  }
+};
+
+ObjectTracker::ObjectTracker(float voxel_size, const ObjectTrackOptions& options)
+    : voxel_size_(voxel_size), options_(options) {}
+ObjectTracker::~ObjectTracker() = default;
+
+Eigen::Matrix4f ObjectTracker::fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial) const {
+  Sim3 pose = Sim3::from_matrix(initial);
+  pose.scale = 1;
+  const size_t step = std::max<size_t>(1, points.size() / std::max(options_.icp_points, 1));
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<float> d2;
+  for (int it = 0; it < options_.icp_iterations; ++it) {
+    const Sim3 inv = pose.inverse();
+    src.clear();
+    dst.clear();
+    d2.clear();
+    for (size_t i = 0; i < points.size(); i += step) {
+      const Eigen::Vector3d q = points.position[i].cast<double>();
+      uint32_t j;
+      float dist2;
+      if (!track.index->nearest(inv(q).cast<float>(), j, dist2)) break;
+      src.push_back(track.index->points()[j].cast<double>());
+      dst.push_back(q);
+      d2.push_back(dist2);
+    }
+    if (src.size() < 3) break;
+    // Reject pairs far beyond the typical distance (parts the model has not seen yet).
+    std::vector<float> sorted = d2;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const float limit = std::max(9.0f * sorted[sorted.size() / 2], 4.0f * voxel_size_ * voxel_size_);
+    std::vector<double> w(src.size());
+    for (size_t k = 0; k < src.size(); ++k) w[k] = d2[k] <= limit ? 1.0 : 0.0;
+    Sim3 next;
+    if (!umeyama(src, dst, &w, false, next)) break;
+    const double change = (next.translation - pose.translation).norm() + (next.rotation - pose.rotation).norm();
+    pose = next;
+    if (change < 1e-6 * voxel_size_) break;
+  }
+  return pose.matrix();
+}
+
+std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const std::vector<ObservedObject>& objects) {
+  // Greedy assignment by distance to each live track's predicted centroid.
+  struct Pair { float cost; int track, object; };
+  std::vector<Pair> pairs;
+  for (size_t t = 0; t < tracks_.size(); ++t) {
+    const Track& tr = *tracks_[t];
+    if (tr.missed > options_.max_missed) continue;
+    for (size_t o = 0; o < objects.size(); ++o) {
+      const float d = (tr.predicted(time) - objects[o].centroid).norm();
+      if (d < options_.gate_radii * std::max(tr.radius, objects[o].radius) + voxel_size_)
+        pairs.push_back({d, static_cast<int>(t), static_cast<int>(o)});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
+  std::vector<int> track_of(objects.size(), -1);
+  std::vector<bool> taken(tracks_.size(), false);
+  for (const Pair& p : pairs)
+    if (!taken[p.track] && track_of[p.object] < 0) {
+      taken[p.track] = true;
+      track_of[p.object] = p.track;
+    }
+  for (size_t t = 0; t < tracks_.size(); ++t)
+    if (!taken[t]) ++tracks_[t]->missed;
+
+  for (size_t o = 0; o < objects.size(); ++o) {
+    const ObservedObject& obj = objects[o];
+    Eigen::Matrix4f pose = Eigen::Matrix4f::Identity();
+    if (track_of[o] < 0) {  // a new object: its frame is world-aligned at the first centroid
+      track_of[o] = static_cast<int>(tracks_.size());
+      tracks_.push_back(std::make_unique<Track>(voxel_size_));
+      pose.topRightCorner<3, 1>() = obj.centroid;
+    } else {
+      const Track& tr = *tracks_[track_of[o]];
+      Eigen::Matrix4f initial = tr.poses.back();
+      initial.topRightCorner<3, 1>() += obj.centroid - tr.last_centroid;
+      pose = fit_pose(tr, obj.points, initial);
+    }
+    Track& tr = *tracks_[track_of[o]];
+    if (!tr.times.empty() && time > tr.last_time)
+      tr.velocity = (obj.centroid - tr.last_centroid) / static_cast<float>(time - tr.last_time);
+    tr.times.push_back(time);
+    tr.frame_index.push_back(frame_index);
+    tr.poses.push_back(pose);
+    tr.last_centroid = obj.centroid;
+    tr.last_time = time;
+    tr.radius = obj.radius;
+    tr.missed = 0;
+    if (obj.label < tr.votes.size()) ++tr.votes[obj.label];
+    tr.integrate(obj.points, pose);
+  }
+  return track_of;
+}
+
+int ObjectTracker::match(const Eigen::Vector3f& centroid, float radius, double time) const {
+  int best = -1;
+  float best_d = std::numeric_limits<float>::max();
+  for (size_t t = 0; t < tracks_.size(); ++t) {
+    const Track& tr = *tracks_[t];
+    if (static_cast<int>(tr.times.size()) < options_.min_frames) continue;
+    const size_t k = static_cast<size_t>(std::lower_bound(tr.times.begin(), tr.times.end(), time) - tr.times.begin());
+    const size_t key = std::min(k, tr.times.size() - 1);
+    // Position at the nearest key, extrapolated at the track's last velocity beyond its end.
+    Eigen::Vector3f at = tr.poses[key].topRightCorner<3, 1>();
+    if (time > tr.times.back()) at += tr.velocity * static_cast<float>(time - tr.times.back());
+    const Eigen::Vector3f offset = tr.last_centroid - tr.poses.back().topRightCorner<3, 1>();
+    const float d = (at + offset - centroid).norm();
+    if (d < options_.gate_radii * std::max(tr.radius, radius) + voxel_size_ && d < best_d) {
+      best_d = d;
+      best = static_cast<int>(t);
+    }
+  }
+  return best;
+}
+
+std::vector<DynamicInstance> ObjectTracker::instances(std::vector<int>& instance_of_track) const {
+  std::vector<DynamicInstance> out;
+  instance_of_track.assign(tracks_.size(), -1);
+  for (size_t t = 0; t < tracks_.size(); ++t) {
+    const Track& tr = *tracks_[t];
+    if (static_cast<int>(tr.times.size()) < options_.min_frames) continue;
+    instance_of_track[t] = static_cast<int>(out.size());
+    DynamicInstance inst;
+    inst.id = static_cast<int>(out.size());
+    inst.label = static_cast<uint8_t>(std::max_element(tr.votes.begin(), tr.votes.end()) - tr.votes.begin());
+    inst.points = tr.model.to_cloud();
+    inst.times = tr.times;
+    inst.frame_index = tr.frame_index;
+    inst.object_to_world = tr.poses;
+    inst.is_future.assign(tr.times.size(), false);
+    out.push_back(std::move(inst));
+  }
+  return out;
+}
+
+}  // namespace lfg::fusion

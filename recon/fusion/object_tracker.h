@@ -1,0 +1,54 @@
+#pragma once
+// Moving objects followed through time: each frame's clusters are matched to tracks by predicted
+// centroid (constant velocity, gated by the objects' size), and each matched cluster's rigid pose is
+// fitted by ICP (nanoflann nearest neighbours + Kabsch/Procrustes) against the object's model, which
+// then grows by the cluster's points taken into the object frame. So a car seen over 30 frames is one
+// instance with one point set (object frame) and one pose per frame, not 30 blobs.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "recon/scene.h"
+
+namespace lfg::fusion {
+
+struct ObjectTrackOptions {
+  float gate_radii = 2.0f;  // a cluster may join a track within this many object radii of its predicted centroid
+  int max_missed = 3;       // frames a track may go unseen before it ends
+  int icp_iterations = 25;
+  int icp_points = 2000;    // cluster points used per ICP iteration (evenly subsampled)
+  int min_frames = 2;       // shorter tracks are not instances
+};
+
+// One cluster of one frame, in world coordinates.
+struct ObservedObject {
+  PointCloud points;  // world frame
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  float radius = 0;
+  uint8_t label = 6;
+};
+
+class ObjectTracker {
+ public:
+  ObjectTracker(float voxel_size, const ObjectTrackOptions& options);
+  ~ObjectTracker();
+
+  // Matches the clusters of one observed frame (frames in increasing time) to tracks, fits their
+  // poses and returns the track of each cluster.
+  std::vector<int> add_frame(int frame_index, double time, const std::vector<ObservedObject>& objects);
+  // The track whose position at `time` (nearest key) lies within the gate of a cluster, or -1.
+  int match(const Eigen::Vector3f& centroid, float radius, double time) const;
+  // Tracks with at least min_frames frames as instances; instance_of_track maps track -> index or -1.
+  std::vector<DynamicInstance> instances(std::vector<int>& instance_of_track) const;
+
+ private:
+  struct Track;
+  Eigen::Matrix4f fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial) const;
+  float voxel_size_;
+  ObjectTrackOptions options_;
+  std::vector<std::unique_ptr<Track>> tracks_;
+};
+
+}  // namespace lfg::fusion

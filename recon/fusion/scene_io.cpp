@@ -1,0 +1,305 @@
+#include "recon/fusion/scene_io.h"
+
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "recon/atomic_file.h"
+#include "recon/error.h"
+#include "recon/npz.h"
+
+namespace lfg::fusion {
+namespace {
+
+using nlohmann::json;
+
+void add_cloud(NpzWriter& npz, const std::string& prefix, const PointCloud& c) {
+  const int64_t n = static_cast<int64_t>(c.size());
+  npz.add<float>(prefix + "position", {n, 3}, c.position.empty() ? nullptr : c.position[0].data());
+  npz.add<uint8_t>(prefix + "color", {n, 3}, c.color.empty() ? nullptr : c.color[0].data());
+  npz.add(prefix + "label", {n}, c.label);
+  npz.add(prefix + "confidence", {n}, c.confidence);
+  npz.add(prefix + "observations", {n}, c.observations);
+  npz.add(prefix + "frame_count", {n}, c.frame_count);
+}
+
+// Concatenates clouds (dynamic frames, instances) and returns their offsets.
+std::vector<int64_t> concat(const std::vector<const PointCloud*>& clouds, PointCloud& all) {
+  std::vector<int64_t> offsets{0};
+  for (const auto* c : clouds) {
+    for (size_t i = 0; i < c->size(); ++i)
+      all.push_back(c->position[i], c->color[i], c->label[i], c->confidence[i], c->observations[i],
+                    i < c->frame_count.size() ? c->frame_count[i] : 1);
+    offsets.push_back(static_cast<int64_t>(all.size()));
+  }
+  return offsets;
+}
+
+json matrix_json(const Eigen::Matrix4f& m) {
+  json a = json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) a.push_back(m(r, c));
+  return a;
+}
+
+Eigen::Matrix4f matrix_from(const json& a, const std::string& file) {
+  if (!a.is_array() || a.size() != 16) throw file_error(file, "a 4x4 matrix needs 16 numbers");
+  Eigen::Matrix4f m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = a[r * 4 + c].get<float>();
+  return m;
+}
+
+template <class T>
+std::vector<T> array_of(const NpzArchive& npz, const std::string& name, const std::vector<int64_t>& shape,
+                        const std::string& file) {
+  const auto& a = npz_require(npz, name, file);
+  npz_check_shape(a, shape, name, file);
+  return a.values<T>();
+}
+
+PointCloud read_cloud(const NpzArchive& npz, const std::string& prefix, const std::string& file) {
+  const auto& pos = npz_require(npz, prefix + "position", file);
+  npz_check_shape(pos, {-1, 3}, prefix + "position", file);
+  const int64_t n = pos.shape[0];
+  const auto p = pos.values<float>();
+  const auto color = array_of<uint8_t>(npz, prefix + "color", {n, 3}, file);
+  const auto label = array_of<uint8_t>(npz, prefix + "label", {n}, file);
+  const auto conf = array_of<float>(npz, prefix + "confidence", {n}, file);
+  const auto obs = array_of<uint16_t>(npz, prefix + "observations", {n}, file);
+  const auto frames = array_of<uint16_t>(npz, prefix + "frame_count", {n}, file);
+  PointCloud c;
+  c.reserve(n);
+  for (int64_t i = 0; i < n; ++i)
+    c.push_back({p[3 * i], p[3 * i + 1], p[3 * i + 2]}, {color[3 * i], color[3 * i + 1], color[3 * i + 2]}, label[i], conf[i],
+                obs[i], frames[i]);
+  return c;
+}
+
+PointCloud slice(const PointCloud& all, int64_t from, int64_t to) {
+  PointCloud c;
+  c.reserve(static_cast<size_t>(to - from));
+  for (int64_t i = from; i < to; ++i)
+    c.push_back(all.position[i], all.color[i], all.label[i], all.confidence[i], all.observations[i], all.frame_count[i]);
+  return c;
+}
+
+void check_offsets(const std::vector<int64_t>& off, size_t groups, size_t total, const std::string& name, const std::string& file) {
+  if (off.size() != groups + 1 || off.front() != 0 || static_cast<size_t>(off.back()) != total ||
+      !std::is_sorted(off.begin(), off.end()))
+    throw file_error(file, name + " does not match the scene.json counts");
+}
+
+}  // namespace
+
+void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
+  ensure_writable_dir(dir);
+  NpzWriter npz;
+  add_cloud(npz, "static_", s.static_cloud);
+  add_cloud(npz, "predicted_", s.predicted_cloud);
+
+  std::vector<const PointCloud*> frames;
+  std::vector<int32_t> dynamic_instance;
+  for (const auto& d : s.dynamic_frames) {
+    frames.push_back(&d.points);
+    dynamic_instance.insert(dynamic_instance.end(), d.instance.begin(), d.instance.end());
+  }
+  PointCloud dynamic;
+  npz.add("dynamic_offsets", {static_cast<int64_t>(frames.size() + 1)}, concat(frames, dynamic));
+  add_cloud(npz, "dynamic_", dynamic);
+  npz.add("dynamic_instance", {static_cast<int64_t>(dynamic_instance.size())}, dynamic_instance);
+
+  std::vector<const PointCloud*> objects;
+  std::vector<float> poses;
+  std::vector<double> times;
+  std::vector<int32_t> frame_index;
+  std::vector<uint8_t> future;
+  std::vector<int64_t> pose_offsets{0};
+  for (const auto& inst : s.instances) {
+    objects.push_back(&inst.points);
+    for (size_t k = 0; k < inst.times.size(); ++k) {
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) poses.push_back(inst.object_to_world[k](r, c));
+      times.push_back(inst.times[k]);
+      frame_index.push_back(k < inst.frame_index.size() ? inst.frame_index[k] : -1);
+      future.push_back(k < inst.is_future.size() && inst.is_future[k]);
+    }
+    pose_offsets.push_back(static_cast<int64_t>(times.size()));
+  }
+  PointCloud object_points;
+  npz.add("instance_offsets", {static_cast<int64_t>(objects.size() + 1)}, concat(objects, object_points));
+  add_cloud(npz, "instance_", object_points);
+  const int64_t t = static_cast<int64_t>(times.size());
+  npz.add("instance_pose", {t, 4, 4}, poses);
+  npz.add("instance_time", {t}, times);
+  npz.add("instance_frame_index", {t}, frame_index);
+  npz.add("instance_is_future", {t}, future);
+  npz.add("instance_pose_offsets", {static_cast<int64_t>(pose_offsets.size())}, pose_offsets);
+
+  const int64_t k = static_cast<int64_t>(s.cameras.size());
+  std::vector<float> cam_poses, intrinsics;
+  std::vector<int32_t> image_row;
+  std::vector<uint8_t> images;
+  int64_t rows = 0, image_w = 0, image_h = 0;
+  for (const auto& c : s.cameras) {
+    for (int r = 0; r < 4; ++r)
+      for (int col = 0; col < 4; ++col) cam_poses.push_back(c.cam_to_world(r, col));
+    intrinsics.insert(intrinsics.end(), {c.intrinsics.fx, c.intrinsics.fy, c.intrinsics.cx, c.intrinsics.cy});
+    const bool usable = !c.image.empty() && c.image.type() == CV_8UC3 && (rows == 0 || (c.image.cols == image_w && c.image.rows == image_h));
+    if (usable) {
+      image_w = c.image.cols;
+      image_h = c.image.rows;
+      const cv::Mat m = c.image.isContinuous() ? c.image : c.image.clone();
+      images.insert(images.end(), m.data, m.data + m.total() * 3);
+    }
+    image_row.push_back(usable ? static_cast<int32_t>(rows++) : -1);
+  }
+  npz.add("camera_pose", {k, 4, 4}, cam_poses);
+  npz.add("camera_intrinsics", {k, 4}, intrinsics);
+  npz.add("camera_image", {k}, image_row);
+  npz.add("camera_images", {rows, image_h, image_w, 3}, images);
+
+  json j;
+  j["format"] = "lfg4d-scene";
+  j["version"] = kSceneFormatVersion;
+  j["voxel_size"] = s.voxel_size;
+  j["has_semantics"] = s.has_semantics;
+  j["has_motion"] = s.has_motion;
+  j["arrays"] = "scene.npz";
+  j["counts"] = {{"static_points", s.static_cloud.size()}, {"predicted_points", s.predicted_cloud.size()},
+                 {"dynamic_points", dynamic.size()}, {"instances", s.instances.size()}, {"cameras", s.cameras.size()}};
+  j["windows"] = json::array();
+  for (const auto& w : s.windows)
+    j["windows"].push_back({{"window", w.window}, {"window_to_world", matrix_json(w.window_to_world)}, {"scale", w.scale},
+                            {"residual", std::isfinite(w.residual) ? json(w.residual) : json(nullptr)},
+                            {"correspondences", w.correspondences}, {"segment", w.segment}});
+  j["cameras"] = json::array();
+  for (size_t i = 0; i < s.cameras.size(); ++i) {
+    const auto& c = s.cameras[i];
+    j["cameras"].push_back({{"window", c.window}, {"frame_index", c.frame_index}, {"time", c.time}, {"is_future", c.is_future},
+                            {"predicted_from", c.predicted_from}, {"width", c.width}, {"height", c.height}});
+  }
+  j["dynamic_frames"] = json::array();
+  for (const auto& d : s.dynamic_frames)
+    j["dynamic_frames"].push_back({{"frame_index", d.frame_index}, {"time", d.time}, {"is_future", d.is_future},
+                                   {"predicted_from", d.predicted_from}, {"points", d.points.size()}});
+  j["instances"] = json::array();
+  for (const auto& inst : s.instances)
+    j["instances"].push_back({{"id", inst.id}, {"label", inst.label}, {"points", inst.points.size()}, {"poses", inst.times.size()}});
+
+  npz.write(dir / "scene.npz");
+  write_file_atomic(dir / "scene.json", j.dump(1) + "\n");
+}
+
+Scene4D load_scene(const std::filesystem::path& dir) {
+  const auto json_path = dir / "scene.json";
+  const std::string jfile = json_path.string();
+  if (!std::filesystem::exists(json_path)) throw file_error(jfile, "not found (not a scene folder written by lfg4d fuse or run)");
+  std::ifstream in(json_path);
+  const json j = json::parse(in, nullptr, false);
+  if (!j.is_object() || j.value("format", "") != "lfg4d-scene") throw file_error(jfile, "not an lfg4d scene description");
+  const int version = j.value("version", 0);
+  if (version != kSceneFormatVersion)
+    throw file_error(jfile, "scene format version " + std::to_string(version) + " is not supported (this lfg4d reads version " +
+                                std::to_string(kSceneFormatVersion) + ")");
+  const std::string file = (dir / j.value("arrays", "scene.npz")).string();
+  const NpzArchive npz = read_npz(file);
+  Scene4D s;
+  try {
+    s.voxel_size = j.at("voxel_size").get<float>();
+    s.has_semantics = j.at("has_semantics").get<bool>();
+    s.has_motion = j.at("has_motion").get<bool>();
+    s.static_cloud = read_cloud(npz, "static_", file);
+    s.predicted_cloud = read_cloud(npz, "predicted_", file);
+
+    for (const auto& w : j.at("windows")) {
+      WindowAlignment a;
+      a.window = w.at("window").get<int>();
+      a.window_to_world = matrix_from(w.at("window_to_world"), jfile);
+      a.scale = w.at("scale").get<double>();
+      a.residual = w.at("residual").is_null() ? std::nan("") : w.at("residual").get<double>();
+      a.correspondences = w.at("correspondences").get<int>();
+      a.segment = w.value("segment", 0);
+      s.windows.push_back(a);
+    }
+
+    const auto& jd = j.at("dynamic_frames");
+    const PointCloud dynamic = read_cloud(npz, "dynamic_", file);
+    const auto dyn_off = array_of<int64_t>(npz, "dynamic_offsets", {static_cast<int64_t>(jd.size() + 1)}, file);
+    check_offsets(dyn_off, jd.size(), dynamic.size(), "dynamic_offsets", file);
+    const auto dyn_inst = array_of<int32_t>(npz, "dynamic_instance", {static_cast<int64_t>(dynamic.size())}, file);
+    for (size_t f = 0; f < jd.size(); ++f) {
+      DynamicFrame d;
+      d.frame_index = jd[f].at("frame_index").get<int>();
+      d.time = jd[f].at("time").get<double>();
+      d.is_future = jd[f].at("is_future").get<bool>();
+      d.predicted_from = jd[f].at("predicted_from").get<int>();
+      d.points = slice(dynamic, dyn_off[f], dyn_off[f + 1]);
+      d.instance.assign(dyn_inst.begin() + dyn_off[f], dyn_inst.begin() + dyn_off[f + 1]);
+      s.dynamic_frames.push_back(std::move(d));
+    }
+
+    const auto& ji = j.at("instances");
+    const int64_t ni = static_cast<int64_t>(ji.size());
+    const PointCloud objects = read_cloud(npz, "instance_", file);
+    const auto obj_off = array_of<int64_t>(npz, "instance_offsets", {ni + 1}, file);
+    check_offsets(obj_off, ji.size(), objects.size(), "instance_offsets", file);
+    const auto pose_off = array_of<int64_t>(npz, "instance_pose_offsets", {ni + 1}, file);
+    const auto& pose_array = npz_require(npz, "instance_pose", file);
+    npz_check_shape(pose_array, {-1, 4, 4}, "instance_pose", file);
+    const int64_t t = pose_array.shape[0];
+    check_offsets(pose_off, ji.size(), static_cast<size_t>(t), "instance_pose_offsets", file);
+    const auto poses = pose_array.values<float>();
+    const auto times = array_of<double>(npz, "instance_time", {t}, file);
+    const auto frame_index = array_of<int32_t>(npz, "instance_frame_index", {t}, file);
+    const auto future = array_of<uint8_t>(npz, "instance_is_future", {t}, file);
+    for (int64_t i = 0; i < ni; ++i) {
+      DynamicInstance inst;
+      inst.id = ji[i].at("id").get<int>();
+      inst.label = ji[i].at("label").get<uint8_t>();
+      inst.points = slice(objects, obj_off[i], obj_off[i + 1]);
+      for (int64_t k = pose_off[i]; k < pose_off[i + 1]; ++k) {
+        Eigen::Matrix4f m;
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) m(r, c) = poses[k * 16 + r * 4 + c];
+        inst.object_to_world.push_back(m);
+        inst.times.push_back(times[k]);
+        inst.frame_index.push_back(frame_index[k]);
+        inst.is_future.push_back(future[k] != 0);
+      }
+      s.instances.push_back(std::move(inst));
+    }
+
+    const auto& jc = j.at("cameras");
+    const int64_t k = static_cast<int64_t>(jc.size());
+    const auto cam_pose = array_of<float>(npz, "camera_pose", {k, 4, 4}, file);
+    const auto intr = array_of<float>(npz, "camera_intrinsics", {k, 4}, file);
+    const auto image_row = array_of<int32_t>(npz, "camera_image", {k}, file);
+    const auto& images = npz_require(npz, "camera_images", file);
+    npz_check_shape(images, {-1, -1, -1, 3}, "camera_images", file);
+    for (int64_t i = 0; i < k; ++i) {
+      SceneCamera c;
+      c.window = jc[i].at("window").get<int>();
+      c.frame_index = jc[i].at("frame_index").get<int>();
+      c.time = jc[i].at("time").get<double>();
+      c.is_future = jc[i].at("is_future").get<bool>();
+      c.predicted_from = jc[i].at("predicted_from").get<int>();
+      c.width = jc[i].at("width").get<int>();
+      c.height = jc[i].at("height").get<int>();
+      for (int r = 0; r < 4; ++r)
+        for (int col = 0; col < 4; ++col) c.cam_to_world(r, col) = cam_pose[i * 16 + r * 4 + col];
+      c.intrinsics = {intr[i * 4], intr[i * 4 + 1], intr[i * 4 + 2], intr[i * 4 + 3]};
+      if (image_row[i] >= 0) {
+        if (image_row[i] >= images.shape[0]) throw file_error(file, "camera_image refers past camera_images");
+        const int h = static_cast<int>(images.shape[1]), w = static_cast<int>(images.shape[2]);
+        c.image = cv::Mat(h, w, CV_8UC3);
+        std::memcpy(c.image.data, images.data.data() + static_cast<size_t>(image_row[i]) * h * w * 3, static_cast<size_t>(h) * w * 3);
+      }
+      s.cameras.push_back(std::move(c));
+    }
+  } catch (const json::exception& e) {
+    throw file_error(jfile, std::string("malformed scene description: ") + e.what());
+  }
+  return s;
+}
+
+}  // namespace lfg::fusion

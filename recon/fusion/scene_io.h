@@ -1,0 +1,30 @@
+#pragma once
+// The scene folder: what `lfg4d fuse` / `run` write and `render --scene`, `view` and the exports
+// read back.
+//   DIR/scene.json  format name and version, voxel size, flags, windows (placement, scale, fit
+//                   residual, correspondences, segment), cameras, instances and dynamic frames
+//                   (their metadata; counts index the arrays)
+//   DIR/scene.npz   the arrays (numpy.load opens it):
+//     static_* and predicted_*: position [N,3] f4, color [N,3] u1, label [N] u1, confidence [N] f4,
+//                               observations [N] u2, frame_count [N] u2
+//     dynamic_*:  the same per point, all frames concatenated, plus instance [N] i4 and
+//                 offsets [F+1] i8 (frame f owns points offsets[f]..offsets[f+1])
+//     instance_*: the same per object-frame point, concatenated, with offsets [I+1] i8; poses:
+//                 instance_pose [T,4,4] f4 (object to world), instance_time [T] f8,
+//                 instance_frame_index [T] i4, instance_is_future [T] u1, instance_pose_offsets [I+1] i8
+//     camera_pose [K,4,4] f4 (camera to world), camera_intrinsics [K,4] f4 (fx fy cx cy),
+//     camera_images [J,H,W,3] u1 and camera_image [K] i4 (row of camera_images, -1 when none)
+// Both files are written atomically, the arrays first, so a folder with a scene.json is complete.
+#include <filesystem>
+
+#include "recon/scene.h"
+
+namespace lfg::fusion {
+
+inline constexpr int kSceneFormatVersion = 1;
+
+void save_scene(const Scene4D& scene, const std::filesystem::path& dir);
+// Throws lfg::Error naming the file and what is missing, malformed or of another version.
+Scene4D load_scene(const std::filesystem::path& dir);
+
+}  // namespace lfg::fusion

@@ -1,0 +1,175 @@
+#include "recon/fusion/window_chain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "recon/error.h"
+
+namespace lfg::fusion {
+namespace {
+
+std::string frame_range(const std::vector<const PredictedFrame*>& frames) {
+  int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
+  for (const auto* f : frames)
+    if (!f->is_future) {
+      lo = std::min(lo, f->frame_index);
+      hi = std::max(hi, f->frame_index);
+    }
+  if (lo > hi) return "no observed frames";
+  return "frames " + std::to_string(lo) + ".." + std::to_string(hi);
+}
+
+// (frame of the earlier window, frame of the later window) pairs showing the same source frame.
+std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>> shared_frames(
+    const std::vector<const PredictedFrame*>& prev, const std::vector<const PredictedFrame*>& next, bool prev_future) {
+  std::map<int, const PredictedFrame*> by_index;
+  for (const auto* f : prev)
+    if (f->is_future == prev_future) by_index.emplace(f->frame_index, f);  // first prediction of a frame
+  std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>> out;
+  for (const auto* f : next)
+    if (!f->is_future)
+      if (auto it = by_index.find(f->frame_index); it != by_index.end()) out.emplace_back(it->second, f);
+  return out;
+}
+
+struct Correspondences {
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<double> weight, depth;
+};
+
+Correspondences collect(const Prediction& p, const std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>>& pairs,
+                        const Sim3& prev_to_world, const FilterOptions& filter, const ChainOptions& o) {
+  const size_t n = p.pixels();
+  std::vector<std::vector<uint8_t>> usable(pairs.size());
+  size_t total = 0;
+  FilterCounts ignored;
+  std::vector<uint8_t> keep_a, keep_b;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const auto& [a, b] = pairs[k];
+    filter_frame(*a, p.width, p.height, filter, keep_a, ignored);
+    filter_frame(*b, p.width, p.height, filter, keep_b, ignored);
+    auto& u = usable[k];
+    u.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      bool ok = keep_a[i] && keep_b[i];
+      if (ok && a->motion.size() == n) ok = !(a->motion[i] > o.max_motion);
+      if (ok && b->motion.size() == n) ok = !(b->motion[i] > o.max_motion);
+      u[i] = ok;
+      total += ok;
+    }
+  }
+  Correspondences c;
+  const size_t stride = std::max<size_t>(1, (total + o.max_correspondences - 1) / std::max(o.max_correspondences, 1));
+  c.src.reserve(total / stride + 1);
+  c.dst.reserve(total / stride + 1);
+  size_t seen = 0;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const auto& [a, b] = pairs[k];
+    for (size_t i = 0; i < n; ++i) {
+      if (!usable[k][i] || seen++ % stride != 0) continue;
+      const Eigen::Vector3d wa(a->world_points[3 * i], a->world_points[3 * i + 1], a->world_points[3 * i + 2]);
+      c.dst.push_back(prev_to_world(wa));
+      c.src.emplace_back(b->world_points[3 * i], b->world_points[3 * i + 1], b->world_points[3 * i + 2]);
+      const double ca = a->confidence.size() == n ? a->confidence[i] : 1.0;
+      const double cb = b->confidence.size() == n ? b->confidence[i] : 1.0;
+      c.weight.push_back(std::max(std::sqrt(std::max(ca, 0.0) * std::max(cb, 0.0)), 1e-6));
+      c.depth.push_back(prev_to_world.scale * std::max<double>(a->local_points[3 * i + 2], 1e-9));
+    }
+  }
+  return c;
+}
+
+const PredictedFrame* first_observed(const std::vector<const PredictedFrame*>& frames, bool last) {
+  const PredictedFrame* out = nullptr;
+  for (const auto* f : frames)
+    if (!f->is_future && (!out || (last ? f->frame_index > out->frame_index : f->frame_index < out->frame_index))) out = f;
+  return out;
+}
+
+}  // namespace
+
+ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, const ChainOptions& o) {
+  if (p.frames.empty()) throw Error("the prediction holds no frames");
+  const int windows = p.num_windows();
+  ChainResult r;
+  r.window_to_world.resize(windows);
+  r.alignments.resize(windows);
+  r.segment.assign(windows, 0);
+  std::vector<const PredictedFrame*> prev;
+  int prev_window = -1;
+  for (int w = 0; w < windows; ++w) {
+    auto frames = p.window_frames(w);
+    WindowAlignment& a = r.alignments[w];
+    a.window = w;
+    if (frames.empty()) {
+      r.warnings.push_back("window " + std::to_string(w) + " holds no frames; skipped");
+      continue;
+    }
+    if (!first_observed(frames, false)) throw Error("window " + std::to_string(w) + " holds no observed frame");
+    if (prev_window < 0) {  // the first window defines the world frame
+      prev = frames;
+      prev_window = w;
+      continue;
+    }
+    const std::string who = "window " + std::to_string(w) + " (" + frame_range(frames) + ")";
+    const Sim3& prev_to_world = r.window_to_world[prev_window];
+    auto pairs = shared_frames(prev, frames, false);
+    Correspondences c;
+    if (!pairs.empty()) c = collect(p, pairs, prev_to_world, filter, o);
+    if (static_cast<int>(c.src.size()) < o.min_correspondences) {
+      auto predicted = shared_frames(prev, frames, true);
+      if (!predicted.empty()) {
+        Correspondences cp = collect(p, predicted, prev_to_world, filter, o);
+        if (static_cast<int>(cp.src.size()) >= o.min_correspondences) {
+          r.warnings.push_back(who + " shares no usable observed frame with window " + std::to_string(prev_window) +
+                               "; chained on that window's predicted frames");
+          c = std::move(cp);
+        }
+      }
+    }
+    RobustFitResult fit;
+    if (static_cast<int>(c.src.size()) >= o.min_correspondences) {
+      RobustFitOptions fo = o.fit;
+      fo.seed = o.fit.seed + static_cast<uint64_t>(w);
+      fit = fit_sim3_robust(c.src, c.dst, c.weight, c.depth, fo);
+    }
+    if (fit.ok) {
+      r.window_to_world[w] = fit.transform;
+      a.window_to_world = fit.transform.matrix();
+      a.scale = fit.transform.scale;
+      a.residual = fit.residual;
+      a.correspondences = fit.correspondences;
+      r.segment[w] = r.segment[prev_window];
+    } else {
+      const std::string why = who + (pairs.empty() ? " shares no frame with window " + std::to_string(prev_window) + " (" + frame_range(prev) + ")"
+                                                   : " has only " + std::to_string(c.src.size()) +
+                                                         " usable overlap pixels with window " + std::to_string(prev_window) +
+                                                         " (need " + std::to_string(o.min_correspondences) + ")");
+      if (!o.allow_gaps) throw Error(why + "; predict with overlapping windows, or pass --allow-gaps to start a new segment");
+      // Continue the trajectory: the new window's first camera goes where the previous window's last one was.
+      const PredictedFrame* last = first_observed(prev, true);
+      const PredictedFrame* first = first_observed(frames, false);
+      Sim3 cam_prev = Sim3::from_matrix(prev_to_world.apply_to_pose(last->cam_to_world));
+      Sim3 cam_next = Sim3::from_matrix(first->cam_to_world);
+      cam_prev.scale = cam_next.scale = 1;
+      Sim3 scale_only;
+      scale_only.scale = prev_to_world.scale;
+      Sim3 t = cam_prev * scale_only * cam_next.inverse();
+      r.window_to_world[w] = t;
+      a.window_to_world = t.matrix();
+      a.scale = t.scale;
+      a.residual = std::numeric_limits<double>::quiet_NaN();
+      a.correspondences = 0;
+      r.segment[w] = r.segment[prev_window] + 1;
+      r.warnings.push_back(why + "; started segment " + std::to_string(r.segment[w]) +
+                           " continuing from the previous camera (relative placement unknown)");
+    }
+    prev = frames;
+    prev_window = w;
+  }
+  return r;
+}
+
+}  // namespace lfg::fusion

@@ -1,0 +1,41 @@
+#pragma once
+// Places every prediction window in one world frame. Each window's maps are defined only up to a
+// similarity, so window w is fitted to window w-1 (already in the world frame) on the frames both
+// contain: the same pixel of the same source frame is one correspondence, weighted by confidence,
+// with moving pixels (motion > max_motion), sky, low-confidence and depth-edge pixels left out, and
+// a robust Sim(3) fit (RANSAC + Cauchy IRLS). Window 0 defines the world frame.
+//
+// Overlap rules, in order: observed frames of both windows; failing that, window w-1's predicted
+// frames that window w observes (a warning says so: predicted geometry is less exact). A window with
+// neither is an error naming it, unless allow_gaps: then it starts a new segment, placed so its first
+// camera continues from the previous window's last camera at the previous scale, with a warning.
+#include <string>
+#include <vector>
+
+#include "recon/fusion/filters.h"
+#include "recon/fusion/sim3.h"
+#include "recon/prediction.h"
+#include "recon/scene.h"
+
+namespace lfg::fusion {
+
+struct ChainOptions {
+  float max_motion = 0.5f;          // pixels with motion probability above this are left out
+  int max_correspondences = 200000; // overlap pixels are subsampled evenly to at most this many
+  int min_correspondences = 100;    // fewer usable pixels than this count as no overlap
+  bool allow_gaps = false;
+  RobustFitOptions fit;
+};
+
+struct ChainResult {
+  std::vector<Sim3> window_to_world;          // per window index
+  std::vector<WindowAlignment> alignments;    // per window index, for Scene4D::windows
+  std::vector<int> segment;                   // per window: 0, 1, ... increasing at each gap
+  std::vector<std::string> warnings;
+};
+
+// `filter` is applied to the overlap frames to choose usable pixels. Throws lfg::Error for a window
+// without overlap (unless allow_gaps) and for a prediction without frames.
+ChainResult chain_windows(const Prediction& prediction, const FilterOptions& filter, const ChainOptions& options);
+
+}  // namespace lfg::fusion
