@@ -7,3 +7,6 @@ target_link_libraries(lfg_recon PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_jso
                       ${OpenCV_LIBS} nanoflann::nanoflann PRIVATE ZLIB::ZLIB)
 target_include_directories(lfg_recon SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(lfg_recon PUBLIC LFG_VERSION="${PROJECT_VERSION}")
+# The bundled model's source-tree location (recon/bundled_model.cpp), baked in at build time.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bundled_model.cpp PROPERTIES
+                            COMPILE_DEFINITIONS LFG_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
