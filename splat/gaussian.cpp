@@ -39,14 +39,28 @@ Gaussian transformed(const Gaussian& g, const Eigen::Matrix4f& rigid) {
   return out;
 }
 
-std::vector<Gaussian> GaussianScene::at_time(double t) const {
-  std::vector<Gaussian> out(static_gaussians);
-  out.reserve(static_gaussians.size() + dynamic_count());
+namespace {
+void append_objects_at(const std::vector<DynamicObject>& objects, double t, std::vector<Gaussian>& out) {
   for (const auto& o : objects) {
     if (!o.visible_at(t)) continue;
     const Eigen::Matrix4f pose = o.pose_at(t);
     for (const auto& g : o.gaussians) out.push_back(transformed(g, pose));
   }
+}
+}  // namespace
+
+std::vector<Gaussian> GaussianScene::at_time(double t) const {
+  std::vector<Gaussian> out;
+  out.reserve(static_gaussians.size() + dynamic_count());
+  out.insert(out.end(), static_gaussians.begin(), static_gaussians.end());
+  append_objects_at(objects, t, out);
+  return out;
+}
+
+std::vector<Gaussian> GaussianScene::dynamic_at_time(double t) const {
+  std::vector<Gaussian> out;
+  out.reserve(dynamic_count());
+  append_objects_at(objects, t, out);
   return out;
 }
 

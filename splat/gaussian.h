@@ -41,6 +41,8 @@ struct GaussianScene {
   size_t dynamic_count() const;
   // Static Gaussians plus every object visible at t, placed with its pose at t.
   std::vector<Gaussian> at_time(double t) const;
+  // Only the objects visible at t, placed with their poses at t.
+  std::vector<Gaussian> dynamic_at_time(double t) const;
 };
 
 // Applies a rigid transform to a Gaussian (position and orientation).

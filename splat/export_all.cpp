@@ -1,0 +1,93 @@
+#include "splat/export_all.h"
+
+#include "recon/atomic_file.h"
+#include "splat/camera_poses.h"
+#include "splat/ply_3dgs.h"
+#include "splat/ply_sequence.h"
+#include "splat/point_cloud_ply.h"
+#include "splat/splat_file.h"
+#include "splat/tum_export.h"
+
+namespace lfg::splat {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<CloudPart> dynamic_parts(const Scene4D& scene, std::vector<std::vector<int32_t>>& instance_ids) {
+  std::vector<CloudPart> parts;
+  instance_ids.resize(scene.dynamic_frames.size());
+  for (size_t f = 0; f < scene.dynamic_frames.size(); ++f) {
+    const DynamicFrame& frame = scene.dynamic_frames[f];
+    if (frame.points.empty()) continue;
+    // Files carry the instance's id, not its index in this run's list.
+    for (int32_t index : frame.instance)
+      instance_ids[f].push_back(index >= 0 && static_cast<size_t>(index) < scene.instances.size()
+                                    ? scene.instances[static_cast<size_t>(index)].id
+                                    : -1);
+    parts.push_back({&frame.points, frame.frame_index, frame.is_future, &instance_ids[f]});
+  }
+  return parts;
+}
+
+}  // namespace
+
+std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& splats, const fs::path& dir,
+                                     const ExportOptions& options) {
+  ensure_writable_dir(dir);
+  std::vector<ExportedFile> out;
+  const auto count = [](size_t n, const char* what) { return std::to_string(n) + " " + what; };
+
+  if (options.splat_ply) {
+    write_3dgs_ply(dir / "splats_static.ply", splats.static_gaussians, options.sh_degree);
+    out.push_back({dir / "splats_static.ply", "3DGS PLY, " + count(splats.static_gaussians.size(), "static splats")});
+  }
+  if (options.splat_binary) {
+    write_splat_file(dir / "splats_static.splat", splats.static_gaussians);
+    out.push_back({dir / "splats_static.splat", ".splat, " + count(splats.static_gaussians.size(), "static splats")});
+  }
+  if (options.sequence && !splats.objects.empty()) {
+    std::vector<SequenceFrame> frames;
+    for (const SceneCamera* camera : cameras_per_frame(scene, false)) frames.push_back({camera->frame_index, camera->time});
+    const auto files = write_ply_sequence(dir / "splats_sequence", splats, frames, options.sh_degree,
+                                          options.sequence_with_static);
+    out.push_back({dir / "splats_sequence", "3DGS PLY sequence, " + count(files.size(), "frames") + " with " +
+                                                count(splats.objects.size(), "moving objects")});
+  }
+  if (options.point_clouds) {
+    write_point_cloud_ply(dir / "cloud_static.ply", {{&scene.static_cloud, -1, false, nullptr}}, "lfg4d static cloud");
+    out.push_back({dir / "cloud_static.ply", "point cloud, " + count(scene.static_cloud.size(), "points")});
+    if (!scene.predicted_cloud.empty()) {
+      write_point_cloud_ply(dir / "cloud_predicted.ply", {{&scene.predicted_cloud, -1, true, nullptr}},
+                            "lfg4d static cloud of the predicted frames");
+      out.push_back({dir / "cloud_predicted.ply", "point cloud, " + count(scene.predicted_cloud.size(), "predicted points")});
+    }
+    std::vector<std::vector<int32_t>> instance_ids;
+    const std::vector<CloudPart> parts = dynamic_parts(scene, instance_ids);
+    if (!parts.empty()) {
+      size_t points = 0;
+      for (const auto& part : parts) points += part.points->size();
+      write_point_cloud_ply(dir / "cloud_dynamic.ply", parts, "lfg4d moving points of every frame");
+      out.push_back({dir / "cloud_dynamic.ply", "point cloud, " + count(points, "moving points")});
+    }
+  }
+  if (options.glb && (!scene.static_cloud.empty() || !scene.cameras.empty())) {
+    write_glb(dir / "scene.glb", scene, options.glb_options);
+    out.push_back({dir / "scene.glb", "glTF binary, cloud and camera frustums"});
+  }
+  if (options.tum && !scene.cameras.empty()) {
+    const size_t observed = write_tum_trajectory(dir / "trajectory_observed.txt", scene, false);
+    out.push_back({dir / "trajectory_observed.txt", "TUM trajectory, " + count(observed, "poses")});
+    if (!cameras_per_frame(scene, true).empty()) {
+      const size_t predicted = write_tum_trajectory(dir / "trajectory_predicted.txt", scene, true);
+      out.push_back({dir / "trajectory_predicted.txt", "TUM trajectory, " + count(predicted, "predicted poses")});
+    }
+  }
+  if (options.colmap && !cameras_per_frame(scene, false).empty()) {
+    const ColmapSummary summary = write_colmap_model(dir / "colmap", scene, options.colmap_options);
+    out.push_back({dir / "colmap", "COLMAP text model, " + count(summary.images, "images") + " (" +
+                                       count(summary.images_written, "PNGs") + "), " + count(summary.points, "points")});
+  }
+  return out;
+}
+
+}  // namespace lfg::splat
