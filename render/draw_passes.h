@@ -1,0 +1,89 @@
+#pragma once
+// The renderer's passes, one per kind of layer. Each owns its GL program and buffers: upload() sends
+// data, draw() issues the calls for one camera. Internal to render/ (use Renderer).
+#include <memory>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/gl_objects.h"
+#include "render/layers.h"
+#include "render/splat_sort.h"
+
+namespace lfg::render {
+
+struct FrameContext {
+  Camera camera;
+  Eigen::Matrix4f view_proj;
+};
+
+class PointPass {
+ public:
+  PointPass();
+  void upload(const std::vector<PointLayer>& layers);
+  void draw(const FrameContext& frame) const;
+  size_t count() const;
+
+ private:
+  struct Batch {
+    VertexArray vao;
+    Buffer positions, colors;
+    GLsizei count = 0;
+    float size = 2;
+  };
+  Program program_;
+  std::vector<Batch> batches_;
+};
+
+class LinePass {
+ public:
+  LinePass();
+  void upload(const LineLayer& lines);
+  void draw(const FrameContext& frame) const;
+
+ private:
+  Program program_;
+  VertexArray vao_;
+  Buffer positions_, colors_;
+  GLsizei count_ = 0;
+  float width_ = 1.5f;
+};
+
+class ImagePass {
+ public:
+  ImagePass();
+  void upload(const std::vector<ImageQuad>& images);
+  void draw(const FrameContext& frame) const;
+
+ private:
+  struct Quad {
+    VertexArray vao;
+    Buffer vertices;
+    Texture texture;
+    float opacity = 1;
+  };
+  Program program_;
+  std::vector<Quad> quads_;
+};
+
+class SplatPass {
+ public:
+  SplatPass();
+  void upload(const std::vector<splat::Gaussian>& splats);
+  // Asks the sorter for this view; draws with the newest finished order (waiting for this view's
+  // order first when WAIT is set, as headless renders must).
+  void draw(const FrameContext& frame, bool wait);
+  size_t count() const { return count_; }
+  double last_sort_ms() const { return last_sort_ms_; }
+
+ private:
+  Program program_;
+  VertexArray vao_;
+  Buffer geometry_, colors_, order_;
+  Texture geometry_texture_, color_texture_;
+  size_t count_ = 0;
+  SplatSorter sorter_;
+  uint64_t uploaded_generation_ = 0;
+  double last_sort_ms_ = 0;
+};
+
+}  // namespace lfg::render

@@ -1,0 +1,60 @@
+#pragma once
+// The renderer: given layers (render/layers.h) and a camera, draws into the bound framebuffer (a window
+// or an offscreen one) or returns an image. Order: opaque points and lines with depth writes, then frame
+// images, then splats sorted far to near, blended "over" with premultiplied alpha and depth-tested
+// against the opaque layers. Needs a current GL context (render/gl_context.h).
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "render/camera.h"
+#include "render/layers.h"
+
+namespace lfg::render {
+
+struct Viewport {
+  int x = 0, y = 0, width = 0, height = 0;  // GL window coordinates (origin bottom-left)
+};
+
+struct DrawOptions {
+  bool clear = true;
+  bool wait_for_sort = true;  // false in the viewer: draw with the last order while a new one is sorted
+};
+
+class PointPass;
+class LinePass;
+class ImagePass;
+class SplatPass;
+class Framebuffer;
+
+class Renderer {
+ public:
+  Renderer();  // compiles the shaders; throws lfg::Error with the compiler log when one fails
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Uploads every layer (replacing what was there). Splats start sorting at the next draw.
+  void set_layers(const SceneLayers& layers);
+  // Uploads only the splats (the dynamic ones move with time; points and lines may stay).
+  void set_splats(const std::vector<splat::Gaussian>& splats);
+
+  // Draws with CAMERA (whose width and height should match the viewport) into the bound framebuffer.
+  void draw(const Camera& camera, const Viewport& viewport, const DrawOptions& options = {});
+  // Draws into an offscreen framebuffer of the camera's size and reads it back as RGBA8 (rows top
+  // to bottom). Colours are premultiplied by coverage over the layers' background.
+  cv::Mat render_image(const Camera& camera);
+
+  size_t splat_count() const;
+  size_t point_count() const;
+  double last_sort_ms() const;  // duration of the sort behind the last drawn splat order
+
+ private:
+  Eigen::Vector4f background_;
+  std::unique_ptr<PointPass> points_;
+  std::unique_ptr<LinePass> lines_;
+  std::unique_ptr<ImagePass> images_;
+  std::unique_ptr<SplatPass> splats_;
+  std::unique_ptr<Framebuffer> target_;
+};
+
+}  // namespace lfg::render

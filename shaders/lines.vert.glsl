@@ -1,0 +1,9 @@
+#version 330 core
+uniform mat4 u_view_proj;
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec4 a_color;
+out vec4 v_color;
+void main() {
+  gl_Position = u_view_proj * vec4(a_position, 1.0);
+  v_color = a_color;
+}
