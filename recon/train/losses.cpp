@@ -131,10 +131,10 @@ torch::Tensor segmentation_loss(const torch::Tensor& logits, const torch::Tensor
   return (bce * w_pixel).mean({2, 3});
 }
 
-torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target) {
-  return F::binary_cross_entropy_with_logits(logits, target,
-                                             F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone))
-      .mean({2, 3});
+torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target, double pos_weight) {
+  auto options = F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone);
+  if (pos_weight != 1.0) options.pos_weight(torch::full({1}, pos_weight, logits.options()));
+  return F::binary_cross_entropy_with_logits(logits, target, options).mean({2, 3});
 }
 
 torch::Tensor pose_pair_loss(const StudentOutputs& student, const TeacherTargets& targets,
@@ -190,7 +190,8 @@ LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets,
           : zero;
   const bool mot = active.motion && student.motion.defined() && targets.motion.defined();
   terms.motion =
-      mot ? weights.motion * combine_frames(motion_loss(student.motion, targets.motion), observed, weights.future)
+      mot ? weights.motion * combine_frames(motion_loss(student.motion, targets.motion, weights.motion_pos_weight), observed,
+                                                weights.future)
           : zero;
   terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion;
   return terms;

@@ -44,6 +44,7 @@ struct LossWeights {
   double translation = 1.0;     // lambda_trans inside the pose loss
   double segmentation = 1.0;
   double motion = 1.0;
+  double motion_pos_weight = 1.0;  // BCE weight of moving pixels (1 = the paper's plain BCE)
   double future = 10.0;         // omega on every loss of a future frame
   double huber_delta = 0.1;     // Huber delta on normalised relative translations
   double conf_threshold = 0.05; // confidence target: depth-normalised point error below this
@@ -80,7 +81,7 @@ torch::Tensor confidence_loss(const StudentOutputs& student, const TeacherTarget
 // pixels (not divided by the weights, so a weight scales the loss directly).
 torch::Tensor segmentation_loss(const torch::Tensor& logits, const torch::Tensor& target,
                                 const std::array<double, 7>& class_weights);
-torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target);
+torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target, double pos_weight = 1.0);
 
 // Relative pose loss over all frame pairs i < j: geodesic angle (radians) between the relative
 // rotations plus translation * Huber on the normalised relative translations. Returns

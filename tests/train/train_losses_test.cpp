@@ -184,6 +184,9 @@ TEST(TrainLosses, MotionLossIsBinaryCrossEntropy) {
   torch::Tensor target = torch::tensor({1.0f, 1.0f}).view({1, 1, 1, 2});
   const double expected = (std::log1p(std::exp(-2.0)) + std::log1p(std::exp(1.0))) / 2;
   EXPECT_NEAR(motion_loss(logits, target).item<double>(), expected, 1e-6);
+  EXPECT_NEAR(motion_loss(logits, target, 3.0).item<double>(), 3 * expected, 1e-6);  // both pixels are positive
+  EXPECT_NEAR(motion_loss(logits, torch::zeros_like(target), 3.0).item<double>(),
+              motion_loss(logits, torch::zeros_like(target)).item<double>(), 1e-6);  // negatives keep weight 1
 }
 
 }  // namespace
