@@ -61,7 +61,6 @@ std::string colmap_image_name(int frame_index) {
 
 ColmapSummary write_colmap_model(const fs::path& root, const Scene4D& scene, const ColmapOptions& options) {
   const fs::path sparse = root / "sparse" / "0", images = root / "images";
-  ensure_writable_dir(sparse);
   const std::vector<const SceneCamera*> cameras = cameras_per_frame(scene, false);
   ColmapSummary summary;
   summary.images = cameras.size();
@@ -92,12 +91,14 @@ ColmapSummary write_colmap_model(const fs::path& root, const Scene4D& scene, con
     images_txt += id;
     append_numbers(images_txt, {world_to_cam.w(), world_to_cam.x(), world_to_cam.y(), world_to_cam.z(), t.x(), t.y(), t.z()});
     images_txt += " " + id + " " + name + "\n\n";  // the empty line: no 2-D observations
-
-    if (options.write_images && !camera.image.empty()) {
-      if (summary.images_written == 0) ensure_writable_dir(images);
-      write_image(images / name, camera.image);
-      ++summary.images_written;
-    }
+  }
+  // Files only once every camera is known to be exportable.
+  ensure_writable_dir(sparse);
+  for (const SceneCamera* camera : cameras) {
+    if (!options.write_images || camera->image.empty()) continue;
+    if (summary.images_written == 0) ensure_writable_dir(images);
+    write_image(images / colmap_image_name(camera->frame_index), camera->image);
+    ++summary.images_written;
   }
   write_file_atomic(sparse / "cameras.txt", cameras_txt);
   write_file_atomic(sparse / "images.txt", images_txt);

@@ -111,10 +111,17 @@ void write_glb(const std::filesystem::path& path, const Scene4D& scene, const Gl
   out->mNumMeshes = static_cast<unsigned>(meshes.size());
   out->mMeshes = new aiMesh*[meshes.size()];
   std::copy(meshes.begin(), meshes.end(), out->mMeshes);
+  // One node per mesh: the glTF exporter merges the meshes of one node into one multi-primitive mesh.
   out->mRootNode = new aiNode("lfg4d scene");
-  out->mRootNode->mNumMeshes = out->mNumMeshes;
-  out->mRootNode->mMeshes = new unsigned[out->mNumMeshes];
-  for (unsigned i = 0; i < out->mNumMeshes; ++i) out->mRootNode->mMeshes[i] = i;
+  out->mRootNode->mNumChildren = out->mNumMeshes;
+  out->mRootNode->mChildren = new aiNode*[out->mNumMeshes];
+  for (unsigned i = 0; i < out->mNumMeshes; ++i) {
+    auto* node = new aiNode(meshes[i]->mName.C_Str());
+    node->mParent = out->mRootNode;
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{i};
+    out->mRootNode->mChildren[i] = node;
+  }
 
   Assimp::Exporter exporter;
   const aiExportDataBlob* blob = exporter.ExportToBlob(out.get(), "glb2");

@@ -1,0 +1,114 @@
+// export_all writes the documented folder layout; the point-cloud PLY and the PLY sequence carry
+// the scene's points and the moving object at each frame.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <set>
+
+#include "recon/error.h"
+#include "splat/export_all.h"
+#include "splat/init_from_scene.h"
+#include "splat/ply_3dgs.h"
+#include "splat/ply_header.h"
+#include "tests/common/test_support.h"
+#include "tests/splat/splat_test_scene.h"
+
+namespace lfg::splat {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(SplatExportAll, WritesEveryFormatAndNoTemporaryFiles) {
+  const Scene4D scene = test::small_scene();
+  const GaussianScene splats = init_from_scene(scene);
+  const fs::path dir = test::scratch_dir("export_all") / "out";
+  const std::vector<ExportedFile> files = export_all(scene, splats, dir);
+  std::set<std::string> names;
+  for (const ExportedFile& f : files) {
+    EXPECT_TRUE(fs::exists(f.path)) << f.path;
+    EXPECT_FALSE(f.description.empty());
+    names.insert(f.path.filename().string());
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"splats_static.ply", "splats_static.splat", "splats_sequence",
+                                          "cloud_static.ply", "cloud_predicted.ply", "cloud_dynamic.ply", "scene.glb",
+                                          "trajectory_observed.txt", "trajectory_predicted.txt", "colmap"}));
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+  EXPECT_EQ(fs::file_size(dir / "splats_static.splat"), 32 * scene.static_cloud.size());
+  EXPECT_EQ(read_3dgs_ply(dir / "splats_static.ply").gaussians.size(), scene.static_cloud.size());
+}
+
+TEST(SplatExportAll, SequenceHasOneFilePerFrameWithTheObjectInPlace) {
+  const Scene4D scene = test::small_scene();
+  const GaussianScene splats = init_from_scene(scene);
+  const fs::path dir = test::scratch_dir("export_sequence");
+  ExportOptions options;
+  options.sh_degree = 0;
+  export_all(scene, splats, dir, options);
+  std::vector<std::string> frames;
+  for (const auto& entry : fs::directory_iterator(dir / "splats_sequence")) frames.push_back(entry.path().filename());
+  std::sort(frames.begin(), frames.end());
+  EXPECT_EQ(frames, (std::vector<std::string>{"frame_0000.ply", "frame_0001.ply", "frame_0002.ply", "frame_0003.ply"}));
+  const Ply3dgs frame2 = read_3dgs_ply(dir / "splats_sequence" / "frame_0002.ply");
+  EXPECT_EQ(frame2.sh.degree, 0);
+  const size_t n_static = scene.static_cloud.size(), n_car = scene.instances[0].points.size();
+  ASSERT_EQ(frame2.gaussians.size(), n_static + n_car);
+  for (size_t i = 0; i < n_car; ++i)  // the car at frame 2 is moved by (2, 0, 3)
+    ASSERT_TRUE(frame2.gaussians[n_static + i].position.isApprox(
+        scene.instances[0].points.position[i] + Eigen::Vector3f(2, 0, 3), 1e-6f));
+}
+
+TEST(SplatExportAll, PointCloudPlyCarriesClassConfidenceFrameAndInstance) {
+  const Scene4D scene = test::small_scene();
+  const fs::path dir = test::scratch_dir("export_clouds");
+  ExportOptions only_clouds;
+  only_clouds.splat_ply = only_clouds.splat_binary = only_clouds.sequence = only_clouds.glb = only_clouds.tum =
+      only_clouds.colmap = false;
+  EXPECT_EQ(export_all(scene, init_from_scene(scene), dir, only_clouds).size(), 3u);
+
+  std::ifstream in(dir / "cloud_dynamic.ply", std::ios::binary);
+  const PlyHeader header = read_ply_header(in, "cloud_dynamic.ply");
+  EXPECT_EQ(header.format, "binary_little_endian");
+  ASSERT_EQ(header.elements.size(), 1u);
+  std::vector<std::string> properties;
+  for (const auto& p : header.elements[0].properties) properties.push_back(p.type + " " + p.name);
+  EXPECT_EQ(properties, (std::vector<std::string>{"float x", "float y", "float z", "uchar red", "uchar green",
+                                                  "uchar blue", "uchar class", "float confidence", "int frame",
+                                                  "int instance", "uchar future"}));
+  const size_t per_frame = scene.dynamic_frames[0].points.size(), record = 29;
+  ASSERT_EQ(header.elements[0].count, 4 * per_frame);
+  ASSERT_EQ(fs::file_size(dir / "cloud_dynamic.ply"), header.header_bytes + 4 * per_frame * record);
+  // The first point of frame 2.
+  in.seekg(static_cast<std::streamoff>(header.header_bytes + 2 * per_frame * record));
+  char bytes[29];
+  in.read(bytes, 29);
+  float xyz[3], confidence;
+  int32_t frame, instance;
+  std::memcpy(xyz, bytes, 12);
+  std::memcpy(&confidence, bytes + 16, 4);
+  std::memcpy(&frame, bytes + 20, 4);
+  std::memcpy(&instance, bytes + 24, 4);
+  const PointCloud& points = scene.dynamic_frames[2].points;
+  EXPECT_EQ(Eigen::Vector3f(xyz[0], xyz[1], xyz[2]), points.position[0]);
+  EXPECT_EQ(static_cast<uint8_t>(bytes[12]), points.color[0][0]);
+  EXPECT_EQ(static_cast<uint8_t>(bytes[15]), points.label[0]);
+  EXPECT_EQ(confidence, points.confidence[0]);
+  EXPECT_EQ(frame, 2);
+  EXPECT_EQ(instance, 7);  // the instance's id, not its index
+  EXPECT_EQ(bytes[28], 0);  // observed, not future
+}
+
+TEST(SplatExportAll, OutputPathThatIsAFileIsANamedError) {
+  const fs::path file = test::scratch_dir("export_bad") / "not_a_folder";
+  std::ofstream(file) << "x";
+  const Scene4D scene = test::small_scene();
+  try {
+    export_all(scene, init_from_scene(scene), file);
+    ADD_FAILURE() << "exported into a file";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": ", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lfg::splat
