@@ -121,7 +121,7 @@ Eigen::Matrix4f fly(const Eigen::Matrix4f& cam_to_world, const Eigen::Vector3f& 
   // (positive looks up); a pitch that would pass the vertical is dropped.
   Eigen::Vector3f f = Eigen::AngleAxisf(radians(yaw_deg), kWorldDown) * r.col(2);
   const Eigen::Vector3f right = kWorldDown.cross(f).normalized();
-  const Eigen::Vector3f pitched = Eigen::AngleAxisf(-radians(pitch_deg), right) * f;
+  const Eigen::Vector3f pitched = Eigen::AngleAxisf(radians(pitch_deg), right) * f;
   if (std::abs(pitched.normalized().dot(kWorldDown)) < 0.995f) f = pitched;
   return look_at(eye, eye + f, kWorldDown);
 }

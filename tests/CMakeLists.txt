@@ -31,6 +31,12 @@ lfg_test_area(splat LIBS lfg_splat)
 lfg_test_area(render LIBS lfg_render LABEL gl)
 lfg_test_area(render_nogl LIBS lfg_render)
 lfg_test_area(ui LIBS lfg_ui)
+lfg_test_area(ui_gl LIBS lfg_ui LABEL gl)
+if(TARGET test_ui_gl)
+  target_compile_definitions(test_ui_gl PRIVATE LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # golden images
+  target_link_libraries(test_ui_gl PRIVATE glfw)
+  add_dependencies(test_ui_gl lfg4d)  # the window tests run `lfg4d view`
+endif()
 lfg_test_area(app LIBS lfg_recon)
 if(TARGET test_app)
   add_dependencies(test_app lfg4d)  # these tests run the command line itself
