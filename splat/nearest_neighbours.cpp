@@ -42,7 +42,8 @@ void for_each_neighbourhood(const std::vector<Eigen::Vector3f>& points, int k, i
   parallel_ranges(points.size(), threads, [&](size_t begin, size_t end) {
     std::vector<uint32_t> index(want), neighbour(want);
     std::vector<float> dist2(want), neighbour_dist2(want);
-    for (size_t i = begin; i < end; ++i) {
+    for (size_t q = begin; q < end; ++q) {
+      const size_t i = tree.vAcc[q];  // leaf order: neighbouring queries touch the same memory
       const size_t found = tree.knnSearch(points[i].data(), want, index.data(), dist2.data());
       // The query point is its own nearest neighbour; drop it. When more than k duplicates of it
       // crowd it out of the result, every entry is at distance 0 and dropping the last is the same.
