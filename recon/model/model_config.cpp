@@ -1,0 +1,281 @@
+#include "recon/model/model_config.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "recon/error.h"
+
+namespace lfg {
+namespace {
+
+using Tensors = std::vector<std::pair<std::string, Shape>>;
+
+int64_t dim(const SafetensorsFile& f, const std::string& name, size_t axis) {
+  const auto& e = f.at(name);
+  if (axis >= e.shape.size())
+    throw file_error(f.path(), "tensor '" + name + "' has shape " + shape_string(e.shape) + ", expected at least " +
+                                   std::to_string(axis + 1) + " dimensions");
+  return e.shape[axis];
+}
+
+// Number of consecutive indices i for which PREFIX{i}SUFFIX exists.
+int count_indexed(const SafetensorsFile& f, const std::string& prefix, const std::string& suffix) {
+  int n = 0;
+  while (f.find(prefix + std::to_string(n) + suffix)) ++n;
+  return n;
+}
+
+int heads_from(const nlohmann::json& cfg, const char* key, int dim, int default_head_dim) {
+  if (cfg.contains(key) && cfg[key].is_number_integer()) return cfg[key].get<int>();
+  return std::max(1, dim / default_head_dim);
+}
+
+void add_linear(Tensors& t, const std::string& name, int64_t out, int64_t in, bool bias = true) {
+  t.push_back({name + ".weight", {out, in}});
+  if (bias) t.push_back({name + ".bias", {out}});
+}
+
+void add_norm(Tensors& t, const std::string& name, int64_t width) {
+  t.push_back({name + ".weight", {width}});
+  t.push_back({name + ".bias", {width}});
+}
+
+// A pre-norm block in the reference's attribute order.
+void add_block(Tensors& t, const std::string& p, const TransformerDims& d, bool qk_norm, bool layer_scale) {
+  add_norm(t, p + "norm1", d.dim);
+  add_linear(t, p + "attn.qkv", 3 * d.dim, d.dim);
+  add_linear(t, p + "attn.proj", d.dim, d.dim);
+  if (qk_norm) {
+    add_norm(t, p + "attn.q_norm", d.head_dim());
+    add_norm(t, p + "attn.k_norm", d.head_dim());
+  }
+  if (layer_scale) t.push_back({p + "ls1.gamma", {d.dim}});
+  add_norm(t, p + "norm2", d.dim);
+  add_linear(t, p + "mlp.fc1", d.mlp, d.dim);
+  add_linear(t, p + "mlp.fc2", d.dim, d.mlp);
+  if (layer_scale) t.push_back({p + "ls2.gamma", {d.dim}});
+}
+
+void add_head_decoder(Tensors& t, const std::string& name, const ModelConfig& c, int out) {
+  add_linear(t, name + ".projects", c.head_decoder.dim, 2 * c.decoder.dim);
+  for (int i = 0; i < c.head_decoder.depth; ++i)
+    add_block(t, name + ".blocks." + std::to_string(i) + ".", c.head_decoder, false, false);
+  add_linear(t, name + ".linear_out", out, c.head_decoder.dim);
+}
+
+}  // namespace
+
+std::string ModelConfig::summary() const {
+  std::string s = kind() + ": encoder " + std::to_string(encoder.dim) + "x" + std::to_string(encoder.depth) +
+                  ", decoder " + std::to_string(decoder.dim) + "x" + std::to_string(decoder.depth) + ", head decoders " +
+                  std::to_string(head_decoder.dim) + "x" + std::to_string(head_decoder.depth);
+  if (autoregressive())
+    s += ", AR " + std::to_string(ar.dim) + "x" + std::to_string(ar.depth) + " (default " +
+         std::to_string(future_frames) + " future frames)";
+  else
+    s += ", no AR transformer (0 future frames)";
+  s += segmentation_classes ? ", segmentation " + std::to_string(segmentation_classes) + " classes" : ", no segmentation";
+  s += motion_channels ? ", motion" : ", no motion";
+  const double millions = static_cast<double>(parameter_count()) / 1e6;
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "; %.1f M parameters", millions);
+  return s + buf;
+}
+
+std::string ModelConfig::to_json() const {
+  nlohmann::ordered_json j{{"patch_size", patch},
+                           {"enc_img_size", pos_grid * patch},
+                           {"enc_embed_dim", encoder.dim},
+                           {"enc_depth", encoder.depth},
+                           {"enc_num_heads", encoder.heads},
+                           {"enc_mlp_ratio", encoder.dim ? double(encoder.mlp) / encoder.dim : 0.0},
+                           {"enc_num_register_tokens", encoder_registers},
+                           {"dec_embed_dim", decoder.dim},
+                           {"dec_depth", decoder.depth},
+                           {"dec_num_heads", decoder.heads},
+                           {"dec_mlp_ratio", decoder.dim ? double(decoder.mlp) / decoder.dim : 0.0},
+                           {"num_register_tokens", registers},
+                           {"head_dec_embed_dim", head_decoder.dim},
+                           {"head_dec_depth", head_decoder.depth},
+                           {"head_dec_num_heads", head_decoder.heads},
+                           {"head_dec_mlp_ratio", head_decoder.dim ? double(head_decoder.mlp) / head_decoder.dim : 0.0},
+                           {"point_dec_out_dim", point_out},
+                           {"camera_dec_out_dim", camera_out},
+                           {"rope_freq", rope_freq},
+                           {"layernorm_eps", layernorm_eps},
+                           {"qk_norm_eps", qk_norm_eps}};
+  if (autoregressive()) {
+    j["n_future_frames"] = future_frames;
+    j["ar_n_layers"] = ar.depth;
+    j["ar_n_heads"] = ar.heads;
+    j["ar_d_ff"] = ar.mlp;
+    j["ar_max_seq_len"] = ar_max_frames;
+    j["ar_max_spatial_len"] = ar_spatial_rows;
+    j["ar_layernorm_eps"] = ar_layernorm_eps;
+    j["has_modality_decoder"] = modality_decoder;
+  }
+  j["segmentation_num_classes"] = segmentation_classes;
+  j["motion_channels"] = motion_channels;
+  return j.dump();
+}
+
+int64_t ModelConfig::parameter_count() const {
+  int64_t n = 0;
+  for (const auto& [name, shape] : expected_tensors(*this)) n += shape_count(shape);
+  return n;
+}
+
+ModelConfig ModelConfig::pi3_full() {
+  ModelConfig c;
+  c.encoder = {1024, 24, 16, 4096};
+  c.decoder = {1024, 36, 16, 4096};
+  c.head_decoder = {1024, 5, 16, 4096};
+  c.point_out = 1024;
+  c.camera_out = 512;
+  return c;
+}
+
+ModelConfig ModelConfig::lfg_full() {
+  ModelConfig c = pi3_full();
+  c.ar = {2048, 4, 8, 3072};
+  c.future_frames = 3;
+  c.segmentation_classes = 7;
+  c.motion_channels = 1;
+  c.modality_decoder = true;
+  return c;
+}
+
+ModelConfig infer_model_config(const SafetensorsFile& f) {
+  nlohmann::json cfg = nlohmann::json::object();
+  if (auto it = f.metadata().find("config"); it != f.metadata().end()) {
+    cfg = nlohmann::json::parse(it->second, nullptr, false);
+    if (cfg.is_discarded() || !cfg.is_object()) throw file_error(f.path(), "__metadata__ config is not a JSON object");
+  }
+  auto number = [&](const char* key, double fallback) {
+    return cfg.contains(key) && cfg[key].is_number() ? cfg[key].get<double>() : fallback;
+  };
+
+  ModelConfig c;
+  const std::string fc1 = ".mlp.fc1.weight";
+  c.encoder.dim = static_cast<int>(dim(f, "encoder.patch_embed.proj.weight", 0));
+  c.patch = static_cast<int>(dim(f, "encoder.patch_embed.proj.weight", 2));
+  const int64_t pos_rows = dim(f, "encoder.pos_embed", 1) - 1;
+  c.pos_grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(pos_rows))));
+  if (static_cast<int64_t>(c.pos_grid) * c.pos_grid != pos_rows)
+    throw file_error(f.path(), "encoder.pos_embed has " + std::to_string(pos_rows) + " grid rows, not a square grid");
+  c.encoder_registers = f.find("encoder.register_tokens") ? static_cast<int>(dim(f, "encoder.register_tokens", 1)) : 0;
+  c.encoder.depth = count_indexed(f, "encoder.blocks.", ".norm1.weight");
+  c.encoder.mlp = static_cast<int>(dim(f, "encoder.blocks.0" + fc1, 0));
+  c.encoder.heads = heads_from(cfg, "enc_num_heads", c.encoder.dim, 64);
+
+  c.decoder.dim = static_cast<int>(dim(f, "decoder.0.norm1.weight", 0));
+  c.decoder.depth = count_indexed(f, "decoder.", ".norm1.weight");
+  c.decoder.mlp = static_cast<int>(dim(f, "decoder.0" + fc1, 0));
+  const int qk_width = static_cast<int>(dim(f, "decoder.0.attn.q_norm.weight", 0));
+  c.decoder.heads = heads_from(cfg, "dec_num_heads", c.decoder.dim, std::max(1, qk_width));
+  c.registers = static_cast<int>(dim(f, "register_token", 2));
+
+  c.head_decoder.dim = static_cast<int>(dim(f, "point_decoder.projects.weight", 0));
+  c.head_decoder.depth = count_indexed(f, "point_decoder.blocks.", ".norm1.weight");
+  c.head_decoder.mlp = static_cast<int>(dim(f, "point_decoder.blocks.0" + fc1, 0));
+  c.head_decoder.heads = heads_from(cfg, "head_dec_num_heads", c.head_decoder.dim, 64);
+  c.point_out = static_cast<int>(dim(f, "point_decoder.linear_out.weight", 0));
+  c.camera_out = static_cast<int>(dim(f, "camera_decoder.linear_out.weight", 0));
+
+  c.rope_freq = number("rope_freq", c.rope_freq);
+  c.layernorm_eps = number("layernorm_eps", c.layernorm_eps);
+  c.qk_norm_eps = number("qk_norm_eps", c.qk_norm_eps);
+
+  const std::string ar = "autoregressive_transformer.";
+  if (f.find(ar + "norm.weight")) {
+    c.ar.dim = static_cast<int>(dim(f, ar + "norm.weight", 0));
+    c.ar.depth = count_indexed(f, ar + "blocks.", ".norm1.weight");
+    c.ar.mlp = static_cast<int>(dim(f, ar + "blocks.0.mlp.0.weight", 0));
+    c.ar.heads = heads_from(cfg, "ar_n_heads", c.ar.dim, 256);
+    c.ar_max_frames = static_cast<int>(dim(f, ar + "temporal_pos_embed.temporal_embed", 0));
+    c.ar_spatial_rows = static_cast<int>(dim(f, ar + "temporal_pos_embed.spatial_embed", 0));
+    c.ar_layernorm_eps = number("ar_layernorm_eps", c.ar_layernorm_eps);
+    c.future_frames = static_cast<int>(number("n_future_frames", 3));
+  }
+  const int64_t patch_area = static_cast<int64_t>(c.patch) * c.patch;
+  if (f.find("segmentation_head.proj.weight"))
+    c.segmentation_classes = static_cast<int>(dim(f, "segmentation_head.proj.weight", 0) / patch_area);
+  if (f.find("motion_head.proj.weight"))
+    c.motion_channels = static_cast<int>(dim(f, "motion_head.proj.weight", 0) / patch_area);
+  c.modality_decoder = f.find("modality_decoder.projects.weight") != nullptr;
+
+  auto require = [&](bool ok, const std::string& what) {
+    if (!ok) throw file_error(f.path(), "inconsistent architecture: " + what);
+  };
+  require(c.encoder.depth > 0 && c.decoder.depth >= 2 && c.head_decoder.depth > 0, "empty encoder or decoders");
+  require(c.encoder.dim == c.decoder.dim, "encoder width " + std::to_string(c.encoder.dim) + " differs from decoder width " +
+                                              std::to_string(c.decoder.dim));
+  require(c.encoder.dim % c.encoder.heads == 0 && c.decoder.dim % c.decoder.heads == 0 &&
+              c.head_decoder.dim % c.head_decoder.heads == 0,
+          "a width is not divisible by its head count");
+  require(c.decoder.head_dim() % 4 == 0 && c.head_decoder.head_dim() % 4 == 0, "RoPE-2D needs head dims divisible by 4");
+  if (c.autoregressive()) {
+    require(c.ar.dim == 2 * c.decoder.dim, "AR width " + std::to_string(c.ar.dim) + " is not twice the decoder width");
+    require(c.ar.dim % c.ar.heads == 0, "AR width is not divisible by its head count");
+  }
+  return c;
+}
+
+std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& c) {
+  Tensors t;
+  const int64_t e = c.encoder.dim, d = c.decoder.dim, p2 = static_cast<int64_t>(c.patch) * c.patch;
+  t.push_back({"register_token", {1, 1, c.registers, d}});
+  t.push_back({"image_mean", {1, 3, 1, 1}});
+  t.push_back({"image_std", {1, 3, 1, 1}});
+  t.push_back({"encoder.cls_token", {1, 1, e}});
+  t.push_back({"encoder.pos_embed", {1, 1 + static_cast<int64_t>(c.pos_grid) * c.pos_grid, e}});
+  if (c.encoder_registers > 0) t.push_back({"encoder.register_tokens", {1, c.encoder_registers, e}});
+  t.push_back({"encoder.patch_embed.proj.weight", {e, 3, c.patch, c.patch}});
+  t.push_back({"encoder.patch_embed.proj.bias", {e}});
+  for (int i = 0; i < c.encoder.depth; ++i) add_block(t, "encoder.blocks." + std::to_string(i) + ".", c.encoder, false, true);
+  add_norm(t, "encoder.norm", e);
+  for (int i = 0; i < c.decoder.depth; ++i) add_block(t, "decoder." + std::to_string(i) + ".", c.decoder, true, true);
+  if (c.autoregressive()) {
+    const std::string ar = "autoregressive_transformer.";
+    const int64_t a = c.ar.dim;
+    t.push_back({ar + "temporal_pos_embed.temporal_embed", {c.ar_max_frames, a}});
+    t.push_back({ar + "temporal_pos_embed.spatial_embed", {c.ar_spatial_rows, a}});
+    t.push_back({ar + "temporal_pos_embed.temporal_scale", {1}});
+    t.push_back({ar + "temporal_pos_embed.spatial_scale", {1}});
+    for (int i = 0; i < c.ar.depth; ++i) {
+      const std::string b = ar + "blocks." + std::to_string(i) + ".";
+      add_norm(t, b + "norm1", a);
+      add_linear(t, b + "attn.qkv", 3 * a, a, false);
+      add_linear(t, b + "attn.out_proj", a, a);
+      add_norm(t, b + "norm2", a);
+      add_linear(t, b + "mlp.0", c.ar.mlp, a);
+      add_linear(t, b + "mlp.3", a, c.ar.mlp);
+    }
+    add_norm(t, ar + "norm", a);
+    if (c.modality_decoder) add_head_decoder(t, "modality_decoder", c, c.point_out);
+  }
+  add_head_decoder(t, "point_decoder", c, c.point_out);
+  add_linear(t, "point_head.proj", 3 * p2, c.point_out);
+  add_head_decoder(t, "conf_decoder", c, c.point_out);
+  add_linear(t, "conf_head.proj", p2, c.point_out);
+  add_head_decoder(t, "camera_decoder", c, c.camera_out);
+  const int64_t k = c.camera_out;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 1; j <= 3; ++j)
+      add_linear(t, "camera_head.res_conv." + std::to_string(i) + ".res_conv" + std::to_string(j), k, k);
+  add_linear(t, "camera_head.more_mlps.0", k, k);
+  add_linear(t, "camera_head.more_mlps.2", k, k);
+  add_linear(t, "camera_head.fc_t", 3, k);
+  add_linear(t, "camera_head.fc_rot", 9, k);
+  if (c.segmentation_classes > 0) {
+    add_head_decoder(t, "segmentation_decoder", c, c.point_out);
+    add_linear(t, "segmentation_head.proj", c.segmentation_classes * p2, c.point_out);
+  }
+  if (c.motion_channels > 0) {
+    add_head_decoder(t, "motion_decoder", c, c.point_out);
+    add_linear(t, "motion_head.proj", c.motion_channels * p2, c.point_out);
+  }
+  return t;
+}
+
+}  // namespace lfg

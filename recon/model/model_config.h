@@ -1,0 +1,56 @@
+#pragma once
+// The architecture of a pi3 / LFG checkpoint, read from its tensor names and shapes (plus the
+// optional JSON config in the safetensors __metadata__ "config" entry, for what shapes cannot tell:
+// head counts, eps values, the default rollout length). The same code path loads the released pi3,
+// an LFG checkpoint, and the tiny parity models. No LibTorch here.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "recon/model/safetensors.h"
+
+namespace lfg {
+
+struct TransformerDims {
+  int dim = 0, depth = 0, heads = 0, mlp = 0;
+  int head_dim() const { return heads > 0 ? dim / heads : 0; }
+};
+
+struct ModelConfig {
+  int patch = 14;
+  int pos_grid = 37;                // encoder pos-embed grid side: 1 + pos_grid² rows
+  TransformerDims encoder;          // DINOv2 ViT (no RoPE, no QK-norm)
+  int encoder_registers = 4;        // DINO register tokens
+  TransformerDims decoder;          // main decoder (QK-norm, LayerScale, RoPE), even = frame, odd = global
+  int registers = 5;                // pi3 register tokens per frame
+  TransformerDims head_decoder;     // point / conf / camera / segmentation / motion decoders
+  int point_out = 0, camera_out = 0;  // linear_out widths (the camera head works at camera_out)
+  double rope_freq = 100, layernorm_eps = 1e-6, qk_norm_eps = 1e-5;
+
+  // LFG additions; ar.depth == 0 means a plain pi3 checkpoint.
+  TransformerDims ar;               // causal temporal transformer over 2·decoder.dim tokens
+  int ar_max_frames = 10, ar_spatial_rows = 4096;
+  double ar_layernorm_eps = 1e-5;
+  int future_frames = 0;            // default rollout length M
+  int segmentation_classes = 0;     // 0 = no segmentation head
+  int motion_channels = 0;          // 0 = no motion head
+  bool modality_decoder = false;    // built by the LFG fork, never used by its forward
+
+  bool autoregressive() const { return ar.depth > 0; }
+  std::string kind() const { return autoregressive() ? "lfg" : "pi3"; }
+  std::string summary() const;      // one line for logs and `lfg4d doctor`
+  std::string to_json() const;      // the metadata "config" entry (the fixtures' key names)
+  int64_t parameter_count() const;  // every tensor of expected_tensors(), buffers included
+
+  static ModelConfig pi3_full();    // the released yyfz233/Pi3
+  static ModelConfig lfg_full();    // pi3 + AR (4 layers, 8 heads, 3072 MLP) + segmentation + motion
+};
+
+// Reads the architecture from a checkpoint. Throws lfg::Error naming the file when a tensor that
+// defines a size is missing or the sizes are inconsistent.
+ModelConfig infer_model_config(const SafetensorsFile& file);
+
+// Every tensor such a model has, in state_dict order, with its shape.
+std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& config);
+
+}  // namespace lfg

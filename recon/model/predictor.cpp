@@ -1,0 +1,151 @@
+// The LibTorch side of the Predictor (see predictor.h): loading, one window, raw arrays. The
+// windowed loop over a clip and its cache live in clip_inference.cpp, which has no torch.
+#include <spdlog/spdlog.h>
+
+#include "recon/error.h"
+#include "recon/model/net.h"
+#include "recon/model/predictor.h"
+#include "recon/model/runtime_info.h"
+#include "recon/semantics.h"
+
+namespace lfg {
+
+struct Predictor::Impl {
+  ModelInfo info;
+  net::Pi3Net net{nullptr};
+  bool bf16 = false;
+
+  // Converts the trunk to the requested precision (going back to float32 reloads the weights).
+  void set_precision(bool want_bf16) {
+    if (want_bf16 == bf16) return;
+    if (!want_bf16) net = net::load_net(info.path);
+    else net->set_compute_dtype(torch::kBFloat16);
+    bf16 = want_bf16;
+  }
+};
+
+Predictor::Predictor(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Predictor::Predictor(Predictor&&) noexcept = default;
+Predictor& Predictor::operator=(Predictor&&) noexcept = default;
+Predictor::~Predictor() = default;
+
+Predictor Predictor::load(const std::filesystem::path& path) {
+  auto impl = std::make_unique<Impl>();
+  impl->info.path = path.string();
+  impl->net = net::load_net(path, &impl->info.config);
+  impl->net->eval();
+  impl->info.fingerprint = SafetensorsFile::open(path).fingerprint();
+  return Predictor(std::move(impl));
+}
+
+const ModelInfo& Predictor::info() const { return impl_->info; }
+
+InputSize Predictor::input_size(int width, int height, const PredictOptions& options) const {
+  const ModelConfig& c = impl_->info.config;
+  if (options.size.width > 0 || options.size.height > 0) {
+    if (options.size.width <= 0 || options.size.height <= 0 || options.size.width % c.patch || options.size.height % c.patch)
+      throw Error("input size " + std::to_string(options.size.width) + "x" + std::to_string(options.size.height) +
+                  " is not a positive multiple of the patch size " + std::to_string(c.patch));
+    return options.size;
+  }
+  return c.autoregressive() ? lfg_input_size() : pi3_input_size(width, height, c.patch);
+}
+
+int Predictor::future_frames(const PredictOptions& options) const {
+  const ModelConfig& c = impl_->info.config;
+  if (!c.autoregressive()) {
+    if (options.future > 0)
+      spdlog::warn("{}: a pi3 checkpoint without an AR transformer predicts no future frames (running with M=0)",
+                   impl_->info.path);
+    return 0;
+  }
+  const int m = options.future < 0 ? c.future_frames : options.future;
+  return m;
+}
+
+namespace {
+
+std::vector<float> to_vector(const torch::Tensor& t) {
+  const torch::Tensor c = t.to(torch::kFloat).contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+NpyArray to_npy(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat).contiguous();
+  NpyArray a{npy_dtype<float>(), std::vector<int64_t>(c.sizes().begin(), c.sizes().end()), {}};
+  a.data.resize(static_cast<size_t>(c.numel()) * 4);
+  if (!a.data.empty()) std::memcpy(a.data.data(), c.data_ptr<float>(), a.data.size());
+  return a;
+}
+
+}  // namespace
+
+std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options) {
+  if (frames.empty()) throw Error("predict_window: no frames");
+  set_torch_threads(options.threads);
+  impl_->set_precision(options.bf16);
+  torch::InferenceMode inference;
+  const InputSize size = input_size(frames[0].cols, frames[0].rows, options);
+  const int n = static_cast<int>(frames.size()), m = future_frames(options);
+  const int64_t h = size.height, w = size.width, hw = h * w;
+
+  std::vector<cv::Mat> resized;
+  torch::Tensor images = torch::empty({1, n, 3, h, w});
+  for (int i = 0; i < n; ++i) {
+    if (frames[i].type() != CV_8UC3) throw Error("predict_window: frames must be 8-bit RGB");
+    resized.push_back(resize_for_network(frames[i], size));
+    const cv::Mat& rgb = resized.back().isContinuous() ? resized.back() : resized.back().clone();
+    const torch::Tensor hwc = torch::from_blob(const_cast<uint8_t*>(rgb.ptr<uint8_t>()), {h, w, 3}, torch::kUInt8);
+    images[0][i].copy_(hwc.permute({2, 0, 1}).to(torch::kFloat).div(255.0f));
+  }
+
+  const net::NetOutputs out = impl_->net->forward(images, m, options.kv_cache);
+  const torch::Tensor conf = torch::sigmoid(out.conf);
+  const bool semantics = out.segmentation.defined() && out.segmentation.size(-1) == kNumClasses;
+  if (out.segmentation.defined() && !semantics)
+    spdlog::warn("segmentation head has {} classes, not {}: semantics not kept", out.segmentation.size(-1), kNumClasses);
+  const torch::Tensor probs = semantics ? torch::softmax(out.segmentation, -1) : torch::Tensor();
+  const torch::Tensor motion = out.motion.defined() ? torch::sigmoid(out.motion.select(-1, 0)) : torch::Tensor();
+
+  std::vector<PredictedFrame> result(n + m);
+  for (int i = 0; i < n + m; ++i) {
+    PredictedFrame& f = result[i];
+    f.is_future = i >= n;
+    f.local_points = to_vector(out.local_points[0][i]);
+    f.world_points = to_vector(out.points[0][i]);
+    f.confidence = to_vector(conf[0][i]);
+    if (semantics) f.semantics = to_vector(probs[0][i]);
+    if (motion.defined()) f.motion = to_vector(motion[0][i]);
+    const torch::Tensor pose = out.camera_poses[0][i].contiguous();
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) f.cam_to_world(r, c) = pose[r][c].item<float>();
+    f.intrinsics = fit_intrinsics(f.local_points, size.width, size.height);
+    if (i < n) {
+      const cv::Mat& rgb = resized[i];
+      f.image.resize(static_cast<size_t>(hw) * 3);
+      for (int y = 0; y < size.height; ++y) std::memcpy(&f.image[static_cast<size_t>(y) * w * 3], rgb.ptr<uint8_t>(y), w * 3);
+    }
+  }
+  return result;
+}
+
+std::map<std::string, NpyArray> Predictor::run_arrays(const NpyArray& images, int future, bool kv_cache,
+                                                      bool intermediates) {
+  if (images.shape.size() != 5 || images.shape[2] != 3) throw Error("run_arrays: images must be [B, N, 3, H, W]");
+  const auto values = images.values<float>();
+  const torch::Tensor input = torch::from_blob(const_cast<float*>(values.data()), images.shape, torch::kFloat);
+  torch::InferenceMode inference;
+  net::Trace trace;
+  const net::NetOutputs out = impl_->net->forward(input, future, kv_cache, intermediates ? &trace : nullptr);
+  std::map<std::string, NpyArray> result;
+  for (auto& [name, t] : trace) result[name] = to_npy(t);
+  result["local_points"] = to_npy(out.local_points);
+  result["conf"] = to_npy(out.conf);
+  result["camera_poses"] = to_npy(out.camera_poses);
+  result["points"] = to_npy(out.points);
+  if (out.segmentation.defined()) result["segmentation"] = to_npy(out.segmentation);
+  if (out.motion.defined()) result["motion"] = to_npy(out.motion);
+  return result;
+}
+
+}  // namespace lfg

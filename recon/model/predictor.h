@@ -1,0 +1,88 @@
+#pragma once
+// Torch-free inference API for the rest of the app (`lfg4d predict`, `run`, the viewer's background
+// inference): load a pi3 / LFG checkpoint, run it over a clip in overlapping windows, get an
+// lfg::Prediction. LibTorch stays inside recon/model/*.cpp.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "recon/clip.h"
+#include "recon/model/model_config.h"
+#include "recon/model/preprocess.h"
+#include "recon/npz.h"
+#include "recon/prediction.h"
+
+namespace lfg {
+
+struct PredictOptions {
+  int observed = 3;        // N observed frames per window
+  int stride = 0;          // sampled frames between window starts; 0 = N-1 (one frame of overlap)
+  int future = -1;         // M future frames per window; -1 = the checkpoint's default (pi3: 0)
+  InputSize size;          // network input; 0x0 = the checkpoint's rule (pi3 rule / LFG 518x294)
+  int threads = 0;         // LibTorch intra-op threads; 0 = all cores
+  bool bf16 = false;       // transformer trunk in bfloat16 (heads stay float32)
+  bool kv_cache = true;    // AR rollout with a key/value cache (same result, fewer frame passes)
+  std::filesystem::path cache_dir;  // per-window results, reused when weights and options match
+};
+
+struct PredictStats {
+  int windows = 0, computed = 0, reused = 0;
+  bool cancelled = false;
+  double seconds = 0;  // spent computing (not loading cached windows)
+};
+
+// Called after each window with (windows done, windows total).
+using PredictProgress = std::function<void(int done, int total)>;
+
+struct ModelInfo {
+  std::string path;
+  std::string fingerprint;  // SafetensorsFile::fingerprint(): keys caches of results
+  ModelConfig config;
+  std::string summary() const { return config.summary(); }
+};
+
+class Predictor {
+ public:
+  // Reads the architecture and all weights strictly; throws lfg::Error naming the file.
+  static Predictor load(const std::filesystem::path& path);
+  Predictor(Predictor&&) noexcept;
+  Predictor& operator=(Predictor&&) noexcept;
+  ~Predictor();
+
+  const ModelInfo& info() const;
+  // The size frames of width x height are resized to under `options`. Throws lfg::Error for an
+  // explicit size that is not a multiple of the patch size.
+  InputSize input_size(int width, int height, const PredictOptions& options) const;
+  // M for `options`; a pi3 checkpoint gives 0 (and logs that it cannot predict future frames).
+  int future_frames(const PredictOptions& options) const;
+
+  // One window: RGB frames (any size, all equal) -> N + M frames with maps, poses, intrinsics and
+  // images filled; window / frame_index / time / is_future / predicted_from are left to the caller
+  // except is_future.
+  std::vector<PredictedFrame> predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options);
+
+  // A whole clip in windows (see plan_windows). Future frames get frame indices and times
+  // extrapolated with the sampling stride and predicted_from = the window's last observed frame.
+  // With options.cache_dir set, finished windows are stored there and reused on a rerun with the
+  // same weights and options. `cancel` is checked between windows: the frames of the windows done
+  // so far are returned and stats->cancelled is set.
+  Prediction predict(const Clip& clip, const PredictOptions& options, const PredictProgress& progress = {},
+                     std::atomic<bool>* cancel = nullptr, PredictStats* stats = nullptr);
+
+  // Raw network outputs for images [B, N, 3, H, W] float32 RGB in [0,1], as the reference returns
+  // them (local_points, conf, camera_poses, points, segmentation, motion: [B, N+M, ...], logits
+  // unsquashed); with `intermediates`, also the parity fixtures' intermediate tensors by name.
+  std::map<std::string, NpyArray> run_arrays(const NpyArray& images, int future, bool kv_cache = true,
+                                             bool intermediates = false);
+
+ private:
+  struct Impl;
+  explicit Predictor(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lfg

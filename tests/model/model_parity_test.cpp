@@ -1,0 +1,66 @@
+// Numerical parity with the reference PyTorch implementation on the tiny random-weight fixtures
+// (../shared/fixtures/{pi3,lfg}-tiny): every output and every recorded intermediate must satisfy
+// max|ours - ref| <= 1e-5 * max|ref| (the fixtures' stated tolerance, 5-10x float32 noise).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <fstream>
+
+#include "recon/model/predictor.h"
+#include "recon/npz.h"
+#include "tests/common/test_support.h"
+
+namespace lfg {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Comparison {
+  double max_error = 0, max_ref = 0;
+};
+
+Comparison compare(const NpyArray& ours, const NpyArray& ref) {
+  EXPECT_EQ(ours.shape, ref.shape);
+  Comparison c;
+  const auto a = ours.values<float>(), b = ref.values<float>();
+  if (a.size() != b.size()) return {1e30, 1};
+  for (size_t i = 0; i < a.size(); ++i) {
+    c.max_ref = std::max(c.max_ref, static_cast<double>(std::abs(b[i])));
+    const double e = std::abs(static_cast<double>(a[i]) - b[i]);
+    c.max_error = std::isfinite(e) ? std::max(c.max_error, e) : 1e30;
+  }
+  return c;
+}
+
+// Runs the fixture through our network and checks every output and intermediate of the manifest.
+void check_fixture(const std::string& name, bool kv_cache) {
+  const fs::path dir = test::shared_dir() / "fixtures" / name;
+  LFG_REQUIRE_FILE(dir / "model.safetensors");
+  std::ifstream manifest_file(dir / "manifest.json");
+  const auto manifest = nlohmann::json::parse(manifest_file);
+  Predictor predictor = Predictor::load(dir / "model.safetensors");
+  const int future = manifest["config"].value("n_future_frames", 0);
+  const auto ours = predictor.run_arrays(read_npy(dir / "input.npy"), future, kv_cache, true);
+  int checked = 0;
+  for (const char* group : {"outputs", "intermediates"})
+    for (const auto& [key, entry] : manifest[group].items()) {
+      SCOPED_TRACE(name + " " + key);
+      const auto it = ours.find(key);
+      ASSERT_NE(it, ours.end()) << "no output named " << key;
+      const Comparison c = compare(it->second, read_npy(dir / entry["file"].get<std::string>()));
+      std::printf("  %-10s %-26s max|err| %.3g  max|ref| %.3g  ratio %.2e\n", name.c_str(), key.c_str(), c.max_error,
+                  c.max_ref, c.max_error / c.max_ref);
+      EXPECT_LE(c.max_error, 1e-5 * c.max_ref);
+      ++checked;
+    }
+  EXPECT_GE(checked, 10);
+}
+
+TEST(ModelParity, Pi3TinyMatchesReference) { check_fixture("pi3-tiny", true); }
+TEST(ModelParity, LfgTinyMatchesReference) { check_fixture("lfg-tiny", false); }
+// The rollout with a key/value cache equals the reference's recompute-everything rollout.
+TEST(ModelParity, LfgTinyWithKvCacheMatchesReference) { check_fixture("lfg-tiny", true); }
+
+}  // namespace
+}  // namespace lfg
