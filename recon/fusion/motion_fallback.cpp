@@ -38,6 +38,31 @@ std::vector<uint8_t> candidates(const AlignedFrame& cur, const std::vector<const
   return mask;
 }
 
+// Grows a dynamic region from its flagged pixels (often only the bands where background was covered
+// or uncovered) to the whole object: 4-neighbours linked in 3D, of a movable class when semantics
+// exist, else within 1.5 region radii of its centroid (so growth does not run along the road).
+void grow(const AlignedFrame& a, const Region& seed, float link_rtol, std::vector<uint8_t>& mask) {
+  std::vector<uint32_t> stack(seed.pixels.begin(), seed.pixels.end());
+  for (uint32_t i : stack) mask[i] = 1;
+  const float reach2 = 2.25f * seed.radius * seed.radius;
+  auto point = [&](uint32_t i) { return Eigen::Map<const Eigen::Vector3f>(&a.world[3 * i]); };
+  while (!stack.empty()) {
+    const uint32_t i = stack.back();
+    stack.pop_back();
+    const int x = static_cast<int>(i % a.width), y = static_cast<int>(i / a.width);
+    const uint32_t next[4] = {i - 1, i + 1, i - a.width, i + a.width};
+    const bool inside[4] = {x > 0, x + 1 < a.width, y > 0, y + 1 < a.height};
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t j = next[k];
+      if (!inside[k] || mask[j] || !a.keep[j]) continue;
+      if ((point(i) - point(j)).norm() >= link_rtol * a.depth[i]) continue;
+      if (!a.labels.empty() ? !movable(a.labels[j]) : (point(j) - seed.centroid).squaredNorm() > reach2) continue;
+      mask[j] = 1;
+      stack.push_back(j);
+    }
+  }
+}
+
 }  // namespace
 
 MotionFallbackResult geometric_motion(int count, const std::function<AlignedFrame(int)>& frame,
@@ -118,7 +143,8 @@ MotionFallbackResult geometric_motion(int count, const std::function<AlignedFram
     r0 = r1;
   }
 
-  // The pseudo-label rule.
+  // The pseudo-label rule, then each dynamic region grown to its whole object.
+  std::vector<std::vector<int>> dynamic_regions(count);
   for (const Track& t : tracks) {
     int steps = 0, moving = 0;
     for (size_t k = 1; k < t.regions.size(); ++k) {
@@ -129,13 +155,17 @@ MotionFallbackResult geometric_motion(int count, const std::function<AlignedFram
     }
     const bool dynamic = steps > 0 && moving >= o.min_moving_steps && moving > o.majority * steps;
     (dynamic ? result.dynamic_tracks : result.static_tracks)++;
-    if (!dynamic) continue;
-    for (int r : t.regions) {
-      auto& px = result.moving_pixels[regions[r].frame];
-      px.insert(px.end(), regions[r].pixels.begin(), regions[r].pixels.end());
-    }
+    if (dynamic)
+      for (int r : t.regions) dynamic_regions[regions[r].frame].push_back(r);
   }
-  for (auto& px : result.moving_pixels) std::sort(px.begin(), px.end());
+  for (int k = 0; k < count; ++k) {
+    if (dynamic_regions[k].empty()) continue;
+    const AlignedFrame a = frame(k);
+    std::vector<uint8_t> mask(a.pixels(), 0);
+    for (int r : dynamic_regions[k]) grow(a, regions[r], o.clusters.link_rtol, mask);
+    for (size_t i = 0; i < mask.size(); ++i)
+      if (mask[i]) result.moving_pixels[k].push_back(static_cast<uint32_t>(i));
+  }
   return result;
 }
 

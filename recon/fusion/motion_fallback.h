@@ -9,7 +9,10 @@
 //     is no evidence and is ignored); with semantics, only movable classes (vehicle, person);
 //  2. regions: connected components of candidates (clusters.h), tracked across frames by centroid;
 //  3. rule: a track is dynamic when its centroid moves by more than move_rtol * its depth per frame
-//     step in more than `majority` of its steps (and at least min_moving_steps of them).
+//     step in more than `majority` of its steps (and at least min_moving_steps of them);
+//  4. each dynamic region grows from its flagged pixels (often only the bands where the object covered
+//     or uncovered background) to the 3D-connected object: pixels of a movable class with semantics,
+//     else within 1.5 region radii of its centroid.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -21,7 +24,7 @@ namespace lfg::fusion {
 
 struct MotionFallbackOptions {
   float reprojection_rtol = 0.05f;  // the observed surface lies this fraction of depth behind the point
-  float move_rtol = 0.02f;          // per-step centroid motion threshold, fraction of the region's depth
+  float move_rtol = 0.01f;          // per-step centroid motion threshold, fraction of the region's depth
   float majority = 0.5f;            // share of a track's steps that must move (strictly more than)
   int min_moving_steps = 1;
   ClusterOptions clusters;

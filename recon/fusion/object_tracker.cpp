@@ -40,12 +40,14 @@ ObjectTracker::ObjectTracker(float voxel_size, const ObjectTrackOptions& options
     : voxel_size_(voxel_size), options_(options) {}
 ObjectTracker::~ObjectTracker() = default;
 
-Eigen::Matrix4f ObjectTracker::fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial) const {
+Eigen::Matrix4f ObjectTracker::fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial,
+                                        float& cost) const {
   Sim3 pose = Sim3::from_matrix(initial);
   pose.scale = 1;
   const size_t step = std::max<size_t>(1, points.size() / std::max(options_.icp_points, 1));
   std::vector<Eigen::Vector3d> src, dst;
   std::vector<float> d2;
+  cost = std::numeric_limits<float>::max();
   for (int it = 0; it < options_.icp_iterations; ++it) {
     const Sim3 inv = pose.inverse();
     src.clear();
@@ -65,6 +67,11 @@ Eigen::Matrix4f ObjectTracker::fit_pose(const Track& track, const PointCloud& po
     std::vector<float> sorted = d2;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const float limit = std::max(9.0f * sorted[sorted.size() / 2], 4.0f * voxel_size_ * voxel_size_);
+    const size_t trimmed = std::max<size_t>(1, sorted.size() * 7 / 10);
+    std::nth_element(sorted.begin(), sorted.begin() + (trimmed - 1), sorted.end());
+    double sum = 0;
+    for (size_t k = 0; k < trimmed; ++k) sum += sorted[k];
+    cost = static_cast<float>(sum / trimmed);
     std::vector<double> w(src.size());
     for (size_t k = 0; k < src.size(); ++k) w[k] = d2[k] <= limit ? 1.0 : 0.0;
     Sim3 next;
@@ -108,10 +115,27 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
       tracks_.push_back(std::make_unique<Track>(voxel_size_));
       pose.topRightCorner<3, 1>() = obj.centroid;
     } else {
+      // Two starts, the better fit wins: the shift of the visible centroid (misleading while an
+      // object comes out from behind an occluder) and constant velocity of the object's origin.
       const Track& tr = *tracks_[track_of[o]];
-      Eigen::Matrix4f initial = tr.poses.back();
-      initial.topRightCorner<3, 1>() += obj.centroid - tr.last_centroid;
-      pose = fit_pose(tr, obj.points, initial);
+      std::vector<Eigen::Matrix4f> starts(1, tr.poses.back());
+      starts[0].topRightCorner<3, 1>() += obj.centroid - tr.last_centroid;
+      if (tr.poses.size() >= 2) {
+        const size_t m = tr.poses.size();
+        const float ratio = static_cast<float>((time - tr.times[m - 1]) / std::max(tr.times[m - 1] - tr.times[m - 2], 1e-9));
+        starts.push_back(tr.poses.back());
+        starts.back().topRightCorner<3, 1>() +=
+            ratio * (tr.poses[m - 1].topRightCorner<3, 1>() - tr.poses[m - 2].topRightCorner<3, 1>());
+      }
+      float best = std::numeric_limits<float>::max();
+      for (const auto& start : starts) {
+        float cost;
+        const Eigen::Matrix4f fitted = fit_pose(tr, obj.points, start, cost);
+        if (cost < best) {
+          best = cost;
+          pose = fitted;
+        }
+      }
     }
     Track& tr = *tracks_[track_of[o]];
     if (!tr.times.empty() && time > tr.last_time)

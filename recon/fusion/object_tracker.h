@@ -45,7 +45,8 @@ class ObjectTracker {
 
  private:
   struct Track;
-  Eigen::Matrix4f fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial) const;
+  // ICP from `initial`; cost = mean squared distance of the closest 70 % of the pairs at the end.
+  Eigen::Matrix4f fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial, float& cost) const;
   float voxel_size_;
   ObjectTrackOptions options_;
   std::vector<std::unique_ptr<Track>> tracks_;
