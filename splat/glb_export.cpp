@@ -18,19 +18,22 @@ namespace {
 
 aiVector3D to_gltf(const Eigen::Vector3f& p) { return {p.x(), -p.y(), -p.z()}; }
 
-// A mesh of points (one index per face) or lines (two), with one colour per vertex.
+// A mesh of lines (two indices per face), or of points when there are no indices (non-indexed
+// glTF points: assimp's exporter takes 12x longer with one face per point), one colour per vertex.
 aiMesh* make_mesh(const char* name, const std::vector<aiVector3D>& vertices, const std::vector<aiColor4D>& colors,
-                  const std::vector<unsigned>& indices, unsigned per_face) {
+                  const std::vector<unsigned>& indices) {
+  constexpr unsigned per_face = 2;
   auto* mesh = new aiMesh;
   mesh->mName = name;
   mesh->mMaterialIndex = 0;
-  mesh->mPrimitiveTypes = per_face == 1 ? aiPrimitiveType_POINT : aiPrimitiveType_LINE;
+  mesh->mPrimitiveTypes = indices.empty() ? aiPrimitiveType_POINT : aiPrimitiveType_LINE;
   mesh->mNumVertices = static_cast<unsigned>(vertices.size());
   mesh->mVertices = new aiVector3D[vertices.size()];
   std::copy(vertices.begin(), vertices.end(), mesh->mVertices);
   mesh->mColors[0] = new aiColor4D[colors.size()];
   std::copy(colors.begin(), colors.end(), mesh->mColors[0]);
   mesh->mNumFaces = static_cast<unsigned>(indices.size() / per_face);
+  if (mesh->mNumFaces == 0) return mesh;
   mesh->mFaces = new aiFace[mesh->mNumFaces];
   for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
     mesh->mFaces[f].mNumIndices = per_face;
@@ -43,14 +46,12 @@ aiMesh* make_mesh(const char* name, const std::vector<aiVector3D>& vertices, con
 aiMesh* cloud_mesh(const PointCloud& cloud) {
   std::vector<aiVector3D> vertices(cloud.size());
   std::vector<aiColor4D> colors(cloud.size(), aiColor4D(1, 1, 1, 1));
-  std::vector<unsigned> indices(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) {
     vertices[i] = to_gltf(cloud.position[i]);
     if (!cloud.color.empty())
       colors[i] = aiColor4D(cloud.color[i][0] / 255.0f, cloud.color[i][1] / 255.0f, cloud.color[i][2] / 255.0f, 1);
-    indices[i] = static_cast<unsigned>(i);
   }
-  return make_mesh(kGlbCloudMesh, vertices, colors, indices, 1);
+  return make_mesh(kGlbCloudMesh, vertices, colors, {});
 }
 
 // Apex at the optical centre, base at the image corners at depth `depth`: 8 lines per camera.
@@ -80,7 +81,7 @@ aiMesh* frustum_mesh(const char* name, const std::vector<const SceneCamera*>& ca
       indices.insert(indices.end(), {base + 1 + c, base + 1 + (c + 1) % 4});  // rim
     }
   }
-  return make_mesh(name, vertices, std::vector<aiColor4D>(vertices.size(), color), indices, 2);
+  return make_mesh(name, vertices, std::vector<aiColor4D>(vertices.size(), color), indices);
 }
 
 float auto_frustum_depth(const Scene4D& scene) {
