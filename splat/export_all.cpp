@@ -29,6 +29,17 @@ std::vector<CloudPart> dynamic_parts(const Scene4D& scene, std::vector<std::vect
   return parts;
 }
 
+// The observed frames: from the trajectory, or from the moving points when the scene has no cameras.
+std::vector<SequenceFrame> observed_frames(const Scene4D& scene) {
+  std::vector<SequenceFrame> frames;
+  for (const SceneCamera* camera : cameras_per_frame(scene, false)) frames.push_back({camera->frame_index, camera->time});
+  if (!frames.empty()) return frames;
+  for (const DynamicFrame& frame : scene.dynamic_frames)
+    if (!frame.is_future && (frames.empty() || frames.back().frame_index != frame.frame_index))
+      frames.push_back({frame.frame_index, frame.time});
+  return frames;
+}
+
 }  // namespace
 
 std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& splats, const fs::path& dir,
@@ -46,8 +57,7 @@ std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& 
     out.push_back({dir / "splats_static.splat", ".splat, " + count(splats.static_gaussians.size(), "static splats")});
   }
   if (options.sequence && !splats.objects.empty()) {
-    std::vector<SequenceFrame> frames;
-    for (const SceneCamera* camera : cameras_per_frame(scene, false)) frames.push_back({camera->frame_index, camera->time});
+    const std::vector<SequenceFrame> frames = observed_frames(scene);
     const auto files = write_ply_sequence(dir / "splats_sequence", splats, frames, options.sh_degree,
                                           options.sequence_with_static);
     out.push_back({dir / "splats_sequence", "3DGS PLY sequence, " + count(files.size(), "frames") + " with " +

@@ -122,10 +122,11 @@ Ply3dgs read_3dgs_ply(const fs::path& path) {
   const size_t floats = vertex.properties.size(), n = vertex.count;
   in.seekg(0, std::ios::end);
   const auto file_bytes = static_cast<size_t>(in.tellg());
-  const size_t need_bytes = header.header_bytes + n * floats * sizeof(float);
-  if (file_bytes < need_bytes)
-    throw file_error(name, "truncated: header announces " + std::to_string(n) + " splats (" + std::to_string(need_bytes) +
-                               " bytes) but the file has " + std::to_string(file_bytes) + " bytes");
+  const size_t record_bytes = floats * sizeof(float);
+  if (n > (file_bytes - header.header_bytes) / record_bytes)  // a division: a corrupt count cannot overflow
+    throw file_error(name, "truncated: header announces " + std::to_string(n) + " splats of " +
+                               std::to_string(record_bytes) + " bytes but the file has " + std::to_string(file_bytes) +
+                               " bytes");
   in.seekg(static_cast<std::streamoff>(header.header_bytes));
 
   out.gaussians.resize(n);
@@ -133,7 +134,7 @@ Ply3dgs read_3dgs_ply(const fs::path& path) {
   std::vector<float> buffer(kChunk * floats);
   for (size_t begin = 0; begin < n; begin += kChunk) {
     const size_t end = std::min(n, begin + kChunk);
-    if (!in.read(reinterpret_cast<char*>(buffer.data()), static_cast<std::streamsize>((end - begin) * floats * sizeof(float))))
+    if (!in.read(reinterpret_cast<char*>(buffer.data()), static_cast<std::streamsize>((end - begin) * record_bytes)))
       throw file_error(name, "read error in the splat data");
     for (size_t i = begin; i < end; ++i) {
       const float* v = &buffer[(i - begin) * floats];

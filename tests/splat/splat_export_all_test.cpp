@@ -58,6 +58,22 @@ TEST(SplatExportAll, SequenceHasOneFilePerFrameWithTheObjectInPlace) {
         scene.instances[0].points.position[i] + Eigen::Vector3f(2, 0, 3), 1e-6f));
 }
 
+TEST(SplatExportAll, SequenceWithoutCamerasFollowsTheMovingPoints) {
+  Scene4D scene = test::small_scene();
+  scene.cameras.clear();
+  ExportOptions options;
+  options.sequence_with_static = false;
+  const fs::path dir = test::scratch_dir("export_no_cameras");
+  export_all(scene, init_from_scene(scene), dir, options);
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir / "splats_sequence")) ++files;
+  EXPECT_EQ(files, 4u);
+  EXPECT_EQ(read_3dgs_ply(dir / "splats_sequence" / "frame_0003.ply").gaussians.size(),
+            scene.instances[0].points.size());  // moving splats only
+  EXPECT_FALSE(fs::exists(dir / "trajectory_observed.txt"));
+  EXPECT_FALSE(fs::exists(dir / "colmap"));
+}
+
 TEST(SplatExportAll, PointCloudPlyCarriesClassConfidenceFrameAndInstance) {
   const Scene4D scene = test::small_scene();
   const fs::path dir = test::scratch_dir("export_clouds");

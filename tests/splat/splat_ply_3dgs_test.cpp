@@ -223,6 +223,9 @@ TEST(SplatPly3dgs, BadFilesGiveNamedErrors) {
   EXPECT_NE(read_error("no_end", "ply\nformat binary_little_endian 1.0\nelement vertex 1\n").find("end_header"),
             std::string::npos);
   EXPECT_NE(read_error("truncated", good_header + std::string(248 + 10, '\0')).find("truncated"), std::string::npos);
+  std::string huge = good_header;
+  huge.replace(huge.find("vertex 2"), 8, "vertex 99999999999999999");  // count * record size overflows 64 bits
+  EXPECT_NE(read_error("huge", huge + std::string(2 * 248, '\0')).find("truncated"), std::string::npos);
   std::string ascii = good_header;
   ascii.replace(ascii.find("binary_little_endian"), 20, "ascii");
   EXPECT_NE(read_error("ascii", ascii).find("binary_little_endian"), std::string::npos);
