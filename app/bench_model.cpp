@@ -1,11 +1,146 @@
+// `lfg4d bench model`: network speed against a plain sgemm measured in the same run. Small models
+// report frames per second; --full runs the full-size pi3 (random weights in the real layout,
+// written to a temporary checkpoint and loaded through the normal path) on one window of 3 frames at
+// 294x518: seconds per window, achieved GFLOP/s vs sgemm, peak resident memory.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+
 #include "app/bench.h"
 #include "app/commands.h"
+#include "recon/model/predictor.h"
+#include "recon/model/random_weights.h"
+#include "recon/model/runtime_info.h"
 
 namespace lfg::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchModelCommand {
+  bool full = false;
+  std::string model;  // an existing checkpoint instead of random weights
+  int observed = 3, future = -1, threads = 0, repeats = 3;
+  std::string size = "518x294";
+  bool bf16 = false;
+};
+
+double peak_rss_gb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0 / 1024.0;  // ru_maxrss is in kB on Linux
+}
+
+std::vector<cv::Mat> random_frames(int count, Size size) {
+  std::vector<cv::Mat> frames;
+  cv::RNG rng(1);
+  for (int i = 0; i < count; ++i) {
+    cv::Mat f(size.height, size.width, CV_8UC3);
+    rng.fill(f, cv::RNG::UNIFORM, 0, 256);
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+// A small LFG-shaped model (dims 64, a block or two per stage) for frames-per-second figures.
+ModelConfig small_lfg() {
+  ModelConfig c;
+  c.encoder = {64, 2, 4, 256};
+  c.decoder = {64, 4, 4, 256};
+  c.head_decoder = {64, 1, 4, 256};
+  c.point_out = 64;
+  c.camera_out = 32;
+  c.ar = {128, 2, 4, 192};
+  c.ar_spatial_rows = 4096;
+  c.future_frames = 3;
+  c.segmentation_classes = 7;
+  c.motion_channels = 1;
+  return c;
+}
+
+void bench_checkpoint(const std::string& label, const fs::path& path, const BenchModelCommand& opt, double sgemm,
+                      int repeats) {
+  const auto t_load = std::chrono::steady_clock::now();
+  Predictor predictor = Predictor::load(path);
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
+  const ModelConfig& c = predictor.info().config;
+  const Size size = parse_size(opt.size);
+  PredictOptions options;
+  options.observed = opt.observed;
+  options.future = opt.future;
+  options.size = {size.width, size.height};
+  options.threads = opt.threads;
+  options.bf16 = opt.bf16;
+  const int m = predictor.future_frames(options);
+  const auto frames = random_frames(opt.observed, size);
+  predictor.predict_window(frames, options);  // warm-up (first-touch of weights, allocator)
+  double best = 1e30;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    predictor.predict_window(frames, options);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const double gflop = 2 * estimate_forward_macs(c, opt.observed, m, size.width, size.height, options.kv_cache) / 1e9;
+  std::printf("%s: %s\n", label.c_str(), c.summary().c_str());
+  std::printf("  window %d observed + %d future at %dx%d%s: %.3f s per window (best of %d), %.2f observed frames/s, load %.1f s\n",
+              opt.observed, m, size.width, size.height, opt.bf16 ? " (bf16 trunk)" : "", best, repeats,
+              opt.observed / best, load_s);
+  std::printf("  %.1f GFLOP per window (%.1f per observed frame): %.1f GFLOP/s = %.0f%% of sgemm\n", gflop,
+              gflop / opt.observed, gflop / best, 100 * gflop / best / sgemm);
+  std::printf("  peak resident memory so far: %.2f GB\n", peak_rss_gb());
+}
+
+void run_bench_model(const BenchModelCommand& opt) {
+  set_torch_threads(opt.threads);
+  const TorchRuntimeInfo rt = torch_runtime_info();
+  std::printf("LibTorch %s, %d threads, BLAS %s\n", rt.torch_version.c_str(), rt.intra_op_threads, loaded_blas().c_str());
+  const double sgemm = measure_sgemm_gflops(1024);
+  std::printf("baseline: sgemm 1024^3 %.1f GFLOP/s\n", sgemm);
+
+  const fs::path dir = fs::temp_directory_path() / ("lfg4d-bench-model-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{dir};
+
+  if (!opt.model.empty()) {
+    bench_checkpoint(opt.model, opt.model, opt, sgemm, opt.repeats);
+    return;
+  }
+  write_random_weights(dir / "small.safetensors", small_lfg());
+  bench_checkpoint("small LFG (random weights)", dir / "small.safetensors", opt, sgemm, opt.repeats);
+  if (opt.full) {
+    const auto t0 = std::chrono::steady_clock::now();
+    write_random_weights(dir / "pi3.safetensors", ModelConfig::pi3_full());
+    std::printf("wrote full-size pi3 random weights (%.2f GB) in %.1f s\n", fs::file_size(dir / "pi3.safetensors") / 1e9,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    bench_checkpoint("full pi3 (random weights in the real layout)", dir / "pi3.safetensors", opt, sgemm, 1);
+  }
+}
+
+}  // namespace
 
 void add_bench_model(CLI::App& bench) {
-  auto* cmd = bench.add_subcommand("model", "Benchmark model");
-  cmd->callback([] { not_built("bench model"); });
+  auto* cmd = bench.add_subcommand("model", "Network speed vs a same-run sgemm (small model; --full: full-size pi3)");
+  auto opt = std::make_shared<BenchModelCommand>();
+  cmd->add_flag("--full", opt->full, "Also run the full-size pi3 (writes ~3.8 GB of random weights to the temp folder; minutes)");
+  cmd->add_option("--model", opt->model, "Benchmark this checkpoint instead of random weights");
+  cmd->add_option("--observed", opt->observed, "Observed frames per window")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--future", opt->future, "Future frames (default: the checkpoint's)");
+  cmd->add_option("--size", opt->size, "Input size WxH (multiples of 14)")->capture_default_str();
+  cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)");
+  cmd->add_option("--repeats", opt->repeats, "Timed runs of the small model (best is reported)")->capture_default_str();
+  cmd->add_flag("--bf16", opt->bf16, "Transformer trunk in bfloat16");
+  cmd->callback([opt] { run_bench_model(*opt); });
 }
 
 }  // namespace lfg::app

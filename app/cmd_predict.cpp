@@ -1,21 +1,114 @@
+// `lfg4d predict`: runs a pi3 / LFG checkpoint over a clip in overlapping windows and writes the
+// predictions (.npz, recon/prediction_io.h). Resumable through a per-window cache beside the output.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
 #include "app/commands.h"
+#include "recon/clip.h"
+#include "recon/model/predictor.h"
+#include "recon/prediction_io.h"
 
 namespace lfg::app {
+namespace {
+
+struct PredictCommand {
+  std::string model, input, out, size, cache;
+  double hz = 0;
+  int observed = 3, future = -1, stride = 0, threads = 0, max_frames = 0;
+  bool bf16 = false, no_cache = false;
+};
+
+// "[#####.....] 3/10 windows  1.2 frames/s  ETA 0:42" on a terminal; nothing otherwise.
+class ProgressBar {
+ public:
+  ProgressBar(int frames_per_window) : frames_per_window_(frames_per_window), enabled_(isatty(STDERR_FILENO)) {}
+  void update(int done, int total) {
+    if (!enabled_) return;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double fps = seconds > 0 ? done * frames_per_window_ / seconds : 0;
+    const int eta = done > 0 ? static_cast<int>(seconds / done * (total - done)) : 0;
+    const int width = 30, filled = total > 0 ? width * done / total : width;
+    std::fprintf(stderr, "\r[%s%s] %d/%d windows  %.2f frames/s  ETA %d:%02d ", std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), done, total, fps, eta / 60, eta % 60);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  int frames_per_window_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+void run_predict(const PredictCommand& opt) {
+  ClipOptions clip_options;
+  clip_options.hz = opt.hz;
+  clip_options.max_frames = opt.max_frames;
+  const Clip clip = load_clip(opt.input, clip_options);
+  Predictor predictor = Predictor::load(opt.model);
+  spdlog::info("{}: {}", opt.model, predictor.info().summary());
+
+  PredictOptions options;
+  options.observed = opt.observed;
+  options.future = opt.future;
+  options.stride = opt.stride;
+  options.threads = opt.threads;
+  options.bf16 = opt.bf16;
+  if (!opt.size.empty()) {
+    const Size s = parse_size(opt.size);
+    options.size = {s.width, s.height};
+  }
+  if (!opt.no_cache) options.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
+  const InputSize size = predictor.input_size(clip.width(), clip.height(), options);
+  const int future = predictor.future_frames(options);
+
+  ProgressBar bar(std::min<int>(opt.observed, static_cast<int>(clip.size())));
+  PredictStats stats;
+  const Prediction prediction = predictor.predict(clip, options, [&](int done, int total) { bar.update(done, total); },
+                                                  nullptr, &stats);
+  save_prediction(prediction, opt.out);
+  std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
+            << prediction.observed << " observed + " << future << " future) at " << size.width << "x" << size.height
+            << " from " << clip.size() << " sampled frames of " << clip.source << "\n"
+            << stats.computed << " windows computed";
+  if (stats.computed > 0)
+    std::printf(" in %.1f s (%.2f s per window, %.2f observed frames/s)", stats.seconds, stats.seconds / stats.computed,
+                stats.computed * prediction.observed / stats.seconds);
+  std::cout << ", " << stats.reused << " reused from the cache" << (options.cache_dir.empty() ? "" : " " + options.cache_dir.string())
+            << "\n";
+}
+
+}  // namespace
 
 void add_predict(CLI::App& root) {
   auto* cmd = root.add_subcommand("predict", "Run the LFG / pi3 model over a clip in windows and write predictions (.npz)");
-  static std::string model, input, out, size;
-  static double hz = 0;
-  static int observed = 3, future = 3, threads = 0;
-  cmd->add_option("--model", model, "Weights (.safetensors)")->required();
-  cmd->add_option("--input", input, "Video file or folder of frames")->required();
-  cmd->add_option("--out", out, "Output prediction .npz")->required();
-  cmd->add_option("--hz", hz, "Sampling rate (0 = every frame)");
-  cmd->add_option("--observed", observed, "Observed frames per window (N)")->capture_default_str();
-  cmd->add_option("--future", future, "Future frames per window (M)")->capture_default_str();
-  cmd->add_option("--size", size, "Network input size WxH (default: the checkpoint's rule)");
-  cmd->add_option("--threads", threads, "CPU threads (0 = all cores)");
-  cmd->callback([] { not_built("predict"); });
+  auto opt = std::make_shared<PredictCommand>();
+  cmd->add_option("--model", opt->model, "Weights (.safetensors: pi3, LFG, or trained by lfg4d train)")->required();
+  cmd->add_option("--input", opt->input, "Video file or folder of frames")->required();
+  cmd->add_option("--out", opt->out, "Output prediction .npz")->required();
+  cmd->add_option("--hz", opt->hz, "Sampling rate (0 = every frame)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-frames", opt->max_frames, "Use at most this many sampled frames (0 = all)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--observed", opt->observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--future", opt->future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--stride", opt->stride, "Sampled frames between window starts (default N-1: one frame of overlap)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--size", opt->size, "Network input size WxH, multiples of 14 (default: pi3 rule / LFG 518x294)");
+  cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--bf16", opt->bf16, "Run the transformer trunk in bfloat16 (heads stay float32)");
+  cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");
+  cmd->add_flag("--no-cache", opt->no_cache, "Do not read or write the per-window cache");
+  cmd->footer(
+      "Every window's N observed and M predicted frames are written, window-major, with their source frame\n"
+      "indices and times (future frames: extrapolated with the sampling stride, is_future = 1, predicted_from = the\n"
+      "window's last observed frame). A rerun with the same weights and options reuses finished windows.");
+  cmd->callback([opt] { run_predict(*opt); });
 }
 
 }  // namespace lfg::app

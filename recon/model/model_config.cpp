@@ -221,6 +221,34 @@ ModelConfig infer_model_config(const SafetensorsFile& f) {
   return c;
 }
 
+double estimate_forward_macs(const ModelConfig& c, int observed, int future, int width, int height, bool kv_cache) {
+  const double p = static_cast<double>(width / c.patch) * (height / c.patch);
+  const double n = observed, m = c.autoregressive() ? future : 0, frames = n + m;
+  auto linears = [](double tokens, const TransformerDims& d) {
+    return tokens * (4.0 * d.dim * d.dim + 2.0 * d.dim * d.mlp);
+  };
+  const double te = 1 + c.encoder_registers + p;
+  double macs = n * (p * c.encoder.dim * 3.0 * c.patch * c.patch +
+                     c.encoder.depth * (linears(te, c.encoder) + 2.0 * te * te * c.encoder.dim));
+  const double t = c.registers + p;
+  const int global_blocks = c.decoder.depth / 2, frame_blocks = c.decoder.depth - global_blocks;
+  macs += n * c.decoder.depth * linears(t, c.decoder) + n * frame_blocks * 2.0 * t * t * c.decoder.dim +
+          global_blocks * 2.0 * (n * t) * (n * t) * c.decoder.dim;
+  if (m > 0) {
+    // Frame passes of the AR stack: N + M - 1 with a KV cache, N + (N+1) + ... + (N+M-1) without.
+    const double passes = kv_cache ? n + m - 1 : m * n + m * (m - 1) / 2;
+    const TransformerDims& a = c.ar;
+    macs += passes * c.ar.depth * t * (4.0 * a.dim * a.dim + 2.0 * a.dim * a.mlp + 2.0 * (n + m) * a.dim);
+  }
+  const int decoders = 3 + (c.segmentation_classes > 0) + (c.motion_channels > 0);
+  const TransformerDims& h = c.head_decoder;
+  const double per_decoder = t * 2.0 * c.decoder.dim * h.dim + h.depth * (linears(t, h) + 2.0 * t * t * h.dim);
+  macs += frames * (decoders * per_decoder + t * h.dim * (decoders - 1.0) * c.point_out + t * h.dim * c.camera_out);
+  const double pixels = p * c.patch * c.patch;
+  macs += frames * pixels * c.point_out * (4.0 + c.segmentation_classes + c.motion_channels);
+  return macs;
+}
+
 std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& c) {
   Tensors t;
   const int64_t e = c.encoder.dim, d = c.decoder.dim, p2 = static_cast<int64_t>(c.patch) * c.patch;

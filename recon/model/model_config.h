@@ -50,6 +50,11 @@ struct ModelConfig {
 // defines a size is missing or the sizes are inconsistent.
 ModelConfig infer_model_config(const SafetensorsFile& file);
 
+// Multiply-accumulates of one forward over `observed` frames of width x height rolling out `future`
+// frames (Linear, Conv, q·kᵀ and attention·v; FLOPs ≈ 2 × MACs), for benchmark figures.
+double estimate_forward_macs(const ModelConfig& config, int observed, int future, int width, int height,
+                             bool kv_cache = true);
+
 // Every tensor such a model has, in state_dict order, with its shape.
 std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& config);
 

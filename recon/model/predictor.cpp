@@ -120,8 +120,8 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) f.cam_to_world(r, c) = pose[r][c].item<float>();
     f.intrinsics = fit_intrinsics(f.local_points, size.width, size.height);
-    if (i < n) {
-      const cv::Mat& rgb = resized[i];
+    {  // future frames carry the last observed image: the nearest colour source (the npz needs one per frame)
+      const cv::Mat& rgb = resized[std::min(i, n - 1)];
       f.image.resize(static_cast<size_t>(hw) * 3);
       for (int y = 0; y < size.height; ++y) std::memcpy(&f.image[static_cast<size_t>(y) * w * 3], rgb.ptr<uint8_t>(y), w * 3);
     }

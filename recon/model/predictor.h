@@ -61,8 +61,8 @@ class Predictor {
   int future_frames(const PredictOptions& options) const;
 
   // One window: RGB frames (any size, all equal) -> N + M frames with maps, poses, intrinsics and
-  // images filled; window / frame_index / time / is_future / predicted_from are left to the caller
-  // except is_future.
+  // images filled (a future frame gets the last observed image, its nearest colour source);
+  // window / frame_index / time / predicted_from are left to the caller, is_future is set.
   std::vector<PredictedFrame> predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options);
 
   // A whole clip in windows (see plan_windows). Future frames get frame indices and times
