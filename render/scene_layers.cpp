@@ -222,6 +222,13 @@ SceneLayers scene_layers(const Scene4D& scene, const SceneLayerOptions& options,
     p.point_size_px = options.point_size_px;
     layers.points.push_back(std::move(p));
   }
+  if (options.predicted_points && !scene.predicted_cloud.empty()) {
+    PointLayer p;
+    p.positions = scene.predicted_cloud.position;
+    p.colors = cloud_colors(scene.predicted_cloud, options.coloring, false, true, depth_camera);
+    p.point_size_px = options.point_size_px;
+    layers.points.push_back(std::move(p));
+  }
   if (options.dynamic_points)
     if (const DynamicFrame* f = dynamic_frame_at(scene, options.time); f && !f->points.empty()) {
       PointLayer p;

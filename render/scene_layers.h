@@ -20,7 +20,7 @@ struct SceneLayerOptions {
   double time = 0;
   PointColoring coloring = PointColoring::Rgb;
   float point_size_px = 2;
-  bool static_points = true, dynamic_points = true;
+  bool static_points = true, predicted_points = true, dynamic_points = true;
   bool frustums = true, frustum_images = true, trajectory = true, grid = true, boxes = true, trails = true;
   float frustum_depth = 0.6f;  // metres from a camera centre to its drawn image plane
   float grid_spacing = 2;      // metres

@@ -1,0 +1,23 @@
+#include "render/image_io.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include "recon/atomic_file.h"
+#include "recon/error.h"
+
+namespace lfg::render {
+
+void write_png(const std::filesystem::path& path, const cv::Mat& image) {
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 3 && image.channels() != 4))
+    throw file_error(path.string(), "can only write 8-bit RGB or RGBA images");
+  cv::Mat bgr;
+  cv::cvtColor(image, bgr, image.channels() == 4 ? cv::COLOR_RGBA2BGRA : cv::COLOR_RGB2BGR);
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", bgr, bytes)) throw file_error(path.string(), "PNG encoding failed");
+  write_file_atomic(path, std::string(bytes.begin(), bytes.end()));
+}
+
+}  // namespace lfg::render
