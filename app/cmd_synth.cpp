@@ -1,20 +1,79 @@
+// `lfg4d synth`: renders a seeded synthetic driving clip with exact ground truth.
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+
 #include "app/commands.h"
+#include "recon/atomic_file.h"
+#include "recon/synth/synth_output.h"
+#include "recon/synth/world.h"
 
 namespace lfg::app {
+namespace {
+
+struct SynthCommand {
+  uint64_t seed = 0;
+  int frames = 60;
+  double hz = 10;
+  std::string size = "518x294";
+  std::string out;
+  bool png = false;
+};
+
+// The model works on 14-pixel patches, so clips are made in sizes it can take without resizing.
+Size parse_patch_size(const std::string& text) {
+  const Size s = parse_size(text);
+  if (s.width % 14 != 0 || s.height % 14 != 0)
+    throw CLI::ValidationError("--size", "'" + text + "': width and height must be multiples of 14 (for example 518x294)");
+  return s;
+}
+
+}  // namespace
 
 void add_synth(CLI::App& root) {
   auto* cmd = root.add_subcommand("synth", "Render a seeded synthetic driving clip with exact ground truth (clip.mp4, gt.npz)");
-  static int seed = 0, frames = 60;
-  static double hz = 10;
-  static std::string size = "518x294", out;
-  static bool png = false;
-  cmd->add_option("--seed", seed, "World seed")->capture_default_str();
-  cmd->add_option("--frames", frames, "Number of frames")->capture_default_str();
-  cmd->add_option("--hz", hz, "Frame rate")->capture_default_str();
-  cmd->add_option("--size", size, "Frame size WxH (multiples of 14)")->capture_default_str();
-  cmd->add_option("--out", out, "Output folder")->required();
-  cmd->add_flag("--png", png, "Also write PNG frames");
-  cmd->callback([] { not_built("synth"); });
+  auto opt = std::make_shared<SynthCommand>();
+  cmd->add_option("--seed", opt->seed, "World seed (same seed, same clip, byte for byte)")->capture_default_str();
+  cmd->add_option("--frames", opt->frames, "Number of frames")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--hz", opt->hz, "Frame rate (frames per second)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--size", opt->size, "Frame size WxH (multiples of 14)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            try {
+              parse_patch_size(text);
+              return std::string();
+            } catch (const CLI::ValidationError& e) {
+              return std::string(e.what());
+            }
+          },
+          "WxH"));
+  cmd->add_option("--out", opt->out, "Output folder (created if missing)")->required();
+  cmd->add_flag("--png", opt->png, "Also write PNG frames to OUT/frames/");
+  cmd->footer(
+      "Writes OUT/clip.mp4 (H.264) and OUT/gt.npz (ground truth in the prediction format: depth, local and world\n"
+      "points, camera_poses, intrinsics, segmentation, motion, conf, instance, images). Sky pixels have depth 1000 m\n"
+      "and conf 0; motion is 1 on things that move in the world (parked cars are 0).");
+  cmd->callback([opt] {
+    const Size size = parse_patch_size(opt->size);
+    SynthOptions options;
+    options.seed = opt->seed;
+    options.frames = opt->frames;
+    options.hz = opt->hz;
+    options.width = size.width;
+    options.height = size.height;
+    ensure_writable_dir(opt->out);  // fail before rendering, not after
+    const auto start = std::chrono::steady_clock::now();
+    const SynthClip clip = render_synthetic_clip(options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const SynthOutputPaths paths = write_synthetic_clip(clip, options.hz, opt->out, opt->png);
+    std::cout << "rendered " << options.frames << " frames at " << size.width << "x" << size.height << " in " << seconds
+              << " s (seed " << options.seed << ", " << clip.objects.size() << " objects)\n"
+              << "wrote " << paths.video.string() << "\n"
+              << "wrote " << paths.ground_truth.string() << "\n";
+    if (!paths.frames.empty()) std::cout << "wrote " << paths.frames.string() << "/\n";
+  });
 }
 
 }  // namespace lfg::app

@@ -18,6 +18,7 @@ float value_noise(const Eigen::Vector3f& p, uint32_t seed) {
   const float tx = smooth(p.x() - fx), ty = smooth(p.y() - fy), tz = smooth(p.z() - fz);
   auto h = [&](int dx, int dy, int dz) { return lattice_hash(x + dx, y + dy, z + dz, seed); };
   const float x00 = lerp(h(0, 0, 0), h(1, 0, 0), tx), x10 = lerp(h(0, 1, 0), h(1, 1, 0), tx);
+  if (tz == 0) return lerp(x00, x10, ty);  // on a lattice plane (the flat ground): half the work
   const float x01 = lerp(h(0, 0, 1), h(1, 0, 1), tx), x11 = lerp(h(0, 1, 1), h(1, 1, 1), tx);
   return lerp(lerp(x00, x10, ty), lerp(x01, x11, ty), tz);
 }

@@ -41,6 +41,7 @@ Vec asphalt(const Street& street, const SurfacePoint& s) {
     if (std::abs(p.x() - x) < 2.0f && ay < 7.0f)
       white = std::max(white, band(positive_mod(p.y() + 0.25f, 1.0f), 0, 0.5f, f) * band(p.x(), x - 2, x + 2, f));
   const float yellow = band(ay, 0.08f, 0.2f, f);
+  if (white <= 0 && yellow <= 0) return c;
   const float wear = 0.75f + 0.25f * fractal_noise(p, 1.0f, 3, f, 13);
   c = mix(c, Vec(0.75f, 0.75f, 0.72f) * wear, white);
   return mix(c, Vec(0.7f, 0.5f, 0.08f) * wear, yellow);

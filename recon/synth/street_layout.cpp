@@ -50,17 +50,21 @@ Part ellipsoid(Material m, SemanticClass s, Vec3 center, Vec3 radii, Vec3 color)
   return p;
 }
 
-// Conservative object-frame bounds: each part's bounding sphere, swept around its pivot when it swings.
+// Conservative object-frame bounds: each part's box (cylinders and ellipsoids by their enclosing
+// box) rotated by its axes; a swinging part by its reach around the pivot.
 void compute_bounds(Object& o) {
   o.bounds_min = Vec3::Constant(1e9f);
   o.bounds_max = Vec3::Constant(-1e9f);
   for (const Part& p : o.parts) {
-    const float r = p.half.norm();
-    Vec3 lo = p.center - Vec3::Constant(r), hi = p.center + Vec3::Constant(r);
+    Vec3 lo, hi;
     if (p.swing != 0) {
-      const float reach = (p.center - p.pivot).norm() + r;
+      const float reach = (p.center - p.pivot).norm() + p.half.norm();
       lo = p.pivot - Vec3::Constant(reach);
       hi = p.pivot + Vec3::Constant(reach);
+    } else {
+      const Vec3 extent = p.axes.cwiseAbs() * p.half;
+      lo = p.center - extent;
+      hi = p.center + extent;
     }
     o.bounds_min = o.bounds_min.cwiseMin(lo);
     o.bounds_max = o.bounds_max.cwiseMax(hi);

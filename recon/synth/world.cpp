@@ -26,7 +26,7 @@ using synth::Street;
 
 constexpr float kHorizontalFov = 75.0f * 3.14159265f / 180.0f;
 constexpr float kNearDepth = 0.05f;
-constexpr int kTile = 16;  // pixels per side of a culling tile
+constexpr int kTile = 8;  // pixels per side of a culling tile
 constexpr float kGroundBeyondPath = 700.0f;  // the ground ends this far past the ego's last position
 
 // World axes (OpenCV-like: x right, y down, z along the road) from street axes (X along, Y left, Z up).
@@ -148,20 +148,27 @@ Camera camera_at(const synth::EgoPath& ego, double t) {
   return c;
 }
 
-// Per tile of the image, the objects whose bounds may cover it, in object order.
-std::vector<std::vector<int>> cull_into_tiles(const std::vector<PosedObject>& posed, const Camera& cam, const Intrinsics& k,
-                                              int width, int height) {
+struct TileEntry {
+  float near_depth;  // smallest camera depth of the object's bounds: no hit of it can be nearer
+  int object;
+};
+
+// Per tile of the image, the objects whose bounds may cover it, nearest bounds first, so tracing
+// can stop at the first object whose bounds lie beyond the nearest hit so far.
+std::vector<std::vector<TileEntry>> cull_into_tiles(const std::vector<PosedObject>& posed, const Camera& cam,
+                                                    const Intrinsics& k, int width, int height) {
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  std::vector<std::vector<int>> tiles(static_cast<size_t>(tiles_x) * tiles_y);
+  std::vector<std::vector<TileEntry>> tiles(static_cast<size_t>(tiles_x) * tiles_y);
   for (size_t i = 0; i < posed.size(); ++i) {
     const PosedObject& p = posed[i];
-    float u0 = 1e9f, u1 = -1e9f, v0 = 1e9f, v1 = -1e9f;
+    float u0 = 1e9f, u1 = -1e9f, v0 = 1e9f, v1 = -1e9f, near_depth = 1e9f;
     int behind = 0;
     for (int c = 0; c < 8; ++c) {
       const Vec3 corner((c & 1) ? p.object->bounds_max.x() : p.object->bounds_min.x(),
                         (c & 2) ? p.object->bounds_max.y() : p.object->bounds_min.y(),
                         (c & 4) ? p.object->bounds_max.z() : p.object->bounds_min.z());
       const Vec3 q = cam.axes.transpose() * (p.position + p.rotation * corner - cam.center);
+      near_depth = std::min(near_depth, q.z());
       if (q.z() < kNearDepth) {
         ++behind;
         continue;
@@ -169,15 +176,20 @@ std::vector<std::vector<int>> cull_into_tiles(const std::vector<PosedObject>& po
       const float u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
       u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
     }
-    if (behind == 8) continue;
+    if (behind == 8 || near_depth >= kSkyDepth) continue;
     if (behind > 0) u0 = v0 = -1e9f, u1 = v1 = 1e9f;  // straddles the camera plane: any tile may see it
     const int tx0 = std::max(0, static_cast<int>(std::floor((u0 - 1) / kTile)));
     const int tx1 = std::min(tiles_x - 1, static_cast<int>(std::floor(std::min(u1 + 1, 1e8f) / kTile)));
     const int ty0 = std::max(0, static_cast<int>(std::floor((v0 - 1) / kTile)));
     const int ty1 = std::min(tiles_y - 1, static_cast<int>(std::floor(std::min(v1 + 1, 1e8f) / kTile)));
     for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) tiles[static_cast<size_t>(ty) * tiles_x + tx].push_back(static_cast<int>(i));
+      for (int tx = tx0; tx <= tx1; ++tx)
+        tiles[static_cast<size_t>(ty) * tiles_x + tx].push_back({near_depth, static_cast<int>(i)});
   }
+  for (auto& tile : tiles)
+    std::sort(tile.begin(), tile.end(), [](const TileEntry& a, const TileEntry& b) {
+      return a.near_depth < b.near_depth || (a.near_depth == b.near_depth && a.object < b.object);
+    });
   return tiles;
 }
 
@@ -284,8 +296,10 @@ PredictedFrame SynthWorld::render_frame(int frame) const {
       Nearest best;
       best.t = kSkyDepth;
       trace_ground(m.street, m.ground_end, ray, kNearDepth, best);
-      for (int i : tiles[static_cast<size_t>(y / kTile) * tiles_x + x / kTile])
-        trace_object(posed[i], i, ray, kNearDepth, best);
+      for (const TileEntry& e : tiles[static_cast<size_t>(y / kTile) * tiles_x + x / kTile]) {
+        if (e.near_depth >= best.t) break;
+        trace_object(posed[e.object], e.object, ray, kNearDepth, best);
+      }
       const float ray_length = ray.direction.norm();
       const Vec3 view = ray.direction / ray_length;
       Vec3 color;
