@@ -80,9 +80,14 @@ ColmapSummary write_colmap_model(const fs::path& root, const Scene4D& scene, con
     if (!camera.intrinsics.valid() || width <= 0 || height <= 0)
       throw file_error((sparse / "cameras.txt").string(),
                        "frame " + std::to_string(camera.frame_index) + " has no intrinsics or image size");
+    // Trainers need WIDTH x HEIGHT to be the image file's size: a frame kept at another resolution than
+    // the model's maps gets the intrinsics scaled to it (pixel edges scale, so centres are shifted first).
+    const bool own_size = options.write_images && !camera.image.empty();
+    const int out_width = own_size ? camera.image.cols : width, out_height = own_size ? camera.image.rows : height;
+    const double sx = static_cast<double>(out_width) / width, sy = static_cast<double>(out_height) / height;
     const Intrinsics& k = camera.intrinsics;
-    cameras_txt += id + " PINHOLE " + std::to_string(width) + " " + std::to_string(height);
-    append_numbers(cameras_txt, {k.fx, k.fy, k.cx + 0.5, k.cy + 0.5});
+    cameras_txt += id + " PINHOLE " + std::to_string(out_width) + " " + std::to_string(out_height);
+    append_numbers(cameras_txt, {k.fx * sx, k.fy * sy, (k.cx + 0.5) * sx, (k.cy + 0.5) * sy});
     cameras_txt += '\n';
 
     // x_cam = R x_world + t with R = R_cᵀ, t = -R_cᵀ c (c the optical centre).

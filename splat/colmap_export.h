@@ -1,8 +1,8 @@
 #pragma once
 // A COLMAP text model a 3DGS trainer starts from: ROOT/sparse/0/{cameras,images,points3D}.txt and
 // ROOT/images/frame_NNNNNN.png. One PINHOLE camera per observed frame (principal point shifted by
-// half a pixel to COLMAP's pixel-centre convention), world-to-camera poses (qvec w first, tvec),
-// the static cloud as points3D without tracks.
+// half a pixel to COLMAP's pixel-centre convention, intrinsics scaled to the written image's size),
+// world-to-camera poses (qvec w first, tvec), the static cloud as points3D without tracks.
 #include <filesystem>
 #include <string>
 

@@ -105,6 +105,23 @@ TEST(SplatColmap, ModelParsesBackToTheCameraPoses) {
   EXPECT_EQ(b, scene.static_cloud.color[33][2]);
 }
 
+TEST(SplatColmap, IntrinsicsFollowAFrameKeptAtAnotherResolution) {
+  Scene4D scene = test::small_scene();
+  scene.cameras[1].image = cv::Mat(96, 128, CV_8UC3, cv::Scalar(1, 2, 3));  // twice the 64x48 of the maps
+  const fs::path root = test::scratch_dir("colmap_resolution") / "colmap";
+  write_colmap_model(root, scene);
+  const std::vector<std::string> cameras = data_lines(root / "sparse/0/cameras.txt");
+  ASSERT_EQ(cameras.size(), 4u);
+  EXPECT_EQ(cameras[0], "1 PINHOLE 64 48 100 110 32 24");
+  EXPECT_EQ(cameras[1], "2 PINHOLE 128 96 200 220 64 48");
+  EXPECT_EQ(cv::imread((root / "images" / colmap_image_name(1)).string()).cols, 128);
+  // Without images the model describes the maps' resolution.
+  const fs::path bare = test::scratch_dir("colmap_no_images") / "colmap";
+  write_colmap_model(bare, scene, {false});
+  EXPECT_EQ(data_lines(bare / "sparse/0/cameras.txt")[1], "2 PINHOLE 64 48 100 110 32 24");
+  EXPECT_FALSE(fs::exists(bare / "images"));
+}
+
 TEST(SplatColmap, CameraWithoutIntrinsicsIsANamedError) {
   Scene4D scene = test::small_scene();
   scene.cameras[2].intrinsics = {};
