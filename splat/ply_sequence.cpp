@@ -1,6 +1,8 @@
 #include "splat/ply_sequence.h"
 
 #include <cstdio>
+#include <regex>
+#include <set>
 
 #include "recon/atomic_file.h"
 #include "splat/ply_3dgs.h"
@@ -21,6 +23,14 @@ std::vector<std::filesystem::path> write_ply_sequence(const std::filesystem::pat
   for (const SequenceFrame& frame : frames) {
     written.push_back(dir / sequence_file_name(frame.frame_index));
     write_3dgs_ply(written.back(), with_static ? scene.at_time(frame.time) : scene.dynamic_at_time(frame.time), sh_degree);
+  }
+  // Frames of an earlier export into the same folder would play as part of this sequence: remove them.
+  const std::set<std::filesystem::path> current(written.begin(), written.end());
+  const std::regex frame_name(R"(frame_\d+\.ply)");
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (std::regex_match(name, frame_name) && !current.count(entry.path()))
+      std::filesystem::remove(entry.path());
   }
   return written;
 }

@@ -18,7 +18,8 @@ struct SequenceFrame {
 // File name of one time step: frame_NNNN.ply (at least four digits).
 std::string sequence_file_name(int frame_index);
 
-// Writes DIR/frame_NNNN.ply for every frame, each atomically; returns the paths in frame order.
+// Writes DIR/frame_NNNN.ply for every frame, each atomically, then removes other frame_*.ply files an
+// earlier export left in DIR (a player would load them with the rest); returns the paths in frame order.
 std::vector<std::filesystem::path> write_ply_sequence(const std::filesystem::path& dir, const GaussianScene& scene,
                                                       const std::vector<SequenceFrame>& frames, int sh_degree = 3,
                                                       bool with_static = true);

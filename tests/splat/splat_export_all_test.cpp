@@ -42,13 +42,17 @@ TEST(SplatExportAll, SequenceHasOneFilePerFrameWithTheObjectInPlace) {
   const Scene4D scene = test::small_scene();
   const GaussianScene splats = init_from_scene(scene);
   const fs::path dir = test::scratch_dir("export_sequence");
+  fs::create_directories(dir / "splats_sequence");
+  std::ofstream(dir / "splats_sequence" / "frame_0099.ply") << "an earlier, longer export";
+  std::ofstream(dir / "splats_sequence" / "notes.txt") << "not a frame: kept";
   ExportOptions options;
   options.sh_degree = 0;
   export_all(scene, splats, dir, options);
   std::vector<std::string> frames;
   for (const auto& entry : fs::directory_iterator(dir / "splats_sequence")) frames.push_back(entry.path().filename());
   std::sort(frames.begin(), frames.end());
-  EXPECT_EQ(frames, (std::vector<std::string>{"frame_0000.ply", "frame_0001.ply", "frame_0002.ply", "frame_0003.ply"}));
+  EXPECT_EQ(frames, (std::vector<std::string>{"frame_0000.ply", "frame_0001.ply", "frame_0002.ply", "frame_0003.ply",
+                                              "notes.txt"}));
   const Ply3dgs frame2 = read_3dgs_ply(dir / "splats_sequence" / "frame_0002.ply");
   EXPECT_EQ(frame2.sh.degree, 0);
   const size_t n_static = scene.static_cloud.size(), n_car = scene.instances[0].points.size();
