@@ -1,14 +1,72 @@
+// `lfg4d run`: predict (recon/model/predictor.h), fuse and export a clip in one go. The prediction
+// is kept in OUT/prediction.npz (and per-window results in OUT/prediction.cache, reused on a rerun).
+#include <memory>
+#include <spdlog/spdlog.h>
+
 #include "app/commands.h"
+#include "app/fuse_pipeline.h"
+#include "recon/atomic_file.h"
+#include "recon/bundled_model.h"
+#include "recon/clip.h"
+#include "recon/model/predictor.h"
+#include "recon/prediction_io.h"
 
 namespace lfg::app {
+namespace {
+namespace fs = std::filesystem;
+
+struct RunCommand {
+  std::string clip, model, out;
+  double hz = 10;
+  int max_frames = 0, observed = 3, future = -1, stride = 0, threads = 0;
+  bool bf16 = false;
+  FuseCommandOptions fuse;
+};
+
+void run_run(const RunCommand& c) {
+  const fs::path model = c.model.empty() ? bundled_model_path() : fs::path(c.model);
+  ClipOptions clip_options;
+  clip_options.hz = c.hz;
+  clip_options.max_frames = c.max_frames;
+  const Clip clip = load_clip(c.clip, clip_options);
+  Predictor predictor = Predictor::load(model);
+  spdlog::info("{}: {}", model.string(), predictor.info().summary());
+  PredictOptions options;
+  options.observed = c.observed;
+  options.future = c.future;
+  options.stride = c.stride;
+  options.threads = c.threads;
+  options.bf16 = c.bf16;
+  options.cache_dir = fs::path(c.out) / "prediction.cache";
+  ensure_writable_dir(c.out);
+  PredictStats stats;
+  const Prediction prediction = predictor.predict(clip, options, {}, nullptr, &stats);
+  std::printf("predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
+              stats.computed, stats.seconds, stats.reused, clip.size(), clip.source.c_str());
+  save_prediction(prediction, fs::path(c.out) / "prediction.npz");
+  fuse_and_write(prediction, c.fuse, c.out);
+}
+
+}  // namespace
 
 void add_run(CLI::App& root) {
   auto* cmd = root.add_subcommand("run", "Predict, fuse and export a clip in one go");
-  static std::string clip, model, out;
-  cmd->add_option("clip", clip, "Video file or folder of frames")->required();
-  cmd->add_option("--model", model, "Weights (.safetensors; default: the bundled model)");
-  cmd->add_option("--out", out, "Output folder")->required();
-  cmd->callback([] { not_built("run"); });
+  auto c = std::make_shared<RunCommand>();
+  cmd->add_option("clip", c->clip, "Video file or folder of frames")->required();
+  cmd->add_option("--model", c->model, "Weights (.safetensors; default: the bundled model)");
+  cmd->add_option("--out", c->out, "Output folder")->required();
+  cmd->add_option("--hz", c->hz, "Sampling rate (0 = every frame)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-frames", c->max_frames, "Use at most this many sampled frames (0 = all)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--observed", c->observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--future", c->future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--stride", c->stride, "Sampled frames between window starts (default N-1: one frame of overlap)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", c->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--bf16", c->bf16, "Run the transformer trunk in bfloat16");
+  add_fuse_options(*cmd, c->fuse);
+  cmd->footer("Writes OUT/prediction.npz, then the same scene folder and exports as lfg4d fuse (README, \"Output folder\").");
+  cmd->callback([c] { run_run(*c); });
 }
 
 }  // namespace lfg::app

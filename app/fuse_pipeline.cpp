@@ -1,0 +1,116 @@
+#include "app/fuse_pipeline.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "recon/atomic_file.h"
+#include "recon/fusion/scene_io.h"
+#include "splat/export_all.h"
+#include "splat/init_from_scene.h"
+
+namespace lfg::app {
+
+void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
+  const char* group = "Fusion";
+  cmd.add_option("--voxel", o.voxel, "Voxel size in world units (0 = --voxel-fraction x median depth)")
+      ->check(CLI::NonNegativeNumber)->group(group);
+  cmd.add_option("--voxel-fraction", o.voxel_fraction, "Voxel size as a fraction of the median depth")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(group);
+  cmd.add_option("--min-conf", o.min_confidence, "Drop pixels with confidence below this probability")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(group);
+  cmd.add_option("--conf-percentile", o.confidence_percentile, "Also drop this lowest percentage of each frame's confidences")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0))->group(group);
+  cmd.add_flag("--keep-sky", o.keep_sky, "Keep pixels labelled sky")->group(group);
+  cmd.add_option("--depth-edge", o.depth_edge, "Flying-pixel filter: relative depth second difference (0 = off)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(group);
+  cmd.add_option("--normal-edge", o.normal_edge, "Drop pixels whose normal turns by more than this many degrees (0 = off)")
+      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(group);
+  cmd.add_option("--motion", o.motion, "Moving pixels from: auto (head if present, else geometry), head, geometry, none")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "head", "geometry", "none"}))->group(group);
+  cmd.add_option("--max-motion", o.max_motion, "Motion probability above which a pixel is moving")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(group);
+  cmd.add_flag("--allow-gaps", o.allow_gaps, "A window without overlap starts a new segment instead of failing")->group(group);
+  cmd.add_flag("--no-future", o.no_future, "Do not fuse the predicted (future) frames")->group(group);
+  cmd.add_flag("--no-export", o.no_export, "Write only the scene folder (no splats, PLY, GLB, TUM, COLMAP)")->group(group);
+  cmd.add_option("--sh-degree", o.sh_degree, "SH degree of the 3DGS PLY (3 = exact INRIA layout, 0 = DC only)")
+      ->capture_default_str()->check(CLI::IsMember({0, 3}))->group(group);
+}
+
+fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
+  fusion::FuseOptions o;
+  o.voxel_size = c.voxel;
+  o.voxel_fraction = c.voxel_fraction;
+  o.filter.min_confidence = c.min_confidence;
+  o.filter.confidence_percentile = c.confidence_percentile;
+  o.filter.remove_sky = !c.keep_sky;
+  o.filter.depth_edge_rtol = c.depth_edge;
+  o.filter.normal_edge_degrees = c.normal_edge;
+  o.chain.max_motion = c.max_motion;
+  o.chain.allow_gaps = c.allow_gaps;
+  o.fuse_future = !c.no_future;
+  o.motion = c.motion == "head" ? fusion::MotionSource::Head
+             : c.motion == "geometry" ? fusion::MotionSource::Geometry
+             : c.motion == "none" ? fusion::MotionSource::None
+                                  : fusion::MotionSource::Auto;
+  return o;
+}
+
+namespace {
+
+nlohmann::json counts_json(const fusion::FilterCounts& c) {
+  return {{"total", c.total}, {"kept", c.kept}, {"non_finite", c.non_finite}, {"behind_camera", c.behind_camera},
+          {"low_confidence", c.low_confidence}, {"sky", c.sky}, {"depth_edge", c.depth_edge}, {"normal_edge", c.normal_edge}};
+}
+
+}  // namespace
+
+void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out) {
+  const auto start = std::chrono::steady_clock::now();
+  fusion::FuseReport report;
+  const Scene4D scene = fusion::fuse_prediction(prediction, to_fuse_options(options), &report);
+  const double fuse_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& w : report.warnings) spdlog::warn("{}", w);
+
+  fusion::save_scene(scene, out);
+  nlohmann::json r;
+  r["motion_source"] = report.motion_source;
+  r["observed_frames"] = report.observed_frames;
+  r["future_frames"] = report.future_frames;
+  r["segments"] = report.segments;
+  r["voxel_size"] = scene.voxel_size;
+  r["observed_pixels"] = counts_json(report.observed);
+  r["future_pixels"] = counts_json(report.future);
+  r["moving_pixels"] = report.moving_pixels;
+  r["warnings"] = report.warnings;
+  r["seconds"] = fuse_seconds;
+  write_file_atomic(out / "fusion_report.json", r.dump(1) + "\n");
+
+  std::printf("fused %d observed + %d predicted frames from %zu windows in %.2f s (moving pixels from the %s)\n",
+              report.observed_frames, report.future_frames, scene.windows.size(), fuse_seconds, report.motion_source.c_str());
+  for (const auto& w : scene.windows)
+    if (w.window > 0)
+      std::printf("  window %d: scale %.4f, residual %s, %d correspondences%s\n", w.window, w.scale,
+                  std::isfinite(w.residual) ? std::to_string(w.residual).c_str() : "n/a (gap)", w.correspondences,
+                  w.segment > 0 ? (", segment " + std::to_string(w.segment)).c_str() : "");
+  std::printf("  observed pixels: %s\n", report.observed.summary().c_str());
+  std::printf("  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
+              scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),
+              scene.dynamic_frames.size());
+  std::printf("wrote %s (scene.json, scene.npz, fusion_report.json)\n", out.string().c_str());
+  if (options.no_export) return;
+
+  const auto splat_start = std::chrono::steady_clock::now();
+  const splat::GaussianScene splats = splat::init_from_scene(scene);
+  splat::ExportOptions export_options;
+  export_options.sh_degree = options.sh_degree;
+  const auto files = splat::export_all(scene, splats, out, export_options);
+  const double export_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - splat_start).count();
+  std::printf("splats and exports in %.2f s:\n", export_seconds);
+  for (const auto& f : files) std::printf("  %s  %s\n", f.path.filename().string().c_str(), f.description.c_str());
+}
+
+}  // namespace lfg::app

@@ -1,0 +1,28 @@
+#pragma once
+// What `lfg4d fuse` and `lfg4d run` share: the fusion options on the command line and the step
+// prediction -> fused scene -> scene folder + splat exports + fusion report.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+
+#include "recon/fusion/fuse.h"
+#include "recon/prediction.h"
+
+namespace lfg::app {
+
+struct FuseCommandOptions {
+  float voxel = 0, voxel_fraction = 0.005f, min_confidence = 0.1f, confidence_percentile = 0;
+  float depth_edge = 0.05f, normal_edge = 0, max_motion = 0.5f;
+  bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false;
+  std::string motion = "auto";
+  int sh_degree = 3;
+};
+
+void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);
+fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
+
+// Fuses, then writes OUT/scene.json + scene.npz, OUT/fusion_report.json and (unless --no-export) the
+// splat exports; prints a summary. Nothing is written when fusion fails.
+void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out);
+
+}  // namespace lfg::app
