@@ -114,6 +114,10 @@ std::string ModelConfig::to_json() const {
     j["ar_layernorm_eps"] = ar_layernorm_eps;
     j["has_modality_decoder"] = modality_decoder;
   }
+  if (input_width > 0 && input_height > 0) {
+    j["input_width"] = input_width;
+    j["input_height"] = input_height;
+  }
   j["segmentation_num_classes"] = segmentation_classes;
   j["motion_channels"] = motion_channels;
   return j.dump();
@@ -203,6 +207,8 @@ ModelConfig infer_model_config(const SafetensorsFile& f) {
   if (f.find("motion_head.proj.weight"))
     c.motion_channels = static_cast<int>(dim(f, "motion_head.proj.weight", 0) / patch_area);
   c.modality_decoder = f.find("modality_decoder.projects.weight") != nullptr;
+  c.input_width = static_cast<int>(number("input_width", 0));
+  c.input_height = static_cast<int>(number("input_height", 0));
 
   auto require = [&](bool ok, const std::string& what) {
     if (!ok) throw file_error(f.path(), "inconsistent architecture: " + what);
@@ -246,6 +252,7 @@ double estimate_forward_macs(const ModelConfig& c, int observed, int future, int
   macs += frames * (decoders * per_decoder + t * h.dim * (decoders - 1.0) * c.point_out + t * h.dim * c.camera_out);
   const double pixels = p * c.patch * c.patch;
   macs += frames * pixels * c.point_out * (4.0 + c.segmentation_classes + c.motion_channels);
+  macs += frames * p * 6.0 * c.camera_out * c.camera_out;  // camera head residual MLPs run on every patch
   return macs;
 }
 

@@ -35,6 +35,9 @@ struct ModelConfig {
   int segmentation_classes = 0;     // 0 = no segmentation head
   int motion_channels = 0;          // 0 = no motion head
   bool modality_decoder = false;    // built by the LFG fork, never used by its forward
+  // Training resolution of a checkpoint trained by `lfg4d train` (metadata input_width/height); the
+  // predictor runs at it unless told otherwise. 0 = the kind's rule (pi3 pixel budget, LFG 518x294).
+  int input_width = 0, input_height = 0;
 
   bool autoregressive() const { return ar.depth > 0; }
   std::string kind() const { return autoregressive() ? "lfg" : "pi3"; }

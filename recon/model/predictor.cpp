@@ -18,8 +18,12 @@ struct Predictor::Impl {
   // Converts the trunk to the requested precision (going back to float32 reloads the weights).
   void set_precision(bool want_bf16) {
     if (want_bf16 == bf16) return;
-    if (!want_bf16) net = net::load_net(info.path);
-    else net->set_compute_dtype(torch::kBFloat16);
+    if (want_bf16) {
+      net->set_compute_dtype(torch::kBFloat16);
+    } else {
+      net = net::load_net(info.path);
+      net->eval();
+    }
     bf16 = want_bf16;
   }
 };
@@ -48,6 +52,7 @@ InputSize Predictor::input_size(int width, int height, const PredictOptions& opt
                   " is not a positive multiple of the patch size " + std::to_string(c.patch));
     return options.size;
   }
+  if (c.input_width > 0 && c.input_height > 0) return {c.input_width, c.input_height};  // a trained small model
   return c.autoregressive() ? lfg_input_size() : pi3_input_size(width, height, c.patch);
 }
 
@@ -88,6 +93,11 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
   const InputSize size = input_size(frames[0].cols, frames[0].rows, options);
   const int n = static_cast<int>(frames.size()), m = future_frames(options);
   const int64_t h = size.height, w = size.width, hw = h * w;
+  const ModelConfig& c = impl_->info.config;
+  if (m > 0 && n + m - 1 > c.ar_max_frames)
+    throw Error(impl_->info.path + ": the AR transformer's temporal table holds " + std::to_string(c.ar_max_frames) +
+                " frames; " + std::to_string(n) + " observed + " + std::to_string(m) + " future needs " +
+                std::to_string(n + m - 1));
 
   std::vector<cv::Mat> resized;
   torch::Tensor images = torch::empty({1, n, 3, h, w});

@@ -90,6 +90,7 @@ PredictOptions small_options(const fs::path& cache) {
   o.observed = 3;
   o.future = 2;
   o.size = {98, 56};
+  o.threads = 1;  // tiny models gain nothing from more
   o.cache_dir = cache;
   return o;
 }
