@@ -9,8 +9,20 @@
 
 #include "app/commands.h"
 #include "recon/model/runtime_info.h"
+#include "render/gl_context.h"
 
 namespace lfg::app {
+namespace {
+
+// Which GL contexts work here (window, OSMesa, EGL surfaceless), with what GL, or why not.
+void print_gl_contexts(std::ostream& out) {
+  out << "GL contexts:\n";
+  for (const auto& p : render::probe_contexts())
+    out << "  " << render::context_kind_name(p.kind) << ": "
+        << (p.ok ? p.info.version + " | " + p.info.renderer + " | GLSL " + p.info.glsl : "unavailable: " + p.error) << "\n";
+}
+
+}  // namespace
 
 void add_doctor(CLI::App& root) {
   auto* cmd = root.add_subcommand("doctor", "Print the BLAS, threads, GL contexts and library versions in use");
@@ -30,6 +42,7 @@ void add_doctor(CLI::App& root) {
               << "nlohmann-json: " << NLOHMANN_JSON_VERSION_MAJOR << "." << NLOHMANN_JSON_VERSION_MINOR << "."
               << NLOHMANN_JSON_VERSION_PATCH << "\n";
     std::cout << "parallel:\n" << torch.parallel_info;
+    print_gl_contexts(std::cout);
   });
 }
 

@@ -1,17 +1,95 @@
+// `lfg4d render`: draws a fused scene at a time from a camera into a PNG, headlessly (OSMesa or EGL).
+#include <cmath>
+#include <iostream>
+#include <memory>
+
 #include "app/commands.h"
+#include "recon/error.h"
+#include "recon/fusion/scene_io.h"
+#include "render/camera_spec.h"
+#include "render/gl_context.h"
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "render/scene_layers.h"
+#include "splat/init_from_scene.h"
+#include "splat/ply_3dgs.h"
+#include "splat/splat_file.h"
 
 namespace lfg::app {
+namespace {
+
+struct RenderCommand {
+  std::string scene, camera = "orbit:20,25,25", size = "1280x720", out;
+  double time = NAN;
+  std::string draw = "points", color = "rgb", splats, gl = "auto", overlays = "auto";
+  float point_size = 2;
+};
+
+std::vector<splat::Gaussian> load_splats(const RenderCommand& opt, const Scene4D& scene, double time) {
+  if (opt.splats.empty()) return splat::init_from_scene(scene).at_time(time);
+  const std::filesystem::path path(opt.splats);
+  if (path.extension() == ".splat") return splat::read_splat_file(path);
+  if (path.extension() == ".ply") return splat::read_3dgs_ply(path).gaussians;
+  throw file_error(opt.splats, "splats must be a 3DGS .ply or a .splat file");
+}
+
+void run(const RenderCommand& opt) {
+  const Size size = parse_size(opt.size);
+  const Scene4D scene = fusion::load_scene(opt.scene);
+  const render::CameraChoice view =
+      render::parse_camera_spec(opt.camera, scene, std::isnan(opt.time) ? 0.0 : opt.time, size.width, size.height);
+  const double time = std::isnan(opt.time) ? view.time : opt.time;
+
+  render::SceneLayerOptions layer_options;
+  layer_options.time = time;
+  layer_options.coloring = render::parse_point_coloring(opt.color);
+  layer_options.point_size_px = opt.point_size;
+  // Through a frame's own camera the overlays would frame the image; elsewhere they explain the scene.
+  const bool overlays = opt.overlays == "on" || (opt.overlays == "auto" && view.frame_camera < 0);
+  if (opt.overlays != "on" && opt.overlays != "off" && opt.overlays != "auto")
+    throw Error("--overlays must be on, off or auto");
+  layer_options.frustums = layer_options.trajectory = layer_options.grid = layer_options.boxes =
+      layer_options.trails = overlays;
+  if (opt.draw != "points" && opt.draw != "splats" && opt.draw != "both")
+    throw Error("--draw must be points, splats or both");
+  const bool draw_points = opt.draw != "splats", draw_splats = opt.draw != "points";
+  layer_options.static_points = layer_options.predicted_points = layer_options.dynamic_points = draw_points;
+  render::SceneLayers layers = render::scene_layers(scene, layer_options, &view.camera);
+  if (draw_splats) layers.splats = load_splats(opt, scene, time);
+
+  auto context = render::create_offscreen_context(render::parse_context_kind(opt.gl));
+  render::Renderer renderer;
+  renderer.set_layers(layers);
+  const cv::Mat image = renderer.render_image(view.camera);
+  render::write_png(opt.out, image);
+  std::cout << "wrote " << opt.out << " (" << size.width << "x" << size.height << ", t = " << time << " s, "
+            << renderer.point_count() << " points, " << renderer.splat_count() << " splats; "
+            << render::context_kind_name(context->kind()) << ": " << context->info().renderer << ")\n";
+}
+
+}  // namespace
 
 void add_render(CLI::App& root) {
   auto* cmd = root.add_subcommand("render", "Render a fused scene headlessly from a camera to a PNG");
-  static std::string scene, camera = "frame:0", size = "1280x720", out;
-  static double time = 0;
-  cmd->add_option("--scene", scene, "Scene folder (from fuse or run)")->required();
-  cmd->add_option("--time", time, "Time in seconds");
-  cmd->add_option("--camera", camera, "frame:K | orbit:AZ,EL,DIST | FILE.json")->capture_default_str();
-  cmd->add_option("--size", size, "Image size WxH")->capture_default_str();
-  cmd->add_option("--out", out, "Output PNG")->required();
-  cmd->callback([] { not_built("render"); });
+  auto opt = std::make_shared<RenderCommand>();
+  cmd->add_option("--scene", opt->scene, "Scene folder (from fuse or run)")->required();
+  cmd->add_option("--time", opt->time, "Time in seconds (default: the frame's time for frame:K, else 0)");
+  cmd->add_option("--camera", opt->camera, "frame:K | orbit:AZ,EL,DIST | FILE.json")->capture_default_str();
+  cmd->add_option("--size", opt->size, "Image size WxH")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output PNG")->required();
+  cmd->add_option("--draw", opt->draw, "points | splats | both")->capture_default_str();
+  cmd->add_option("--color", opt->color, "Point colouring: rgb | semantic | depth | confidence | motion | observed-predicted")
+      ->capture_default_str();
+  cmd->add_option("--splats", opt->splats, "Splats to draw (.ply or .splat; default: initialised from the scene)");
+  cmd->add_option("--point-size", opt->point_size, "Point size in pixels")->capture_default_str();
+  cmd->add_option("--overlays", opt->overlays, "Frustums, trajectory, grid, boxes: on | off | auto (off for frame:K)")
+      ->capture_default_str();
+  cmd->add_option("--gl", opt->gl, "GL context: auto (LFG_GL, else EGL then OSMesa) | egl | osmesa")->capture_default_str();
+  cmd->footer(
+      "orbit:AZ,EL,DIST circles the ego camera at --time: azimuth 0 looks along the first camera's forward axis,\n"
+      "elevation is above the horizon. A camera JSON holds cam_to_world (4x4, OpenCV axes) with fx, fy, cx, cy,\n"
+      "width, height, or an \"orbit\" object (target, azimuth_deg, elevation_deg, distance, fov_y_deg).");
+  cmd->callback([opt] { run(*opt); });
 }
 
 }  // namespace lfg::app
