@@ -20,7 +20,7 @@ void add_eval(CLI::App& root) {
   cmd->add_option("--pred", opt->pred, "Prediction .npz (lfg4d predict)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--gt", opt->gt, "Ground truth .npz (lfg4d synth)")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--json", opt->json, "Print JSON instead of a table");
-  cmd->footer(metrics::kEvalJsonKeys);
+  cmd->footer(std::string(metrics::kEvalJsonKeys) + "\n");
   cmd->callback([opt] {
     const Prediction pred = load_prediction(opt->pred);
     const Prediction gt = load_prediction(opt->gt);

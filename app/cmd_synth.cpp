@@ -22,11 +22,16 @@ struct SynthCommand {
 };
 
 // The model works on 14-pixel patches, so clips are made in sizes it can take without resizing.
-Size parse_patch_size(const std::string& text) {
-  const Size s = parse_size(text);
-  if (s.width % 14 != 0 || s.height % 14 != 0)
-    throw CLI::ValidationError("--size", "'" + text + "': width and height must be multiples of 14 (for example 518x294)");
-  return s;
+// Returns what is wrong with a --size value, or an empty string.
+std::string patch_size_problem(const std::string& text) {
+  try {
+    const Size s = parse_size(text);
+    if (s.width % 14 != 0 || s.height % 14 != 0)
+      return "'" + text + "': width and height must be multiples of 14 (for example 518x294)";
+    return "";
+  } catch (const CLI::ValidationError&) {
+    return "'" + text + "' is not WIDTHxHEIGHT (for example 518x294)";
+  }
 }
 
 }  // namespace
@@ -35,20 +40,11 @@ void add_synth(CLI::App& root) {
   auto* cmd = root.add_subcommand("synth", "Render a seeded synthetic driving clip with exact ground truth (clip.mp4, gt.npz)");
   auto opt = std::make_shared<SynthCommand>();
   cmd->add_option("--seed", opt->seed, "World seed (same seed, same clip, byte for byte)")->capture_default_str();
-  cmd->add_option("--frames", opt->frames, "Number of frames")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--hz", opt->hz, "Frame rate (frames per second)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--frames", opt->frames, "Number of frames")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--hz", opt->hz, "Frame rate (frames per second)")->capture_default_str()->check(CLI::Range(0.001, 1000.0));
   cmd->add_option("--size", opt->size, "Frame size WxH (multiples of 14)")
       ->capture_default_str()
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            try {
-              parse_patch_size(text);
-              return std::string();
-            } catch (const CLI::ValidationError& e) {
-              return std::string(e.what());
-            }
-          },
-          "WxH"));
+      ->check(CLI::Validator([](std::string& text) { return patch_size_problem(text); }, "WxH"));
   cmd->add_option("--out", opt->out, "Output folder (created if missing)")->required();
   cmd->add_flag("--png", opt->png, "Also write PNG frames to OUT/frames/");
   cmd->footer(
@@ -56,7 +52,7 @@ void add_synth(CLI::App& root) {
       "points, camera_poses, intrinsics, segmentation, motion, conf, instance, images). Sky pixels have depth 1000 m\n"
       "and conf 0; motion is 1 on things that move in the world (parked cars are 0).");
   cmd->callback([opt] {
-    const Size size = parse_patch_size(opt->size);
+    const Size size = parse_size(opt->size);  // validated while parsing
     SynthOptions options;
     options.seed = opt->seed;
     options.frames = opt->frames;

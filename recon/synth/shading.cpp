@@ -14,7 +14,7 @@ using Vec = Eigen::Vector3f;
 const Vec kHorizon(0.72f, 0.80f, 0.90f);
 const Vec kZenith(0.22f, 0.42f, 0.78f);
 const Vec kSunColor(1.0f, 0.95f, 0.85f);
-constexpr float kHazeDistance = 320.0f;  // metres for haze to reach 63%
+constexpr float kHazeDistance = 250.0f;  // metres for haze to reach 63% (86% at the draw distance)
 
 float positive_mod(float a, float m) {
   const float r = std::fmod(a, m);
@@ -198,7 +198,7 @@ Vec shade_surface(const Street& street, const SurfacePoint& s) {
   }
   Vec color = albedo;
   if (!emissive) {
-    const float sun = std::max(0.0f, s.normal.dot(street.sun));
+    const float sun = s.sunlit ? std::max(0.0f, s.normal.dot(street.sun)) : 0.0f;
     const float sky_light = 0.42f + 0.18f * s.normal.z();
     color = albedo.cwiseProduct(kSunColor * (0.85f * sun) + kHorizon * sky_light);
   }

@@ -16,6 +16,7 @@ struct SurfacePoint {
   Eigen::Vector3f view{1, 0, 0};    // unit ray direction, street frame
   float distance = 0;               // metres from the camera
   float footprint = 0.01f;          // metres per pixel at the hit
+  bool sunlit = true;               // faces the sun and nothing is in between
 };
 
 // Linear RGB of a surface point under the street's sun and sky, with distance haze.

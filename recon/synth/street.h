@@ -20,6 +20,9 @@ inline constexpr float kRoadHalfWidth = 9.0f;     // 2 lanes each way + a 2 m pa
 inline constexpr float kCurbHeight = 0.15f;
 inline constexpr float kSidewalkOuter = 13.0f;    // sidewalk from the curb to here
 inline constexpr float kBuildingLine = 13.5f;
+// Nothing farther than this camera depth is drawn (those pixels are sky). The world is generated far
+// enough ahead for every frame, so what a frame shows never depends on the clip's length.
+inline constexpr float kDrawDistance = 500.0f;
 
 enum class Material : uint8_t {
   Asphalt, Sidewalk, Curb, Facade, Roof, Foliage, Bark, Paint, Glass, Tyre, HeadLight, TailLight,

@@ -280,7 +280,7 @@ Street build_street(uint64_t seed, double duration) {
     street.sun = Vec3(std::cos(azimuth) * std::cos(elevation), std::sin(azimuth) * std::cos(elevation), std::sin(elevation));
   }
   const float ego_end = street.ego.x(duration);
-  const float view_end = ego_end + 220.0f;  // beyond this, fog hides detail
+  const float view_end = ego_end + kDrawDistance + 30.0f;  // + the longest object
   const float max_traffic_speed = 14.0f;
 
   // Every object gets a sort key (start X, category, sequence) so instance ids depend only on what

@@ -9,127 +9,30 @@
 #include <thread>
 
 #include "recon/error.h"
-#include "recon/synth/intersect.h"
+#include "recon/synth/ray_cast.h"
 #include "recon/synth/shading.h"
+#include "recon/synth/shadows.h"
 #include "recon/synth/street.h"
 
 namespace lfg {
 namespace {
 
 using synth::Mat3;
-using synth::Vec3;
 using synth::Material;
+using synth::Nearest;
 using synth::Object;
 using synth::Part;
-using synth::Shape;
+using synth::PosedObject;
+using synth::Ray;
 using synth::Street;
+using synth::Vec3;
 
 constexpr float kHorizontalFov = 75.0f * 3.14159265f / 180.0f;
 constexpr float kNearDepth = 0.05f;
 constexpr int kTile = 8;  // pixels per side of a culling tile
-constexpr float kGroundBeyondPath = 700.0f;  // the ground ends this far past the ego's last position
 
 // World axes (OpenCV-like: x right, y down, z along the road) from street axes (X along, Y left, Z up).
 const Mat3 kWorldFromStreet = (Mat3() << 0, -1, 0, 0, 0, -1, 1, 0, 0).finished();
-
-Mat3 rotation_z(float a) { return Eigen::AngleAxisf(a, Vec3::UnitZ()).toRotationMatrix(); }
-Mat3 rotation_y(float a) { return Eigen::AngleAxisf(a, Vec3::UnitY()).toRotationMatrix(); }
-
-struct PosedObject {
-  const Object* object = nullptr;
-  Mat3 rotation;  // object frame to street frame
-  Vec3 position;
-  std::vector<Part> parts;  // swinging parts moved to their pose at this time
-};
-
-std::vector<PosedObject> pose_objects(const Street& street, double t) {
-  std::vector<PosedObject> posed(street.objects.size());
-  for (size_t i = 0; i < street.objects.size(); ++i) {
-    const Object& o = street.objects[i];
-    PosedObject& p = posed[i];
-    p.object = &o;
-    p.rotation = rotation_z(o.heading);
-    p.position = o.start + static_cast<float>(o.speed * t) * Vec3(std::cos(o.heading), std::sin(o.heading), 0);
-    p.parts = o.parts;
-    for (Part& part : p.parts) {
-      if (part.swing == 0) continue;
-      const Mat3 r = rotation_y(part.swing * static_cast<float>(std::sin(o.gait * t + part.swing_phase)));
-      part.center = part.pivot + r * (part.center - part.pivot);
-      part.axes = r * part.axes;
-    }
-  }
-  return posed;
-}
-
-struct Ray {
-  Vec3 origin, direction;  // street frame; t scales direction (for camera rays t is the depth)
-};
-
-struct Nearest {
-  float t;
-  int object = -1;  // index into the posed objects; -1 for the ground or nothing
-  int part = -1;
-  bool ground = false;
-  Material ground_material = Material::Asphalt;
-  Vec3 local{0, 0, 0}, local_normal{0, 0, 1}, normal{0, 0, 1};  // part frame, part frame, street frame
-};
-
-// The ground: road at Z = 0 between the curbs, sidewalk (and everything beyond) at the curb height,
-// the curb faces between them.
-void trace_ground(const Street& street, float ground_end, const Ray& r, float t_min, Nearest& best) {
-  auto try_plane = [&](float z, bool road) {
-    if (std::abs(r.direction.z()) < 1e-9f) return;
-    const float t = (z - r.origin.z()) / r.direction.z();
-    if (t <= t_min || t >= best.t) return;
-    const Vec3 p = r.origin + t * r.direction;
-    if ((std::abs(p.y()) < synth::kRoadHalfWidth) != road || p.x() > ground_end) return;
-    best.t = t;
-    best.ground = true;
-    best.object = -1;
-    best.ground_material = road ? Material::Asphalt : Material::Sidewalk;
-    best.normal = Vec3::UnitZ();
-  };
-  try_plane(0.0f, true);
-  try_plane(synth::kCurbHeight, false);
-  for (float side : {-1.0f, 1.0f}) {
-    if (std::abs(r.direction.y()) < 1e-9f) continue;
-    const float t = (side * synth::kRoadHalfWidth - r.origin.y()) / r.direction.y();
-    if (t <= t_min || t >= best.t) continue;
-    const Vec3 p = r.origin + t * r.direction;
-    if (p.z() < 0 || p.z() > synth::kCurbHeight || p.x() > ground_end) continue;
-    best.t = t;
-    best.ground = true;
-    best.object = -1;
-    best.ground_material = Material::Curb;
-    best.normal = Vec3(0, -side, 0);
-  }
-}
-
-void trace_object(const PosedObject& posed, int index, const Ray& r, float t_min, Nearest& best) {
-  const Vec3 o = posed.rotation.transpose() * (r.origin - posed.position);
-  const Vec3 d = posed.rotation.transpose() * r.direction;
-  const Vec3 inv_d = d.cwiseInverse();
-  if (synth::enter_aabb(o, inv_d, posed.object->bounds_min, posed.object->bounds_max, t_min, best.t) < 0) return;
-  for (size_t k = 0; k < posed.parts.size(); ++k) {
-    const Part& part = posed.parts[k];
-    const Vec3 op = part.axes.transpose() * (o - part.center), dp = part.axes.transpose() * d;
-    synth::ShapeHit hit;
-    bool found = false;
-    switch (part.shape) {
-      case Shape::Box: found = synth::intersect_box(op, dp, part.half, t_min, best.t, hit); break;
-      case Shape::Cylinder: found = synth::intersect_cylinder(op, dp, part.half, t_min, best.t, hit); break;
-      case Shape::Ellipsoid: found = synth::intersect_ellipsoid(op, dp, part.half, t_min, best.t, hit); break;
-    }
-    if (!found) continue;
-    best.t = hit.t;
-    best.object = index;
-    best.part = static_cast<int>(k);
-    best.ground = false;
-    best.local = op + hit.t * dp;
-    best.local_normal = hit.normal.normalized();
-    best.normal = posed.rotation * (part.axes * best.local_normal);
-  }
-}
 
 struct Camera {
   Vec3 center;  // street frame
@@ -176,7 +79,7 @@ std::vector<std::vector<TileEntry>> cull_into_tiles(const std::vector<PosedObjec
       const float u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
       u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
     }
-    if (behind == 8 || near_depth >= kSkyDepth) continue;
+    if (behind == 8 || near_depth >= synth::kDrawDistance) continue;
     if (behind > 0) u0 = v0 = -1e9f, u1 = v1 = 1e9f;  // straddles the camera plane: any tile may see it
     const int tx0 = std::max(0, static_cast<int>(std::floor((u0 - 1) / kTile)));
     const int tx1 = std::min(tiles_x - 1, static_cast<int>(std::floor(std::min(u1 + 1, 1e8f) / kTile)));
@@ -200,7 +103,6 @@ struct SynthWorld::Impl {
   Street street;
   Intrinsics k;
   Vec3 origin;  // street-frame position of the world origin (ground under the first camera)
-  float ground_end = 0;
   std::vector<SynthObject> objects;
 
   Vec3 to_world(const Vec3& street_point) const { return kWorldFromStreet * (street_point - origin); }
@@ -219,7 +121,6 @@ SynthWorld::SynthWorld(const SynthOptions& options) : impl_(std::make_unique<Imp
   const float f = 0.5f * options.width / std::tan(kHorizontalFov / 2);
   m.k = Intrinsics{f, f, 0.5f * (options.width - 1), 0.5f * (options.height - 1)};
   m.origin = Vec3(m.street.ego.x(0), m.street.ego.y(0), 0);
-  m.ground_end = m.street.ego.x(duration) + kGroundBeyondPath;
   for (const Object& o : m.street.objects) m.objects.push_back(o.info);
 }
 
@@ -246,8 +147,8 @@ SynthHit SynthWorld::trace(const Eigen::Vector3f& origin, const Eigen::Vector3f&
   const Ray ray{kWorldFromStreet.transpose() * origin + m.origin, kWorldFromStreet.transpose() * unit};
   const auto posed = pose_objects(m.street, time);
   Nearest best;
-  best.t = kSkyDepth * 4;
-  trace_ground(m.street, m.ground_end, ray, 1e-3f, best);
+  best.t = synth::kDrawDistance * 2;  // a unit ray: distance, not depth; generous for tests
+  trace_ground(ray, 1e-3f, best);
   for (size_t i = 0; i < posed.size(); ++i) trace_object(posed[i], static_cast<int>(i), ray, 1e-3f, best);
   SynthHit hit;
   if (!best.ground && best.object < 0) return hit;
@@ -272,6 +173,7 @@ PredictedFrame SynthWorld::render_frame(int frame) const {
   const Camera cam = camera_at(m.street.ego, time);
   const auto posed = pose_objects(m.street, time);
   const auto tiles = cull_into_tiles(posed, cam, m.k, w, h);
+  const synth::SunShadows shadows(posed, m.street.sun, cam.center.x() - 60.0f, cam.center.x() + synth::kDrawDistance + 40.0f);
   const int tiles_x = (w + kTile - 1) / kTile;
 
   PredictedFrame out;
@@ -294,8 +196,8 @@ PredictedFrame SynthWorld::render_frame(int frame) const {
       const Vec3 dir_cam((x - m.k.cx) / m.k.fx, (y - m.k.cy) / m.k.fy, 1.0f);
       const Ray ray{cam.center, cam.axes * dir_cam};
       Nearest best;
-      best.t = kSkyDepth;
-      trace_ground(m.street, m.ground_end, ray, kNearDepth, best);
+      best.t = synth::kDrawDistance;
+      trace_ground(ray, kNearDepth, best);
       for (const TileEntry& e : tiles[static_cast<size_t>(y / kTile) * tiles_x + x / kTile]) {
         if (e.near_depth >= best.t) break;
         trace_object(posed[e.object], e.object, ray, kNearDepth, best);
@@ -331,6 +233,7 @@ PredictedFrame SynthWorld::render_frame(int frame) const {
           instance = p.object->info.instance;
           moving = p.object->info.moving;
         }
+        s.sunlit = best.normal.dot(m.street.sun) > 0 && !shadows.in_shadow(s.street, best.normal);
         color = synth::shade_surface(m.street, s);
       }
       const float depth = best.ground || best.object >= 0 ? best.t : kSkyDepth;
