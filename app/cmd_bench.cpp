@@ -10,6 +10,7 @@ void add_bench(CLI::App& root) {
   add_bench_model(*bench);
   add_bench_fuse(*bench);
   add_bench_render(*bench);
+  add_bench_view(*bench);
 }
 
 }  // namespace lfg::app

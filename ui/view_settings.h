@@ -23,6 +23,7 @@ inline constexpr std::array<const char*, 5> kFrameOverlayNames = {"none", "seman
 
 struct LayerSettings {
   bool static_cloud = true;
+  bool predicted_cloud = false;  // the static points fused from predicted frames (Scene4D::predicted_cloud)
   bool dynamic = true;
   bool as_splats = false;  // draw the static cloud and dynamic parts as Gaussian splats, not points
   bool cameras = true;

@@ -14,7 +14,7 @@ const std::vector<Shortcut>& shortcuts() {
       {Key::P, "P", Action::ToggleSplats, "points / splats"},
       {Key::C, "C", Action::CycleColor, "next colour mode"},
       {Key::R, "R", Action::ResetView, "reset the view to the whole scene"},
-      {Key::S, "S", Action::Screenshot, "screenshot of the 3D view"},
+      {Key::F12, "F12", Action::Screenshot, "screenshot of the 3D view (PNG in the current folder)"},
       {Key::H, "H", Action::ToggleHelp, "this help"},
       {Key::F1, "F1", Action::ToggleHelp, "this help"},
   };

@@ -4,7 +4,6 @@
 // help overlay, so the overlay cannot drift from what the keys do.
 #include <vector>
 
-#include "ui/selection.h"
 #include "ui/timeline_state.h"
 #include "ui/view_settings.h"
 
@@ -26,7 +25,7 @@ enum class Action {
 };
 
 // Keys the viewer binds, independent of the windowing library.
-enum class Key { Space, Left, Right, F, L, Equal, Minus, P, C, R, S, H, F1 };
+enum class Key { Space, Left, Right, F, L, Equal, Minus, P, C, R, F12, H, F1 };
 
 struct Shortcut {
   Key key;
@@ -35,6 +34,12 @@ struct Shortcut {
   const char* what;
 };
 const std::vector<Shortcut>& shortcuts();
+
+// What the user has selected: a camera (frame) and an instance, -1 for none.
+struct Selection {
+  int camera = -1;
+  int instance = -1;
+};
 
 struct ViewerState {
   TimelineState timeline;

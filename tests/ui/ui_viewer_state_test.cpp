@@ -1,4 +1,4 @@
-// Shortcuts, picking under the mouse and the background job that keeps inference off the UI thread.
+// Shortcuts and the background job that keeps inference off the UI thread.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -58,7 +58,7 @@ TEST(UiShortcuts, OtherKeysAndTheTable) {
   EXPECT_DOUBLE_EQ(state.timeline.clock().speed(), 2);
   press(Key::H, state);
   EXPECT_TRUE(state.show_help);
-  press(Key::S, state);
+  press(Key::F12, state);
   EXPECT_TRUE(state.screenshot_requested);
   // Every key is bound once, and every action has a key.
   std::set<Key> keys;
@@ -68,28 +68,6 @@ TEST(UiShortcuts, OtherKeysAndTheTable) {
     actions.insert(s.action);
   }
   EXPECT_EQ(actions.size(), static_cast<size_t>(Action::ToggleHelp) + 1);
-}
-
-TEST(UiSelection, PicksTheMarkerUnderTheMouse) {
-  // A plain perspective looking down -z (OpenGL convention): x_ndc = x / -z, y_ndc = y / -z.
-  Eigen::Matrix4f proj = Eigen::Matrix4f::Zero();
-  proj(0, 0) = 1;
-  proj(1, 1) = 1;
-  proj(2, 2) = -1.0f;
-  proj(2, 3) = -0.2f;  // near 0.1, far infinity
-  proj(3, 2) = -1;
-  const Viewport vp{200, 100};
-  const std::vector<Eigen::Vector3f> centres = {{0, 0, -2}, {1, 0, -2}, {0, 0, 2}, {1.02f, 0, -4}};
-  Eigen::Vector2f px;
-  ASSERT_TRUE(project_to_pixel(proj, vp, centres[1], &px));
-  EXPECT_NEAR(px.x(), 150, 1e-4);  // x_ndc = 0.5
-  EXPECT_NEAR(px.y(), 50, 1e-4);
-  EXPECT_FALSE(project_to_pixel(proj, vp, centres[2], &px));  // behind the camera
-
-  EXPECT_EQ(pick_nearest(centres, proj, vp, {101, 50}, 5), 0);
-  EXPECT_EQ(pick_nearest(centres, proj, vp, {150, 52}, 5), 1);
-  EXPECT_EQ(pick_nearest(centres, proj, vp, {127, 50}, 5), 3);  // x_ndc 0.255 -> pixel 125.5
-  EXPECT_EQ(pick_nearest(centres, proj, vp, {170, 80}, 5), -1);
 }
 
 TEST(UiBackgroundJob, RunsOffTheCallingThreadAndReportsProgress) {

@@ -1,0 +1,163 @@
+// The viewer driven headless: ImGui frames with synthetic mouse and key input in an OSMesa context.
+// Dragging the timeline moves the cursor to the frame under the pointer; the picture of the whole window
+// at that frame matches a golden image within a stated tolerance.
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "render/framebuffer.h"
+#include "render/gl_context.h"
+#include "tests/common/test_support.h"
+#include "tests/ui/ui_synthetic_scene.h"
+#include "ui/imgui_session.h"
+#include "ui/viewer.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+namespace lfg::ui {
+namespace {
+
+constexpr int kWidth = 960, kHeight = 420;
+
+// One offscreen viewer; each step() is one UI frame with the given mouse state.
+class HeadlessViewer {
+ public:
+  HeadlessViewer()
+      : context_(render::create_offscreen_context(render::ContextKind::OSMesa)),
+        session_(nullptr, kWidth, kHeight),
+        target_(kWidth, kHeight),
+        viewer_(make_options()) {}
+  static ViewerOptions make_options() {
+    ViewerOptions o;
+    o.wait_for_work = true;  // every frame shows finished layers: deterministic pictures
+    return o;
+  }
+  void step(float x, float y, bool down, int key = -1) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(x, y);
+    io.MouseDown[0] = down;
+    if (key >= 0) io.KeysDown[key] = true;
+    session_.new_frame(1.0 / 30);
+    viewer_.frame(1.0 / 30);
+    target_.bind();
+    session_.render(kWidth, kHeight);
+    if (key >= 0) io.KeysDown[key] = false;
+  }
+  cv::Mat picture() { return target_.read_rgba(); }
+  Viewer& viewer() { return viewer_; }
+
+ private:
+  std::unique_ptr<render::GlContext> context_;
+  ImGuiSession session_;
+  render::Framebuffer target_;
+  Viewer viewer_;
+};
+
+std::unique_ptr<HeadlessViewer> make_viewer() {
+  try {
+    return std::make_unique<HeadlessViewer>();
+  } catch (const std::exception& e) {
+    return nullptr;
+  }
+}
+
+TEST(UiGlViewer, DragTheTimelineToAFrame) {
+  auto h = make_viewer();
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  h->step(0, 0, false);  // lays the panels out
+  const float x0 = v.timeline_x0(), x1 = v.timeline_x1(), y = v.timeline_y();
+  ASSERT_GT(x1, x0 + 100);
+  const TimelineAxis axis{x0, x1, v.state().timeline.timeline().start(), v.state().timeline.timeline().end()};
+
+  // Press near the start, drag in a few moves to frame 6 (t = 0.6, predicted from frame 5), let go.
+  h->step(axis.x_at(0.02), y, true);
+  EXPECT_TRUE(v.state().timeline.scrubbing());
+  EXPECT_NEAR(v.state().timeline.time(), 0.0, 1e-9);
+  for (double t : {0.2, 0.41, 0.58}) h->step(axis.x_at(t), y, true);
+  EXPECT_NEAR(v.state().timeline.time(), 0.6, 1e-9);
+  h->step(axis.x_at(0.58), y, false);
+  EXPECT_FALSE(v.state().timeline.scrubbing());
+  EXPECT_FALSE(v.state().timeline.clock().playing());
+  const int tick = v.state().timeline.current_tick();
+  ASSERT_GE(tick, 0);
+  const TimelineTick& k = v.state().timeline.timeline().ticks()[tick];
+  EXPECT_EQ(k.frame_index, 6);
+  EXPECT_TRUE(k.is_future);
+  EXPECT_EQ(k.predicted_from, 5);
+
+  h->step(0, 0, false);
+  const cv::Mat picture = h->picture();
+  ASSERT_EQ(picture.cols, kWidth);
+  const std::filesystem::path golden_file = std::filesystem::path(LFG_SOURCE_DIR) / "tests/ui_gl/golden/viewer_frame6.png";
+  cv::Mat bgr;
+  cv::cvtColor(picture, bgr, cv::COLOR_RGBA2BGR);
+  const auto candidate = std::filesystem::path(LFG_BINARY_DIR) / "ui_gl_viewer_frame6.png";
+  cv::imwrite(candidate.string(), bgr);
+  const cv::Mat golden = cv::imread(golden_file.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(golden.empty()) << "no golden image " << golden_file << "; this run's picture is " << candidate;
+  ASSERT_EQ(golden.size(), bgr.size());
+  // Tolerance: mean absolute difference under 1.5 levels, and under 0.5% of pixels off by more than 48
+  // (llvmpipe rasterises deterministically; the margin covers point and line rasterisation differences).
+  cv::Mat diff;
+  cv::absdiff(golden, bgr, diff);
+  const cv::Scalar mean = cv::mean(diff);
+  cv::Mat gray;
+  cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
+  const double off = cv::countNonZero(gray > 48) / static_cast<double>(gray.total());
+  EXPECT_LT((mean[0] + mean[1] + mean[2]) / 3, 1.5) << "compare " << candidate << " with " << golden_file;
+  EXPECT_LT(off, 0.005) << "compare " << candidate << " with " << golden_file;
+}
+
+TEST(UiGlViewer, KeysPlayStepAndFollow) {
+  auto h = make_viewer();
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  h->step(0, 0, false);
+  h->step(0, 0, false, GLFW_KEY_RIGHT);
+  h->step(0, 0, false);
+  h->step(0, 0, false, GLFW_KEY_RIGHT);
+  EXPECT_NEAR(v.state().timeline.time(), 0.2, 1e-9);
+  h->step(0, 0, false, GLFW_KEY_F);
+  EXPECT_EQ(v.state().camera_mode, CameraMode::FollowEgo);
+  h->step(0, 0, false, GLFW_KEY_SPACE);
+  EXPECT_TRUE(v.state().timeline.clock().playing());
+  h->step(0, 0, false);
+  // Playback starts in the frame Space is pressed in: two frames of 1/30 s so far.
+  EXPECT_NEAR(v.state().timeline.time(), 0.2 + 2.0 / 30, 1e-6);
+  h->step(0, 0, false, GLFW_KEY_H);
+  EXPECT_TRUE(v.state().show_help);
+}
+
+TEST(UiGlViewer, ClickingAFrustumLooksThroughItsFrame) {
+  auto h = make_viewer();
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  h->step(0, 0, false);
+  // Where camera 2 (frame 2, observed) appears on screen: a point inside its frustum near the image plane.
+  const render::Camera cam = v.last_camera();
+  const SceneCamera target = test::make_two_window_scene().cameras[2];
+  const Eigen::Vector3f centre =
+      (target.cam_to_world * Eigen::Vector4f(0, 0, v.scene_view().scale().frustum_depth * 0.9f, 1)).head<3>();
+  const auto pixel = cam.project(centre);
+  ASSERT_TRUE(pixel.has_value());
+  ASSERT_GT(pixel->x(), 0);
+  ASSERT_LT(pixel->x(), cam.width);
+  ASSERT_GT(pixel->y(), 0);
+  ASSERT_LT(pixel->y(), cam.height);
+  const float px = v.layout().left + pixel->x(), py = pixel->y();
+  h->step(px, py, true);
+  h->step(px, py, false);
+  EXPECT_EQ(v.state().camera_mode, CameraMode::ThroughFrame);
+  EXPECT_NEAR(v.state().timeline.time(), target.time, 1e-9);
+  EXPECT_EQ(v.state().selection.camera, 2);
+}
+
+}  // namespace
+}  // namespace lfg::ui

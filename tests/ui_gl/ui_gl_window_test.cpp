@@ -1,0 +1,68 @@
+// `lfg4d view --screenshot` end to end on a saved scene folder: offscreen under OSMesa with no display,
+// and in a real GLFW window under Xvfb (skipped when xvfb-run is absent).
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "recon/fusion/scene_io.h"
+#include "tests/common/test_support.h"
+#include "tests/ui/ui_synthetic_scene.h"
+
+namespace lfg::test {
+namespace {
+
+std::filesystem::path saved_scene(const std::string& name) {
+  const auto dir = scratch_dir(name) / "scene";
+  fusion::save_scene(make_two_window_scene(), dir);
+  return dir;
+}
+
+// The screenshot is the window's size and shows more than one flat colour (panels, text, the view).
+void expect_window_picture(const std::filesystem::path& png, int width, int height) {
+  const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty()) << png;
+  EXPECT_EQ(image.cols, width);
+  EXPECT_EQ(image.rows, height);
+  cv::Mat gray;
+  cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(gray, mean, stddev);
+  EXPECT_GT(stddev[0], 10) << "a flat picture: " << png;
+}
+
+TEST(UiGlWindow, ScreenshotOffscreenWithoutADisplay) {
+  const auto scene = saved_scene("ui_gl_offscreen");
+  const auto png = scene.parent_path() / "shot.png";
+  std::string out;
+  const int rc = run_command("env -u DISPLAY -u WAYLAND_DISPLAY LFG_GL=osmesa " + lfg4d_binary().string() + " view " +
+                                 scene.string() + " --screenshot " + png.string() + " --frames 4 --size 800x450",
+                             &out);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("fps"), std::string::npos) << out;
+  expect_window_picture(png, 800, 450);
+}
+
+TEST(UiGlWindow, RealWindowUnderXvfbStartsDrawsAndCloses) {
+  if (run_command("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian package xvfb)";
+  const auto scene = saved_scene("ui_gl_xvfb");
+  const auto png = scene.parent_path() / "window.png";
+  std::string out;
+  const int rc = run_command("xvfb-run -a -s '-screen 0 1024x768x24' " + lfg4d_binary().string() + " view " +
+                                 scene.string() + " --gl window --screenshot " + png.string() +
+                                 " --frames 5 --size 800x450",
+                             &out);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("5 frames"), std::string::npos) << out;
+  expect_window_picture(png, 800, 450);
+}
+
+TEST(UiGlWindow, NoDisplayWithoutScreenshotIsAClearError) {
+  std::string out;
+  const int rc = run_command("env -u DISPLAY -u WAYLAND_DISPLAY " + lfg4d_binary().string() + " view", &out);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("no display"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace lfg::test

@@ -1,0 +1,75 @@
+// The frame panel on the right: the input frame at the cursor with an overlay; a predicted frame gets a
+// dashed red outline and says which observed frame it was predicted from.
+#include <imgui.h>
+
+#include "ui/frame_overlay.h"
+#include "ui/viewer.h"
+
+namespace lfg::ui {
+namespace {
+
+void dashed_rect(ImDrawList* draw, ImVec2 a, ImVec2 b, ImU32 color, float dash, float thickness) {
+  auto dashed_line = [&](ImVec2 p, ImVec2 q) {
+    const float len = std::hypot(q.x - p.x, q.y - p.y);
+    for (float s = 0; s < len; s += 2 * dash) {
+      const float e = std::min(len, s + dash);
+      draw->AddLine(ImVec2(p.x + (q.x - p.x) * s / len, p.y + (q.y - p.y) * s / len),
+                    ImVec2(p.x + (q.x - p.x) * e / len, p.y + (q.y - p.y) * e / len), color, thickness);
+    }
+  };
+  dashed_line(a, ImVec2(b.x, a.y));
+  dashed_line(ImVec2(b.x, a.y), b);
+  dashed_line(b, ImVec2(a.x, b.y));
+  dashed_line(ImVec2(a.x, b.y), a);
+}
+
+}  // namespace
+
+void Viewer::draw_frame_panel(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("Frame", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  int overlay = static_cast<int>(state_.overlay);
+  ImGui::Combo("overlay", &overlay, kFrameOverlayNames.data(), static_cast<int>(kFrameOverlayNames.size()));
+  state_.overlay = static_cast<FrameOverlay>(overlay);
+  const int cam_index = scene_ ? visible_.camera : -1;
+  if (cam_index < 0) {
+    ImGui::TextDisabled("no frame at the cursor");
+    ImGui::End();
+    return;
+  }
+  const SceneCamera& cam = scene_->scene.cameras[cam_index];
+  if (cam_index != frame_camera_ || state_.overlay != frame_overlay_) {
+    const Prediction* p = scene_->prediction ? &*scene_->prediction : nullptr;
+    const cv::Mat picture = frame_picture(cam, p ? find_predicted_frame(*p, cam) : nullptr, p ? p->width : 0,
+                                          p ? p->height : 0, state_.overlay);
+    if (!picture.empty()) frame_texture_.upload(picture);
+    frame_camera_ = picture.empty() ? -1 : cam_index;
+    frame_overlay_ = state_.overlay;
+  }
+  if (frame_camera_ == cam_index && !frame_texture_.empty()) {
+    const float avail = ImGui::GetContentRegionAvail().x;
+    const float scale = avail / frame_texture_.width();
+    const ImVec2 size(avail, frame_texture_.height() * scale);
+    const ImVec2 p0 = ImGui::GetCursorScreenPos();
+    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(frame_texture_.id())), size);
+    if (cam.is_future)
+      dashed_rect(ImGui::GetWindowDrawList(), ImVec2(p0.x + 1, p0.y + 1), ImVec2(p0.x + size.x - 1, p0.y + size.y - 1),
+                  IM_COL32(kPredictedColor[0], kPredictedColor[1], kPredictedColor[2], 255), 8, 3);
+  } else {
+    ImGui::TextDisabled("no image for this frame");
+  }
+  if (cam.is_future) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(kPredictedColor[0], kPredictedColor[1], kPredictedColor[2], 255));
+    ImGui::TextWrapped("frame %d, PREDICTED by window %d from frame %d", cam.frame_index, cam.window, cam.predicted_from);
+    ImGui::PopStyleColor();
+  } else {
+    ImGui::Text("frame %d, observed (window %d)", cam.frame_index, cam.window);
+  }
+  ImGui::Text("t = %.2f s", cam.time);
+  if (state_.overlay != FrameOverlay::None && !scene_->prediction)
+    ImGui::TextDisabled("overlays need the prediction (open a .npz or a clip)");
+  ImGui::End();
+}
+
+}  // namespace lfg::ui

@@ -1,0 +1,105 @@
+#include "ui/scene_source.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "recon/clip.h"
+#include "recon/error.h"
+#include "recon/fusion/clip_colours.h"
+#include "recon/fusion/fuse.h"
+#include "recon/fusion/scene_io.h"
+#include "recon/prediction_io.h"
+#include "splat/init_from_scene.h"
+
+namespace lfg::ui {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+void check_cancel(const Progress& progress) {
+  if (progress.cancelled()) throw Cancelled();
+}
+
+// A prediction without images takes its colours from a clip beside it (what `lfg4d synth` writes).
+void attach_neighbouring_clip(Prediction& prediction, const fs::path& npz) {
+  const bool has_images = std::all_of(prediction.frames.begin(), prediction.frames.end(),
+                                      [](const PredictedFrame& f) { return !f.image.empty(); });
+  if (has_images) return;
+  const fs::path clip = npz.parent_path() / "clip.mp4";
+  if (fs::exists(clip)) fusion::attach_clip_images(prediction, load_clip(clip));
+}
+
+LoadedScene fuse_and_splat(Prediction prediction, std::string source, Progress& progress) {
+  progress.set(0.8, "fusing windows");
+  LoadedScene out;
+  out.scene = fusion::fuse_prediction(prediction, fusion::FuseOptions{});
+  out.prediction = std::move(prediction);
+  check_cancel(progress);
+  progress.set(0.9, "initialising splats");
+  out.splats = splat::init_from_scene(out.scene);
+  out.source = std::move(source);
+  progress.set(1.0, "done");
+  return out;
+}
+
+}  // namespace
+
+InputKind classify_input(const fs::path& path) {
+  if (!fs::exists(path)) throw file_error(path.string(), "no such file or folder");
+  if (fs::is_directory(path)) return fs::exists(path / "scene.json") ? InputKind::SceneFolder : InputKind::Clip;
+  if (lower_extension(path) == ".npz") return InputKind::Prediction;
+  return InputKind::Clip;  // anything else is handed to the video decoder, which names what is wrong
+}
+
+LoadedScene load_input(const fs::path& path, const PredictClip& predict, Progress& progress) {
+  switch (classify_input(path)) {
+    case InputKind::SceneFolder: {
+      progress.set(0.05, "reading the scene folder");
+      LoadedScene out;
+      out.scene = fusion::load_scene(path);
+      check_cancel(progress);
+      for (const char* name : {"prediction.npz", "pred.npz"})
+        if (fs::exists(path / name)) {
+          progress.set(0.4, "reading the prediction");
+          out.prediction = load_prediction(path / name);
+          break;
+        }
+      check_cancel(progress);
+      progress.set(0.7, "initialising splats");
+      out.splats = splat::init_from_scene(out.scene);
+      out.source = path.string();
+      progress.set(1.0, "done");
+      return out;
+    }
+    case InputKind::Prediction: {
+      progress.set(0.05, "reading the prediction");
+      Prediction prediction = load_prediction(path);
+      attach_neighbouring_clip(prediction, path);
+      check_cancel(progress);
+      return fuse_and_splat(std::move(prediction), path.string(), progress);
+    }
+    case InputKind::Clip: {
+      if (!predict) throw file_error(path.string(), "a clip needs a model to run, and none is available");
+      Prediction prediction = predict(path, progress);
+      check_cancel(progress);
+      return fuse_and_splat(std::move(prediction), path.string(), progress);
+    }
+  }
+  throw file_error(path.string(), "cannot open");
+}
+
+LoadedScene from_scene(Scene4D scene, std::string source) {
+  LoadedScene out;
+  out.scene = std::move(scene);
+  out.splats = splat::init_from_scene(out.scene);
+  out.source = std::move(source);
+  return out;
+}
+
+}  // namespace lfg::ui

@@ -1,0 +1,39 @@
+#pragma once
+// What `lfg4d view` opens: a scene folder (fuse/run output), a prediction or ground truth .npz, or a
+// video / folder of frames (run through the model first). Everything here runs on a worker thread
+// (ui/background_job.h): loading, inference, fusion and splat initialisation.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "recon/prediction.h"
+#include "recon/scene.h"
+#include "splat/gaussian.h"
+#include "ui/background_job.h"
+
+namespace lfg::ui {
+
+enum class InputKind { SceneFolder, Prediction, Clip };
+// Throws lfg::Error naming PATH when it does not exist or is none of the three.
+InputKind classify_input(const std::filesystem::path& path);
+
+struct LoadedScene {
+  std::string source;
+  Scene4D scene;
+  std::optional<Prediction> prediction;  // per-pixel maps for the frame panel, when the input had them
+  splat::GaussianScene splats;
+};
+
+// Runs the model over a clip (the app provides it, so lfg_ui needs no LibTorch); reports progress and
+// honours cancellation through PROGRESS. Expected to reuse its cache of finished windows.
+using PredictClip = std::function<Prediction(const std::filesystem::path& clip, Progress& progress)>;
+
+// Loads PATH into a scene with splats. A clip needs PREDICT (throws lfg::Error when it is empty).
+// Throws Cancelled when PROGRESS is cancelled between stages.
+LoadedScene load_input(const std::filesystem::path& path, const PredictClip& predict, Progress& progress);
+
+// A scene that was already fused (tests, synthetic scenes): only the splats are initialised.
+LoadedScene from_scene(Scene4D scene, std::string source);
+
+}  // namespace lfg::ui

@@ -1,0 +1,139 @@
+#include "ui/scene_view.h"
+
+#include <tuple>
+
+namespace lfg::ui {
+
+// Everything the static layers depend on.
+struct SceneView::StaticKey {
+  LayerSettings layers;
+  int depth_camera = -1;  // only in depth mode: depth is measured from the ego camera
+  bool operator==(const StaticKey& o) const {
+    const auto& a = layers;
+    const auto& b = o.layers;
+    return std::tie(a.static_cloud, a.predicted_cloud, a.as_splats, a.color, a.point_size, a.splat_scale,
+                    depth_camera) == std::tie(b.static_cloud, b.predicted_cloud, b.as_splats, b.color,
+                                              b.point_size, b.splat_scale, o.depth_camera) &&
+           a.same_filter(b);
+  }
+};
+
+// Everything the time layers depend on.
+struct SceneView::TimeKey {
+  LayerSettings layers;
+  int camera = -1, dynamic_frame = -1, selected = -1;
+  std::vector<int> poses;
+  double t = 0;  // only when moving splats are interpolated between poses
+  uint64_t static_generation = 0;
+  bool operator==(const TimeKey& o) const {
+    const auto& a = layers;
+    const auto& b = o.layers;
+    return std::tie(a.dynamic, a.as_splats, a.cameras, a.trajectory, a.instances, a.grid, a.color, a.point_size,
+                    a.splat_scale, camera, dynamic_frame, selected, poses, t, static_generation) ==
+               std::tie(b.dynamic, b.as_splats, b.cameras, b.trajectory, b.instances, b.grid, b.color,
+                        b.point_size, b.splat_scale, o.camera, o.dynamic_frame, o.selected, o.poses, o.t,
+                        o.static_generation) &&
+           a.same_filter(b);
+  }
+};
+
+SceneView::SceneView()
+    : static_renderer_(std::make_unique<render::Renderer>()), time_renderer_(std::make_unique<render::Renderer>()) {}
+
+SceneView::~SceneView() { static_job_.stop(); }
+
+void SceneView::set_scene(std::shared_ptr<const LoadedScene> scene) {
+  static_job_.stop();
+  scene_ = std::move(scene);
+  scale_ = scene_ ? measure_scene(scene_->scene) : SceneScale{};
+  static_built_.reset();
+  static_pending_.reset();
+  time_built_.reset();
+  static_splats_.clear();
+  static_renderer_->set_layers({});
+  time_renderer_->set_layers({});
+  ++static_generation_;
+}
+
+void SceneView::refresh_static(const ViewerState& state, const VisibleAt& visible, bool wait) {
+  StaticKey key{state.layers, state.layers.color == ColorMode::Depth ? visible.camera : -1};
+  if (static_job_.done()) {
+    std::exception_ptr error;
+    auto built = static_job_.take(&error);
+    if (built) {
+      render::SceneLayers layers;
+      layers.points.push_back(std::move(built->points));
+      static_renderer_->set_layers(layers);
+      static_splats_ = std::move(built->splats);
+      static_built_ = std::move(static_pending_);
+      ++static_generation_;
+    }
+  }
+  const bool current = (static_built_ && *static_built_ == key) || (static_pending_ && *static_pending_ == key);
+  if (!current && !static_job_.running()) {
+    static_pending_ = std::make_unique<StaticKey>(key);
+    const Eigen::Vector3f origin = visible.camera >= 0
+                                       ? Eigen::Vector3f(scene_->scene.cameras[visible.camera].cam_to_world.topRightCorner<3, 1>())
+                                       : scale_.center;
+    static_job_.start(
+        [scene = scene_, layers = state.layers, origin, scale = scale_](Progress&) {
+          return build_static_layers(scene->scene, &scene->splats, layers, origin, scale);
+        },
+        "static layers");
+  }
+  if (wait && static_job_.running()) {
+    while (!static_job_.done()) std::this_thread::yield();
+    refresh_static(state, visible, false);
+  }
+}
+
+void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible, double t) {
+  TimeKey key;
+  key.layers = state.layers;
+  key.camera = visible.camera;
+  key.dynamic_frame = visible.dynamic_frame;
+  key.selected = state.selection.camera;
+  for (const auto& v : visible.instances) key.poses.push_back(v.pose);
+  if (state.layers.as_splats && !scene_->splats.objects.empty()) key.t = t;
+  key.static_generation = static_generation_;
+  if (time_built_ && *time_built_ == key) return;
+  TimeLayers built = build_time_layers(scene_->scene, &scene_->splats, state.layers, visible, t,
+                                       state.selection.camera, scale_);
+  render::SceneLayers layers;
+  layers.points.push_back(std::move(built.points));
+  layers.lines = std::move(built.lines);
+  layers.images = std::move(built.images);
+  // Static and moving splats sorted together, so they blend in the right order.
+  layers.splats.reserve(static_splats_.size() + built.splats.size());
+  layers.splats = static_splats_;
+  layers.splats.insert(layers.splats.end(), built.splats.begin(), built.splats.end());
+  time_renderer_->set_layers(layers);
+  time_built_ = std::make_unique<TimeKey>(std::move(key));
+}
+
+void SceneView::render(const ViewerState& state, const VisibleAt& visible, double t, const render::Camera& camera,
+                       bool wait_for_work) {
+  if (!target_ || target_->width() != camera.width || target_->height() != camera.height)
+    target_ = std::make_unique<render::Framebuffer>(camera.width, camera.height);
+  if (scene_) {
+    refresh_static(state, visible, wait_for_work);
+    refresh_time(state, visible, t);
+  }
+  target_->bind();
+  const render::Viewport viewport{0, 0, camera.width, camera.height};
+  static_renderer_->draw(camera, viewport, {true, wait_for_work});
+  time_renderer_->draw(camera, viewport, {false, wait_for_work});
+}
+
+unsigned SceneView::texture() const { return target_ ? target_->color_texture() : 0; }
+
+cv::Mat SceneView::read_rgba() const {
+  if (!target_) return {};
+  target_->bind();
+  return target_->read_rgba();
+}
+
+size_t SceneView::points_drawn() const { return static_renderer_->point_count() + time_renderer_->point_count(); }
+size_t SceneView::splats_drawn() const { return time_renderer_->splat_count(); }
+
+}  // namespace lfg::ui

@@ -1,0 +1,55 @@
+#pragma once
+// The 3D view: draws the loaded scene at the cursor time into an offscreen framebuffer the UI shows as
+// an image. Two renderers: one holds the static cloud (rebuilt on a worker thread only when a filter or
+// the colour mode changes), the other what changes with time (moving points, all splats, cameras,
+// trajectory, instances, grid), drawn over the first without clearing.
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "render/framebuffer.h"
+#include "render/renderer.h"
+#include "ui/background_job.h"
+#include "ui/layer_builder.h"
+#include "ui/scene_source.h"
+#include "ui/viewer_state.h"
+
+namespace lfg::ui {
+
+class SceneView {
+ public:
+  SceneView();  // a GL context must be current
+  ~SceneView();
+  void set_scene(std::shared_ptr<const LoadedScene> scene);
+  const SceneScale& scale() const { return scale_; }
+
+  // Brings the layers up to date with STATE at time T (VISIBLE) and draws with CAMERA into the view's
+  // framebuffer (resized to the camera's size). WAIT_FOR_WORK: wait for the static layers and the splat
+  // sort instead of drawing with the previous ones (screenshots for automation).
+  void render(const ViewerState& state, const VisibleAt& visible, double t, const render::Camera& camera,
+              bool wait_for_work);
+  unsigned texture() const;  // GL name of the colour attachment (rows bottom to top)
+  cv::Mat read_rgba() const;  // the last drawn view, rows top to bottom
+  bool busy() const { return static_job_.running(); }
+  size_t points_drawn() const;
+  size_t splats_drawn() const;
+  double last_sort_ms() const { return time_renderer_->last_sort_ms(); }
+
+ private:
+  void refresh_static(const ViewerState& state, const VisibleAt& visible, bool wait);
+  void refresh_time(const ViewerState& state, const VisibleAt& visible, double t);
+
+  std::shared_ptr<const LoadedScene> scene_;
+  SceneScale scale_;
+  std::unique_ptr<render::Renderer> static_renderer_, time_renderer_;
+  std::unique_ptr<render::Framebuffer> target_;
+  BackgroundJob<StaticLayers> static_job_;
+  std::vector<splat::Gaussian> static_splats_;
+  // What the uploaded layers were built from, to rebuild only on change.
+  struct StaticKey;
+  struct TimeKey;
+  std::unique_ptr<StaticKey> static_built_, static_pending_;
+  std::unique_ptr<TimeKey> time_built_;
+  uint64_t static_generation_ = 0, time_static_generation_ = ~0ull;
+};
+
+}  // namespace lfg::ui

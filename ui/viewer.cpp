@@ -1,0 +1,288 @@
+#include "ui/viewer.h"
+
+#include <imgui.h>
+
+#include <chrono>
+#include <ctime>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "recon/atomic_file.h"
+#include "recon/error.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+namespace lfg::ui {
+namespace {
+
+// GLFW key codes: what the GLFW backend (and the headless session) index io.KeysDown with.
+int glfw_key(Key key) {
+  switch (key) {
+    case Key::Space: return GLFW_KEY_SPACE;
+    case Key::Left: return GLFW_KEY_LEFT;
+    case Key::Right: return GLFW_KEY_RIGHT;
+    case Key::F: return GLFW_KEY_F;
+    case Key::L: return GLFW_KEY_L;
+    case Key::Equal: return GLFW_KEY_EQUAL;
+    case Key::Minus: return GLFW_KEY_MINUS;
+    case Key::P: return GLFW_KEY_P;
+    case Key::C: return GLFW_KEY_C;
+    case Key::R: return GLFW_KEY_R;
+    case Key::F12: return GLFW_KEY_F12;
+    case Key::H: return GLFW_KEY_H;
+    case Key::F1: return GLFW_KEY_F1;
+  }
+  return GLFW_KEY_UNKNOWN;
+}
+
+std::string exception_text(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const Cancelled&) {
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+// PNG bytes of an RGBA image, written atomically (on a worker thread: never file IO on the UI thread).
+std::string write_png(const cv::Mat& rgba, const std::filesystem::path& path) {
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", bgr, bytes)) throw file_error(path.string(), "PNG encoding failed");
+  write_file_atomic(path, std::string(bytes.begin(), bytes.end()));
+  return path.string();
+}
+
+}  // namespace
+
+Viewer::Viewer(ViewerOptions options) : options_(std::move(options)), view_(std::make_unique<SceneView>()) {
+  export_options_.sequence = false;  // the slowest export; one click away in the dialog
+}
+
+Viewer::~Viewer() {
+  load_job_.stop();
+  export_job_.stop();
+  screenshot_job_.stop();
+}
+
+void Viewer::open(const std::filesystem::path& path) {
+  error_.clear();
+  const PredictClip predict = options_.predict;
+  load_job_.start([path, predict](Progress& p) { return load_input(path, predict, p); }, path.filename().string());
+}
+
+void Viewer::show(LoadedScene scene) { show(std::make_shared<const LoadedScene>(std::move(scene))); }
+
+void Viewer::show(std::shared_ptr<const LoadedScene> scene) {
+  scene_ = std::move(scene);
+  view_->set_scene(scene_);
+  state_.timeline.set_timeline(Timeline::from_scene(scene_->scene));
+  state_.timeline.seek(state_.timeline.timeline().start());
+  state_.selection = {};
+  controller_.frame_scene(scene_->scene, view_->scale());
+  frame_camera_ = -2;
+  status_ = "opened " + scene_->source;
+}
+
+bool Viewer::busy() const { return load_job_.running() || view_->busy(); }
+
+void Viewer::poll_jobs() {
+  std::exception_ptr error;
+  if (load_job_.done()) {
+    auto loaded = load_job_.take(&error);
+    if (loaded) show(std::move(*loaded));
+    if (error) error_ = exception_text(error);
+  }
+  if (export_job_.done()) {
+    auto files = export_job_.take(&error);
+    if (files) {
+      exported_ = std::move(*files);
+      status_ = "exported " + std::to_string(exported_.size()) + " files to " + export_dir_;
+    }
+    if (error) error_ = exception_text(error);
+  }
+  if (screenshot_job_.done()) {
+    auto file = screenshot_job_.take(&error);
+    if (file) status_ = "screenshot: " + *file;
+    if (error) error_ = exception_text(error);
+  }
+}
+
+void Viewer::handle_keys() {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;  // typing in a field is not a shortcut
+  for (const auto& s : shortcuts())
+    if (ImGui::IsKeyPressed(glfw_key(s.key), s.action == Action::StepBack || s.action == Action::StepForward))
+      apply(s.action, state_);
+}
+
+void Viewer::take_screenshot() {
+  state_.screenshot_requested = false;
+  const cv::Mat rgba = view_->read_rgba();
+  if (rgba.empty()) return;
+  char name[64];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(name, sizeof name, "lfg4d-%Y%m%d-%H%M%S.png", std::localtime(&now));
+  const auto path = options_.screenshot_dir / name;
+  screenshot_job_.start([rgba, path](Progress&) { return write_png(rgba, path); }, "screenshot");
+}
+
+void Viewer::frame(double dt) {
+  fps_ = 0.9 * fps_ + 0.1 * (dt > 0 ? 1 / dt : 0);
+  poll_jobs();
+  handle_keys();
+  state_.timeline.update(dt);
+  if (scene_)
+    visible_ = visible_at(scene_->scene, state_.timeline.time(), state_.timeline.preference(),
+                          state_.timeline.timeline().period());
+  if (state_.reset_view_requested && scene_) {
+    controller_.frame_scene(scene_->scene, view_->scale());
+    state_.camera_mode = CameraMode::Orbit;
+    state_.reset_view_requested = false;
+  }
+
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  const float center_w = std::max(64.0f, display.x - layout_.left - layout_.right);
+  const float center_h = std::max(64.0f, display.y - layout_.bottom);
+  draw_view(layout_.left, 0, center_w, center_h, dt);
+  draw_layers_panel(0, 0, layout_.left, display.y - layout_.bottom);
+  draw_frame_panel(layout_.left + center_w, 0, layout_.right, display.y - layout_.bottom);
+  draw_timeline(0, display.y - layout_.bottom, display.x, layout_.bottom);
+  draw_progress();
+  draw_export_dialog();
+  draw_help();
+  if (state_.screenshot_requested) take_screenshot();
+}
+
+void Viewer::draw_view(float x, float y, float w, float h, double dt) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::Begin("3D view", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                   ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::PopStyleVar();
+  const int width = static_cast<int>(w), height = static_cast<int>(h);
+  ImGui::InvisibleButton("view", ImVec2(w, h),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  const ImGuiIO& io = ImGui::GetIO();
+  if (ImGui::IsItemActive()) {
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) controller_.drag_rotate(io.MouseDelta.x, io.MouseDelta.y);
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
+      controller_.drag_pan(io.MouseDelta.x, io.MouseDelta.y, height);
+  }
+  if (ImGui::IsItemHovered() && io.MouseWheel != 0) controller_.wheel(io.MouseWheel);
+  if (state_.camera_mode == CameraMode::Fly && !io.WantTextInput) {
+    const float step = controller_.move_speed() * static_cast<float>(dt);
+    Eigen::Vector3f move = Eigen::Vector3f::Zero();
+    if (ImGui::IsKeyDown(GLFW_KEY_W)) move.z() += step;
+    if (ImGui::IsKeyDown(GLFW_KEY_S)) move.z() -= step;
+    if (ImGui::IsKeyDown(GLFW_KEY_D)) move.x() += step;
+    if (ImGui::IsKeyDown(GLFW_KEY_A)) move.x() -= step;
+    if (ImGui::IsKeyDown(GLFW_KEY_E)) move.y() -= step;  // y points down: E rises
+    if (ImGui::IsKeyDown(GLFW_KEY_Q)) move.y() += step;
+    if (!move.isZero()) controller_.fly_move(move);
+  }
+
+  // A click (press and release without dragging) on a frustum flies through that frame's camera.
+  const bool clicked = ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+                       io.MouseDragMaxDistanceSqr[0] < io.MouseDragThreshold * io.MouseDragThreshold;
+  if (scene_ && clicked && state_.layers.cameras) {
+    std::vector<render::FrustumShape> frustums;
+    for (const auto& cam : scene_->scene.cameras)
+      frustums.push_back({cam.cam_to_world, cam.intrinsics, cam.width, cam.height, view_->scale().frustum_depth});
+    const ImVec2 m = ImGui::GetMousePos();
+    const int hit = render::pick_frustum(render::pixel_ray(camera_, m.x - x, m.y - y), frustums);
+    if (hit >= 0) {
+      const SceneCamera& cam = scene_->scene.cameras[hit];
+      state_.selection.camera = hit;
+      state_.timeline.clock().pause();
+      state_.timeline.seek(cam.time);
+      state_.timeline.set_preference(cam.is_future ? FramePreference::Predicted : FramePreference::Observed);
+      visible_ = visible_at(scene_->scene, cam.time, state_.timeline.preference(), state_.timeline.timeline().period());
+      state_.camera_mode = CameraMode::ThroughFrame;
+      controller_.start_glide(0.6);
+    }
+  }
+
+  const int cursor_camera = scene_ ? visible_.camera : -1;
+  static const Scene4D empty_scene;
+  camera_ = controller_.camera(state_.camera_mode, scene_ ? scene_->scene : empty_scene, cursor_camera, width, height, dt);
+  view_->render(state_, visible_, state_.timeline.time(), camera_, options_.wait_for_work);
+
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  // The framebuffer's rows run bottom to top: flip v.
+  draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->texture())), ImVec2(x, y),
+                 ImVec2(x + w, y + h), ImVec2(0, 1), ImVec2(1, 0));
+  if (!scene_) {
+    const char* hint = loading() ? "loading..." : "drop a clip, a scene folder or a prediction .npz here";
+    const ImVec2 size = ImGui::CalcTextSize(hint);
+    draw->AddText(ImVec2(x + (w - size.x) / 2, y + h / 2), IM_COL32(200, 200, 200, 255), hint);
+  }
+  char info[160];
+  std::snprintf(info, sizeof info, "%s  |  %.0f fps  |  %zu points, %zu splats%s", kCameraModeNames[static_cast<int>(state_.camera_mode)],
+                fps_, view_->points_drawn(), view_->splats_drawn(), view_->busy() ? "  |  updating layers" : "");
+  draw->AddText(ImVec2(x + 8, y + 6), IM_COL32(230, 230, 230, 220), info);
+  ImGui::End();
+}
+
+void Viewer::draw_progress() {
+  if (!load_job_.running() && error_.empty()) return;
+  ImGui::SetNextWindowPos(ImVec2(layout_.left + 20, 40), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(420, 0));
+  ImGui::Begin("Working", nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);
+  if (load_job_.running()) {
+    Progress* p = load_job_.progress();
+    ImGui::Text("Opening %s", load_job_.name().c_str());
+    ImGui::ProgressBar(static_cast<float>(p->fraction()), ImVec2(-1, 0), p->stage().c_str());
+    const double eta = p->eta_seconds();
+    if (eta >= 0)
+      ImGui::Text("%.0f s elapsed, about %.0f s left", p->elapsed_seconds(), eta);
+    else
+      ImGui::Text("%.0f s elapsed", p->elapsed_seconds());
+    if (ImGui::Button("Cancel")) load_job_.cancel();
+  }
+  if (!error_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 100, 255));
+    ImGui::TextWrapped("%s", error_.c_str());
+    ImGui::PopStyleColor();
+    if (ImGui::Button("Dismiss")) error_.clear();
+  }
+  ImGui::End();
+}
+
+void Viewer::draw_help() {
+  if (!state_.show_help) return;
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(display.x / 2, display.y / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.92f);
+  ImGui::Begin("Help", &state_.show_help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
+  if (ImGui::BeginTable("keys", 2)) {
+    for (const auto& s : shortcuts()) {
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(s.label);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(s.what);
+    }
+    const char* mouse[][2] = {{"left drag", "orbit (fly: look around)"},
+                              {"right / middle drag", "pan"},
+                              {"wheel", "zoom (fly: move forward)"},
+                              {"click a frustum", "fly through that frame's camera"},
+                              {"W A S D Q E", "move (fly mode)"},
+                              {"drag the timeline", "scrub"},
+                              {"drop a file", "open it"}};
+    for (const auto& row : mouse) {
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(row[0]);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(row[1]);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+}  // namespace lfg::ui

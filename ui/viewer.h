@@ -1,0 +1,96 @@
+#pragma once
+// The interactive viewer as one object that draws a frame of UI per call: the 3D view, the timeline,
+// the layers panel, the frame panel, progress of a background load, the export dialog and the help
+// overlay. The caller owns the platform (a GLFW window, or an offscreen context in tests and
+// `--screenshot`): it starts the ImGui frame (ui/imgui_session.h), calls frame(), then renders ImGui.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "splat/export_all.h"
+#include "ui/background_job.h"
+#include "ui/camera_controller.h"
+#include "ui/gl_texture.h"
+#include "ui/scene_source.h"
+#include "ui/scene_view.h"
+#include "ui/viewer_state.h"
+
+namespace lfg::ui {
+
+struct ViewerOptions {
+  PredictClip predict;          // runs the model over a clip (the app wires the Predictor)
+  bool wait_for_work = false;   // draw only finished layers and sorts (automation: deterministic frames)
+  std::filesystem::path screenshot_dir = ".";  // where the screenshot button writes
+};
+
+// Fixed layout, in pixels of the ImGui display.
+struct ViewerLayout {
+  float left = 300;     // layers panel width
+  float right = 340;    // frame panel width
+  float bottom = 118;   // timeline height
+};
+
+class Viewer {
+ public:
+  explicit Viewer(ViewerOptions options);  // GL context current, ImGui context created
+  ~Viewer();
+
+  // Starts loading PATH on a worker thread; the current scene stays on screen until it is ready.
+  void open(const std::filesystem::path& path);
+  // Shows an already loaded scene at once (tests, synthetic scenes, benchmarks).
+  void show(LoadedScene scene);
+  void show(std::shared_ptr<const LoadedScene> scene);
+  // One UI frame: call between ImGui::NewFrame() and ImGui::Render(). Draws the 3D view offscreen.
+  void frame(double dt);
+
+  ViewerState& state() { return state_; }
+  const ViewerLayout& layout() const { return layout_; }
+  bool loading() const { return load_job_.running(); }
+  bool has_scene() const { return scene_ != nullptr; }
+  bool busy() const;  // loading, or layers being rebuilt
+  const std::string& last_error() const { return error_; }
+  SceneView& scene_view() { return *view_; }
+  const render::Camera& last_camera() const { return camera_; }
+  // The timeline bar's pixel span in the last frame (for tests that drag it).
+  float timeline_x0() const { return bar_x0_; }
+  float timeline_x1() const { return bar_x1_; }
+  float timeline_y() const { return bar_y_; }
+
+ private:
+  void poll_jobs();
+  void handle_keys();
+  void draw_view(float x, float y, float w, float h, double dt);
+  void draw_timeline(float x, float y, float w, float h);
+  void draw_layers_panel(float x, float y, float w, float h);
+  void draw_frame_panel(float x, float y, float w, float h);
+  void draw_progress();
+  void draw_export_dialog();
+  void draw_help();
+  void take_screenshot();
+
+  ViewerOptions options_;
+  ViewerLayout layout_;
+  ViewerState state_;
+  std::shared_ptr<const LoadedScene> scene_;
+  std::unique_ptr<SceneView> view_;
+  CameraController controller_;
+  render::Camera camera_;
+  VisibleAt visible_;
+  BackgroundJob<LoadedScene> load_job_;
+  BackgroundJob<std::vector<splat::ExportedFile>> export_job_;
+  BackgroundJob<std::string> screenshot_job_;
+  std::vector<splat::ExportedFile> exported_;
+  std::string error_, status_;
+  // Frame panel
+  ImageTexture frame_texture_;
+  int frame_camera_ = -2;
+  FrameOverlay frame_overlay_ = FrameOverlay::None;
+  // Dialogs
+  bool show_export_ = false, show_open_ = false;
+  std::string export_dir_ = "lfg4d-export", open_path_;
+  splat::ExportOptions export_options_;
+  float bar_x0_ = 0, bar_x1_ = 0, bar_y_ = 0;
+  double fps_ = 0;
+};
+
+}  // namespace lfg::ui
