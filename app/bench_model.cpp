@@ -63,6 +63,8 @@ ModelConfig small_lfg() {
   return c;
 }
 
+// Loads a checkpoint and times whole windows; `repeats` timed runs after a warm-up one (with
+// repeats == 1 the single run is timed cold: a full-size forward takes minutes on a laptop CPU).
 void bench_checkpoint(const std::string& label, const fs::path& path, const BenchModelCommand& opt, double sgemm,
                       int repeats) {
   const auto t_load = std::chrono::steady_clock::now();
@@ -78,7 +80,7 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   options.bf16 = opt.bf16;
   const int m = predictor.future_frames(options);
   const auto frames = random_frames(opt.observed, size);
-  predictor.predict_window(frames, options);  // warm-up (first-touch of weights, allocator)
+  if (repeats > 1) predictor.predict_window(frames, options);  // warm-up (first touch of weights, allocator)
   double best = 1e30;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -87,7 +89,7 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   }
   const double gflop = 2 * estimate_forward_macs(c, opt.observed, m, size.width, size.height, options.kv_cache) / 1e9;
   std::printf("%s: %s\n", label.c_str(), c.summary().c_str());
-  std::printf("  window %d observed + %d future at %dx%d%s: %.3f s per window (best of %d), %.2f observed frames/s, load %.1f s\n",
+  std::printf("  window %d observed + %d future at %dx%d%s: %.3f s per window (best of %d), %.3f observed frames/s, load %.1f s\n",
               opt.observed, m, size.width, size.height, opt.bf16 ? " (bf16 trunk)" : "", best, repeats,
               opt.observed / best, load_s);
   std::printf("  %.1f GFLOP per window (%.1f per observed frame): %.1f GFLOP/s = %.0f%% of sgemm\n", gflop,
