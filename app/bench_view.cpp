@@ -117,10 +117,13 @@ void run_bench(const BenchViewOptions& o) {
   std::printf("bench view: %s, %d frames each, static points %d, %d cars x %d splats, playing\n", o.size.c_str(),
               o.frames, o.points, o.cars, o.splats_per_car);
   const auto base = measure(o, nullptr, false, shot_dir + "/lfg4d-bench-view-empty.png");
-  std::printf("  baseline (UI, no scene)            %7.1f fps  on %s\n", base.fps(), base.context.c_str());
+  std::printf("  baseline (UI, no scene)            %7.1f fps  %7.1f ms/frame CPU  on %s\n", base.fps(),
+              1000 * base.cpu_seconds / std::max(base.frames, 1), base.context.c_str());
   auto report = [&](const char* what, const ui::ViewerRunReport& r) {
-    std::printf("  %-34s %7.1f fps  %6.1f ms/frame  %.2fx the baseline's frame time  (%zu points, %zu splats)\n", what,
-                r.fps(), 1000 / std::max(r.fps(), 1e-9), base.fps() / std::max(r.fps(), 1e-9), r.points, r.splats);
+    std::printf("  %-34s %7.1f fps  %7.1f ms/frame wall  %7.1f ms/frame CPU  %.2fx the baseline's frame time  (%zu points, "
+                "%zu splats)\n",
+                what, r.fps(), 1000 / std::max(r.fps(), 1e-9), 1000 * r.cpu_seconds / std::max(r.frames, 1),
+                base.fps() / std::max(r.fps(), 1e-9), r.points, r.splats);
   };
   report("1M static points + moving splats", measure(o, bench_scene(o, false), true, shot_dir + "/lfg4d-bench-view-points.png"));
   report("1M static splats + moving splats", measure(o, bench_scene(o, true), true, shot_dir + "/lfg4d-bench-view-splats.png"));

@@ -81,9 +81,10 @@ void run_view(const ViewOptions& o) {
   run.predict = make_predictor(o);
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())
-    std::printf("view: %d frames at %dx%d in %.3f s = %.1f fps on %s (%zu points, %zu splats drawn); wrote %s\n",
-                report.frames, run.width, run.height, report.seconds, report.fps(), report.context.c_str(),
-                report.points, report.splats, o.screenshot.c_str());
+    std::printf("view: %d frames at %dx%d in %.3f s (%.3f s CPU) = %.1f fps on %s (%zu points, %zu splats drawn); "
+                "wrote %s\n",
+                report.frames, run.width, run.height, report.seconds, report.cpu_seconds, report.fps(),
+                report.context.c_str(), report.points, report.splats, o.screenshot.c_str());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "ui/viewer_app.h"
 
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -109,7 +110,13 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
   if (run.setup) run.setup(viewer.state());
 
   if (automation) {
+    // Untimed warm-up until the layers are built, so the timed frames show (and measure) the whole scene.
+    do {
+      draw_frame(1.0 / 30);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } while (viewer.busy());
     const auto start = Clock::now();
+    const std::clock_t cpu_start = std::clock();
     report.frames = std::max(1, run.frames);
     cv::Mat rgba;
     for (int i = 0; i < report.frames; ++i) {
@@ -120,6 +127,7 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
         window->swap_buffers();
     }
     report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    report.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     write_screenshot(rgba, run.screenshot);
   } else {
     auto last = Clock::now();

@@ -29,6 +29,7 @@ struct ViewerRun {
 struct ViewerRunReport {
   int frames = 0;          // frames drawn after the scene was loaded
   double seconds = 0;      // wall time of those frames
+  double cpu_seconds = 0;  // CPU time of the whole process (all threads, llvmpipe's included) meanwhile
   size_t points = 0, splats = 0;
   std::string context;     // what GL ran on
   double fps() const { return seconds > 0 ? frames / seconds : 0; }
