@@ -84,7 +84,7 @@ void run(const BenchRenderOptions& opt) {
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf("bench render: %s, %s (%s), LP_NUM_THREADS=%s, %dx%d, mean of %d frames\n",
               render::context_kind_name(context->kind()), info.renderer.c_str(), info.version.c_str(),
-              threads ? threads : "(default: all cores)", size.width, size.height, opt.frames);
+              threads && *threads ? threads : "(default: all cores)", size.width, size.height, opt.frames);
 
   // Sorting 1 M keys on this thread.
   const auto splats_1m = street_splats(1000000);

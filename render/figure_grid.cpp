@@ -153,9 +153,10 @@ cv::Mat make_figure(const Prediction& pred, const Clip* clip, const Prediction* 
     const int y = kHeaderHeight + r * (ch + kMargin);
     const cv::Scalar label_color = f.is_future ? kRed : kBlue;
     put_text(fig, f.is_future ? "future" : "observed", {6, y + ch / 2 - 6}, label_color, 0.55, 2);
-    char when[64];
-    std::snprintf(when, sizeof when, "frame %d  t=%.2fs", f.frame_index, f.time);
-    put_text(fig, when, {6, y + ch / 2 + 14}, label_color, 0.4);
+    char when[32];
+    std::snprintf(when, sizeof when, "t=%.2fs", f.time);
+    put_text(fig, "frame " + std::to_string(f.frame_index), {6, y + ch / 2 + 14}, label_color, 0.4);
+    put_text(fig, when, {6, y + ch / 2 + 30}, label_color, 0.4);
     std::vector<cv::Mat> cells;
     cv::Mat rgb = rgb_of(f, pred, clip);
     if (rgb.empty())

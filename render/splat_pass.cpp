@@ -24,6 +24,7 @@ SplatPass::SplatPass() : program_("splats.vert.glsl", "splats.frag.glsl") {}
 void SplatPass::upload(const std::vector<splat::Gaussian>& splats) {
   count_ = splats.size();
   uploaded_generation_ = 0;
+  last_sort_ms_ = 0;
   std::vector<Eigen::Vector3f> positions(count_);
   std::vector<SplatTexels> texels(count_);
   std::vector<Rgba8> colors(count_);

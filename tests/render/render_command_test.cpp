@@ -1,0 +1,60 @@
+// `lfg4d render` and `lfg4d figure` end to end on a small synthetic scene folder (skipped when the
+// lfg4d binary has not been built).
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "recon/fusion/scene_io.h"
+#include "recon/prediction_io.h"
+#include "tests/common/test_support.h"
+
+namespace lfg::render {
+namespace {
+
+// A 6 m wide road of red points ahead of two cameras looking along +z.
+Scene4D road_scene() {
+  Scene4D s;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 300; ++j)
+      s.static_cloud.push_back({-3 + 0.1f * i, 1.5f, 2 + 0.1f * j}, {220, 30, 30}, 0, 0.9f);
+  for (int k = 0; k < 2; ++k) {
+    SceneCamera c;
+    c.frame_index = k;
+    c.time = 0.5 * k;
+    c.cam_to_world(2, 3) = static_cast<float>(k);
+    c.intrinsics = {80, 80, 79.5f, 47.5f};
+    c.width = 160;
+    c.height = 96;
+    s.cameras.push_back(c);
+  }
+  return s;
+}
+
+TEST(RenderCommand, RendersAFrameCameraAndRejectsBadCameras) {
+  LFG_REQUIRE_FILE(test::lfg4d_binary());
+  const auto dir = test::scratch_dir("render_command");
+  fusion::save_scene(road_scene(), dir / "scene");
+  const std::string base = test::lfg4d_binary().string() + " render --gl osmesa --scene " + (dir / "scene").string();
+  std::string output;
+  ASSERT_EQ(test::run_command(base + " --camera frame:1 --size 160x96 --point-size 3 --out " + (dir / "f.png").string(),
+                              &output),
+            0)
+      << output;
+  const cv::Mat img = cv::imread((dir / "f.png").string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(img.cols, 160);
+  ASSERT_EQ(img.rows, 96);
+  // The road fills the bottom of the view (red), the top stays background.
+  const cv::Vec3b bottom = img.at<cv::Vec3b>(90, 80), top = img.at<cv::Vec3b>(5, 80);
+  EXPECT_GT(bottom[2], 200) << "BGR " << bottom;
+  EXPECT_LT(top[2], 60) << "BGR " << top;
+  EXPECT_EQ(test::run_command(base + " --camera orbit:30,40,12 --size 160x96 --out " + (dir / "o.png").string(), &output), 0)
+      << output;
+  EXPECT_EQ(test::run_command(base + " --camera frame:7 --out " + (dir / "x.png").string(), &output), 1);
+  EXPECT_NE(output.find("frame 7"), std::string::npos) << output;
+  EXPECT_EQ(test::run_command(base + " --camera orbit:1,2 --out " + (dir / "x.png").string(), &output), 1);
+  EXPECT_NE(output.find("orbit:AZ,EL,DIST"), std::string::npos) << output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+}  // namespace
+}  // namespace lfg::render
