@@ -54,6 +54,24 @@ double best_seconds(int repeats, F&& fn) {
   return best;
 }
 
+// Best of `repeats` CPU times of fn() on this thread: the figure a shared, busy machine does not inflate
+// (fusion runs on one core).
+template <class F>
+double best_cpu_seconds(int repeats, F&& fn) {
+  auto now = [] {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const double t0 = now();
+    fn();
+    best = std::min(best, now() - t0);
+  }
+  return best;
+}
+
 void report(const char* what, double points, double seconds, double baseline_seconds, const char* baseline) {
   std::printf("  %-34s %8.2f ms  %7.1f M points/s  (%.2fx the %s)\n", what, seconds * 1e3, points / seconds / 1e6,
               baseline_seconds / seconds, baseline);
@@ -164,12 +182,12 @@ void run_bench_fuse(const BenchFuseOptions& o) {
   window.observed = 6;
   const size_t n = window.pixels();
   const double points = static_cast<double>(n * window.frames.size());
-  std::printf("one window: %zu frames x %zu pixels = %.2f M points, one core, best of %d\n", window.frames.size(), n,
+  std::printf("one window: %zu frames x %zu pixels = %.2f M points, one core, best CPU time of %d\n", window.frames.size(), n,
               points / 1e6, o.repeats);
 
   // Baseline: one pass reading every point and its confidence.
   volatile float sink = 0;
-  const double read_pass = best_seconds(o.repeats, [&] {
+  const double read_pass = best_cpu_seconds(o.repeats, [&] {
     float s = 0;
     for (const auto& f : window.frames)
       for (size_t i = 0; i < n; ++i) s += f.world_points[3 * i] + f.world_points[3 * i + 1] + f.world_points[3 * i + 2] + f.confidence[i];
@@ -180,13 +198,13 @@ void run_bench_fuse(const BenchFuseOptions& o) {
   const fusion::FilterOptions filter;
   std::vector<uint8_t> keep;
   fusion::FilterCounts counts;
-  const double filtering = best_seconds(o.repeats, [&] {
+  const double filtering = best_cpu_seconds(o.repeats, [&] {
     for (const auto& f : window.frames) fusion::filter_frame(f, window.width, window.height, filter, keep, counts);
   });
   report("filter_frame", points, filtering, read_pass, "read pass");
 
   std::vector<fusion::AlignedFrame> aligned(window.frames.size());
-  const double aligning = best_seconds(o.repeats, [&] {
+  const double aligning = best_cpu_seconds(o.repeats, [&] {
     fusion::FilterCounts c;
     for (size_t k = 0; k < window.frames.size(); ++k)
       aligned[k] = fusion::align_frame(window.frames[k], window.width, window.height, fusion::Sim3{}, filter, c);
@@ -198,7 +216,7 @@ void run_bench_fuse(const BenchFuseOptions& o) {
     for (uint8_t v : a.keep) kept += v;
   const float voxel = 0.05f;  // 0.005 x the street's ~10 m median depth, fusion's default rule
   size_t voxels = 0;
-  const double grid = best_seconds(o.repeats, [&] {
+  const double grid = best_cpu_seconds(o.repeats, [&] {
     fusion::VoxelGrid g(voxel);
     for (const auto& a : aligned) {
       g.begin_frame();
@@ -208,7 +226,7 @@ void run_bench_fuse(const BenchFuseOptions& o) {
     }
     voxels = g.to_cloud().size();
   });
-  const double map = best_seconds(std::max(1, o.repeats / 2), [&] {
+  const double map = best_cpu_seconds(std::max(1, o.repeats / 2), [&] {
     struct Acc {
       double x = 0, y = 0, z = 0;
       uint32_t r = 0, g = 0, b = 0, count = 0;
@@ -255,14 +273,14 @@ void run_bench_fuse(const BenchFuseOptions& o) {
     }
   fusion::ChainResult chain;
   const fusion::ChainOptions chain_options;
-  const double chaining = best_seconds(o.repeats, [&] { chain = fusion::chain_windows(two, filter, chain_options); });
+  const double chaining = best_cpu_seconds(o.repeats, [&] { chain = fusion::chain_windows(two, filter, chain_options); });
   const auto& a = chain.alignments[1];
   std::printf("  Sim(3) chaining of 2 windows sharing 3 frames: %.2f ms (%d correspondences, %.1f%% of the read pass "
               "over them), scale error %.1e\n",
               chaining * 1e3, a.correspondences, 100 * read_pass / 2 / chaining, std::abs(a.scale * moved.scale - 1));
 
   fusion::FuseReport fuse_report;
-  const double fusing = best_seconds(std::max(1, o.repeats / 2), [&] { fusion::fuse_prediction(window, {}, &fuse_report); });
+  const double fusing = best_cpu_seconds(std::max(1, o.repeats / 2), [&] { fusion::fuse_prediction(window, {}, &fuse_report); });
   report("fuse_prediction (whole window)", points, fusing, read_pass, "read pass");
   std::printf("    (%zu moving pixels tracked as objects, motion from the %s)\n", fuse_report.moving_pixels,
               fuse_report.motion_source.c_str());

@@ -9,7 +9,16 @@ namespace lfg::fusion {
 
 namespace {
 constexpr uint64_t kEmpty = ~uint64_t{0};
-inline size_t slot_of(uint64_t key, size_t mask) { return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask; }
+// MurmurHash3's 64-bit finaliser: every key bit reaches the low bits used as the slot (a plain
+// multiply leaves the high-order x coordinate out of them, so whole rows collide).
+inline size_t slot_of(uint64_t key, size_t mask) {
+  key ^= key >> 33;
+  key *= 0xff51afd7ed558ccdull;
+  key ^= key >> 33;
+  key *= 0xc4ceb9fe1a85ec53ull;
+  key ^= key >> 33;
+  return static_cast<size_t>(key) & mask;
+}
 }  // namespace
 
 VoxelGrid::VoxelGrid(float voxel_size) : voxel_size_(voxel_size), inv_size_(1.0f / voxel_size) {
