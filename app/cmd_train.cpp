@@ -1,13 +1,40 @@
+#include <memory>
+
 #include "app/commands.h"
+#include "recon/train/trainer.h"
 
 namespace lfg::app {
 
+namespace {
+struct TrainArgs {
+  std::string config, out, checkpoint_dir;
+  bool resume = false, quiet = false;
+  int stop_after = 0;
+};
+}  // namespace
+
 void add_train(CLI::App& root) {
   auto* cmd = root.add_subcommand("train", "Distil a small LFG from teachers (synthetic world or teacher files)");
-  static std::string config, out;
-  cmd->add_option("--config", config, "Training config .json")->required();
-  cmd->add_option("--out", out, "Output weights .safetensors")->required();
-  cmd->callback([] { not_built("train"); });
+  auto args = std::make_shared<TrainArgs>();
+  cmd->add_option("--config", args->config, "Training config .json (see recon/train/configs/)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "Output weights .safetensors (rewritten at every checkpoint)")->required();
+  cmd->add_option("--checkpoint-dir", args->checkpoint_dir, "Checkpoints, loss CSV and plot (default OUT.train)");
+  cmd->add_flag("--resume", args->resume, "Continue from the checkpoint folder's last checkpoint");
+  cmd->add_option("--stop-after", args->stop_after, "Stop after this many steps of this run (with a checkpoint)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+  cmd->callback([args] {
+    train::TrainOptions options;
+    options.out = args->out;
+    options.checkpoint_dir = args->checkpoint_dir;
+    options.resume = args->resume;
+    options.stop_after = args->stop_after;
+    options.progress = !args->quiet;
+    train::Trainer trainer(train::load_train_config(args->config), options);
+    trainer.run();
+  });
 }
 
 }  // namespace lfg::app

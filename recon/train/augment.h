@@ -1,0 +1,25 @@
+#pragma once
+// Student-only photometric augmentation (supplement A, VGGT-style): colour jitter of brightness,
+// contrast and saturation by up to +-40 % and hue by up to +-10 % of the hue circle, grayscale with
+// probability 0.1, Gaussian blur with probability 0.2 and sigma in [0.1, 2]. One draw per clip, so
+// the frames of a clip stay consistent with each other. The teacher sees the original frames.
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
+
+#include "recon/train/train_config.h"
+
+namespace lfg::train {
+
+struct PhotometricParams {
+  double brightness = 1, contrast = 1, saturation = 1, hue_shift = 0;  // factors; hue in turns
+  bool grayscale = false;
+  double blur_sigma = 0;  // 0 = no blur
+};
+
+PhotometricParams draw_photometric(const AugmentConfig& config, std::mt19937_64& rng);
+// RGB8 in, RGB8 out (same size).
+cv::Mat apply_photometric(const cv::Mat& rgb, const PhotometricParams& params);
+
+}  // namespace lfg::train

@@ -1,0 +1,22 @@
+#pragma once
+// INTERNAL (includes torch): training samples stacked into the tensors the network and the losses take.
+#include <torch/types.h>
+
+#include <vector>
+
+#include "recon/train/losses.h"
+#include "recon/train/samples.h"
+
+namespace lfg::train {
+
+struct Batch {
+  torch::Tensor images;  // [B,N,3,H,W] RGB in [0,1], the student's frames
+  TeacherTargets targets;
+  int observed = 0;
+};
+
+// All samples must have the same frame counts and size. Semantic (motion) targets are set only when
+// every sample has them.
+Batch make_batch(const std::vector<TrainSample>& samples);
+
+}  // namespace lfg::train

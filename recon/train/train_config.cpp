@@ -1,0 +1,291 @@
+#include "recon/train/train_config.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "recon/error.h"
+
+namespace lfg::train {
+namespace {
+
+using nlohmann::json;
+
+// Reads keys of one JSON object and rejects the ones nobody asked for.
+class ObjectReader {
+ public:
+  ObjectReader(const json& object, std::string where, std::string source)
+      : object_(object), where_(std::move(where)), source_(std::move(source)) {
+    if (!object_.is_object()) fail("", "is not a JSON object");
+  }
+  ~ObjectReader() noexcept(false) {
+    if (std::uncaught_exceptions()) return;
+    for (const auto& [key, value] : object_.items())
+      if (!used_.count(key)) fail(key, "is not a known key");
+  }
+  template <class T>
+  void get(const char* key, T& value) {
+    used_.insert(key);
+    if (!object_.contains(key)) return;
+    try {
+      value = object_.at(key).get<T>();
+    } catch (const json::exception&) {
+      fail(key, "has the wrong type");
+    }
+  }
+  void path(const char* key, std::filesystem::path& value) {
+    std::string s = value.string();
+    get(key, s);
+    value = s;
+  }
+  bool has(const char* key) const { return object_.contains(key); }
+  const json& child(const char* key) {
+    used_.insert(key);
+    return object_.at(key);
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw file_error(source_, "config " + (key.empty() ? where_ : where_ + "." + key) + " " + what);
+  }
+
+ private:
+  const json& object_;
+  std::string where_, source_;
+  std::set<std::string> used_;
+};
+
+void read_dims(ObjectReader& r, const std::string& prefix, TransformerDims& d, const char* dim_key,
+               const char* depth_key, const char* heads_key, const char* mlp_ratio_key, int default_head_dim) {
+  r.get(dim_key, d.dim);
+  r.get(depth_key, d.depth);
+  d.heads = std::max(1, d.dim / default_head_dim);
+  r.get(heads_key, d.heads);
+  double ratio = 4.0;
+  if (mlp_ratio_key) r.get(mlp_ratio_key, ratio);
+  d.mlp = static_cast<int>(ratio * d.dim + 0.5);
+  if (d.dim <= 0 || d.depth <= 0 || d.heads <= 0 || d.dim % d.heads)
+    r.fail(prefix, "needs a positive width divisible by its head count and a positive depth");
+}
+
+}  // namespace
+
+ModelConfig model_config_from_json(const std::string& json_text, const std::string& source) {
+  const json j = json::parse(json_text, nullptr, false);
+  if (j.is_discarded()) throw file_error(source, "model config is not valid JSON");
+  ModelConfig c;
+  ObjectReader r(j, "model", source);
+  r.get("patch_size", c.patch);
+  int img = c.pos_grid * c.patch;
+  r.get("enc_img_size", img);
+  c.pos_grid = img / c.patch;
+  read_dims(r, "enc", c.encoder, "enc_embed_dim", "enc_depth", "enc_num_heads", "enc_mlp_ratio", 64);
+  r.get("enc_num_register_tokens", c.encoder_registers);
+  read_dims(r, "dec", c.decoder, "dec_embed_dim", "dec_depth", "dec_num_heads", "dec_mlp_ratio", 64);
+  r.get("num_register_tokens", c.registers);
+  read_dims(r, "head_dec", c.head_decoder, "head_dec_embed_dim", "head_dec_depth", "head_dec_num_heads",
+            "head_dec_mlp_ratio", 64);
+  c.point_out = c.head_decoder.dim;
+  c.camera_out = c.head_decoder.dim / 2;
+  r.get("point_dec_out_dim", c.point_out);
+  r.get("camera_dec_out_dim", c.camera_out);
+  r.get("rope_freq", c.rope_freq);
+  r.get("layernorm_eps", c.layernorm_eps);
+  r.get("qk_norm_eps", c.qk_norm_eps);
+  int ar_layers = 0;
+  r.get("ar_n_layers", ar_layers);
+  if (ar_layers > 0) {
+    c.ar.dim = 2 * c.decoder.dim;
+    c.ar.depth = ar_layers;
+    c.ar.heads = std::max(1, c.ar.dim / 256);
+    r.get("ar_n_heads", c.ar.heads);
+    c.ar.mlp = 3 * c.decoder.dim;
+    r.get("ar_d_ff", c.ar.mlp);
+    r.get("ar_max_seq_len", c.ar_max_frames);
+    r.get("ar_max_spatial_len", c.ar_spatial_rows);
+    r.get("ar_layernorm_eps", c.ar_layernorm_eps);
+    c.future_frames = 3;
+    r.get("n_future_frames", c.future_frames);
+    r.get("has_modality_decoder", c.modality_decoder);
+    if (c.ar.dim % c.ar.heads) r.fail("ar_n_heads", "does not divide the AR width (twice dec_embed_dim)");
+  }
+  r.get("input_width", c.input_width);
+  r.get("input_height", c.input_height);
+  r.get("segmentation_num_classes", c.segmentation_classes);
+  r.get("motion_channels", c.motion_channels);
+  if (c.decoder.dim != c.encoder.dim) r.fail("dec_embed_dim", "must equal enc_embed_dim");
+  if (c.decoder.head_dim() % 4 || c.head_decoder.head_dim() % 4)
+    r.fail("dec_num_heads", "must leave head dims divisible by 4 (RoPE-2D)");
+  return c;
+}
+
+int TrainConfig::total_steps() const {
+  int n = 0;
+  for (const StageConfig& s : stages) n += s.steps;
+  return n;
+}
+
+const StageConfig& TrainConfig::stage_at(int step) const {
+  int end = 0;
+  for (const StageConfig& s : stages) {
+    end += s.steps;
+    if (step < end) return s;
+  }
+  return stages.back();
+}
+
+TrainConfig parse_train_config(const std::string& text, const std::string& source) {
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw file_error(source, "is not valid JSON");
+  TrainConfig c;
+  ObjectReader r(j, "", source);
+  if (!r.has("model")) r.fail("model", "is missing");
+  c.model = model_config_from_json(r.child("model").dump(), source);
+  if (c.model.input_width > 0) c.input_width = c.model.input_width;
+  if (c.model.input_height > 0) c.input_height = c.model.input_height;
+  r.get("input_width", c.input_width);
+  r.get("input_height", c.input_height);
+  r.path("init", c.init);
+  r.get("init_seed", c.init_seed);
+  r.get("observed", c.observed);
+  r.get("future", c.future);
+  r.get("batch", c.batch);
+  r.get("seed", c.seed);
+  r.get("checkpoint_every", c.checkpoint_every);
+  r.get("validation_every", c.validation_every);
+  r.get("threads", c.threads);
+  if (r.has("stages")) {
+    const json& stages = r.child("stages");
+    if (!stages.is_array() || stages.empty()) r.fail("stages", "must be a non-empty array");
+    c.stages.clear();
+    for (const json& s : stages) {
+      StageConfig stage;
+      ObjectReader sr(s, "stages[]", source);
+      sr.get("name", stage.name);
+      sr.get("steps", stage.steps);
+      if (stage.name != "geometry" && stage.name != "segmentation" && stage.name != "motion" && stage.name != "all")
+        sr.fail("name", "'" + stage.name + "' is not geometry, segmentation, motion or all");
+      if (stage.steps <= 0) sr.fail("steps", "must be positive");
+      c.stages.push_back(stage);
+    }
+  }
+  if (r.has("optimizer")) {
+    ObjectReader o(r.child("optimizer"), "optimizer", source);
+    o.get("lr", c.optim.lr);
+    o.get("weight_decay", c.optim.weight_decay);
+    o.get("beta1", c.optim.beta1);
+    o.get("beta2", c.optim.beta2);
+    o.get("eps", c.optim.eps);
+    o.get("warmup_steps", c.optim.warmup_steps);
+    o.get("warmup_start", c.optim.warmup_start);
+    o.get("final_lr", c.optim.final_lr);
+    o.get("grad_clip", c.optim.grad_clip);
+  }
+  if (r.has("losses")) {
+    ObjectReader l(r.child("losses"), "losses", source);
+    l.get("points", c.losses.points);
+    l.get("confidence", c.losses.confidence);
+    l.get("pose", c.losses.pose);
+    l.get("translation", c.losses.translation);
+    l.get("segmentation", c.losses.segmentation);
+    l.get("motion", c.losses.motion);
+    l.get("motion_pos_weight", c.losses.motion_pos_weight);
+    l.get("future", c.losses.future);
+    l.get("huber_delta", c.losses.huber_delta);
+    l.get("conf_threshold", c.losses.conf_threshold);
+    l.get("class_weights", c.losses.class_weights);
+  }
+  if (r.has("data")) {
+    ObjectReader d(r.child("data"), "data", source);
+    d.get("source", c.data.source);
+    d.path("teacher_dir", c.data.teacher_dir);
+    d.get("validation_files", c.data.validation_files);
+    d.get("teacher_min_confidence", c.data.teacher_min_confidence);
+    d.get("hz", c.data.hz);
+    d.get("train_seed", c.data.train_seed);
+    d.get("validation_seed", c.data.validation_seed);
+    d.get("validation_clips", c.data.validation_clips);
+    d.get("max_start_frame", c.data.max_start_frame);
+    d.get("render_threads", c.data.render_threads);
+    if (c.data.source != "synthetic" && c.data.source != "teacher_files")
+      d.fail("source", "'" + c.data.source + "' is not synthetic or teacher_files");
+    if (c.data.source == "teacher_files" && c.data.teacher_dir.empty()) d.fail("teacher_dir", "is needed for teacher_files");
+    if (c.data.hz.empty()) d.fail("hz", "must list at least one rate");
+    for (double hz : c.data.hz)
+      if (hz <= 0) d.fail("hz", "rates must be positive");
+  }
+  if (r.has("augment")) {
+    ObjectReader a(r.child("augment"), "augment", source);
+    a.get("enabled", c.augment.enabled);
+    a.get("brightness", c.augment.brightness);
+    a.get("contrast", c.augment.contrast);
+    a.get("saturation", c.augment.saturation);
+    a.get("hue", c.augment.hue);
+    a.get("grayscale_p", c.augment.grayscale_p);
+    a.get("blur_p", c.augment.blur_p);
+    a.get("blur_sigma_min", c.augment.blur_sigma_min);
+    a.get("blur_sigma_max", c.augment.blur_sigma_max);
+  }
+  if (c.input_width <= 0 || c.input_height <= 0 || c.input_width % c.model.patch || c.input_height % c.model.patch)
+    r.fail("input_width", "and input_height must be positive multiples of the patch size " +
+                              std::to_string(c.model.patch));
+  if (c.observed < 1 || c.future < 0) r.fail("observed", "must be >= 1 (and future >= 0)");
+  if (c.future > 0 && !c.model.autoregressive()) r.fail("future", "needs an AR transformer (model.ar_n_layers > 0)");
+  if (c.model.autoregressive() && c.observed + c.future > c.model.ar_max_frames)
+    r.fail("future", "observed + future exceeds model.ar_max_seq_len");
+  if (c.batch < 1 || c.threads < 1 || c.checkpoint_every < 1 || c.validation_every < 1)
+    r.fail("batch", "batch, threads, checkpoint_every and validation_every must be positive");
+  c.model.future_frames = c.future;
+  c.model.input_width = c.input_width;  // stored in the checkpoint: the predictor runs at it
+  c.model.input_height = c.input_height;
+  return c;
+}
+
+TrainConfig load_train_config(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw file_error(path.string(), "cannot open the training config");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_train_config(ss.str(), path.string());
+}
+
+std::string TrainConfig::to_json() const {
+  json stages_json = json::array();
+  for (const StageConfig& s : stages) stages_json.push_back({{"name", s.name}, {"steps", s.steps}});
+  json j = {{"model", json::parse(model.to_json())},
+            {"input_width", input_width},
+            {"input_height", input_height},
+            {"init", init.string()},
+            {"init_seed", init_seed},
+            {"observed", observed},
+            {"future", future},
+            {"batch", batch},
+            {"stages", stages_json},
+            {"optimizer",
+             {{"lr", optim.lr}, {"weight_decay", optim.weight_decay}, {"beta1", optim.beta1}, {"beta2", optim.beta2},
+              {"eps", optim.eps}, {"warmup_steps", optim.warmup_steps}, {"warmup_start", optim.warmup_start},
+              {"final_lr", optim.final_lr}, {"grad_clip", optim.grad_clip}}},
+            {"losses",
+             {{"points", losses.points}, {"confidence", losses.confidence}, {"pose", losses.pose},
+              {"translation", losses.translation}, {"segmentation", losses.segmentation}, {"motion", losses.motion},
+              {"motion_pos_weight", losses.motion_pos_weight},
+              {"future", losses.future}, {"huber_delta", losses.huber_delta}, {"conf_threshold", losses.conf_threshold},
+              {"class_weights", losses.class_weights}}},
+            {"data",
+             {{"source", data.source}, {"teacher_dir", data.teacher_dir.string()},
+              {"validation_files", data.validation_files}, {"teacher_min_confidence", data.teacher_min_confidence},
+              {"hz", data.hz}, {"train_seed", data.train_seed}, {"validation_seed", data.validation_seed},
+              {"validation_clips", data.validation_clips}, {"max_start_frame", data.max_start_frame},
+              {"render_threads", data.render_threads}}},
+            {"augment",
+             {{"enabled", augment.enabled}, {"brightness", augment.brightness}, {"contrast", augment.contrast},
+              {"saturation", augment.saturation}, {"hue", augment.hue}, {"grayscale_p", augment.grayscale_p},
+              {"blur_p", augment.blur_p}, {"blur_sigma_min", augment.blur_sigma_min},
+              {"blur_sigma_max", augment.blur_sigma_max}}},
+            {"seed", seed},
+            {"checkpoint_every", checkpoint_every},
+            {"validation_every", validation_every},
+            {"threads", threads}};
+  return j.dump(1);
+}
+
+}  // namespace lfg::train

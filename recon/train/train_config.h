@@ -1,0 +1,89 @@
+#pragma once
+// The configuration of one training run (`lfg4d train --config C.json`), read from JSON. Every key
+// is optional except "model"; unknown keys are errors (a typo must not silently train the default).
+// The defaults are the paper's recipe (Sec. 4.1, supplement A) where it applies to a model trained
+// from scratch; recon/train/configs/ holds the config of the bundled model.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "recon/model/model_config.h"
+
+namespace lfg::train {
+
+// A stage switches loss terms on; later stages keep the earlier terms (the paper trains end-to-end
+// in every stage: geometry and pose, then + segmentation, then + motion).
+struct StageConfig {
+  std::string name;  // "geometry", "segmentation", "motion" or "all"
+  int steps = 0;
+};
+
+struct AugmentConfig {  // student-only photometric augmentation (VGGT-style, supplement A)
+  double brightness = 0.4, contrast = 0.4, saturation = 0.4, hue = 0.1;
+  double grayscale_p = 0.1, blur_p = 0.2, blur_sigma_min = 0.1, blur_sigma_max = 2.0;
+  bool enabled = true;
+};
+
+struct DataConfig {
+  std::string source = "synthetic";     // or "teacher_files"
+  std::filesystem::path teacher_dir;    // teacher .npz (as `lfg4d predict` writes them) for teacher_files
+  int validation_files = 1;             // teacher_files: the last K files (sorted by name) are held out
+  double teacher_min_confidence = 0.1;  // teacher_files: geometry counts where the teacher's confidence exceeds this
+  std::vector<double> hz{2, 5, 10};     // synthetic: frame rates drawn at random per clip
+  uint64_t train_seed = 1;              // synthetic: clip seeds train_seed + k (k = step * batch + b)
+  uint64_t validation_seed = 1000000;   // synthetic: held-out clip seeds validation_seed + i
+  int validation_clips = 4;
+  int max_start_frame = 20;             // synthetic: the clip starts at a random frame in [0, this]
+  int render_threads = 1;
+};
+
+struct OptimConfig {
+  double lr = 1e-3, weight_decay = 0.05, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+  int warmup_steps = 100;
+  double warmup_start = 0.1;  // warm-up starts at this fraction of lr
+  double final_lr = 0.0;      // cosine decays to this fraction of lr
+  double grad_clip = 1.0;
+};
+
+struct LossConfig {  // see recon/train/losses.h
+  double points = 1.0, confidence = 0.05, pose = 0.1, translation = 1.0, segmentation = 1.0, motion = 1.0;
+  double motion_pos_weight = 1.0;
+  double future = 10.0, huber_delta = 0.1, conf_threshold = 0.05;
+  std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
+};
+
+struct TrainConfig {
+  ModelConfig model;           // "model": the checkpoint config keys (as in a checkpoint's metadata)
+  int input_width = 224, input_height = 126;  // multiples of the patch size; stored in the checkpoint
+  std::filesystem::path init;  // optional weights to start from (a previous stage's output)
+  uint64_t init_seed = 1;      // random initialisation when there is no init
+  int observed = 3, future = 3;
+  int batch = 2;
+  std::vector<StageConfig> stages{{"all", 1000}};
+  OptimConfig optim;
+  LossConfig losses;
+  DataConfig data;
+  AugmentConfig augment;
+  uint64_t seed = 0;            // dropout and augmentation streams
+  int checkpoint_every = 100;   // steps; also writes --out, so a stopped run leaves usable weights
+  int validation_every = 100;
+  int threads = 1;              // LibTorch intra-op threads
+
+  int total_steps() const;
+  // The stage running at `step` (0-based).
+  const StageConfig& stage_at(int step) const;
+  std::string to_json() const;  // the resolved config, stored with the checkpoint
+};
+
+// Reads and validates a config. Throws lfg::Error naming the file and the offending key.
+TrainConfig load_train_config(const std::filesystem::path& path);
+TrainConfig parse_train_config(const std::string& json_text, const std::string& source_name);
+
+// The inverse of ModelConfig::to_json for the keys a config file gives (fixture key names:
+// enc_embed_dim, dec_depth, ar_n_layers, ...). Missing keys take the full-size LFG values' shape
+// rules: head counts from the widths, MLP ratio 4.
+ModelConfig model_config_from_json(const std::string& json_text, const std::string& source_name);
+
+}  // namespace lfg::train

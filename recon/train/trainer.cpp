@@ -1,0 +1,283 @@
+#include "recon/train/trainer.h"
+
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "recon/atomic_file.h"
+#include "recon/error.h"
+#include "recon/model/net.h"
+#include "recon/model/random_weights.h"
+#include "recon/train/batch.h"
+#include "recon/train/loss_log.h"
+#include "recon/train/losses.h"
+#include "recon/train/progress.h"
+#include "recon/train/schedule.h"
+
+namespace lfg::train {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+ActiveLosses active_for(const std::string& stage) {
+  ActiveLosses a;  // geometry and pose are on in every stage
+  a.segmentation = stage == "segmentation" || stage == "motion" || stage == "all";
+  a.motion = stage == "motion" || stage == "all";
+  return a;
+}
+
+LossWeights weights_of(const LossConfig& l) {
+  LossWeights w;
+  w.points = l.points;
+  w.confidence = l.confidence;
+  w.pose = l.pose;
+  w.translation = l.translation;
+  w.segmentation = l.segmentation;
+  w.motion = l.motion;
+  w.motion_pos_weight = l.motion_pos_weight;
+  w.future = l.future;
+  w.huber_delta = l.huber_delta;
+  w.conf_threshold = l.conf_threshold;
+  w.class_weights = l.class_weights;
+  return w;
+}
+
+StudentOutputs student_of(const net::NetOutputs& out) {
+  StudentOutputs s;
+  s.local_points = out.local_points;
+  s.conf = out.conf.squeeze(-1);
+  s.poses = out.camera_poses;
+  s.segmentation = out.segmentation;
+  if (out.motion.defined()) s.motion = out.motion.squeeze(-1);
+  return s;
+}
+
+// Copies every parameter and buffer of `from` into the same-named tensor of `to`.
+void copy_weights(net::Pi3Net& from, net::Pi3Net& to, const std::string& source) {
+  torch::NoGradGuard no_grad;
+  auto copy = [&](const torch::OrderedDict<std::string, torch::Tensor>& src,
+                  torch::OrderedDict<std::string, torch::Tensor> dst) {
+    for (auto& item : dst) {
+      const torch::Tensor* s = src.find(item.key());
+      if (!s) throw file_error(source, "has no tensor '" + item.key() + "' that the student needs");
+      if (s->sizes() != item.value().sizes())
+        throw file_error(source, "tensor '" + item.key() + "' has another shape than the configured student");
+      item.value().copy_(*s);
+    }
+  };
+  copy(from->named_parameters(), to->named_parameters());
+  copy(from->named_buffers(), to->named_buffers());
+}
+
+std::string step_name(const char* prefix, int step, const char* ext) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s-%06d%s", prefix, step, ext);
+  return buf;
+}
+
+void rename_into_place(const fs::path& tmp, const fs::path& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw file_error(path.string(), "cannot move the written file into place: " + ec.message());
+}
+
+}  // namespace
+
+struct Trainer::Impl {
+  TrainConfig c;
+  TrainOptions o;
+  fs::path dir;
+  net::Pi3Net net{nullptr};
+  std::unique_ptr<torch::optim::AdamW> opt;
+  int step = 0;
+  LossLog log{LossTerms::names()};
+  int last_checkpoint = -1;
+
+  Impl(TrainConfig config, TrainOptions options) : c(std::move(config)), o(std::move(options)) {
+    torch::set_num_threads(c.threads);
+    dir = o.checkpoint_dir.empty() ? fs::path(o.out.string() + ".train") : o.checkpoint_dir;
+    ensure_writable_dir(dir);
+    net = net::Pi3Net(c.model);
+    if (!c.init.empty()) {
+      net::Pi3Net start = net::load_net(c.init);
+      copy_weights(start, net, c.init.string());
+    } else {
+      const fs::path tmp = dir / "random-init.safetensors";
+      write_random_weights(tmp, c.model, c.init_seed);
+      net::Pi3Net start = net::load_net(tmp);
+      copy_weights(start, net, tmp.string());
+      fs::remove(tmp);
+    }
+    // AdamW; no weight decay on gains, biases, tokens and embeddings (1-D, or the few non-matrix
+    // tables), the usual transformer practice.
+    std::vector<torch::Tensor> decay, no_decay;
+    for (auto& p : net->named_parameters()) {
+      const bool matrix = p.value().dim() >= 2 && p.key().find("embed") == std::string::npos &&
+                          p.key().find("token") == std::string::npos;
+      (matrix ? decay : no_decay).push_back(p.value());
+    }
+    auto adam = torch::optim::AdamWOptions(c.optim.lr)
+                    .betas({c.optim.beta1, c.optim.beta2})
+                    .eps(c.optim.eps)
+                    .weight_decay(c.optim.weight_decay);
+    std::vector<torch::optim::OptimizerParamGroup> groups;
+    groups.emplace_back(decay, std::make_unique<torch::optim::AdamWOptions>(adam));
+    auto adam_no_decay = adam;
+    adam_no_decay.weight_decay(0.0);
+    groups.emplace_back(no_decay, std::make_unique<torch::optim::AdamWOptions>(adam_no_decay));
+    opt = std::make_unique<torch::optim::AdamW>(std::move(groups), adam);
+    if (o.resume) resume();
+  }
+
+  void resume() {
+    const fs::path state_path = dir / "state.json";
+    if (!fs::exists(state_path)) throw file_error(state_path.string(), "no checkpoint to resume from");
+    std::ifstream in(state_path);
+    const json state = json::parse(in, nullptr, false);
+    if (state.is_discarded() || !state.contains("step") || !state.contains("config"))
+      throw file_error(state_path.string(), "is not a training state");
+    if (json::parse(c.to_json()) != state["config"])
+      throw file_error(state_path.string(), "was written with another config; resume with the same one");
+    step = state["step"].get<int>();
+    const fs::path weights = dir / state["weights"].get<std::string>();
+    net::Pi3Net saved = net::load_net(weights);
+    copy_weights(saved, net, weights.string());
+    const fs::path optimizer = dir / state["optimizer"].get<std::string>();
+    try {
+      torch::load(*opt, optimizer.string());
+    } catch (const c10::Error& e) {
+      throw file_error(optimizer.string(), "cannot read the optimiser state");
+    }
+    if (fs::exists(dir / "losses.csv")) log.load_csv(dir / "losses.csv", step + 1);
+    last_checkpoint = step;
+    spdlog::info("resuming {} at step {}", dir.string(), step);
+  }
+
+  LossTerms forward(const std::vector<TrainSample>& samples, const std::string& stage) {
+    const Batch b = make_batch(samples);
+    const net::NetOutputs out = net->forward(b.images, c.future);
+    return lfg_loss(student_of(out), b.targets, weights_of(c.losses), active_for(stage), b.observed);
+  }
+
+  static StepLosses values_of(const LossTerms& t) { return {t.total.item<double>(), t.values()}; }
+
+  StepLosses train_step(const std::vector<TrainSample>& samples) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string stage = c.stage_at(step).name;
+    const double lr = learning_rate(c.optim, step, c.total_steps());
+    for (auto& group : opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+    torch::manual_seed(stream_seed(c.seed ^ 0xD20Full, static_cast<uint64_t>(step)));  // dropout
+    net->train();
+    const LossTerms terms = forward(samples, stage);
+    opt->zero_grad();
+    terms.total.backward();
+    torch::nn::utils::clip_grad_norm_(net->parameters(), c.optim.grad_clip);
+    opt->step();
+    ++step;
+    StepLosses v = values_of(terms);
+    log.add({step, "train", stage, lr, v.total, v.terms,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+    return v;
+  }
+
+  StepLosses evaluate(const std::vector<TrainSample>& samples, const std::string& stage) {
+    torch::NoGradGuard no_grad;
+    net->eval();
+    StepLosses sum;
+    sum.terms.assign(LossTerms::names().size(), 0.0);
+    for (const TrainSample& s : samples) {
+      const StepLosses v = values_of(forward({s}, stage));
+      sum.total += v.total / samples.size();
+      for (size_t i = 0; i < v.terms.size(); ++i) sum.terms[i] += v.terms[i] / samples.size();
+    }
+    return sum;
+  }
+
+  void save_checkpoint() {
+    const std::string weights = step_name("weights", step, ".safetensors"),
+                      optimizer = step_name("optimizer", step, ".pt");
+    net::save_net(net, dir / (weights + ".tmp"));
+    rename_into_place(dir / (weights + ".tmp"), dir / weights);
+    torch::save(*opt, (dir / (optimizer + ".tmp")).string());
+    rename_into_place(dir / (optimizer + ".tmp"), dir / optimizer);
+    log.save_csv(dir / "losses.csv");
+    log.save_plot(dir / "losses.png");
+    const json state = {{"step", step}, {"weights", weights}, {"optimizer", optimizer},
+                        {"config", json::parse(c.to_json())}};
+    write_file_atomic(dir / "state.json", state.dump(1));
+    for (const auto& e : fs::directory_iterator(dir)) {  // older checkpoints are superseded
+      const std::string name = e.path().filename().string();
+      if ((name.rfind("weights-", 0) == 0 || name.rfind("optimizer-", 0) == 0) && name != weights && name != optimizer)
+        fs::remove(e.path());
+    }
+    const fs::path out_tmp = o.out.string() + ".tmp";
+    fs::copy_file(dir / weights, out_tmp, fs::copy_options::overwrite_existing);
+    rename_into_place(out_tmp, o.out);
+    last_checkpoint = step;
+  }
+
+  void run() {
+    const std::unique_ptr<SampleSource> source = make_sample_source(c);
+    std::vector<TrainSample> validation;
+    for (int i = 0; i < source->validation_count(); ++i) validation.push_back(source->validation_sample(i));
+    const int total = c.total_steps();
+    const int end = o.stop_after > 0 ? std::min(total, step + o.stop_after) : total;
+    spdlog::info("training {} steps ({} to go) on {}; checkpoints in {}", total, end - step, c.data.source,
+                 dir.string());
+    auto fetch = [&source, this](int s) {
+      std::vector<TrainSample> batch;
+      for (int b = 0; b < c.batch; ++b) batch.push_back(source->train_sample(s, b));
+      return batch;
+    };
+    ProgressBar bar(total, step, o.progress);
+    // The next batch is made (rendered, augmented) while the current step trains.
+    std::future<std::vector<TrainSample>> next;
+    if (step < end) next = std::async(std::launch::async, fetch, step);
+    while (step < end) {
+      std::vector<TrainSample> batch = next.get();
+      if (step + 1 < end) next = std::async(std::launch::async, fetch, step + 1);
+      const StepLosses v = train_step(batch);
+      char status[96];
+      std::snprintf(status, sizeof status, "loss %.4f  lr %.1e  %s", v.total, log.rows().back().lr,
+                    c.stage_at(step - 1).name.c_str());
+      bar.update(step, status);
+      if (!validation.empty() && (step % c.validation_every == 0 || step == total)) validate(validation);
+      if (step % c.checkpoint_every == 0 || step == end) save_checkpoint();
+    }
+    bar.finish();
+    if (last_checkpoint != step) save_checkpoint();
+    spdlog::info("wrote {} (step {} of {})", o.out.string(), step, total);
+  }
+
+  void validate(const std::vector<TrainSample>& validation) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string stage = c.stage_at(step - 1).name;
+    const StepLosses v = evaluate(validation, stage);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    log.add({step, "validation", stage, learning_rate(c.optim, step - 1, c.total_steps()), v.total, v.terms, seconds});
+    std::ostringstream terms;
+    for (size_t i = 0; i < v.terms.size(); ++i) terms << ' ' << LossTerms::names()[i] << ' ' << v.terms[i];
+    spdlog::info("step {} validation loss {:.4f}:{}", step, v.total, terms.str());
+  }
+};
+
+Trainer::Trainer(TrainConfig config, TrainOptions options)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(options))) {}
+Trainer::~Trainer() = default;
+int Trainer::step() const { return impl_->step; }
+StepLosses Trainer::train_step(const std::vector<TrainSample>& batch) { return impl_->train_step(batch); }
+StepLosses Trainer::evaluate(const std::vector<TrainSample>& samples) {
+  return impl_->evaluate(samples, impl_->c.stage_at(impl_->step).name);
+}
+void Trainer::save_checkpoint() { impl_->save_checkpoint(); }
+void Trainer::run() { impl_->run(); }
+const std::vector<std::string>& Trainer::term_names() { return LossTerms::names(); }
+
+}  // namespace lfg::train

@@ -1,0 +1,116 @@
+// Training config parsing, the learning-rate schedule and the student-only augmentation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <random>
+
+#include "recon/error.h"
+#include "recon/train/augment.h"
+#include "recon/train/schedule.h"
+#include "recon/train/train_config.h"
+
+namespace lfg::train {
+namespace {
+
+const char* kModel = R"("model": {"enc_embed_dim": 64, "enc_depth": 2, "dec_embed_dim": 64, "dec_depth": 2,
+                                  "dec_num_heads": 4, "head_dec_embed_dim": 64, "head_dec_depth": 1,
+                                  "head_dec_num_heads": 4, "ar_n_layers": 2, "ar_n_heads": 4,
+                                  "segmentation_num_classes": 7, "motion_channels": 1})";
+
+TEST(TrainConfig, ReadsTheModelAndTheRecipe) {
+  const TrainConfig c = parse_train_config(std::string("{") + kModel + R"(, "stages": [{"name": "geometry", "steps": 10},
+      {"name": "motion", "steps": 5}], "optimizer": {"lr": 0.002}})", "c.json");
+  EXPECT_EQ(c.model.encoder.dim, 64);
+  EXPECT_EQ(c.model.decoder.heads, 4);
+  EXPECT_EQ(c.model.ar.dim, 128);  // the AR transformer works on the concatenated 2C tokens
+  EXPECT_EQ(c.model.ar.mlp, 192);
+  EXPECT_EQ(c.model.future_frames, 3);
+  EXPECT_EQ(c.total_steps(), 15);
+  EXPECT_EQ(c.stage_at(9).name, "geometry");
+  EXPECT_EQ(c.stage_at(10).name, "motion");
+  EXPECT_DOUBLE_EQ(c.optim.lr, 0.002);
+  EXPECT_DOUBLE_EQ(c.losses.future, 10.0);
+  EXPECT_EQ(c.data.hz, (std::vector<double>{2, 5, 10}));
+  // The stored config reads back to the same config.
+  EXPECT_EQ(parse_train_config(c.to_json(), "again").to_json(), c.to_json());
+}
+
+TEST(TrainConfig, RejectsUnknownKeysAndBadSizes) {
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_train_config(text, "c.json");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of(std::string("{") + kModel + R"(, "optimiser": {}})"),
+            "c.json: config .optimiser is not a known key");
+  EXPECT_NE(error_of(std::string("{") + kModel + R"(, "input_width": 100})").find("multiples of the patch size"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"batch": 2})").find("model is missing"), std::string::npos);
+  EXPECT_NE(error_of(std::string("{") + kModel + R"(, "stages": [{"name": "semantics", "steps": 1}]})").find("semantics"),
+            std::string::npos);
+}
+
+TEST(TrainSchedule, WarmsUpLinearlyThenDecaysByCosine) {
+  OptimConfig o;
+  o.lr = 1e-3;
+  o.warmup_steps = 10;
+  o.warmup_start = 0.1;
+  o.final_lr = 0.0;
+  EXPECT_NEAR(learning_rate(o, 0, 100), 1e-4, 1e-12);
+  EXPECT_NEAR(learning_rate(o, 5, 100), 5.5e-4, 1e-12);
+  EXPECT_NEAR(learning_rate(o, 10, 100), 1e-3, 1e-12);
+  EXPECT_NEAR(learning_rate(o, 99, 100), 0.0, 1e-12);
+  EXPECT_NEAR(learning_rate(o, 54, 100), 1e-3 * 0.5 * (1 + std::cos(M_PI * 44 / 89.0)), 1e-12);  // decay over 89 steps
+  for (int s = 11; s < 100; ++s) EXPECT_LE(learning_rate(o, s, 100), learning_rate(o, s - 1, 100));
+}
+
+cv::Mat test_image() {
+  cv::Mat img(20, 30, CV_8UC3);
+  cv::randu(img, 0, 255);
+  return img;
+}
+
+TEST(TrainAugment, NeutralParametersKeepTheImage) {
+  const cv::Mat img = test_image();
+  const cv::Mat out = apply_photometric(img, PhotometricParams{});
+  EXPECT_LE(cv::norm(img, out, cv::NORM_INF), 1.0);
+}
+
+TEST(TrainAugment, GrayscaleGivesEqualChannelsAndDrawsFollowTheConfig) {
+  PhotometricParams p;
+  p.grayscale = true;
+  std::vector<cv::Mat> ch;
+  cv::split(apply_photometric(test_image(), p), ch);
+  EXPECT_EQ(cv::norm(ch[0], ch[1], cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(ch[1], ch[2], cv::NORM_INF), 0.0);
+
+  AugmentConfig c;
+  std::mt19937_64 rng(3);
+  int gray = 0, blur = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const PhotometricParams d = draw_photometric(c, rng);
+    EXPECT_GE(d.brightness, 0.6);
+    EXPECT_LE(d.brightness, 1.4);
+    EXPECT_LE(std::abs(d.hue_shift), 0.1);
+    gray += d.grayscale;
+    if (d.blur_sigma > 0) {
+      ++blur;
+      EXPECT_GE(d.blur_sigma, 0.1);
+      EXPECT_LE(d.blur_sigma, 2.0);
+    }
+  }
+  EXPECT_NEAR(gray / double(n), 0.1, 0.02);
+  EXPECT_NEAR(blur / double(n), 0.2, 0.03);
+  c.enabled = false;
+  const PhotometricParams off = draw_photometric(c, rng);
+  EXPECT_EQ(off.brightness, 1.0);
+  EXPECT_FALSE(off.grayscale);
+}
+
+}  // namespace
+}  // namespace lfg::train
