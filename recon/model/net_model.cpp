@@ -1,4 +1,6 @@
 // The whole pi3 / LFG network (see net.h): stage order, shapes and checkpoint I/O.
+#include <malloc.h>
+
 #include <cstdint>
 #include <cstdio>
 
@@ -153,6 +155,9 @@ Pi3Net load_net(const std::filesystem::path& path, ModelConfig* config_out) {
   };
   for (auto& item : net->named_parameters()) assign(item.key(), item.value());
   for (auto& item : net->named_buffers()) assign(item.key(), item.value());
+  // The freshly initialised parameters just replaced sit as free heap memory (3.8 GB at full size);
+  // hand it back so it does not add to the mapped weights in the resident set.
+  malloc_trim(0);
   if (config_out) *config_out = config;
   return net;
 }
