@@ -36,8 +36,16 @@ case "${1:-}" in
   demo)
     install_missing
     build
-    ./build/lfg4d synth --seed 1 --frames 30 --out out/demo/clip
-    exec ./build/lfg4d fuse --pred out/demo/clip/gt.npz --clip out/demo/clip/clip.mp4 --out out/demo
+    # The main job on the bundled default: a synthetic clip at the bundled model's input size, run
+    # through the model (predict, fuse, export), then figures, a render and the scores against the
+    # clip's exact ground truth.
+    demo=out/demo
+    ./build/lfg4d synth --seed 7 --frames 24 --hz 10 --size 154x84 --out "$demo/clip"
+    ./build/lfg4d run "$demo/clip/clip.mp4" --hz 10 --out "$demo/run"
+    ./build/lfg4d figure --pred "$demo/run/prediction.npz" --ref "$demo/clip/gt.npz" --out "$demo/figure.png"
+    ./build/lfg4d render --scene "$demo/run" --camera orbit:30,25,25 --size 1280x720 --out "$demo/orbit.png"
+    ./build/lfg4d eval --pred "$demo/run/prediction.npz" --gt "$demo/clip/gt.npz"
+    echo "demo: results in $demo/ (run/ holds the scene, splats and exports)"
     ;;
   test)
     install_missing
