@@ -132,8 +132,13 @@ EvalReport evaluate(const Prediction& prediction, const Prediction& ground_truth
   const Available pred_has{prediction.frames[0].has_semantics(), prediction.frames[0].has_motion()};
 
   std::map<int, Window> windows, baseline_windows;
+  int future_past_the_end = 0;  // the last windows predict frames the clip never reaches: nothing to score
   for (const PredictedFrame& f : prediction.frames) {
     const auto it = gt_by_index.find(f.frame_index);
+    if (it == gt_by_index.end() && f.is_future && f.frame_index > gt_by_index.rbegin()->first) {
+      ++future_past_the_end;
+      continue;
+    }
     if (it == gt_by_index.end())
       throw file_error(prediction_file, "frame_index " + std::to_string(f.frame_index) + " (window " + std::to_string(f.window) +
                                             ") has no frame in the ground truth " + ground_truth_file);
@@ -167,6 +172,9 @@ EvalReport evaluate(const Prediction& prediction, const Prediction& ground_truth
   else if (!pred_has.semantics) report.notes.push_back("segmentation skipped for the prediction: it has no 'semantics' array");
   if (!gt_has.motion) report.notes.push_back("motion skipped: the ground truth has no 'motion' array");
   else if (!pred_has.motion) report.notes.push_back("motion skipped for the prediction: it has no 'motion' array");
+  if (future_past_the_end > 0)
+    report.notes.push_back(std::to_string(future_past_the_end) +
+                           " future frame(s) predict past the ground truth's last frame and are not scored");
   if (report.future_frames == 0) report.notes.push_back("no future frames: the future column and the static baseline are empty");
   if (windows_without_observed > 0)
     report.notes.push_back(std::to_string(windows_without_observed) + " window(s) without observed frames have no static baseline");

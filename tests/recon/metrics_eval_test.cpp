@@ -259,11 +259,22 @@ TEST(MetricsEval, MismatchedSizeAndUnknownFrameAreErrorsNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find("70x56"), std::string::npos);
   }
   Prediction q = as_prediction(gt);
-  q.frames[3].frame_index = 99;
+  q.frames[1].frame_index = 99;  // an observed frame the ground truth does not have
   try {
     evaluate(q, gt, "pred.npz", "gt.npz");
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("frame_index 99"), std::string::npos);
   }
+}
+
+TEST(MetricsEval, FutureFramesPastTheClipEndAreSkippedAndSaid) {
+  const Prediction& gt = ground_truth();
+  Prediction p = as_prediction(gt);
+  p.frames[5].frame_index = 99;  // the last window predicts beyond the clip
+  const EvalReport r = evaluate(p, gt, "pred.npz", "gt.npz");
+  EXPECT_EQ(r.frames, static_cast<int>(p.frames.size()) - 1);
+  bool said = false;
+  for (const auto& note : r.notes) said |= note.find("1 future frame(s) predict past") != std::string::npos;
+  EXPECT_TRUE(said);
 }
