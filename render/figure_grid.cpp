@@ -21,14 +21,16 @@ cv::Mat from_rgb_bytes(const std::vector<uint8_t>& rgb, int width, int height) {
   return cv::Mat(height, width, CV_8UC3, const_cast<uint8_t*>(rgb.data())).clone();
 }
 
-// Near and far depths of the observed frames of the window (2nd and 98th percentiles of valid depths).
+// Near and far depths of the observed frames of the window (2nd and 98th percentiles of valid depths;
+// zero-confidence pixels such as ground-truth sky are left out so they do not stretch the range).
 std::pair<float, float> depth_range(const std::vector<const PredictedFrame*>& frames, size_t pixels) {
   std::vector<float> d;
   for (const PredictedFrame* f : frames) {
     if (f->local_points.size() < pixels * 3) continue;
     for (size_t i = 0; i < pixels; i += 7) {  // a sample is plenty for percentiles
       const float z = f->depth(i);
-      if (std::isfinite(z) && z > 0) d.push_back(z);
+      const bool confident = f->confidence.size() != pixels || f->confidence[i] > 0;
+      if (std::isfinite(z) && z > 0 && confident) d.push_back(z);
     }
   }
   if (d.empty()) return {0.5f, 100.0f};
@@ -140,6 +142,12 @@ cv::Mat make_figure(const Prediction& pred, const Clip* clip, const Prediction* 
   for (const PredictedFrame* f : frames)
     if (!f->is_future) observed.push_back(f);
   const auto [near_depth, far_depth] = depth_range(observed.empty() ? frames : observed, pred.pixels());
+  // The reference has its own scale (metric ground truth against a prediction's arbitrary scale).
+  std::vector<const PredictedFrame*> ref_observed;
+  if (ref)
+    for (const PredictedFrame* f : observed.empty() ? frames : observed)
+      if (const PredictedFrame* g = ref_frame(ref, f->frame_index)) ref_observed.push_back(g);
+  const auto [ref_near, ref_far] = ref ? depth_range(ref_observed, ref->pixels()) : std::pair<float, float>{near_depth, far_depth};
 
   const int cw = options.cell_width, ch = std::max(1, cw * h / w);
   const int cols = static_cast<int>(columns.size()), rows = static_cast<int>(frames.size());
@@ -168,7 +176,7 @@ cv::Mat make_figure(const Prediction& pred, const Clip* clip, const Prediction* 
     if (ref) {
       const PredictedFrame* g = ref_frame(ref, f.frame_index);
       const int rw = ref->width, rh = ref->height;
-      cells.push_back(g ? depth_image(*g, rw, rh, near_depth, far_depth) : placeholder(w, h, "no reference"));
+      cells.push_back(g ? depth_image(*g, rw, rh, ref_near, ref_far) : placeholder(w, h, "no reference"));
       if (ref_semantics) cells.push_back(g ? semantic_image(*g, rw, rh) : placeholder(w, h, "no reference"));
       if (ref_motion) cells.push_back(g ? motion_image(*g, rw, rh) : placeholder(w, h, "no reference"));
     }
