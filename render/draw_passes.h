@@ -68,21 +68,28 @@ class ImagePass {
 class SplatPass {
  public:
   SplatPass();
+  // Replaces every splat: SPLATS become the static ones (kept on the GPU), with no dynamic ones.
   void upload(const std::vector<splat::Gaussian>& splats);
+  // Replaces only the dynamic splats, stored after the static ones and sorted together with them.
+  void upload_dynamic(const std::vector<splat::Gaussian>& splats);
   // Asks the sorter for this view; draws with the newest finished order (waiting for this view's
   // order first when WAIT is set, as headless renders must).
   void draw(const FrameContext& frame, bool wait);
-  size_t count() const { return count_; }
+  size_t count() const { return static_count_ + dynamic_count_; }
   double last_sort_ms() const { return last_sort_ms_; }
 
  private:
+  // Makes room for COUNT splats, keeping the first KEEP (the static ones) already on the GPU.
+  void reserve(size_t count, size_t keep);
+
   Program program_;
   VertexArray vao_;
   Buffer geometry_, colors_, order_;
   Texture geometry_texture_, color_texture_;
-  size_t count_ = 0;
+  size_t static_count_ = 0, dynamic_count_ = 0, capacity_ = 0;
   SplatSorter sorter_;
   uint64_t uploaded_generation_ = 0;
+  size_t uploaded_order_size_ = 0;
   double last_sort_ms_ = 0;
 };
 

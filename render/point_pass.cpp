@@ -1,4 +1,5 @@
 #include "render/draw_passes.h"
+#include "render/point_order.h"
 
 namespace lfg::render {
 
@@ -13,13 +14,19 @@ void PointPass::upload(const std::vector<PointLayer>& layers) {
     Batch b;
     b.vao = make_vertex_array();
     glBindVertexArray(b.vao.id());
+    // Drawn in Z-order (render/point_order.h): the same image, several times faster on llvmpipe.
+    const std::vector<uint32_t> order = locality_order(layer.positions);
+    std::vector<Eigen::Vector3f> positions(order.size());
+    std::vector<std::array<uint8_t, 3>> colors(order.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+      positions[i] = layer.positions[order[i]];
+      colors[i] = order[i] < layer.colors.size() ? layer.colors[order[i]] : std::array<uint8_t, 3>{255, 255, 255};
+    }
     b.positions = make_buffer();
-    upload_buffer(GL_ARRAY_BUFFER, b.positions, layer.positions.data(), layer.positions.size() * 12);
+    upload_buffer(GL_ARRAY_BUFFER, b.positions, positions.data(), positions.size() * 12);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
     b.colors = make_buffer();
-    std::vector<std::array<uint8_t, 3>> colors = layer.colors;
-    colors.resize(layer.positions.size(), {255, 255, 255});
     upload_buffer(GL_ARRAY_BUFFER, b.colors, colors.data(), colors.size() * 3);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 3, nullptr);
@@ -40,9 +47,9 @@ void PointPass::draw(const FrameContext& frame) const {
   if (batches_.empty()) return;
   program_.use();
   glUniformMatrix4fv(program_.uniform("u_view_proj"), 1, GL_FALSE, frame.view_proj.data());
-  glEnable(GL_PROGRAM_POINT_SIZE);
+  glDisable(GL_PROGRAM_POINT_SIZE);
   for (const Batch& b : batches_) {
-    glUniform1f(program_.uniform("u_point_size"), b.size);
+    glPointSize(b.size);
     glUniform1i(program_.uniform("u_round"), b.size >= 3);
     glBindVertexArray(b.vao.id());
     glDrawArrays(GL_POINTS, 0, b.count);

@@ -16,15 +16,19 @@ Renderer::Renderer()
 Renderer::~Renderer() = default;
 
 void Renderer::set_layers(const SceneLayers& layers) {
+  set_layers_keeping_splats(layers);
+  splats_->upload(layers.splats);
+}
+
+void Renderer::set_layers_keeping_splats(const SceneLayers& layers) {
   background_ = layers.background;
   points_->upload(layers.points);
   lines_->upload(layers.lines);
   images_->upload(layers.images);
-  splats_->upload(layers.splats);
   gl::check_error("uploading layers");
 }
 
-void Renderer::set_splats(const std::vector<splat::Gaussian>& splats) { splats_->upload(splats); }
+void Renderer::set_dynamic_splats(const std::vector<splat::Gaussian>& splats) { splats_->upload_dynamic(splats); }
 
 void Renderer::draw(const Camera& camera, const Viewport& viewport, const DrawOptions& options) {
   if (camera.width <= 0 || camera.height <= 0 || !camera.intrinsics.valid())

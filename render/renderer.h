@@ -33,10 +33,15 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Uploads every layer (replacing what was there). Splats start sorting at the next draw.
+  // Uploads every layer (replacing what was there); its splats become the static ones, with no
+  // dynamic ones. Splats start sorting at the next draw.
   void set_layers(const SceneLayers& layers);
-  // Uploads only the splats (the dynamic ones move with time; points and lines may stay).
-  void set_splats(const std::vector<splat::Gaussian>& splats);
+  // Uploads the points, lines, images and background of LAYERS and keeps the splats already on the GPU
+  // (LAYERS.splats is ignored): the viewer's per-time layers over static splats uploaded once.
+  void set_layers_keeping_splats(const SceneLayers& layers);
+  // Replaces only the dynamic (moving) splats. They are drawn sorted together with the static ones in
+  // one far-to-near order, so the two kinds blend correctly whichever is in front.
+  void set_dynamic_splats(const std::vector<splat::Gaussian>& splats);
 
   // Draws with CAMERA (whose width and height should match the viewport) into the bound framebuffer.
   void draw(const Camera& camera, const Viewport& viewport, const DrawOptions& options = {});

@@ -10,26 +10,39 @@ Eigen::Vector4f depth_row(const Eigen::Matrix4f& world_to_camera) { return world
 
 void sort_far_to_near(const std::vector<Eigen::Vector3f>& positions, const Eigen::Vector4f& row,
                       std::vector<uint32_t>& order, SortScratch& scratch) {
-  const size_t n = positions.size();
+  sort_far_to_near(positions, {}, row, order, scratch);
+}
+
+void sort_far_to_near(const std::vector<Eigen::Vector3f>& static_positions,
+                      const std::vector<Eigen::Vector3f>& dynamic_positions, const Eigen::Vector4f& row,
+                      std::vector<uint32_t>& order, SortScratch& scratch) {
+  const size_t n_static = static_positions.size(), n = n_static + dynamic_positions.size();
   order.resize(n);
   if (n == 0) return;
   scratch.depth.resize(n);
   scratch.key.resize(n);
   scratch.histogram.assign(65536, 0);
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  for (size_t i = 0; i < n; ++i) {
-    const float d = row.x() * positions[i].x() + row.y() * positions[i].y() + row.z() * positions[i].z() + row.w();
-    scratch.depth[i] = d;
-    lo = std::min(lo, d);
-    hi = std::max(hi, d);
-  }
+  float* depth = scratch.depth.data();
+  auto measure = [&](const std::vector<Eigen::Vector3f>& positions, float* out) {
+    for (size_t i = 0; i < positions.size(); ++i) {
+      const Eigen::Vector3f& p = positions[i];
+      const float d = row.x() * p.x() + row.y() * p.y() + row.z() * p.z() + row.w();
+      out[i] = d;
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+  };
+  measure(static_positions, depth);
+  measure(dynamic_positions, depth + n_static);
   // Far first: the key grows as depth shrinks.
   const float scale = hi > lo ? 65535.0f / (hi - lo) : 0.0f;
   uint32_t* hist = scratch.histogram.data();
+  uint16_t* key = scratch.key.data();
   for (size_t i = 0; i < n; ++i) {
-    const float q = (hi - scratch.depth[i]) * scale;
-    const uint16_t k = static_cast<uint16_t>(std::clamp(q, 0.0f, 65535.0f));  // clamp also catches NaN
-    scratch.key[i] = k;
+    const float q = (hi - depth[i]) * scale;
+    const uint16_t k = static_cast<uint16_t>(q >= 0 ? std::min(q, 65535.0f) : 0.0f);  // NaN goes to 0
+    key[i] = k;
     ++hist[k];
   }
   uint32_t sum = 0;
@@ -38,7 +51,8 @@ void sort_far_to_near(const std::vector<Eigen::Vector3f>& positions, const Eigen
     h = sum;
     sum += c;
   }
-  for (size_t i = 0; i < n; ++i) order[hist[scratch.key[i]]++] = static_cast<uint32_t>(i);
+  uint32_t* out = order.data();
+  for (size_t i = 0; i < n; ++i) out[hist[key[i]]++] = static_cast<uint32_t>(i);
 }
 
 SplatSorter::SplatSorter() : worker_([this] { run(); }) {}
@@ -54,9 +68,17 @@ SplatSorter::~SplatSorter() {
 
 void SplatSorter::set_positions(std::vector<Eigen::Vector3f> positions) {
   std::lock_guard<std::mutex> lock(mutex_);
-  positions_ = std::make_shared<const std::vector<Eigen::Vector3f>>(std::move(positions));
-  ++positions_version_;
+  static_positions_ = std::make_shared<const std::vector<Eigen::Vector3f>>(std::move(positions));
+  dynamic_positions_.reset();
+  ++static_version_;
   latest_.reset();
+  if (last_requested_) pending_ = last_requested_;
+  changed_.notify_all();
+}
+
+void SplatSorter::set_dynamic_positions(std::vector<Eigen::Vector3f> positions) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  dynamic_positions_ = std::make_shared<const std::vector<Eigen::Vector3f>>(std::move(positions));
   if (last_requested_) pending_ = last_requested_;
   changed_.notify_all();
 }
@@ -91,19 +113,20 @@ void SplatSorter::run() {
     if (stop_) return;
     const Eigen::Vector4f row = *pending_;
     pending_.reset();
-    const auto positions = positions_;
-    const uint64_t version = positions_version_;
-    if (!positions) continue;
+    static const std::vector<Eigen::Vector3f> none;
+    const Positions fixed = static_positions_, moving = dynamic_positions_;
+    const uint64_t version = static_version_;
+    if (!fixed && !moving) continue;
     busy_ = true;
     lock.unlock();
     auto result = std::make_shared<Result>();
     const auto start = std::chrono::steady_clock::now();
-    sort_far_to_near(*positions, row, result->order, scratch);
+    sort_far_to_near(fixed ? *fixed : none, moving ? *moving : none, row, result->order, scratch);
     result->milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     result->depth_row = row;
     lock.lock();
     busy_ = false;
-    if (version == positions_version_) {  // drop an order of positions replaced meanwhile
+    if (version == static_version_) {  // drop an order of static positions replaced meanwhile
       result->generation = ++generation_;
       latest_ = std::move(result);
     }

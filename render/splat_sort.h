@@ -1,7 +1,8 @@
 #pragma once
 // Depth order of splats for "over" blending (far to near), by a 16-bit counting sort of view depth:
 // O(N + 65536), equal keys keep input order. SplatSorter redoes it on a worker thread whenever the view
-// direction changes, while drawing goes on with the last finished order.
+// direction or the moving splats change, while drawing goes on with the last finished order. Static
+// and moving splats are sorted together, so they blend in one exact far-to-near order.
 #include <Eigen/Core>
 #include <condition_variable>
 #include <cstdint>
@@ -22,6 +23,11 @@ struct SortScratch {
   std::vector<uint32_t> histogram;
 };
 void sort_far_to_near(const std::vector<Eigen::Vector3f>& positions, const Eigen::Vector4f& depth_row,
+                      std::vector<uint32_t>& order, SortScratch& scratch);
+// The same over STATIC_POSITIONS followed by DYNAMIC_POSITIONS (numbered from static_positions.size()),
+// without concatenating them.
+void sort_far_to_near(const std::vector<Eigen::Vector3f>& static_positions,
+                      const std::vector<Eigen::Vector3f>& dynamic_positions, const Eigen::Vector4f& depth_row,
                       std::vector<uint32_t>& order, SortScratch& scratch);
 
 // The depth row of a world-to-camera matrix.
@@ -44,8 +50,13 @@ class SplatSorter {
   SplatSorter(const SplatSorter&) = delete;
   SplatSorter& operator=(const SplatSorter&) = delete;
 
-  // New positions to sort (discards the current order).
+  // New static positions to sort, with no dynamic ones (discards the current order).
   void set_positions(std::vector<Eigen::Vector3f> positions);
+  // Replaces the dynamic positions (numbered after the static ones) and sorts again for the last
+  // requested view. The current order stays available meanwhile: it may be one update behind (indices
+  // past the new count included, which the caller skips) and is never dropped, so an order arrives
+  // even when the positions change faster than they can be sorted.
+  void set_dynamic_positions(std::vector<Eigen::Vector3f> positions);
   // Asks for the order of this view; returns at once (the worker sorts when the direction changed).
   void request(const Eigen::Matrix4f& world_to_camera);
   // The last finished order (nullptr before the first).
@@ -58,8 +69,9 @@ class SplatSorter {
 
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
-  std::shared_ptr<const std::vector<Eigen::Vector3f>> positions_;
-  uint64_t positions_version_ = 0;
+  using Positions = std::shared_ptr<const std::vector<Eigen::Vector3f>>;
+  Positions static_positions_, dynamic_positions_;
+  uint64_t static_version_ = 0;  // orders of replaced static positions are dropped
   std::optional<Eigen::Vector4f> pending_;          // requested view not yet sorted
   std::optional<Eigen::Vector4f> last_requested_;   // to skip requests that change nothing
   std::shared_ptr<const Result> latest_;

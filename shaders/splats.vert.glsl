@@ -1,8 +1,9 @@
 #version 330 core
-// EWA splatting (formats.md section 9), the same maths as splat/cpu_rasterizer.cpp: one instanced quad
-// per splat in sorted order, built in pixel space around the projected centre.
+// EWA splatting (formats.md section 9), the same maths as splat/cpu_rasterizer.cpp, once per splat: one
+// point per splat in sorted order; this projects it, splats.geom.glsl emits its quad in pixel space.
 uniform samplerBuffer u_geometry;  // 3 texels per splat: (x, y, z, opacity), (sxx, sxy, sxz, syy), (syz, szz, -, -)
 uniform samplerBuffer u_colors;    // RGBA8 per splat
+uniform int u_count;               // splats in the buffers: indices of an older, longer order are skipped
 uniform mat4 u_view;               // world to camera, OpenCV axes
 uniform vec4 u_intrinsics;         // fx, fy, cx, cy in pixels
 uniform vec2 u_viewport;           // width, height in pixels
@@ -10,21 +11,23 @@ uniform vec2 u_depth_map;          // NDC z = u_depth_map.x + u_depth_map.y / z_
 uniform float u_near;
 layout(location = 0) in uint a_index;
 out vec4 v_color;
-out vec2 v_offset;
-flat out vec3 v_conic;
+out vec4 v_axes;    // semi-axes 1 and 2 in pixels
+out vec3 v_center;  // pixel x, y and NDC depth; depth 2 (outside the clip volume) when culled
+out vec3 v_conic;
 
 const float kLowPass = 0.3;
 const float kSigmas = 2.8284271;
 const float kMaxAxis = 1024.0;
 
 void main() {
-  gl_Position = vec4(0.0, 0.0, 2.0, 1.0);  // outside the clip volume: culled
+  v_center = vec3(0.0, 0.0, 2.0);
   int i = int(a_index);
+  if (i >= u_count) return;
   vec4 g0 = texelFetch(u_geometry, 3 * i);
-  vec4 g1 = texelFetch(u_geometry, 3 * i + 1);
-  vec4 g2 = texelFetch(u_geometry, 3 * i + 2);
   vec3 t = (u_view * vec4(g0.xyz, 1.0)).xyz;
   if (t.z <= u_near) return;
+  vec4 g1 = texelFetch(u_geometry, 3 * i + 1);
+  vec4 g2 = texelFetch(u_geometry, 3 * i + 2);
   float fx = u_intrinsics.x, fy = u_intrinsics.y;
   vec2 lim = 1.3 * 0.5 * u_viewport / vec2(fx, fy);
   vec2 tc = clamp(t.xy / t.z, -lim, lim) * t.z;
@@ -47,13 +50,8 @@ void main() {
   vec2 center = vec2(fx, fy) * t.xy / t.z + u_intrinsics.zw;
   vec2 extent = abs(axis1) + abs(axis2);
   if (any(lessThan(center + extent, vec2(-0.5))) || any(greaterThan(center - extent, u_viewport - 0.5))) return;
-
-  vec2 corner = vec2((gl_VertexID & 1) == 0 ? -1.0 : 1.0, (gl_VertexID & 2) == 0 ? -1.0 : 1.0);
-  vec2 offset = corner.x * axis1 + corner.y * axis2;
-  vec2 pixel = center + offset;
-  vec2 ndc = vec2(2.0 * (pixel.x + 0.5) / u_viewport.x - 1.0, 1.0 - 2.0 * (pixel.y + 0.5) / u_viewport.y);
-  gl_Position = vec4(ndc, u_depth_map.x + u_depth_map.y / t.z, 1.0);
-  v_offset = offset;
+  v_center = vec3(center, u_depth_map.x + u_depth_map.y / t.z);
+  v_axes = vec4(axis1, axis2);
   v_conic = vec3(c, -b, a) / det;
   v_color = vec4(texelFetch(u_colors, i).rgb, g0.w);
 }

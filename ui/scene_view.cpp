@@ -97,17 +97,23 @@ void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible,
   if (state.layers.as_splats && !scene_->splats.objects.empty()) key.t = t;
   key.static_generation = static_generation_;
   if (time_built_ && *time_built_ == key) return;
+  // The static splats go to the GPU once per static build and stay there; only the moving ones change
+  // with t. The renderer sorts both together, so they blend in one far-to-near order.
+  if (time_static_generation_ != static_generation_) {
+    render::SceneLayers static_splats;
+    static_splats.splats = std::move(static_splats_);
+    static_splats_.clear();
+    time_renderer_->set_layers(static_splats);
+    time_static_generation_ = static_generation_;
+  }
   TimeLayers built = build_time_layers(scene_->scene, &scene_->splats, state.layers, visible, t,
                                        state.selection.camera, scale_);
   render::SceneLayers layers;
   layers.points.push_back(std::move(built.points));
   layers.lines = std::move(built.lines);
   layers.images = std::move(built.images);
-  // Static and moving splats sorted together, so they blend in the right order.
-  layers.splats.reserve(static_splats_.size() + built.splats.size());
-  layers.splats = static_splats_;
-  layers.splats.insert(layers.splats.end(), built.splats.begin(), built.splats.end());
-  time_renderer_->set_layers(layers);
+  time_renderer_->set_layers_keeping_splats(layers);
+  time_renderer_->set_dynamic_splats(built.splats);
   time_built_ = std::make_unique<TimeKey>(std::move(key));
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The 3D view: draws the loaded scene at the cursor time into an offscreen framebuffer the UI shows as
 // an image. Two renderers: one holds the static cloud (rebuilt on a worker thread only when a filter or
-// the colour mode changes), the other what changes with time (moving points, all splats, cameras,
-// trajectory, instances, grid), drawn over the first without clearing.
+// the colour mode changes), the other what changes with time (moving points, cameras, trajectory,
+// instances, grid) and all splats, drawn over the first without clearing. The static splats are
+// uploaded to it once per static build; with t only the moving splats are replaced.
 #include <memory>
 #include <opencv2/core.hpp>
 
@@ -43,13 +44,14 @@ class SceneView {
   std::unique_ptr<render::Renderer> static_renderer_, time_renderer_;
   std::unique_ptr<render::Framebuffer> target_;
   BackgroundJob<StaticLayers> static_job_;
-  std::vector<splat::Gaussian> static_splats_;
+  std::vector<splat::Gaussian> static_splats_;  // built, not yet uploaded to time_renderer_
   // What the uploaded layers were built from, to rebuild only on change.
   struct StaticKey;
   struct TimeKey;
   std::unique_ptr<StaticKey> static_built_, static_pending_;
   std::unique_ptr<TimeKey> time_built_;
-  uint64_t static_generation_ = 0, time_static_generation_ = ~0ull;
+  uint64_t static_generation_ = 0;
+  uint64_t time_static_generation_ = ~0ull;  // the static build whose splats time_renderer_ holds
 };
 
 }  // namespace lfg::ui

@@ -96,6 +96,38 @@ TEST(RenderSplats, NearSplatCoversFarOneFromBothSides) {
   }
 }
 
+TEST(RenderSplats, MovingSplatsBlendWithStaticOnesInOneDepthOrder) {
+  // A static blue splat at z = 0 stays on the GPU; a moving red one goes from behind it (z = 1) to in
+  // front of it (z = -1), seen from z = -5. Only the moving splat is replaced each time.
+  SceneLayers layers;
+  layers.background = {0, 0, 0, 1};
+  layers.splats = {make_splat({0, 0, 0}, {0.5f, 0.5f, 0.05f}, {0, 0, 1}, 1)};
+  Renderer& r = test::test_renderer();
+  r.set_layers(layers);
+  const Camera front = test::test_camera({0, 0, 0}, 0, 0, 5);
+  auto centre = [&] { return r.render_image(front).at<cv::Vec4b>(kHeight / 2, kWidth / 2); };
+  const cv::Vec4b alone = centre();
+  EXPECT_GT(alone[2], 240);
+  r.set_dynamic_splats({make_splat({0, 0, 1}, {0.5f, 0.5f, 0.05f}, {1, 0, 0}, 1)});
+  const cv::Vec4b behind = centre();
+  EXPECT_GT(behind[2], 240);
+  EXPECT_LT(behind[0], 10);
+  r.set_dynamic_splats({make_splat({0, 0, -1}, {0.5f, 0.5f, 0.05f}, {1, 0, 0}, 1)});
+  const cv::Vec4b in_front = centre();
+  EXPECT_GT(in_front[0], 240);
+  EXPECT_LT(in_front[2], 10);
+  EXPECT_EQ(r.splat_count(), 2u);
+  // More moving splats than there was room for (the buffers grow, the static splat survives the copy),
+  // then none: the static splat alone again.
+  std::vector<splat::Gaussian> many;
+  for (int i = 0; i < 50; ++i) many.push_back(make_splat({2.0f + 0.01f * i, 0, 1}, {0.05f, 0.05f, 0.05f}, {0, 1, 0}, 1));
+  r.set_dynamic_splats(many);
+  EXPECT_EQ(centre(), alone);
+  EXPECT_EQ(r.splat_count(), 51u);
+  r.set_dynamic_splats({});
+  EXPECT_EQ(centre(), alone);
+}
+
 TEST(RenderSplats, SplatsBehindOpaquePointsAreHidden) {
   SceneLayers layers;
   layers.background = {0, 0, 0, 1};

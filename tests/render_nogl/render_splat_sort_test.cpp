@@ -55,6 +55,37 @@ TEST(RenderSplatSort, MatchesAStableSortOnRandomPoints) {
   for (uint32_t i = 0; i < sorted_copy.size(); ++i) ASSERT_EQ(sorted_copy[i], i);  // a permutation
 }
 
+TEST(RenderSplatSort, StaticAndDynamicPositionsSortAsOneArray) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-10, 10);
+  std::vector<Eigen::Vector3f> fixed(3000), moving(700);
+  for (auto& x : fixed) x = {u(rng), u(rng), u(rng)};
+  for (auto& x : moving) x = {u(rng), u(rng), 3 * u(rng)};  // a wider depth range than the static ones
+  std::vector<Eigen::Vector3f> all = fixed;
+  all.insert(all.end(), moving.begin(), moving.end());
+  const Eigen::Vector4f row = depth_row(look_at({1, 2, -30}, {0, 0, 0}).inverse());
+  std::vector<uint32_t> split, joined;
+  SortScratch scratch;
+  sort_far_to_near(fixed, moving, row, split, scratch);
+  sort_far_to_near(all, row, joined, scratch);
+  EXPECT_EQ(split, joined);
+}
+
+TEST(RenderSplatSort, WorkerSortsDynamicPositionsWithTheStaticOnes) {
+  SplatSorter sorter;
+  sorter.set_positions({{0, 0, 2}, {0, 0, 4}});
+  sorter.request(Eigen::Matrix4f::Identity());
+  EXPECT_EQ(sorter.wait()->order, (std::vector<uint32_t>{1, 0}));
+  // A moving position between the static ones, then one nearer than both: same view, new orders.
+  sorter.set_dynamic_positions({{0, 0, 3}});
+  EXPECT_EQ(sorter.wait()->order, (std::vector<uint32_t>{1, 2, 0}));
+  sorter.set_dynamic_positions({{0, 0, 1}, {0, 0, 5}});
+  EXPECT_EQ(sorter.wait()->order, (std::vector<uint32_t>{3, 1, 0, 2}));
+  // New static positions drop the moving ones.
+  sorter.set_positions({{0, 0, 1}, {0, 0, 0.5f}});
+  EXPECT_EQ(sorter.wait()->order, (std::vector<uint32_t>{0, 1}));
+}
+
 TEST(RenderSplatSort, WorkerSortsOnRequestAndSkipsUnchangedDirections) {
   SplatSorter sorter;
   EXPECT_EQ(sorter.latest(), nullptr);
