@@ -1,18 +1,11 @@
 // `lfg4d view [INPUT]`: the interactive viewer, or with --screenshot an offscreen render of its window
 // for automation (timed: it prints frames per second).
-#include <spdlog/spdlog.h>
-
-#include <cstdlib>
-#include <functional>
-#include <iomanip>
 #include <memory>
-#include <sstream>
 
 #include "app/commands.h"
+#include "app/view_predictor.h"
 #include "recon/bundled_model.h"
-#include "recon/clip.h"
 #include "recon/error.h"
-#include "recon/model/predictor.h"
 #include "ui/viewer_app.h"
 
 namespace lfg::app {
@@ -26,48 +19,6 @@ struct ViewOptions {
   double hz = 10;
 };
 
-// Per-clip folder of finished windows: the predictor reuses it when the weights and options match, so
-// reopening a clip does not run the model again.
-fs::path predict_cache_dir(const fs::path& clip) {
-  const char* xdg = std::getenv("XDG_CACHE_HOME");
-  const char* home = std::getenv("HOME");
-  const fs::path root = xdg && *xdg ? fs::path(xdg) : home && *home ? fs::path(home) / ".cache" : fs::temp_directory_path();
-  std::error_code ec;
-  const fs::path absolute = fs::weakly_canonical(clip, ec);
-  std::ostringstream name;
-  name << clip.stem().string() << "-" << std::hex << std::setw(16) << std::setfill('0')
-       << std::hash<std::string>{}(absolute.string());
-  return root / "lfg4d" / "predict" / name.str();
-}
-
-ui::PredictClip make_predictor(const ViewOptions& o) {
-  const fs::path model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
-  const double hz = o.hz;
-  return [model, hz](const fs::path& path, ui::Progress& progress) {
-    progress.set(0.01, "loading the model");
-    Predictor predictor = Predictor::load(model);
-    progress.set(0.03, "reading the clip");
-    ClipOptions clip_options;
-    clip_options.hz = hz;
-    const Clip clip = load_clip(path, clip_options);
-    PredictOptions options;
-    options.cache_dir = predict_cache_dir(path);
-    PredictStats stats;
-    std::atomic<bool> cancel{false};
-    Prediction prediction = predictor.predict(
-        clip, options,
-        [&](int done, int total) {
-          progress.set(0.05 + 0.7 * done / std::max(1, total),
-                       "window " + std::to_string(done) + " of " + std::to_string(total));
-          if (progress.cancelled()) cancel = true;
-        },
-        &cancel, &stats);
-    if (stats.cancelled || progress.cancelled()) throw ui::Cancelled();
-    spdlog::info("view: {} windows ({} from the cache at {})", stats.windows, stats.reused, options.cache_dir.string());
-    return prediction;
-  };
-}
-
 void run_view(const ViewOptions& o) {
   ui::ViewerRun run;
   run.input = o.input;
@@ -78,7 +29,11 @@ void run_view(const ViewOptions& o) {
   run.height = size.height;
   run.time = o.time;
   run.context = render::parse_context_kind(o.gl);
-  run.predict = make_predictor(o);
+  app::ViewPredictorOptions predictor;
+  predictor.model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
+  predictor.hz = o.hz;
+  predictor.cache_root = default_predict_cache_root();
+  run.predict = make_view_predictor(predictor);
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())
     std::printf("view: %d frames at %dx%d in %.3f s (%.3f s CPU) = %.1f fps on %s (%zu points, %zu splats drawn); "

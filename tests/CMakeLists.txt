@@ -31,10 +31,11 @@ lfg_test_area(splat LIBS lfg_splat)
 lfg_test_area(render LIBS lfg_render LABEL gl)
 lfg_test_area(render_nogl LIBS lfg_render)
 lfg_test_area(ui LIBS lfg_ui)
-lfg_test_area(ui_gl LIBS lfg_ui LABEL gl)
+lfg_test_area(ui_gl LIBS lfg_ui lfg_model LABEL gl)
 if(TARGET test_ui_gl)
-  target_compile_definitions(test_ui_gl PRIVATE LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # golden images
+  target_compile_definitions(test_ui_gl PRIVATE LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # golden images, bundled model
   target_link_libraries(test_ui_gl PRIVATE glfw)
+  target_sources(test_ui_gl PRIVATE ${CMAKE_SOURCE_DIR}/app/view_predictor.cpp)  # the viewer's background inference
   add_dependencies(test_ui_gl lfg4d)  # the window tests run `lfg4d view`
 endif()
 lfg_test_area(app LIBS lfg_recon)

@@ -75,6 +75,7 @@ class BackgroundJob {
   bool done() const { return running_ && done_; }
   const std::string& name() const { return name_; }
   Progress* progress() { return progress_.get(); }
+  const Progress* progress() const { return progress_.get(); }
   void cancel() {
     if (progress_) progress_->cancel();
   }

@@ -15,16 +15,32 @@ Eigen::Matrix4f blend_poses(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b, 
   return out;
 }
 
-void CameraController::frame_scene(const Scene4D& scene, const SceneScale& scale) {
+float fit_orbit_distance(const render::OrbitView& view, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                         float aspect, float margin) {
+  // A corner at (x right, y down, z forward) from the target is at depth z + d from the camera; it is
+  // in view when |x| <= (z + d) tan(half fov x) and |y| <= (z + d) tan(half fov y).
+  const Eigen::Matrix3f axes = render::orbit_pose(view).topLeftCorner<3, 3>();
+  const float tan_y = margin * std::tan(view.fov_y_deg * static_cast<float>(M_PI) / 360);
+  const float tan_x = tan_y * std::max(aspect, 1e-3f);
+  float distance = 1e-3f;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3f p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(), corner & 4 ? hi.z() : lo.z());
+    const Eigen::Vector3f q = axes.transpose() * (p - view.target);
+    distance = std::max({distance, std::abs(q.x()) / tan_x - q.z(), std::abs(q.y()) / tan_y - q.z()});
+  }
+  return distance;
+}
+
+void CameraController::frame_scene(const Scene4D& scene, const SceneScale& scale, float aspect) {
   orbit_ = render::OrbitView{};
   orbit_.target = scale.center;
-  orbit_.distance = 1.8f * scale.extent;
   orbit_.elevation_deg = 30;
   if (!scene.cameras.empty()) {
     // Face the way the car drives: azimuth of the first camera's forward axis around the up axis (-y).
     const Eigen::Vector3f f = scene.cameras.front().cam_to_world.block<3, 1>(0, 2);
     orbit_.azimuth_deg = std::atan2(f.x(), f.z()) * 180.0f / static_cast<float>(M_PI);
   }
+  orbit_.distance = fit_orbit_distance(orbit_, scale.lo, scale.hi, aspect);
   move_speed_ = std::max(0.2f * scale.extent, 1e-3f);
   have_last_ = false;
 }

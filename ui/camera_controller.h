@@ -13,8 +13,9 @@ namespace lfg::ui {
 
 class CameraController {
  public:
-  // Orbit around the scene's centre from behind and above the first camera.
-  void frame_scene(const Scene4D& scene, const SceneScale& scale);
+  // Orbit around the scene's centre from behind and above the first camera, at the distance where the
+  // scene's robust bounding box just fits a view of ASPECT (width / height) both across and up.
+  void frame_scene(const Scene4D& scene, const SceneScale& scale, float aspect);
 
   // Mouse input in the 3D view (pixels): left drag turns (orbit, or looks around when flying), right or
   // middle drag pans, the wheel zooms (orbit) or moves forward (fly).
@@ -43,6 +44,11 @@ class CameraController {
   Eigen::Matrix4f glide_from_ = Eigen::Matrix4f::Identity();
   double glide_left_ = 0, glide_length_ = 0;
 };
+
+// The distance from VIEW's target at which every corner of the box [LO, HI] lies inside VIEW's frustum
+// for ASPECT (width / height), MARGIN being the fraction of the half-width and half-height it may fill.
+float fit_orbit_distance(const render::OrbitView& view, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                         float aspect, float margin = 0.92f);
 
 // Rigid pose between A (u = 0) and B (u = 1): lerp of the position, slerp of the rotation.
 Eigen::Matrix4f blend_poses(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b, float u);

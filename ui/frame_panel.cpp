@@ -53,6 +53,7 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
     const ImVec2 size(avail, frame_texture_.height() * scale);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
     ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(frame_texture_.id())), size);
+    remember_item("frame image");
     if (cam.is_future)
       dashed_rect(ImGui::GetWindowDrawList(), ImVec2(p0.x + 1, p0.y + 1), ImVec2(p0.x + size.x - 1, p0.y + size.y - 1),
                   IM_COL32(kPredictedColor[0], kPredictedColor[1], kPredictedColor[2], 255), 8, 3);

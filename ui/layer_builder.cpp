@@ -52,6 +52,8 @@ SceneScale measure_scene(const Scene4D& scene) {
     lo = lo.cwiseMin(cam.cam_to_world.topRightCorner<3, 1>());
     hi = hi.cwiseMax(cam.cam_to_world.topRightCorner<3, 1>());
   }
+  s.lo = lo;
+  s.hi = hi;
   s.center = 0.5f * (lo + hi);
   s.extent = std::max(0.5f * (hi - lo).norm(), 1e-3f);
   s.ground_y = render::ground_height(scene);

@@ -19,6 +19,8 @@ namespace lfg::ui {
 struct SceneScale {
   Eigen::Vector3f center = Eigen::Vector3f::Zero();
   float extent = 10;        // robust radius of the static cloud and trajectory
+  // The robust bounding box centre and extent come from (what the orbit view is fitted to).
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(-5), hi = Eigen::Vector3f::Constant(5);
   float ground_y = 1.5f;    // world y of the ground plane (y points down in the first camera's axes)
   float frustum_depth = 0.5f;
   float grid_step = 1;

@@ -20,12 +20,16 @@ void Viewer::draw_layers_panel(float x, float y, float w, float h) {
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Layers", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   if (ImGui::Button("Open...")) show_open_ = !show_open_;
+  remember_item("Open...");
   ImGui::SameLine();
   if (ImGui::Button("Export...")) show_export_ = !show_export_;
+  remember_item("Export...");
   ImGui::SameLine();
   if (ImGui::Button("Screenshot")) state_.screenshot_requested = true;
+  remember_item("Screenshot");
   ImGui::SameLine();
   if (ImGui::Button("?")) state_.show_help = !state_.show_help;
+  remember_item("?");
   if (show_open_) {
     char buffer[1024];
     std::snprintf(buffer, sizeof buffer, "%s", open_path_.c_str());
@@ -97,17 +101,23 @@ void Viewer::draw_export_dialog() {
   ImGui::SetNextItemWidth(320);
   if (ImGui::InputText("folder", buffer, sizeof buffer)) export_dir_ = buffer;
   auto& o = export_options_;
-  ImGui::Checkbox("3DGS PLY (splats_static.ply)", &o.splat_ply);
-  ImGui::Checkbox(".splat (splats_static.splat)", &o.splat_binary);
-  ImGui::Checkbox("PLY sequence of moving splats (splats_sequence/)", &o.sequence);
-  ImGui::Checkbox("point-cloud PLY (cloud_*.ply)", &o.point_clouds);
-  ImGui::Checkbox("GLB with frustums (scene.glb)", &o.glb);
-  ImGui::Checkbox("TUM trajectories (trajectory_*.txt)", &o.tum);
-  ImGui::Checkbox("COLMAP text model (colmap/)", &o.colmap);
+  const std::pair<const char*, bool*> formats[] = {{"3DGS PLY (splats_static.ply)", &o.splat_ply},
+                                                   {".splat (splats_static.splat)", &o.splat_binary},
+                                                   {"PLY sequence of moving splats (splats_sequence/)", &o.sequence},
+                                                   {"point-cloud PLY (cloud_*.ply)", &o.point_clouds},
+                                                   {"GLB with frustums (scene.glb)", &o.glb},
+                                                   {"TUM trajectories (trajectory_*.txt)", &o.tum},
+                                                   {"COLMAP text model (colmap/)", &o.colmap}};
+  for (const auto& [label, enabled] : formats) {
+    ImGui::Checkbox(label, enabled);
+    remember_item(label);
+  }
   ImGui::SliderInt("SH degree", &o.sh_degree, 0, 3);
   const bool can = scene_ && !export_job_.running();
   if (!can) ImGui::BeginDisabled();
-  if (ImGui::Button("Export")) {
+  const bool export_clicked = ImGui::Button("Export");
+  remember_item("Export");
+  if (export_clicked) {
     export_job_.start(
         [scene = scene_, dir = std::filesystem::path(export_dir_), options = o](Progress&) {
           return splat::export_all(scene->scene, scene->splats, dir, options);

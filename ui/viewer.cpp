@@ -57,7 +57,8 @@ std::string write_png(const cv::Mat& rgba, const std::filesystem::path& path) {
 
 }  // namespace
 
-Viewer::Viewer(ViewerOptions options) : options_(std::move(options)), view_(std::make_unique<SceneView>()) {
+Viewer::Viewer(ViewerOptions options)
+    : options_(std::move(options)), view_(std::make_unique<SceneView>()), export_dir_(options_.export_dir.string()) {
   export_options_.sequence = false;  // the slowest export; one click away in the dialog
 }
 
@@ -81,9 +82,26 @@ void Viewer::show(std::shared_ptr<const LoadedScene> scene) {
   state_.timeline.set_timeline(Timeline::from_scene(scene_->scene));
   state_.timeline.seek(state_.timeline.timeline().start());
   state_.selection = {};
-  controller_.frame_scene(scene_->scene, view_->scale());
+  frame_pending_ = true;
   frame_camera_ = -2;
   status_ = "opened " + scene_->source;
+}
+
+void Viewer::drop(const std::vector<std::string>& paths) {
+  if (paths.empty()) return;
+  open(paths.front());
+  status_ = paths.size() > 1 ? "dropped " + std::to_string(paths.size()) + " files; opening the first, " + paths.front()
+                             : "opening " + paths.front();
+}
+
+const ItemRect* Viewer::item_rect(const std::string& name) const {
+  const auto it = items_.find(name);
+  return it == items_.end() ? nullptr : &it->second;
+}
+
+void Viewer::remember_item(const std::string& name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  items_[name] = {a.x, a.y, b.x, b.y};
 }
 
 bool Viewer::busy() const { return load_job_.running() || view_->busy(); }
@@ -131,6 +149,7 @@ void Viewer::take_screenshot() {
 
 void Viewer::frame(double dt) {
   fps_ = 0.9 * fps_ + 0.1 * (dt > 0 ? 1 / dt : 0);
+  items_.clear();
   poll_jobs();
   handle_keys();
   state_.timeline.update(dt);
@@ -138,7 +157,7 @@ void Viewer::frame(double dt) {
     visible_ = visible_at(scene_->scene, state_.timeline.time(), state_.timeline.preference(),
                           state_.timeline.timeline().period());
   if (state_.reset_view_requested && scene_) {
-    controller_.frame_scene(scene_->scene, view_->scale());
+    frame_pending_ = true;
     state_.camera_mode = CameraMode::Orbit;
     state_.reset_view_requested = false;
   }
@@ -165,6 +184,10 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
                    ImGuiWindowFlags_NoScrollWithMouse);
   ImGui::PopStyleVar();
   const int width = static_cast<int>(w), height = static_cast<int>(h);
+  if (frame_pending_ && scene_) {
+    controller_.frame_scene(scene_->scene, view_->scale(), w / h);
+    frame_pending_ = false;
+  }
   ImGui::InvisibleButton("view", ImVec2(w, h),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);
@@ -244,6 +267,7 @@ void Viewer::draw_progress() {
     else
       ImGui::Text("%.0f s elapsed", p->elapsed_seconds());
     if (ImGui::Button("Cancel")) load_job_.cancel();
+    remember_item("Cancel");
   }
   if (!error_.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 100, 255));

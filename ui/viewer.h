@@ -4,8 +4,10 @@
 // overlay. The caller owns the platform (a GLFW window, or an offscreen context in tests and
 // `--screenshot`): it starts the ImGui frame (ui/imgui_session.h), calls frame(), then renders ImGui.
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "splat/export_all.h"
 #include "ui/background_job.h"
@@ -21,6 +23,14 @@ struct ViewerOptions {
   PredictClip predict;          // runs the model over a clip (the app wires the Predictor)
   bool wait_for_work = false;   // draw only finished layers and sorts (automation: deterministic frames)
   std::filesystem::path screenshot_dir = ".";  // where the screenshot button writes
+  std::filesystem::path export_dir = "lfg4d-export";  // the export dialog's folder to start with
+};
+
+// A widget's box in display pixels, as the last frame laid it out.
+struct ItemRect {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  float cx() const { return (x0 + x1) / 2; }
+  float cy() const { return (y0 + y1) / 2; }
 };
 
 // Fixed layout, in pixels of the ImGui display.
@@ -40,21 +50,33 @@ class Viewer {
   // Shows an already loaded scene at once (tests, synthetic scenes, benchmarks).
   void show(LoadedScene scene);
   void show(std::shared_ptr<const LoadedScene> scene);
+  // Files dropped on the window (the GLFW drop callback forwards here): opens the first one; the
+  // status line says when others were ignored.
+  void drop(const std::vector<std::string>& paths);
   // One UI frame: call between ImGui::NewFrame() and ImGui::Render(). Draws the 3D view offscreen.
   void frame(double dt);
 
   ViewerState& state() { return state_; }
   const ViewerLayout& layout() const { return layout_; }
   bool loading() const { return load_job_.running(); }
+  // The running (or last finished) load's progress; nullptr before the first open().
+  const Progress* load_progress() const { return load_job_.progress(); }
   bool has_scene() const { return scene_ != nullptr; }
   bool busy() const;  // loading, or layers being rebuilt
   const std::string& last_error() const { return error_; }
+  const std::string& status() const { return status_; }
+  const std::vector<splat::ExportedFile>& exported() const { return exported_; }
+  bool exporting() const { return export_job_.running(); }
+  bool saving_screenshot() const { return screenshot_job_.running(); }
   SceneView& scene_view() { return *view_; }
   const render::Camera& last_camera() const { return camera_; }
   // The timeline bar's pixel span in the last frame (for tests that drag it).
   float timeline_x0() const { return bar_x0_; }
   float timeline_x1() const { return bar_x1_; }
   float timeline_y() const { return bar_y_; }
+  // Where the last frame drew a named widget (buttons by their label, "frame image" for the frame
+  // panel's picture), for tests that click them; nullptr when it was not drawn.
+  const ItemRect* item_rect(const std::string& name) const;
 
  private:
   void poll_jobs();
@@ -67,6 +89,7 @@ class Viewer {
   void draw_export_dialog();
   void draw_help();
   void take_screenshot();
+  void remember_item(const std::string& name);  // the last ImGui item's box, under NAME
 
   ViewerOptions options_;
   ViewerLayout layout_;
@@ -87,8 +110,10 @@ class Viewer {
   FrameOverlay frame_overlay_ = FrameOverlay::None;
   // Dialogs
   bool show_export_ = false, show_open_ = false;
-  std::string export_dir_ = "lfg4d-export", open_path_;
+  std::string export_dir_, open_path_;
   splat::ExportOptions export_options_;
+  bool frame_pending_ = false;  // fit the orbit view to the scene once the view's size is known
+  std::map<std::string, ItemRect> items_;
   float bar_x0_ = 0, bar_x1_ = 0, bar_y_ = 0;
   double fps_ = 0;
 };

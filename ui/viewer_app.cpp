@@ -83,7 +83,7 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
   if (window) {
     glfwSetWindowUserPointer(window->window(), &viewer);
     glfwSetDropCallback(window->window(), [](GLFWwindow* w, int count, const char** paths) {
-      if (count > 0) static_cast<Viewer*>(glfwGetWindowUserPointer(w))->open(paths[0]);
+      static_cast<Viewer*>(glfwGetWindowUserPointer(w))->drop(std::vector<std::string>(paths, paths + count));
     });
   }
 

@@ -1,7 +1,11 @@
 #pragma once
 // A small hand-made Scene4D for the viewer's tests: two overlapping windows of 3 observed + 2 predicted
 // frames at 10 Hz, a static cloud, one dynamic frame per camera and one moving instance.
+#include <opencv2/core.hpp>
+
+#include "recon/prediction.h"
 #include "recon/scene.h"
+#include "recon/semantics.h"
 
 namespace lfg::test {
 
@@ -61,6 +65,54 @@ inline Scene4D make_two_window_scene() {
   scene.instances.push_back(car);
   scene.has_semantics = scene.has_motion = true;
   return scene;
+}
+
+// Per-pixel maps of W x H with a left and a right half, for checking the frame panel's overlays.
+struct HalvesMaps {
+  int left_class = 2, right_class = 5;
+  float left_motion = 0, right_motion = 1;
+  float left_confidence = 0.1f, right_confidence = 0.9f;
+  float left_depth = 2, right_depth = 20;  // with an invalid (zero) depth in the top-left pixel
+};
+
+// A prediction frame behind CAM (same index, kind and window) with HalvesMaps maps.
+inline PredictedFrame halves_frame(const SceneCamera& cam, int width, int height, const HalvesMaps& m = {}) {
+  PredictedFrame f;
+  f.frame_index = cam.frame_index;
+  f.is_future = cam.is_future;
+  f.window = cam.window;
+  f.time = cam.time;
+  f.predicted_from = cam.predicted_from;
+  const size_t n = static_cast<size_t>(width) * height;
+  f.local_points.assign(n * 3, 0);
+  f.world_points.assign(n * 3, 0);
+  f.confidence.resize(n);
+  f.motion.resize(n);
+  f.semantics.assign(n * kNumClasses, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const bool left = static_cast<int>(i % width) < width / 2;
+    f.semantics[i * kNumClasses + (left ? m.left_class : m.right_class)] = 1;
+    f.motion[i] = left ? m.left_motion : m.right_motion;
+    f.confidence[i] = left ? m.left_confidence : m.right_confidence;
+    f.local_points[i * 3 + 2] = i == 0 ? 0 : left ? m.left_depth : m.right_depth;
+  }
+  return f;
+}
+
+// The two-window scene with a uniform RGB image of IMAGE_RGB per camera and a 16x8 prediction of
+// HalvesMaps for every camera.
+inline std::pair<Scene4D, Prediction> two_window_scene_with_maps(const cv::Vec3b& image_rgb = {60, 120, 180}) {
+  Scene4D scene = make_two_window_scene();
+  Prediction p;
+  p.width = 16;
+  p.height = 8;
+  p.observed = 3;
+  p.future = 2;
+  for (auto& cam : scene.cameras) {
+    cam.image = cv::Mat(cam.height, cam.width, CV_8UC3, cv::Scalar(image_rgb[0], image_rgb[1], image_rgb[2]));
+    p.frames.push_back(halves_frame(cam, p.width, p.height));
+  }
+  return {std::move(scene), std::move(p)};
 }
 
 }  // namespace lfg::test

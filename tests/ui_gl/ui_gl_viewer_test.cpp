@@ -8,64 +8,20 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "render/framebuffer.h"
-#include "render/gl_context.h"
 #include "tests/common/test_support.h"
 #include "tests/ui/ui_synthetic_scene.h"
-#include "ui/imgui_session.h"
-#include "ui/viewer.h"
+#include "tests/ui_gl/headless_viewer.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
 namespace lfg::ui {
 namespace {
 
-constexpr int kWidth = 960, kHeight = 420;
-
-// One offscreen viewer; each step() is one UI frame with the given mouse state.
-class HeadlessViewer {
- public:
-  HeadlessViewer()
-      : context_(render::create_offscreen_context(render::ContextKind::OSMesa)),
-        session_(nullptr, kWidth, kHeight),
-        target_(kWidth, kHeight),
-        viewer_(make_options()) {}
-  static ViewerOptions make_options() {
-    ViewerOptions o;
-    o.wait_for_work = true;  // every frame shows finished layers: deterministic pictures
-    return o;
-  }
-  void step(float x, float y, bool down, int key = -1) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = ImVec2(x, y);
-    io.MouseDown[0] = down;
-    if (key >= 0) io.KeysDown[key] = true;
-    session_.new_frame(1.0 / 30);
-    viewer_.frame(1.0 / 30);
-    target_.bind();
-    session_.render(kWidth, kHeight);
-    if (key >= 0) io.KeysDown[key] = false;
-  }
-  cv::Mat picture() { return target_.read_rgba(); }
-  Viewer& viewer() { return viewer_; }
-
- private:
-  std::unique_ptr<render::GlContext> context_;
-  ImGuiSession session_;
-  render::Framebuffer target_;
-  Viewer viewer_;
-};
-
-std::unique_ptr<HeadlessViewer> make_viewer() {
-  try {
-    return std::make_unique<HeadlessViewer>();
-  } catch (const std::exception& e) {
-    return nullptr;
-  }
-}
+using test::HeadlessViewer;
+constexpr int kWidth = HeadlessViewer::kWidth;
 
 TEST(UiGlViewer, DragTheTimelineToAFrame) {
-  auto h = make_viewer();
+  auto h = test::make_headless_viewer();
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();
   v.show(from_scene(test::make_two_window_scene(), "two windows"));
@@ -114,7 +70,7 @@ TEST(UiGlViewer, DragTheTimelineToAFrame) {
 }
 
 TEST(UiGlViewer, KeysPlayStepAndFollow) {
-  auto h = make_viewer();
+  auto h = test::make_headless_viewer();
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();
   v.show(from_scene(test::make_two_window_scene(), "two windows"));
@@ -135,7 +91,7 @@ TEST(UiGlViewer, KeysPlayStepAndFollow) {
 }
 
 TEST(UiGlViewer, ClickingAFrustumLooksThroughItsFrame) {
-  auto h = make_viewer();
+  auto h = test::make_headless_viewer();
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();
   v.show(from_scene(test::make_two_window_scene(), "two windows"));

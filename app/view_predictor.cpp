@@ -1,0 +1,61 @@
+#include "app/view_predictor.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <iomanip>
+#include <sstream>
+
+#include "recon/clip.h"
+
+namespace lfg::app {
+namespace fs = std::filesystem;
+
+fs::path default_predict_cache_root() {
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const fs::path root = xdg && *xdg ? fs::path(xdg) : home && *home ? fs::path(home) / ".cache" : fs::temp_directory_path();
+  return root / "lfg4d" / "predict";
+}
+
+fs::path predict_cache_dir(const fs::path& clip, const fs::path& cache_root) {
+  std::error_code ec;
+  const fs::path absolute = fs::weakly_canonical(clip, ec);
+  std::ostringstream name;
+  name << clip.stem().string() << "-" << std::hex << std::setw(16) << std::setfill('0')
+       << std::hash<std::string>{}(absolute.string());
+  return cache_root / name.str();
+}
+
+ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
+  return [o](const fs::path& path, ui::Progress& progress) {
+    progress.set(0.01, "loading the model");
+    Predictor predictor = Predictor::load(o.model);
+    if (progress.cancelled()) throw ui::Cancelled();
+    progress.set(0.03, "reading the clip");
+    ClipOptions clip_options;
+    clip_options.hz = o.hz;
+    const Clip clip = load_clip(path, clip_options);
+    PredictOptions options;
+    options.cache_dir = predict_cache_dir(path, o.cache_root);
+    options.threads = o.threads;
+    PredictStats stats;
+    std::atomic<bool> cancel{false};
+    Prediction prediction = predictor.predict(
+        clip, options,
+        [&](int done, int total) {
+          progress.set(0.05 + 0.7 * done / std::max(1, total),
+                       "window " + std::to_string(done) + " of " + std::to_string(total));
+          if (progress.cancelled()) cancel = true;
+        },
+        &cancel, &stats);
+    if (o.on_finished) o.on_finished(stats);
+    if (stats.cancelled || progress.cancelled()) throw ui::Cancelled();
+    spdlog::info("view: {} windows ({} from the cache at {})", stats.windows, stats.reused, options.cache_dir.string());
+    return prediction;
+  };
+}
+
+}  // namespace lfg::app

@@ -1,0 +1,30 @@
+#pragma once
+// The viewer's background inference: the model run over a clip for `lfg4d view`, reporting progress
+// and honouring cancel through ui::Progress, with a per-clip cache of finished windows so reopening a
+// clip does not run the model again. Torch-free (recon/model/predictor.h); linked into lfg4d and
+// into the viewer's tests.
+#include <filesystem>
+#include <functional>
+
+#include "recon/model/predictor.h"
+#include "ui/scene_source.h"
+
+namespace lfg::app {
+
+// The cache folder of CLIP under CACHE_ROOT: the clip's name and a hash of its absolute path.
+std::filesystem::path predict_cache_dir(const std::filesystem::path& clip, const std::filesystem::path& cache_root);
+// $XDG_CACHE_HOME/lfg4d/predict, else ~/.cache/lfg4d/predict, else the temporary folder's.
+std::filesystem::path default_predict_cache_root();
+
+struct ViewPredictorOptions {
+  std::filesystem::path model;       // .safetensors weights
+  double hz = 10;                    // sampling rate of the clip
+  std::filesystem::path cache_root;  // where per-clip caches go
+  int threads = 0;                   // LibTorch threads; 0 = all cores
+  // Called after each run with what was computed and what came from the cache (tests, logging).
+  std::function<void(const PredictStats&)> on_finished;
+};
+
+ui::PredictClip make_view_predictor(ViewPredictorOptions options);
+
+}  // namespace lfg::app

@@ -1,0 +1,185 @@
+// In-viewer background inference with the bundled small LFG on a tiny synthetic clip (a folder of
+// frames), the viewer driven headless: the progress bar runs from 0 to 1 while frames keep being drawn,
+// the Cancel button stops the job and leaves only whole cache files, and reopening the clip takes every
+// window from the cache (no second inference).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "app/view_predictor.h"
+#include "recon/prediction_io.h"
+#include "recon/synth/world.h"
+#include "tests/common/test_support.h"
+#include "tests/ui_gl/headless_viewer.h"
+
+namespace lfg::ui {
+namespace {
+namespace fs = std::filesystem;
+
+// FRAMES synthetic frames as PNGs in DIR/frames (a clip at 10 Hz: windows of 3 frames start every 2).
+fs::path synthetic_frames(const fs::path& dir, int frames) {
+  SynthOptions o;
+  o.frames = frames;
+  o.width = 154;
+  o.height = 84;
+  o.threads = 1;
+  const SynthClip clip = render_synthetic_clip(o);
+  const fs::path out = dir / "frames";
+  fs::create_directories(out);
+  for (int i = 0; i < frames; ++i) {
+    cv::Mat bgr;
+    cv::cvtColor(clip.frames[i], bgr, cv::COLOR_RGB2BGR);
+    char name[32];
+    std::snprintf(name, sizeof name, "%04d.png", i);
+    cv::imwrite((out / name).string(), bgr);
+  }
+  return out;
+}
+
+// What the predictor reported after each run.
+struct StatsLog {
+  std::mutex mutex;
+  std::vector<PredictStats> runs;
+  PredictStats last() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return runs.empty() ? PredictStats{} : runs.back();
+  }
+  size_t count() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return runs.size();
+  }
+};
+
+struct InferenceFixture {
+  fs::path dir, clip, cache_root;
+  std::shared_ptr<StatsLog> log = std::make_shared<StatsLog>();
+  ViewerOptions options;
+
+  InferenceFixture(const std::string& name, int frames) : dir(test::scratch_dir(name)), cache_root(dir / "cache") {
+    clip = synthetic_frames(dir, frames);
+    app::ViewPredictorOptions p;
+    p.model = fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
+    p.hz = 10;
+    p.cache_root = cache_root;
+    p.threads = 1;  // the tests share the machine
+    p.on_finished = [log = log](const PredictStats& s) {
+      std::lock_guard<std::mutex> lock(log->mutex);
+      log->runs.push_back(s);
+    };
+    options.predict = app::make_view_predictor(p);
+  }
+  fs::path model() const { return fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors"; }
+  fs::path cache() const { return app::predict_cache_dir(clip, cache_root); }
+  // Window files in the cache; every one must load whole, and no temporary file may be left.
+  std::map<fs::path, fs::file_time_type> cache_files() const {
+    std::map<fs::path, fs::file_time_type> out;
+    if (!fs::exists(cache())) return out;
+    for (const auto& entry : fs::directory_iterator(cache())) {
+      EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << "half-written: " << entry.path();
+      if (entry.path().extension() != ".npz") continue;
+      EXPECT_NO_THROW(load_prediction(entry.path())) << entry.path();
+      out[entry.path()] = entry.last_write_time();
+    }
+    return out;
+  }
+};
+
+TEST(UiGlInference, ProgressRunsToOneAndReopeningUsesTheCache) {
+  InferenceFixture f("ui_gl_inference", 7);  // windows start at frames 0, 2, 4: 3 windows
+  LFG_REQUIRE_FILE(f.model());
+  auto h = test::make_headless_viewer(f.options);
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  h->idle();
+  v.open(f.clip);
+  ASSERT_TRUE(v.loading());
+  std::vector<double> fractions;
+  int frames_while_loading = 0;
+  bool eta_seen = false, cancel_shown = false;
+  ASSERT_TRUE(h->step_until(
+      [&] {
+        if (!v.loading()) return true;
+        ++frames_while_loading;
+        fractions.push_back(v.load_progress()->fraction());
+        eta_seen |= v.load_progress()->eta_seconds() >= 0;
+        cancel_shown |= v.item_rect("Cancel") != nullptr;
+        return false;
+      },
+      300));
+  h->idle();  // takes the finished job
+  ASSERT_TRUE(v.has_scene()) << v.last_error();
+  EXPECT_EQ(v.last_error(), "");
+  // The UI kept drawing: frames went by while the model ran, the progress window with them.
+  EXPECT_GE(frames_while_loading, 3);
+  EXPECT_TRUE(cancel_shown);
+  EXPECT_TRUE(eta_seen);
+  ASSERT_FALSE(fractions.empty());
+  EXPECT_LT(fractions.front(), 0.1);
+  EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+  EXPECT_DOUBLE_EQ(v.load_progress()->fraction(), 1.0);
+  EXPECT_EQ(v.load_progress()->stage(), "done");
+
+  ASSERT_EQ(f.log->count(), 1u);
+  const PredictStats first = f.log->last();
+  EXPECT_EQ(first.windows, 3);
+  EXPECT_EQ(first.computed, 3);
+  EXPECT_EQ(first.reused, 0);
+  const auto files = f.cache_files();
+  EXPECT_EQ(files.size(), 3u);
+  // Observed frames 0..6, and each window's future frames.
+  const size_t cameras = v.state().timeline.timeline().ticks().size();
+  EXPECT_GT(cameras, 7u);
+
+  // Reopening: every window from the cache, none recomputed or rewritten, the same scene.
+  v.open(f.clip);
+  ASSERT_TRUE(h->wait_for_load(120));
+  ASSERT_TRUE(v.has_scene()) << v.last_error();
+  ASSERT_EQ(f.log->count(), 2u);
+  EXPECT_EQ(f.log->last().computed, 0);
+  EXPECT_EQ(f.log->last().reused, 3);
+  EXPECT_EQ(f.cache_files(), files);
+  EXPECT_EQ(v.state().timeline.timeline().ticks().size(), cameras);
+}
+
+TEST(UiGlInference, CancelStopsTheJobAndLeavesOnlyWholeCacheFiles) {
+  InferenceFixture f("ui_gl_inference_cancel", 17);  // 8 windows
+  LFG_REQUIRE_FILE(f.model());
+  auto h = test::make_headless_viewer(f.options);
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  h->idle();
+  v.open(f.clip);
+  h->idle();  // draws the progress window with its Cancel button
+  const ItemRect* cancel = v.item_rect("Cancel");
+  ASSERT_NE(cancel, nullptr);
+  const float x = cancel->cx(), y = cancel->cy();
+  // Hold the button down until the first window is done, then let go: the button fires on release.
+  h->step(x, y, false);
+  const double first_window = 0.05 + 0.7 / 8;
+  ASSERT_TRUE(h->step_until_pressed(x, y, [&] { return !v.loading() || v.load_progress()->fraction() >= first_window; }, 120));
+  ASSERT_TRUE(v.loading()) << "finished before the test could cancel";
+  h->step(x, y, false);
+  ASSERT_TRUE(h->wait_for_load(120));
+  EXPECT_FALSE(v.has_scene());
+  EXPECT_EQ(v.last_error(), "") << "a cancel is not an error";
+  ASSERT_EQ(f.log->count(), 1u);
+  const PredictStats cancelled = f.log->last();
+  EXPECT_TRUE(cancelled.cancelled);
+  EXPECT_GE(cancelled.computed, 1);
+  EXPECT_LT(cancelled.computed, 8);
+  EXPECT_EQ(f.cache_files().size(), static_cast<size_t>(cancelled.computed));
+
+  // Reopening finishes the job, reusing the windows done before the cancel.
+  v.open(f.clip);
+  ASSERT_TRUE(h->wait_for_load(300));
+  ASSERT_TRUE(v.has_scene()) << v.last_error();
+  EXPECT_EQ(f.log->last().reused, cancelled.computed);
+  EXPECT_EQ(f.log->last().computed, 8 - cancelled.computed);
+  EXPECT_EQ(f.cache_files().size(), 8u);
+}
+
+}  // namespace
+}  // namespace lfg::ui

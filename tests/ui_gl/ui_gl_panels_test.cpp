@@ -1,0 +1,275 @@
+// The viewer's panels and dialogs driven headless with synthetic clicks: the frame panel's overlays and
+// the dashed red outline of a predicted frame (pixel checks), the export dialog writing every format
+// (read back), the screenshot button, the help overlay, and files dropped on the window.
+#include <gtest/gtest.h>
+#include <imgui.h>
+#include <imgui_internal.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <sstream>
+
+#include "recon/fusion/scene_io.h"
+#include "recon/prediction_io.h"
+#include "render/color_maps.h"
+#include "render/scene_layers.h"
+#include "splat/ply_3dgs.h"
+#include "splat/ply_header.h"
+#include "splat/splat_file.h"
+#include "tests/common/test_support.h"
+#include "tests/ui/ui_synthetic_scene.h"
+#include "tests/ui_gl/headless_viewer.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+namespace lfg::ui {
+namespace {
+namespace fs = std::filesystem;
+using test::HeadlessViewer;
+
+#define REQUIRE_VIEWER(h) \
+  if (!(h)) GTEST_SKIP() << "no OSMesa context"
+
+// The two-window scene with images and per-pixel maps; with PREDICTED_POINTS, a predicted cloud too.
+std::shared_ptr<const LoadedScene> scene_with_maps(int predicted_points = 0) {
+  auto [scene, prediction] = test::two_window_scene_with_maps({60, 120, 180});
+  for (int i = 0; i < predicted_points; ++i) scene.predicted_cloud.push_back({float(i), 1, 8}, {90, 90, 90}, 0, 0.5f);
+  LoadedScene loaded = from_scene(std::move(scene), "maps");
+  loaded.prediction = std::move(prediction);
+  return std::make_shared<const LoadedScene>(std::move(loaded));
+}
+
+cv::Vec3b rgb_at(const cv::Mat& rgba, float x, float y) {
+  const cv::Vec4b p = rgba.at<cv::Vec4b>(static_cast<int>(y), static_cast<int>(x));
+  return {p[0], p[1], p[2]};
+}
+
+bool is_predicted_red(const cv::Vec3b& c) {
+  const auto red = render::kPredictedColor;
+  return std::abs(c[0] - red[0]) < 40 && std::abs(c[1] - red[1]) < 40 && std::abs(c[2] - red[2]) < 40;
+}
+
+// Fraction of the pixels along the picture's top and left edges (one pixel inside) in the predicted red.
+double red_outline_fraction(const cv::Mat& rgba, const ItemRect& r) {
+  int red = 0, total = 0;
+  for (float x = r.x0 + 2; x < r.x1 - 2; ++x, ++total) red += is_predicted_red(rgb_at(rgba, x, r.y0 + 1));
+  for (float y = r.y0 + 2; y < r.y1 - 2; ++y, ++total) red += is_predicted_red(rgb_at(rgba, r.x0 + 1, y));
+  return static_cast<double>(red) / total;
+}
+
+// Tolerance for the panel's picture: 6 levels per channel (the 160x96 frame is drawn scaled, with
+// linear filtering, inside uniform halves; ImGui adds nothing else there).
+void expect_colour(const cv::Vec3b& got, const cv::Vec3b& want, const std::string& what) {
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 6) << what << " channel " << c;
+}
+
+cv::Vec3b blend(const cv::Vec3b& image, const render::Rgb8& map) {
+  return {static_cast<uchar>((image[0] + map[0] + 1) / 2), static_cast<uchar>((image[1] + map[1] + 1) / 2),
+          static_cast<uchar>((image[2] + map[2] + 1) / 2)};
+}
+
+TEST(UiGlFramePanel, OverlaysAndTheDashedOutlineOfAPredictedFrame) {
+  auto h = test::make_headless_viewer();
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  v.show(scene_with_maps());
+  const cv::Vec3b image(60, 120, 180);
+  const test::HalvesMaps m;
+  struct Case {
+    FrameOverlay overlay;
+    render::Rgb8 left, right;
+  };
+  const Case cases[] = {{FrameOverlay::None, {60, 120, 180}, {60, 120, 180}},
+                        {FrameOverlay::Semantic, render::class_color(m.left_class), render::class_color(m.right_class)},
+                        {FrameOverlay::Motion, render::magma(m.left_motion), render::magma(m.right_motion)},
+                        {FrameOverlay::Depth, render::turbo(0), render::turbo(1)},
+                        {FrameOverlay::Confidence, render::magma(m.left_confidence), render::magma(m.right_confidence)}};
+  for (const double t : {0.6, 0.5}) {  // frame 6 predicted by window 1, then frame 5 observed
+    v.state().timeline.seek(t);
+    for (const Case& c : cases) {
+      v.state().overlay = c.overlay;
+      h->idle();
+      h->idle();
+      const ItemRect* r = v.item_rect("frame image");
+      ASSERT_NE(r, nullptr) << "t " << t;
+      const cv::Mat picture = h->picture();
+      const std::string what = std::string(kFrameOverlayNames[static_cast<int>(c.overlay)]) + " at t " + std::to_string(t);
+      EXPECT_NEAR((r->x1 - r->x0) / (r->y1 - r->y0), 160.0 / 96, 0.02) << what;
+      const float y = r->y0 + 0.6f * (r->y1 - r->y0);
+      const bool none = c.overlay == FrameOverlay::None;
+      expect_colour(rgb_at(picture, r->x0 + 0.25f * (r->x1 - r->x0), y), none ? image : blend(image, c.left), what + " left");
+      expect_colour(rgb_at(picture, r->x0 + 0.75f * (r->x1 - r->x0), y), none ? image : blend(image, c.right), what + " right");
+      // Dashes of 8 px with 8 px gaps: about half of the edge is red for the predicted frame, none for
+      // the observed one.
+      const double red = red_outline_fraction(picture, *r);
+      if (t == 0.6) {
+        EXPECT_GT(red, 0.35) << what;
+        EXPECT_LT(red, 0.65) << what;
+      } else {
+        EXPECT_LT(red, 0.01) << what;
+      }
+    }
+  }
+}
+
+std::vector<std::string> lines_of(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') out.push_back(line);
+  return out;
+}
+
+size_t ply_vertices(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const splat::PlyHeader header = splat::read_ply_header(in, file.string());
+  const splat::PlyElement* vertex = header.find("vertex");
+  return vertex ? vertex->count : 0;
+}
+
+TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
+  const fs::path dir = test::scratch_dir("ui_gl_export") / "out";
+  ViewerOptions options;
+  options.export_dir = dir;
+  auto h = test::make_headless_viewer(options);
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  const auto loaded = scene_with_maps(6);
+  v.show(loaded);
+  h->idle();
+  h->click("Export...");
+  h->idle();
+  // The PLY sequence starts unticked (the slowest export): tick it, then export.
+  h->click("PLY sequence of moving splats (splats_sequence/)");
+  h->click("Export");
+  ASSERT_TRUE(h->step_until([&] { return !v.exporting() && !v.exported().empty(); }, 60)) << v.last_error();
+  EXPECT_EQ(v.last_error(), "");
+  std::set<std::string> names;
+  for (const auto& f : v.exported()) names.insert(f.path.filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"splats_static.ply", "splats_static.splat", "splats_sequence",
+                                          "cloud_static.ply", "cloud_predicted.ply", "cloud_dynamic.ply", "scene.glb",
+                                          "trajectory_observed.txt", "trajectory_predicted.txt", "colmap"}));
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+
+  const Scene4D& scene = loaded->scene;
+  const size_t n_static = loaded->splats.static_gaussians.size();
+  ASSERT_EQ(n_static, scene.static_cloud.size());
+  EXPECT_EQ(splat::read_3dgs_ply(dir / "splats_static.ply").gaussians.size(), n_static);
+  EXPECT_EQ(splat::read_splat_file(dir / "splats_static.splat").size(), n_static);
+  size_t sequence_files = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "splats_sequence")) {
+    EXPECT_GE(splat::read_3dgs_ply(entry.path()).gaussians.size(), n_static) << entry.path();
+    ++sequence_files;
+  }
+  EXPECT_GE(sequence_files, 1u);
+  EXPECT_EQ(ply_vertices(dir / "cloud_static.ply"), scene.static_cloud.size());
+  EXPECT_EQ(ply_vertices(dir / "cloud_predicted.ply"), scene.predicted_cloud.size());
+  // The GLB: what a glTF loader makes of it.
+  Assimp::Importer importer;
+  const aiScene* glb = importer.ReadFile((dir / "scene.glb").string(), 0);
+  ASSERT_NE(glb, nullptr) << importer.GetErrorString();
+  EXPECT_GE(glb->mNumMeshes, 2u);
+  // TUM: one "t x y z qx qy qz qw" line per observed and per predicted camera.
+  size_t observed = 0, predicted = 0;
+  for (const auto& cam : scene.cameras) (cam.is_future ? predicted : observed)++;
+  for (const auto& [file, count] : {std::pair{"trajectory_observed.txt", observed}, {"trajectory_predicted.txt", predicted}}) {
+    const auto rows = lines_of(dir / file);
+    EXPECT_EQ(rows.size(), count) << file;
+    for (const auto& row : rows) {
+      std::istringstream in(row);
+      double x;
+      int values = 0;
+      while (in >> x) ++values;
+      EXPECT_EQ(values, 8) << file << ": " << row;
+    }
+  }
+  // COLMAP text model: a camera per line, two lines per image.
+  const fs::path sparse = dir / "colmap" / "sparse" / "0";
+  EXPECT_GE(lines_of(sparse / "cameras.txt").size(), 1u);
+  EXPECT_EQ(lines_of(sparse / "images.txt").size() % 2, 0u);
+  EXPECT_GE(lines_of(sparse / "images.txt").size(), 2u);
+  EXPECT_TRUE(fs::exists(sparse / "points3D.txt"));
+  EXPECT_NE(v.status().find("exported 10 files"), std::string::npos) << v.status();
+}
+
+TEST(UiGlScreenshotButton, WritesTheThreeDViewAsAPng) {
+  const fs::path dir = test::scratch_dir("ui_gl_screenshot_button");
+  ViewerOptions options;
+  options.screenshot_dir = dir;
+  auto h = test::make_headless_viewer(options);
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  h->idle();
+  h->click("Screenshot");
+  ASSERT_TRUE(h->step_until([&] { return !v.saving_screenshot() && v.status().rfind("screenshot: ", 0) == 0; }, 30))
+      << v.status() << v.last_error();
+  const fs::path png = v.status().substr(std::string("screenshot: ").size());
+  EXPECT_EQ(png.parent_path(), dir);
+  const cv::Mat shot = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(shot.empty()) << png;
+  const ViewerLayout& l = v.layout();
+  EXPECT_EQ(shot.cols, static_cast<int>(HeadlessViewer::kWidth - l.left - l.right));
+  EXPECT_EQ(shot.rows, static_cast<int>(HeadlessViewer::kHeight - l.bottom));
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(shot, mean, stddev);
+  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 5) << "a flat screenshot: " << png;
+}
+
+bool window_shown(const char* name) {
+  const ImGuiWindow* w = ImGui::FindWindowByName(name);
+  return w && w->Active && !w->Hidden;
+}
+
+TEST(UiGlHelpOverlay, TheQuestionMarkOpensItAndHClosesIt) {
+  auto h = test::make_headless_viewer();
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  h->idle();
+  EXPECT_FALSE(window_shown("Help"));
+  h->click("?");
+  h->idle();
+  h->idle();
+  EXPECT_TRUE(v.state().show_help);
+  EXPECT_TRUE(window_shown("Help"));
+  const ImGuiWindow* help = ImGui::FindWindowByName("Help");
+  // Every shortcut and mouse gesture has a row of about 17 pixels.
+  EXPECT_GT(help->Size.y, 17.0f * (shortcuts().size() + 7)) << "the table of keys is missing";
+  h->step(0, 0, false, GLFW_KEY_H);
+  h->idle();
+  EXPECT_FALSE(v.state().show_help);
+  EXPECT_FALSE(window_shown("Help"));
+}
+
+TEST(UiGlDrop, DroppedFilesOpenTheFirstAndABadOneIsAnErrorNamingIt) {
+  const fs::path dir = test::scratch_dir("ui_gl_drop");
+  const fs::path scene_dir = dir / "scene";
+  fusion::save_scene(test::make_two_window_scene(), scene_dir);
+  auto h = test::make_headless_viewer();
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  h->idle();
+  v.drop({scene_dir.string(), (dir / "second.npz").string()});
+  EXPECT_NE(v.status().find("dropped 2 files"), std::string::npos) << v.status();
+  ASSERT_TRUE(h->wait_for_load(30));
+  ASSERT_TRUE(v.has_scene()) << v.last_error();
+  EXPECT_EQ(v.state().timeline.timeline().ticks().size(), test::make_two_window_scene().cameras.size());
+  EXPECT_NE(v.status().find(scene_dir.string()), std::string::npos) << v.status();
+
+  const fs::path missing = dir / "missing.npz";
+  v.drop({missing.string()});
+  ASSERT_TRUE(h->wait_for_load(30));
+  EXPECT_NE(v.last_error().find(missing.string()), std::string::npos) << v.last_error();
+  EXPECT_TRUE(v.has_scene());  // the scene on screen stays
+  v.drop({});  // nothing dropped: nothing happens
+  EXPECT_FALSE(v.loading());
+}
+
+}  // namespace
+}  // namespace lfg::ui
