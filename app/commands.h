@@ -14,12 +14,10 @@ void add_render(CLI::App& root);
 void add_figure(CLI::App& root);
 void add_view(CLI::App& root);
 void add_eval(CLI::App& root);
+void add_validate(CLI::App& root);
 void add_train(CLI::App& root);
 void add_bench(CLI::App& root);
 void add_doctor(CLI::App& root);
-
-// For a subcommand whose implementation has not landed yet: says so and fails (exit 1).
-[[noreturn]] void not_built(const std::string& name);
 
 // Parses "WxH" (e.g. 518x294); throws CLI::ValidationError on anything else.
 struct Size {

@@ -8,10 +8,6 @@
 
 namespace lfg::app {
 
-void not_built(const std::string& name) {
-  throw Error("'lfg4d " + name + "' is not built yet in this version");
-}
-
 Size parse_size(const std::string& text) {
   Size s;
   char x = 0, extra = 0;
@@ -30,8 +26,8 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log debugging detail");
   using namespace lfg::app;
-  for (auto add : {add_synth, add_predict, add_fuse, add_run, add_render, add_figure, add_view, add_eval, add_train,
-                   add_bench, add_doctor})
+  for (auto add : {add_synth, add_predict, add_fuse, add_run, add_render, add_figure, add_view, add_eval, add_validate,
+                   add_train, add_bench, add_doctor})
     add(app);
   app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
   try {

@@ -12,8 +12,9 @@ const char* const kEvalJsonKeys = R"(JSON keys (lfg4d eval --json); a metric tha
   windows, frames, future_frames    counts in the prediction (a frame in two windows counts twice)
   conventions.{depth,trajectory,segmentation,motion,baseline,matching}   how each metric was computed
   notes[]                           metrics skipped and why
-  columns.{all,future,static_baseline_future}   scored sets: all predicted frames, future frames only,
-                                    and the static baseline on future frames; each holds:
+  columns.{all,observed,future,static_baseline_future}   scored sets: all predicted frames, observed
+                                    frames only, future frames only, and the static baseline on future
+                                    frames; each holds:
     frames                          frames scored
     depth.{none,median_scale,scale_shift}.{abs_rel,rmse,delta1,pixels}
                                     AbsRel, RMSE (ground-truth units, metres for synth), fraction with
@@ -74,11 +75,43 @@ json conventions() {
                    "copied to its future frames (the paper's baseline); scored on future frames only"}};
 }
 
-std::string cell(bool valid, double v, int decimals = 3) {
-  if (!valid || !std::isfinite(v)) return "-";
+// A metric of a column as text ("-" when null or absent), found by a '/'-separated JSON pointer.
+std::string cell(const json& column, const std::string& pointer, int decimals = 3) {
+  const json::json_pointer at(pointer);
+  if (!column.contains(at) || !column.at(at).is_number()) return "-";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, column.at(at).get<double>());
   return buf;
+}
+
+bool is_count(const std::string& key) {
+  return key == "frames" || key == "pixels" || key == "pairs" || key == "windows" || key == "future_frames";
+}
+
+// Means (sums for counts) of the numbers at one place in several reports; see mean_report_json.
+json mean_of(const std::vector<const json*>& values, const std::string& key) {
+  const json& first = *values.front();
+  if (first.is_object()) {
+    json out = json::object();
+    for (const auto& [k, v] : first.items()) {
+      std::vector<const json*> children;
+      for (const json* r : values)
+        if (r->is_object() && r->contains(k)) children.push_back(&(*r)[k]);
+      out[k] = mean_of(children, k);
+    }
+    return out;
+  }
+  bool any_number = false;
+  for (const json* v : values) any_number |= v->is_number();
+  if (!any_number) return first;
+  double sum = 0;
+  int n = 0;
+  for (const json* v : values)
+    if (v->is_number()) {
+      sum += v->get<double>();
+      ++n;
+    }
+  return is_count(key) ? json(sum) : json(sum / n);
 }
 
 }  // namespace
@@ -92,9 +125,57 @@ nlohmann::json report_json(const EvalReport& r) {
   j["future_frames"] = r.future_frames;
   j["conventions"] = conventions();
   j["notes"] = r.notes;
-  j["columns"] = {{"all", column_json(r.all)}, {"future", column_json(r.future)},
+  j["columns"] = {{"all", column_json(r.all)}, {"observed", column_json(r.observed)}, {"future", column_json(r.future)},
                   {"static_baseline_future", column_json(r.baseline)}};
   return j;
+}
+
+std::string report_table(const json& r) {
+  std::ostringstream out;
+  const json& columns = r.at("columns");
+  const char* keys[4] = {"all", "observed", "future", "static_baseline_future"};
+  char line[192];
+  const char* format = "%-32s %10s %10s %10s %16s\n";
+  std::snprintf(line, sizeof line, format, "metric", "all", "observed", "future", "static baseline");
+  out << line;
+  std::snprintf(line, sizeof line, format, "", "", "", "", "(future)");
+  out << line;
+  auto row = [&](const std::string& name, const std::string& pointer, int decimals) {
+    std::string v[4];
+    for (int i = 0; i < 4; ++i) v[i] = columns.contains(keys[i]) ? cell(columns[keys[i]], pointer, decimals) : "-";
+    std::snprintf(line, sizeof line, format, name.c_str(), v[0].c_str(), v[1].c_str(), v[2].c_str(), v[3].c_str());
+    out << line;
+  };
+  row("frames", "/frames", 0);
+  const char* names[kNumDepthAlignments] = {"no alignment", "median scale", "scale+shift"};
+  for (int a : {1, 2, 0}) {
+    const std::string key = std::string("/depth/") + depth_alignment_name(static_cast<DepthAlignment>(a));
+    row(std::string("depth AbsRel (") + names[a] + ")", key + "/abs_rel", 3);
+    row(std::string("depth RMSE (") + names[a] + ")", key + "/rmse", 3);
+    row(std::string("depth d<1.25 (") + names[a] + ")", key + "/delta1", 3);
+  }
+  row("ATE (Sim3 Umeyama)", "/trajectory/ate", 3);
+  row("RPE rotation deg (mean)", "/trajectory/rpe_rot_deg", 3);
+  row("RPE translation (mean)", "/trajectory/rpe_trans", 3);
+  row("segmentation PA", "/segmentation/pa", 3);
+  row("segmentation mIoU", "/segmentation/miou", 3);
+  row("segmentation mDice", "/segmentation/mdice", 3);
+  row("segmentation FW-IoU", "/segmentation/fwiou", 3);
+  for (int k = 0; k < kNumClasses; ++k)
+    row(std::string("  IoU ") + kClassNames[k], std::string("/segmentation/iou/") + kClassNames[k], 3);
+  row("motion IoU (pooled, p>0.5)", "/motion/iou", 3);
+  row("motion IoU (per-frame mean)", "/motion/mean_frame_iou", 3);
+  for (const char* key : keys) {
+    if (!columns.contains(key)) continue;
+    const json& excluded = columns[key]["segmentation"]["excluded_classes"];
+    if (!excluded.is_array() || excluded.empty()) continue;
+    out << "segmentation (" << key << "): left out of the means, absent from both masks:";
+    for (const auto& name : excluded) out << " " << name.get<std::string>() << ";";
+    out << "\n";
+  }
+  out << "\nstatic baseline: the ground truth of each window's last observed frame copied to its future frames\n";
+  for (const auto& n : r.at("notes")) out << "note: " << n.get<std::string>() << "\n";
+  return out.str();
 }
 
 std::string report_table(const EvalReport& r) {
@@ -102,44 +183,20 @@ std::string report_table(const EvalReport& r) {
   out << "lfg4d eval: " << r.prediction_file << " against " << r.ground_truth_file << "\n"
       << r.windows << " window(s), " << r.frames << " frame(s) scored, " << r.future_frames << " future\n"
       << "alignment: one fit per window over all its frames (observed + future); depth on non-sky pixels, pooled\n\n";
-  const ColumnScores* cols[3] = {&r.all, &r.future, &r.baseline};
-  char line[160];
-  std::snprintf(line, sizeof line, "%-32s %12s %12s %16s\n", "metric", "all", "future", "static baseline");
-  out << line;
-  std::snprintf(line, sizeof line, "%-32s %12s %12s %16s\n", "", "", "", "(future)");
-  out << line;
-  auto row = [&](const std::string& name, auto get) {
-    std::string v[3];
-    for (int i = 0; i < 3; ++i) v[i] = get(*cols[i]);
-    std::snprintf(line, sizeof line, "%-32s %12s %12s %16s\n", name.c_str(), v[0].c_str(), v[1].c_str(), v[2].c_str());
-    out << line;
-  };
-  row("frames", [](const ColumnScores& c) { return std::to_string(c.frames); });
-  const char* names[kNumDepthAlignments] = {"no alignment", "median scale", "scale+shift"};
-  for (int a : {1, 2, 0}) {
-    row(std::string("depth AbsRel (") + names[a] + ")", [a](const ColumnScores& c) { return cell(c.depth[a].valid, c.depth[a].abs_rel); });
-    row(std::string("depth RMSE (") + names[a] + ")", [a](const ColumnScores& c) { return cell(c.depth[a].valid, c.depth[a].rmse); });
-    row(std::string("depth d<1.25 (") + names[a] + ")", [a](const ColumnScores& c) { return cell(c.depth[a].valid, c.depth[a].delta1); });
-  }
-  row("ATE (Sim3 Umeyama)", [](const ColumnScores& c) { return cell(c.trajectory.valid, c.trajectory.ate); });
-  row("RPE rotation deg (mean)", [](const ColumnScores& c) { return cell(c.trajectory.pairs > 0, c.trajectory.rpe_rot_deg); });
-  row("RPE translation (mean)", [](const ColumnScores& c) { return cell(c.trajectory.pairs > 0, c.trajectory.rpe_trans); });
-  row("segmentation PA", [](const ColumnScores& c) { return cell(c.segmentation.valid, c.segmentation.pa); });
-  row("segmentation mIoU", [](const ColumnScores& c) { return cell(c.segmentation.valid, c.segmentation.miou); });
-  row("segmentation mDice", [](const ColumnScores& c) { return cell(c.segmentation.valid, c.segmentation.mdice); });
-  row("segmentation FW-IoU", [](const ColumnScores& c) { return cell(c.segmentation.valid, c.segmentation.fwiou); });
-  row("motion IoU (pooled, p>0.5)", [](const ColumnScores& c) { return cell(c.motion.valid, c.motion.iou); });
-  row("motion IoU (per-frame mean)", [](const ColumnScores& c) { return cell(c.motion.valid, c.motion.mean_frame_iou); });
-  const char* col_names[3] = {"all", "future", "static baseline"};
-  for (int i = 0; i < 3; ++i) {
-    if (cols[i]->segmentation.excluded_classes.empty()) continue;
-    out << "segmentation (" << col_names[i] << "): left out of the means, absent from both masks:";
-    for (const auto& name : cols[i]->segmentation.excluded_classes) out << " " << name << ";";
-    out << "\n";
-  }
-  out << "\nstatic baseline: the ground truth of each window's last observed frame copied to its future frames\n";
-  for (const auto& n : r.notes) out << "note: " << n << "\n";
-  return out.str();
+  return out.str() + report_table(report_json(r));
+}
+
+json mean_report_json(const std::vector<json>& reports) {
+  if (reports.empty()) return json::object();
+  std::vector<const json*> all;
+  for (const json& r : reports) all.push_back(&r);
+  json mean = mean_of(all, "");
+  json notes = json::array();
+  for (const json& r : reports)
+    for (const auto& n : r.value("notes", json::array())) notes.push_back(n);
+  mean["notes"] = notes;
+  mean["reports"] = reports.size();
+  return mean;
 }
 
 }  // namespace lfg::metrics

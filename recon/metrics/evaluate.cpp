@@ -17,14 +17,16 @@ struct ScoredFrame {
 };
 using Window = std::vector<ScoredFrame>;
 
-bool in_column(const ScoredFrame& f, bool future_only) { return !future_only || f.future; }
+bool in_column(const ScoredFrame& f, Column column) {
+  return column == Column::All || (column == Column::Future) == f.future;
+}
 
 bool valid_depth_pixel(const PredictedFrame& gt, const PredictedFrame& pred, size_t px) {
   const float g = gt.depth(px), p = pred.depth(px);
   return gt.confidence[px] > 0 && g > 0 && std::isfinite(g) && std::isfinite(p);
 }
 
-void score_depth(const std::vector<Window>& windows, bool future_only, ColumnScores& out) {
+void score_depth(const std::vector<Window>& windows, Column column, ColumnScores& out) {
   DepthAccumulator acc[kNumDepthAlignments];
   for (const Window& w : windows) {
     std::vector<float> pred, gt, pred_positive, gt_positive;  // fit samples over the whole window
@@ -44,7 +46,7 @@ void score_depth(const std::vector<Window>& windows, bool future_only, ColumnSco
                                                                     : fit_depth_alignment(alignment, pred, gt);
       if (!fit.valid) continue;
       for (const ScoredFrame& f : w) {
-        if (!in_column(f, future_only)) continue;
+        if (!in_column(f, column)) continue;
         for (size_t px = 0; px < f.gt->confidence.size(); ++px)
           if (valid_depth_pixel(*f.gt, *f.pred, px)) acc[a].add(f.pred->depth(px), f.gt->depth(px), fit);
       }
@@ -55,7 +57,7 @@ void score_depth(const std::vector<Window>& windows, bool future_only, ColumnSco
 
 Eigen::Vector3d centre(const PredictedFrame& f) { return f.cam_to_world.topRightCorner<3, 1>().cast<double>(); }
 
-void score_trajectory(const std::vector<Window>& windows, bool future_only, ColumnScores& out) {
+void score_trajectory(const std::vector<Window>& windows, Column column, ColumnScores& out) {
   TrajectoryAccumulator acc;
   for (const Window& w : windows) {
     std::vector<Eigen::Vector3d> pred, gt;
@@ -65,7 +67,7 @@ void score_trajectory(const std::vector<Window>& windows, bool future_only, Colu
     }
     const Sim3 sim = umeyama_sim3(pred, gt);
     for (size_t i = 0; i < w.size(); ++i) {
-      if (!in_column(w[i], future_only)) continue;
+      if (!in_column(w[i], column)) continue;
       acc.add_residual(gt[i], sim.apply(pred[i]));
       if (i == 0) continue;
       acc.add_pair(relative_pose_error(w[i - 1].gt->cam_to_world.cast<double>(), w[i].gt->cam_to_world.cast<double>(),
@@ -76,21 +78,21 @@ void score_trajectory(const std::vector<Window>& windows, bool future_only, Colu
   out.trajectory = acc.scores();
 }
 
-void score_segmentation(const std::vector<Window>& windows, bool future_only, ColumnScores& out) {
+void score_segmentation(const std::vector<Window>& windows, Column column, ColumnScores& out) {
   ConfusionMatrix confusion;
   for (const Window& w : windows)
     for (const ScoredFrame& f : w) {
-      if (!in_column(f, future_only)) continue;
+      if (!in_column(f, column)) continue;
       for (size_t px = 0; px < f.gt->confidence.size(); ++px) confusion.add(f.gt->label(px), f.pred->label(px));
     }
   out.segmentation = confusion.scores();
 }
 
-void score_motion(const std::vector<Window>& windows, bool future_only, ColumnScores& out) {
+void score_motion(const std::vector<Window>& windows, Column column, ColumnScores& out) {
   MotionAccumulator acc;
   for (const Window& w : windows)
     for (const ScoredFrame& f : w)
-      if (in_column(f, future_only))
+      if (in_column(f, column))
         acc.add_frame(f.pred->motion.data(), f.gt->motion.data(), static_cast<int64_t>(f.gt->motion.size()));
   out.motion = acc.scores();
 }
@@ -99,15 +101,15 @@ struct Available {
   bool semantics, motion;
 };
 
-ColumnScores score_column(const std::vector<Window>& windows, bool future_only, Available have) {
+ColumnScores score_column(const std::vector<Window>& windows, Column column, Available have) {
   ColumnScores c;
   for (const Window& w : windows)
-    for (const ScoredFrame& f : w) c.frames += in_column(f, future_only);
+    for (const ScoredFrame& f : w) c.frames += in_column(f, column);
   if (c.frames == 0) return c;
-  score_depth(windows, future_only, c);
-  score_trajectory(windows, future_only, c);
-  if (have.semantics) score_segmentation(windows, future_only, c);
-  if (have.motion) score_motion(windows, future_only, c);
+  score_depth(windows, column, c);
+  score_trajectory(windows, column, c);
+  if (have.semantics) score_segmentation(windows, column, c);
+  if (have.motion) score_motion(windows, column, c);
   return c;
 }
 
@@ -179,9 +181,10 @@ EvalReport evaluate(const Prediction& prediction, const Prediction& ground_truth
   if (windows_without_observed > 0)
     report.notes.push_back(std::to_string(windows_without_observed) + " window(s) without observed frames have no static baseline");
 
-  report.all = score_column(pred_list, false, scored);
-  report.future = score_column(pred_list, true, scored);
-  report.baseline = score_column(baseline_list, true, gt_has);
+  report.all = score_column(pred_list, Column::All, scored);
+  report.observed = score_column(pred_list, Column::Observed, scored);
+  report.future = score_column(pred_list, Column::Future, scored);
+  report.baseline = score_column(baseline_list, Column::Future, gt_has);
   return report;
 }
 

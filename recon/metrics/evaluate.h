@@ -1,6 +1,6 @@
 #pragma once
 // Scoring a prediction against ground truth (`lfg4d eval`): depth, camera trajectory, semantic
-// segmentation and motion masks, on all predicted frames and on future frames only, next to the
+// segmentation and motion masks, on all predicted frames, observed frames only and future frames only, next to the
 // paper's static baseline (the last observed frame's ground truth copied to each future frame).
 //
 // Conventions (also printed with the results):
@@ -8,7 +8,7 @@
 //    and a frame may appear in several of them: every occurrence is scored;
 //  - alignment (depth scale/shift, trajectory Sim(3)) is fitted once per window over all of the
 //    window's frames (observed and future), because each window is one inference with its own scale;
-//    the "future" column then scores the future frames of each window with that fit;
+//    the "observed" and "future" columns then score those frames of each window with that fit;
 //  - depth: z of local_points; valid pixels have ground-truth confidence > 0 (not sky) and depth > 0;
 //    no depth cap; metrics pooled over the valid pixels of all scored frames;
 //  - trajectory: camera centres of camera_poses; ATE is the RMSE over scored frames after the Sim(3)
@@ -40,10 +40,13 @@ struct ColumnScores {
   MotionScores motion;
 };
 
+// The frames a column scores.
+enum class Column { All, Observed, Future };
+
 struct EvalReport {
   std::string prediction_file, ground_truth_file;
   int windows = 0, frames = 0, future_frames = 0;
-  ColumnScores all, future;  // the prediction
+  ColumnScores all, observed, future;  // the prediction
   ColumnScores baseline;     // static baseline, future frames only
   std::vector<std::string> notes;  // skipped metrics and why
 };
@@ -54,7 +57,14 @@ EvalReport evaluate(const Prediction& prediction, const Prediction& ground_truth
                     const std::string& ground_truth_file);
 
 nlohmann::json report_json(const EvalReport& report);
+// The table of a report_json (one evaluation, or mean_report_json over several).
+std::string report_table(const nlohmann::json& report);
 std::string report_table(const EvalReport& report);
+
+// The mean over evaluations (report_json of each, e.g. held-out clips): every number that is not
+// null in at least one of them becomes its mean over those that have it; counts (frames, pixels,
+// pairs, windows) become sums; "notes" are joined, other values come from the first report.
+nlohmann::json mean_report_json(const std::vector<nlohmann::json>& reports);
 
 // Documentation of every JSON key, for `lfg4d eval --help` and the README.
 extern const char* const kEvalJsonKeys;

@@ -154,7 +154,7 @@ TEST(MetricsEval, GroundTruthAgainstItselfIsPerfect) {
   EXPECT_EQ(r.windows, 2);
   EXPECT_EQ(r.frames, 12);
   EXPECT_EQ(r.future_frames, 6);
-  for (const ColumnScores* c : {&r.all, &r.future}) {
+  for (const ColumnScores* c : {&r.all, &r.observed, &r.future}) {
     for (int a : {kNone, kMedian, kScaleShift}) {
       ASSERT_TRUE(c->depth[a].valid);
       EXPECT_NEAR(c->depth[a].abs_rel, 0, 1e-5);
@@ -171,7 +171,9 @@ TEST(MetricsEval, GroundTruthAgainstItselfIsPerfect) {
     EXPECT_EQ(c->motion.iou, 1.0);
   }
   EXPECT_EQ(r.future.frames, 6);
-  EXPECT_EQ(r.future.trajectory.pairs, 6);  // 2->3, 3->4, 4->5 in each window
+  EXPECT_EQ(r.observed.frames, 6);
+  EXPECT_EQ(r.future.trajectory.pairs, 6);    // 2->3, 3->4, 4->5 in each window
+  EXPECT_EQ(r.observed.trajectory.pairs, 4);  // 0->1, 1->2 in each window
   EXPECT_TRUE(r.notes.empty());
 }
 
@@ -210,6 +212,40 @@ TEST(MetricsEval, TrajectoryShiftedAndScaledIsAbsorbedByTheSim3Fit) {
   const EvalReport rq = evaluate(q, gt, "pred.npz", "gt.npz");
   EXPECT_GT(rq.all.trajectory.ate, 0.1);
   EXPECT_GT(rq.future.trajectory.ate, rq.all.trajectory.ate);  // the offset frame is a future frame
+}
+
+TEST(MetricsEval, ObservedAndFutureColumnsScoreOnlyTheirFrames) {
+  const Prediction& gt = ground_truth();
+  Prediction p = as_prediction(gt);
+  for (auto& f : p.frames)
+    if (f.is_future)
+      for (float& v : f.motion) v = 1.0f - v;  // every future motion pixel wrong, observed ones right
+  const EvalReport r = evaluate(p, gt, "pred.npz", "gt.npz");
+  EXPECT_EQ(r.observed.motion.iou, 1.0);
+  EXPECT_EQ(r.future.motion.iou, 0.0);
+  EXPECT_GT(r.all.motion.iou, 0.0);
+  EXPECT_LT(r.all.motion.iou, 1.0);
+  const nlohmann::json j = report_json(r);
+  EXPECT_EQ(j["columns"]["observed"]["motion"]["iou"], 1.0);
+  EXPECT_NE(report_table(r).find("observed"), std::string::npos);
+}
+
+TEST(MetricsEval, MeanOverReportsAveragesMetricsSkipsNullsAndSumsCounts) {
+  const Prediction& gt = ground_truth();
+  Prediction scaled = as_prediction(gt);
+  for (auto& f : scaled.frames)
+    for (float& v : f.local_points) v *= 1.2f;
+  nlohmann::json a = report_json(evaluate(as_prediction(gt), gt, "a.npz", "gt.npz"));
+  nlohmann::json b = report_json(evaluate(scaled, gt, "b.npz", "gt.npz"));
+  b["columns"]["all"]["motion"]["iou"] = nullptr;  // as when a clip has nothing to score
+  const nlohmann::json m = mean_report_json({a, b});
+  EXPECT_NEAR(m["columns"]["all"]["depth"]["none"]["abs_rel"].get<double>(), 0.1, 1e-5);  // (0 + 0.2) / 2
+  EXPECT_EQ(m["columns"]["all"]["motion"]["iou"].get<double>(), 1.0);                    // only a has it
+  EXPECT_EQ(m["columns"]["all"]["frames"].get<double>(), 24);                            // 12 + 12
+  EXPECT_EQ(m["frames"].get<double>(), 24);
+  EXPECT_EQ(m["reports"], 2);
+  EXPECT_EQ(m["prediction"], "a.npz");
+  EXPECT_NE(report_table(m).find("motion IoU"), std::string::npos);
 }
 
 TEST(MetricsEval, StaticBaselineCopiesTheLastObservedFrame) {

@@ -7,6 +7,9 @@
 #include <set>
 #include <sstream>
 
+#include "recon/error.h"
+#include "recon/prediction_io.h"
+#include "recon/synth/world.h"
 #include "recon/train/samples.h"
 #include "recon/train/trainer.h"
 #include "tests/common/test_support.h"
@@ -15,7 +18,8 @@ namespace lfg::train {
 namespace {
 
 // A very small LFG (the lfg-tiny fixture's widths) on 56x42 frames: 2 observed + 1 future.
-std::string tiny_config(const std::string& extra) {
+std::string tiny_config(const std::string& extra,
+                        const std::string& data = R"("validation_clips": 1, "max_start_frame": 5)") {
   return R"({
     "model": {"enc_embed_dim": 32, "enc_depth": 1, "enc_num_heads": 2, "enc_img_size": 56,
               "dec_embed_dim": 32, "dec_depth": 2, "dec_num_heads": 2,
@@ -24,8 +28,7 @@ std::string tiny_config(const std::string& extra) {
               "ar_n_layers": 1, "ar_n_heads": 4, "ar_d_ff": 96, "ar_max_spatial_len": 32,
               "segmentation_num_classes": 7, "motion_channels": 1},
     "input_width": 56, "input_height": 42, "observed": 2, "future": 1, "batch": 1, "threads": 1,
-    "data": {"validation_clips": 1, "max_start_frame": 5})" +
-         extra + "}";
+    "data": {)" + data + "}" + extra + "}";
 }
 
 std::string read_file(const std::filesystem::path& p) {
@@ -114,6 +117,83 @@ TEST(TrainTrainer, SyntheticClipsAreDrawnAtTwoFiveAndTenHertz) {
   EXPECT_NE(source->train_sample(0, 0).description, source->train_sample(1, 0).description);
   EXPECT_EQ(source->train_sample(3, 0).description, source->train_sample(3, 0).description);
   EXPECT_EQ(source->validation_sample(0).description.find("seed 1000000"), 10u);
+}
+
+// Teacher files as `lfg4d predict` writes them, standing in for pi3 on all N + M frames: synthetic
+// ground truth at 84x63 (not the student's 56x42, so the resize path runs), one clip per file.
+std::filesystem::path write_teacher_folder(const std::string& name, int files, int frames) {
+  const auto dir = test::scratch_dir(name);
+  for (int i = 0; i < files; ++i) {
+    SynthOptions o;
+    o.seed = 300 + i;
+    o.frames = frames;
+    o.width = 84;
+    o.height = 63;
+    o.threads = 1;
+    save_prediction(render_synthetic_clip(o).gt, dir / ("teacher" + std::to_string(i) + ".npz"));
+  }
+  return dir;
+}
+
+TEST(TrainTrainer, TeacherFilesGiveResizedSamplesThatTrain) {
+  const auto dir = write_teacher_folder("teachers", 3, 4);
+  const TrainConfig config = parse_train_config(
+      tiny_config(R"(, "stages": [{"name": "all", "steps": 20}], "augment": {"enabled": false},
+                     "optimizer": {"lr": 0.003, "warmup_steps": 0})",
+                  R"("source": "teacher_files", "validation_files": 1, "teacher_dir": ")" + dir.string() + "\""),
+      "tiny");
+  const auto source = make_sample_source(config);
+  EXPECT_EQ(source->validation_count(), 1);
+  EXPECT_EQ(source->validation_sample(0).description, "teacher2.npz");  // the last file is held out
+  const TrainSample s = source->train_sample(0, 0);
+  ASSERT_EQ(s.teacher.size(), 3u);  // 2 observed + 1 future of the file's 4 frames
+  ASSERT_EQ(s.student.size(), 2u);
+  EXPECT_EQ(s.student[0].cols, 56);
+  EXPECT_EQ(s.student[0].rows, 42);
+  for (const PredictedFrame& f : s.teacher) {
+    EXPECT_EQ(f.local_points.size(), 56u * 42u * 3u);
+    EXPECT_EQ(f.semantics.size(), 56u * 42u * kNumClasses);
+    EXPECT_EQ(f.motion.size(), 56u * 42u);
+  }
+  // The teacher's geometry is the file's, resized by nearest neighbour: the centre pixel's point
+  // is one of the file's points (the synthetic world's local points are exact).
+  const Prediction file = load_prediction(dir / s.description);
+  const float z = s.teacher[0].local_points[(21 * 56 + 28) * 3 + 2];
+  bool found = false;
+  for (size_t px = 0; px < file.frames[0].confidence.size() && !found; ++px)
+    found = file.frames[0].local_points[px * 3 + 2] == z;
+  EXPECT_TRUE(found);
+
+  TrainOptions options;
+  options.out = test::scratch_dir("teacher-train") / "w.safetensors";
+  options.progress = false;
+  Trainer trainer(config, options);
+  const std::vector<TrainSample> batch{s};
+  const StepLosses before = trainer.evaluate(batch);
+  for (int i = 0; i < 20; ++i) trainer.train_step(batch);
+  EXPECT_LT(trainer.evaluate(batch).total, before.total);
+}
+
+TEST(TrainTrainer, TeacherFolderErrorsNameTheFolderOrTheFile) {
+  const auto too_few = write_teacher_folder("teachers-one", 1, 4);
+  const auto teacher_data = [](const std::filesystem::path& dir) {
+    return R"("source": "teacher_files", "validation_files": 1, "teacher_dir": ")" + dir.string() + "\"";
+  };
+  try {
+    make_sample_source(parse_train_config(tiny_config("", teacher_data(too_few)), "tiny"));
+    FAIL() << "a folder with only the held-out file must be refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(too_few.string()), std::string::npos) << e.what();
+  }
+  const auto short_clips = write_teacher_folder("teachers-short", 2, 2);  // 2 frames, training needs 3
+  const auto source = make_sample_source(parse_train_config(tiny_config("", teacher_data(short_clips)), "tiny"));
+  try {
+    source->train_sample(0, 0);
+    FAIL() << "a file with fewer than N + M frames must be refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("teacher0.npz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("observed + future"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,0 +1,115 @@
+// `lfg4d validate`: a model's scores on held-out synthetic clips, averaged over the clips, with the
+// observed, future and static-baseline columns of the paper's tables. One command reproduces the
+// README's validation table: each clip is what `lfg4d synth` renders, the model sees its first N frames
+// (`lfg4d predict`) and `lfg4d eval` scores all N + M against the ground truth.
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.h"
+#include "recon/atomic_file.h"
+#include "recon/error.h"
+#include "recon/bundled_model.h"
+#include "recon/metrics/evaluate.h"
+#include "recon/model/predictor.h"
+#include "recon/synth/world.h"
+
+namespace lfg::app {
+namespace {
+
+struct ValidateCommand {
+  std::string model, size, out;
+  int clips = 12, observed = 3, future = -1, threads = 0;
+  uint64_t seed = 2000000;
+  bool json = false;
+};
+
+// Clip i is rendered at 2, 5 or 10 Hz in turn, the frame rates the trainer samples.
+constexpr double kRates[3] = {2, 5, 10};
+
+// The first `observed` frames of a synthetic clip, as `lfg4d predict --max-frames N` would read them.
+Clip observed_frames(const SynthClip& synth, double hz, int observed) {
+  Clip clip;
+  clip.source = "synthetic";
+  clip.fps = hz;
+  clip.source_frames = observed;
+  clip.intrinsics = synth.K;
+  for (int f = 0; f < observed; ++f) {
+    clip.frames.push_back(synth.frames[f]);
+    clip.frame_index.push_back(f);
+    clip.time.push_back(f / hz);
+  }
+  return clip;
+}
+
+void run_validate(const ValidateCommand& opt) {
+  const std::string model_path = opt.model.empty() ? bundled_model_path().string() : opt.model;
+  Predictor predictor = Predictor::load(model_path);
+  PredictOptions po;
+  po.observed = opt.observed;
+  po.future = opt.future;
+  po.threads = opt.threads;
+  const int future = predictor.future_frames(po);
+  if (future == 0) throw file_error(model_path, "predicts no future frames (a pi3 checkpoint?): nothing to validate");
+  po.future = future;
+  InputSize size = predictor.input_size(518, 294, po);
+  if (!opt.size.empty()) {
+    const Size s = parse_size(opt.size);
+    size = {s.width, s.height};
+  }
+  po.size = size;
+
+  std::vector<nlohmann::json> reports;
+  for (int i = 0; i < opt.clips; ++i) {
+    SynthOptions so;
+    so.seed = opt.seed + static_cast<uint64_t>(i);
+    so.frames = opt.observed + future;
+    so.hz = kRates[i % 3];
+    so.width = size.width;
+    so.height = size.height;
+    const SynthClip synth = render_synthetic_clip(so);
+    const Prediction pred = predictor.predict(observed_frames(synth, so.hz, opt.observed), po);
+    const std::string name = "seed " + std::to_string(so.seed) + " at " + std::to_string(static_cast<int>(so.hz)) + " Hz";
+    reports.push_back(metrics::report_json(metrics::evaluate(pred, synth.gt, model_path, name)));
+    spdlog::info("validate: clip {}/{} ({}) scored", i + 1, opt.clips, name);
+  }
+  nlohmann::json mean = metrics::mean_report_json(reports);
+  mean["prediction"] = model_path;
+  mean["ground_truth"] = "synthetic seeds " + std::to_string(opt.seed) + ".." + std::to_string(opt.seed + opt.clips - 1);
+  mean["clips"] = {{"count", opt.clips},     {"first_seed", opt.seed}, {"hz", {2, 5, 10}},
+                   {"observed", opt.observed}, {"future", future},     {"width", size.width},
+                   {"height", size.height}};
+  if (!opt.out.empty()) write_file_atomic(opt.out, mean.dump(1) + "\n");
+  if (opt.json) {
+    std::cout << mean.dump(2) << "\n";
+    return;
+  }
+  std::cout << "lfg4d validate: " << model_path << "\n"
+            << opt.clips << " held-out synthetic clips (seeds " << opt.seed << ".." << opt.seed + opt.clips - 1
+            << ", 2/5/10 Hz in turn), " << size.width << "x" << size.height << ", " << opt.observed << " observed + "
+            << future << " future frames; means over clips\n"
+            << "alignment: one fit per clip over all its frames (observed + future); depth on non-sky pixels\n\n"
+            << metrics::report_table(mean);
+}
+
+}  // namespace
+
+void add_validate(CLI::App& root) {
+  auto* cmd = root.add_subcommand(
+      "validate", "Score a model on held-out synthetic clips (means over clips: observed, future, static baseline)");
+  auto opt = std::make_shared<ValidateCommand>();
+  cmd->add_option("--model", opt->model, "Weights .safetensors (default: the bundled model)")->check(CLI::ExistingFile);
+  cmd->add_option("--clips", opt->clips, "Held-out clips to render and score")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", opt->seed, "Seed of the first clip (the trainer never uses seeds >= 1000000 for training)");
+  cmd->add_option("--observed", opt->observed, "N observed frames per clip")->check(CLI::PositiveNumber);
+  cmd->add_option("--future", opt->future, "M future frames (default: the checkpoint's)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--size", opt->size, "Clip and network size WxH (default: the checkpoint's input size)");
+  cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", opt->out, "Also write the mean report as JSON to this file");
+  cmd->add_flag("--json", opt->json, "Print JSON (lfg4d eval's keys, averaged over clips) instead of a table");
+  cmd->callback([opt] { run_validate(*opt); });
+}
+
+}  // namespace lfg::app
