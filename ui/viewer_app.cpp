@@ -11,6 +11,7 @@
 #include "recon/error.h"
 #include "render/framebuffer.h"
 #include "render/gl_api.h"
+#include "ui/drop_target.h"
 #include "ui/imgui_session.h"
 #include "ui/viewer.h"
 #define GLFW_INCLUDE_NONE
@@ -80,12 +81,7 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
     target = std::make_unique<render::Framebuffer>(run.width, run.height);
   }
   Viewer viewer(options);
-  if (window) {
-    glfwSetWindowUserPointer(window->window(), &viewer);
-    glfwSetDropCallback(window->window(), [](GLFWwindow* w, int count, const char** paths) {
-      static_cast<Viewer*>(glfwGetWindowUserPointer(w))->drop(std::vector<std::string>(paths, paths + count));
-    });
-  }
+  if (window) install_drop_target(window->window(), &viewer);
 
   int fb_w = run.width, fb_h = run.height;
   auto draw_frame = [&](double dt) {

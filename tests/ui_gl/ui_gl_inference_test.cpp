@@ -6,38 +6,16 @@
 
 #include <filesystem>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "app/view_predictor.h"
 #include "recon/prediction_io.h"
-#include "recon/synth/world.h"
 #include "tests/common/test_support.h"
 #include "tests/ui_gl/headless_viewer.h"
+#include "tests/ui_gl/synthetic_frames.h"
 
 namespace lfg::ui {
 namespace {
 namespace fs = std::filesystem;
-
-// FRAMES synthetic frames as PNGs in DIR/frames (a clip at 10 Hz: windows of 3 frames start every 2).
-fs::path synthetic_frames(const fs::path& dir, int frames) {
-  SynthOptions o;
-  o.frames = frames;
-  o.width = 154;
-  o.height = 84;
-  o.threads = 1;
-  const SynthClip clip = render_synthetic_clip(o);
-  const fs::path out = dir / "frames";
-  fs::create_directories(out);
-  for (int i = 0; i < frames; ++i) {
-    cv::Mat bgr;
-    cv::cvtColor(clip.frames[i], bgr, cv::COLOR_RGB2BGR);
-    char name[32];
-    std::snprintf(name, sizeof name, "%04d.png", i);
-    cv::imwrite((out / name).string(), bgr);
-  }
-  return out;
-}
 
 // What the predictor reported after each run.
 struct StatsLog {
@@ -59,7 +37,7 @@ struct InferenceFixture {
   ViewerOptions options;
 
   InferenceFixture(const std::string& name, int frames) : dir(test::scratch_dir(name)), cache_root(dir / "cache") {
-    clip = synthetic_frames(dir, frames);
+    clip = test::synthetic_frames(dir, frames);
     app::ViewPredictorOptions p;
     p.model = fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
     p.hz = 10;
@@ -145,7 +123,7 @@ TEST(UiGlInference, ProgressRunsToOneAndReopeningUsesTheCache) {
 }
 
 TEST(UiGlInference, CancelStopsTheJobAndLeavesOnlyWholeCacheFiles) {
-  InferenceFixture f("ui_gl_inference_cancel", 17);  // 8 windows
+  InferenceFixture f("ui_gl_inference_cancel", 11);  // windows start at frames 0, 2, 4, 6, 8: 5 windows
   LFG_REQUIRE_FILE(f.model());
   auto h = test::make_headless_viewer(f.options);
   if (!h) GTEST_SKIP() << "no OSMesa context";
@@ -158,7 +136,7 @@ TEST(UiGlInference, CancelStopsTheJobAndLeavesOnlyWholeCacheFiles) {
   const float x = cancel->cx(), y = cancel->cy();
   // Hold the button down until the first window is done, then let go: the button fires on release.
   h->step(x, y, false);
-  const double first_window = 0.05 + 0.7 / 8;
+  const double first_window = 0.05 + 0.7 / 5;
   ASSERT_TRUE(h->step_until_pressed(x, y, [&] { return !v.loading() || v.load_progress()->fraction() >= first_window; }, 120));
   ASSERT_TRUE(v.loading()) << "finished before the test could cancel";
   h->step(x, y, false);
@@ -169,7 +147,7 @@ TEST(UiGlInference, CancelStopsTheJobAndLeavesOnlyWholeCacheFiles) {
   const PredictStats cancelled = f.log->last();
   EXPECT_TRUE(cancelled.cancelled);
   EXPECT_GE(cancelled.computed, 1);
-  EXPECT_LT(cancelled.computed, 8);
+  EXPECT_LT(cancelled.computed, 5);
   EXPECT_EQ(f.cache_files().size(), static_cast<size_t>(cancelled.computed));
 
   // Reopening finishes the job, reusing the windows done before the cancel.
@@ -177,8 +155,8 @@ TEST(UiGlInference, CancelStopsTheJobAndLeavesOnlyWholeCacheFiles) {
   ASSERT_TRUE(h->wait_for_load(300));
   ASSERT_TRUE(v.has_scene()) << v.last_error();
   EXPECT_EQ(f.log->last().reused, cancelled.computed);
-  EXPECT_EQ(f.log->last().computed, 8 - cancelled.computed);
-  EXPECT_EQ(f.cache_files().size(), 8u);
+  EXPECT_EQ(f.log->last().computed, 5 - cancelled.computed);
+  EXPECT_EQ(f.cache_files().size(), 5u);
 }
 
 }  // namespace

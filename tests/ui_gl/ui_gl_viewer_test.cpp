@@ -113,6 +113,9 @@ TEST(UiGlViewer, ClickingAFrustumLooksThroughItsFrame) {
   EXPECT_EQ(v.state().camera_mode, CameraMode::ThroughFrame);
   EXPECT_NEAR(v.state().timeline.time(), target.time, 1e-9);
   EXPECT_EQ(v.state().selection.camera, 2);
+  // The view glides (0.6 s) into that frame's camera and stays there.
+  for (int i = 0; i < 30; ++i) h->step(0, 0, false);
+  EXPECT_TRUE(v.last_camera().cam_to_world.isApprox(target.cam_to_world, 1e-4f));
 }
 
 }  // namespace

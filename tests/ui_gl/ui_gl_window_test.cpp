@@ -8,6 +8,7 @@
 #include "recon/fusion/scene_io.h"
 #include "tests/common/test_support.h"
 #include "tests/ui/ui_synthetic_scene.h"
+#include "tests/ui_gl/synthetic_frames.h"
 
 namespace lfg::test {
 namespace {
@@ -55,6 +56,26 @@ TEST(UiGlWindow, RealWindowUnderXvfbStartsDrawsAndCloses) {
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("5 frames"), std::string::npos) << out;
   expect_window_picture(png, 800, 450);
+}
+
+// A clip opened from the command line runs the bundled model; a second run takes every window from the
+// per-clip cache under $XDG_CACHE_HOME.
+TEST(UiGlWindow, AClipRunsTheModelOnceThenComesFromTheCache) {
+  const auto model = std::filesystem::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
+  LFG_REQUIRE_FILE(model);
+  const auto dir = scratch_dir("ui_gl_view_clip");
+  const auto frames = synthetic_frames(dir, 5);  // windows at frames 0 and 2
+  const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY LFG_GL=osmesa XDG_CACHE_HOME=" + (dir / "cache").string() +
+                          " " + lfg4d_binary().string() + " view " + frames.string() + " --model " + model.string() +
+                          " --screenshot " + (dir / "shot.png").string() + " --frames 2 --size 640x360";
+  std::string out;
+  ASSERT_EQ(run_command(cmd, &out), 0) << out;
+  EXPECT_NE(out.find("view: 2 windows (0 from the cache at " + (dir / "cache" / "lfg4d" / "predict").string()),
+            std::string::npos)
+      << out;
+  expect_window_picture(dir / "shot.png", 640, 360);
+  ASSERT_EQ(run_command(cmd, &out), 0) << out;
+  EXPECT_NE(out.find("view: 2 windows (2 from the cache"), std::string::npos) << out;
 }
 
 TEST(UiGlWindow, NoDisplayWithoutScreenshotIsAClearError) {
