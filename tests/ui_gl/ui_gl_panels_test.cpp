@@ -197,6 +197,24 @@ TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
   EXPECT_NE(v.status().find("exported 10 files"), std::string::npos) << v.status();
 }
 
+TEST(UiGlExportDialog, AFolderThatCannotBeWrittenIsAnErrorNamingIt) {
+  const fs::path file = test::scratch_dir("ui_gl_export_error") / "a file";
+  std::ofstream(file) << "not a folder";
+  ViewerOptions options;
+  options.export_dir = file / "out";
+  auto h = test::make_headless_viewer(options);
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  v.show(scene_with_maps());
+  h->idle();
+  h->click("Export...");
+  h->idle();
+  h->click("Export");
+  ASSERT_TRUE(h->step_until([&] { return !v.exporting() && !v.last_error().empty(); }, 30)) << v.status();
+  EXPECT_NE(v.last_error().find(file.string()), std::string::npos) << v.last_error();
+  EXPECT_TRUE(v.exported().empty());
+}
+
 TEST(UiGlScreenshotButton, WritesTheThreeDViewAsAPng) {
   const fs::path dir = test::scratch_dir("ui_gl_screenshot_button");
   ViewerOptions options;
