@@ -39,6 +39,15 @@ void Framebuffer::bind() const {
   glViewport(0, 0, width_, height_);
 }
 
+void Framebuffer::copy_to(const Framebuffer& target) const {
+  if (target.width_ != width_ || target.height_ != height_) throw Error("framebuffer copy: the sizes differ");
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo_.id());
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                    GL_NEAREST);
+  target.bind();
+}
+
 cv::Mat Framebuffer::read_rgba() const {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
   glReadBuffer(GL_COLOR_ATTACHMENT0);

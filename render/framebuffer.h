@@ -15,6 +15,8 @@ class Framebuffer {
   // The colour attachment as RGBA8 (CV_8UC4, R first), rows top to bottom.
   cv::Mat read_rgba() const;
   GLuint color_texture() const { return color_.id(); }
+  // Copies colour and depth into TARGET (of the same size), leaving TARGET bound.
+  void copy_to(const Framebuffer& target) const;
 
  private:
   int width_, height_;

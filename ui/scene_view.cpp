@@ -37,6 +37,17 @@ struct SceneView::TimeKey {
   }
 };
 
+// What the kept image of the static layers depends on.
+struct SceneView::StaticImageKey {
+  uint64_t static_generation = 0;
+  Eigen::Matrix4f view_projection;
+  int width = 0, height = 0;
+  bool operator==(const StaticImageKey& o) const {
+    return static_generation == o.static_generation && view_projection == o.view_projection && width == o.width &&
+           height == o.height;
+  }
+};
+
 SceneView::SceneView()
     : static_renderer_(std::make_unique<render::Renderer>()), time_renderer_(std::make_unique<render::Renderer>()) {}
 
@@ -119,15 +130,23 @@ void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible,
 
 void SceneView::render(const ViewerState& state, const VisibleAt& visible, double t, const render::Camera& camera,
                        bool wait_for_work) {
-  if (!target_ || target_->width() != camera.width || target_->height() != camera.height)
+  if (!target_ || target_->width() != camera.width || target_->height() != camera.height) {
     target_ = std::make_unique<render::Framebuffer>(camera.width, camera.height);
+    static_target_ = std::make_unique<render::Framebuffer>(camera.width, camera.height);
+    static_drawn_.reset();
+  }
   if (scene_) {
     refresh_static(state, visible, wait_for_work);
     refresh_time(state, visible, t);
   }
-  target_->bind();
   const render::Viewport viewport{0, 0, camera.width, camera.height};
-  static_renderer_->draw(camera, viewport, {true, wait_for_work});
+  StaticImageKey key{static_generation_, camera.view_projection(), camera.width, camera.height};
+  if (!static_drawn_ || !(*static_drawn_ == key)) {
+    static_target_->bind();
+    static_renderer_->draw(camera, viewport, {true, wait_for_work});
+    static_drawn_ = std::make_unique<StaticImageKey>(std::move(key));
+  }
+  static_target_->copy_to(*target_);
   time_renderer_->draw(camera, viewport, {false, wait_for_work});
 }
 

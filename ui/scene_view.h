@@ -3,7 +3,9 @@
 // an image. Two renderers: one holds the static cloud (rebuilt on a worker thread only when a filter or
 // the colour mode changes), the other what changes with time (moving points, cameras, trajectory,
 // instances, grid) and all splats, drawn over the first without clearing. The static splats are
-// uploaded to it once per static build; with t only the moving splats are replaced.
+// uploaded to it once per static build; with t only the moving splats are replaced. The first
+// renderer's image (colour and depth) is kept and copied while neither the camera nor the static
+// layers change, so playback with a still camera does not draw the static cloud again each frame.
 #include <memory>
 #include <opencv2/core.hpp>
 
@@ -42,7 +44,9 @@ class SceneView {
   std::shared_ptr<const LoadedScene> scene_;
   SceneScale scale_;
   std::unique_ptr<render::Renderer> static_renderer_, time_renderer_;
-  std::unique_ptr<render::Framebuffer> target_;
+  std::unique_ptr<render::Framebuffer> target_, static_target_;
+  struct StaticImageKey;
+  std::unique_ptr<StaticImageKey> static_drawn_;  // what static_target_ shows
   BackgroundJob<StaticLayers> static_job_;
   std::vector<splat::Gaussian> static_splats_;  // built, not yet uploaded to time_renderer_
   // What the uploaded layers were built from, to rebuild only on change.
