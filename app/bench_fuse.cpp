@@ -218,6 +218,7 @@ void run_bench_fuse(const BenchFuseOptions& o) {
   size_t voxels = 0;
   const double grid = best_cpu_seconds(o.repeats, [&] {
     fusion::VoxelGrid g(voxel);
+    g.reserve(n);  // as fuse_prediction does: about one frame's pixels
     for (const auto& a : aligned) {
       g.begin_frame();
       const auto& f = *a.source;
@@ -250,6 +251,8 @@ void run_bench_fuse(const BenchFuseOptions& o) {
   });
   std::printf("  voxel fusion of %zu kept points into %zu voxels of %.3f:\n", kept, voxels, voxel);
   report("VoxelGrid (mean, colour, class, conf)", static_cast<double>(kept), grid, map, "std::unordered_map grid");
+  std::printf("  %-34s %.4fx the read pass per point (goal: 20 M points/s on one core)\n", "",
+              (read_pass / points) / (grid / static_cast<double>(kept)));
   report("filter + align + voxel fusion", points, aligning + grid, read_pass, "read pass");
 
   // Two windows sharing frames 3..5 of 9, the second moved by a similarity: the chaining fit.

@@ -51,15 +51,26 @@ struct DynamicFrame {
   std::vector<int32_t> instance;  // per point: index into Scene4D::instances, -1 when unassigned
 };
 
+// The pose a window's predicted (future) frame gives a tracked object, to compare with the pose later
+// observed at the same frame.
+struct PredictedPose {
+  double time = 0;
+  int frame_index = 0;
+  int predicted_from = -1;  // the last observed frame of the window that predicted it
+  Eigen::Matrix4f object_to_world = Eigen::Matrix4f::Identity();
+};
+
 // A moving object tracked over time: its points in its own (object) frame and its rigid pose per frame.
 struct DynamicInstance {
   int id = 0;
   uint8_t label = 1;
   PointCloud points;                           // object frame
-  std::vector<double> times;                   // increasing
+  std::vector<double> times;                   // increasing; observed frames (what splats interpolate)
   std::vector<int> frame_index;
   std::vector<Eigen::Matrix4f> object_to_world;  // one per time
   std::vector<bool> is_future;
+  // Poses in predicted frames, sorted by (time, predicted_from); several windows may predict one time.
+  std::vector<PredictedPose> predicted;
 };
 
 // How one window was placed in the world frame.

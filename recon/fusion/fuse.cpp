@@ -187,6 +187,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
 
   const size_t n = p.pixels();
   VoxelGrid statics(scene.voxel_size);
+  statics.reserve(n);  // about one frame's pixels: the first frame alone makes nearly that many voxels
   ObjectTracker tracker(scene.voxel_size, o.tracking);
   std::vector<uint8_t> moving(n);
   auto moving_mask = [&](const AlignedFrame& a, const std::vector<uint32_t>* list) {
@@ -238,7 +239,10 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       if (std::count(moving.begin(), moving.end(), 1) == 0) continue;
       const MovingPart part = moving_part(a, moving, scene.voxel_size, o.clusters);
       std::vector<int> track_of;
-      for (const auto& obj : part.objects) track_of.push_back(tracker.match(obj.centroid, obj.radius, f.time));
+      for (const auto& obj : part.objects) {
+        track_of.push_back(tracker.match(obj.centroid, obj.radius, f.time));
+        if (track_of.back() >= 0) tracker.add_predicted(track_of.back(), f.frame_index, f.time, f.predicted_from, obj);
+      }
       scene.dynamic_frames.push_back(dynamic_frame(f, part, track_of));
     }
     scene.predicted_cloud = predicted.to_cloud();

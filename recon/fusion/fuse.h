@@ -2,8 +2,8 @@
 // Prediction (or ground truth) -> Scene4D: windows chained into one world frame, pixels filtered,
 // static pixels of all observed frames fused into a voxel cloud, moving pixels kept per time step,
 // grouped into tracked rigid instances, and each window's predicted frames fused apart
-// (Scene4D::predicted_cloud, future DynamicFrames) so predictions can be compared with what was
-// later observed.
+// (Scene4D::predicted_cloud, future DynamicFrames, DynamicInstance::predicted poses) so
+// predictions can be compared with what was later observed.
 //
 // Observed frames that several windows share are fused once, from the earliest window that has them
 // (its camera is the trajectory's). Moving pixels come from the motion head (motion > max_motion) or,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "recon/fusion/point_index.h"
 #include "recon/fusion/sim3.h"
@@ -18,6 +19,7 @@ struct ObjectTracker::Track {
   std::vector<double> times;
   std::vector<int> frame_index;
   std::vector<Eigen::Matrix4f> poses;     // object to world
+  std::vector<PredictedPose> predicted_poses;  // from predicted frames, not part of the track's keys
   Eigen::Vector3f last_centroid = Eigen::Vector3f::Zero(), velocity = Eigen::Vector3f::Zero();
   double last_time = 0;
   float radius = 0;
@@ -174,6 +176,29 @@ int ObjectTracker::match(const Eigen::Vector3f& centroid, float radius, double t
   return best;
 }
 
+Eigen::Matrix4f ObjectTracker::pose_at(const Track& tr, double time) const {
+  const size_t hi = static_cast<size_t>(std::lower_bound(tr.times.begin(), tr.times.end(), time) - tr.times.begin());
+  if (hi == tr.times.size()) {
+    Eigen::Matrix4f m = tr.poses.back();
+    m.topRightCorner<3, 1>() += tr.velocity * static_cast<float>(time - tr.times.back());
+    return m;
+  }
+  if (hi == 0 || tr.times[hi] == time) return tr.poses[hi];
+  const size_t lo = hi - 1;
+  const float f = static_cast<float>((time - tr.times[lo]) / (tr.times[hi] - tr.times[lo]));
+  Eigen::Matrix4f m = tr.poses[f < 0.5f ? lo : hi];
+  m.topRightCorner<3, 1>() = (1 - f) * tr.poses[lo].topRightCorner<3, 1>() + f * tr.poses[hi].topRightCorner<3, 1>();
+  return m;
+}
+
+void ObjectTracker::add_predicted(int track, int frame_index, double time, int predicted_from, const ObservedObject& object) {
+  Track& tr = *tracks_.at(static_cast<size_t>(track));
+  if (!tr.index || object.points.empty()) return;
+  float cost;
+  const Eigen::Matrix4f pose = fit_pose(tr, object.points, pose_at(tr, time), cost);
+  tr.predicted_poses.push_back({time, frame_index, predicted_from, pose});
+}
+
 std::vector<DynamicInstance> ObjectTracker::instances(std::vector<int>& instance_of_track) const {
   std::vector<DynamicInstance> out;
   instance_of_track.assign(tracks_.size(), -1);
@@ -189,6 +214,10 @@ std::vector<DynamicInstance> ObjectTracker::instances(std::vector<int>& instance
     inst.frame_index = tr.frame_index;
     inst.object_to_world = tr.poses;
     inst.is_future.assign(tr.times.size(), false);
+    inst.predicted = tr.predicted_poses;
+    std::stable_sort(inst.predicted.begin(), inst.predicted.end(), [](const PredictedPose& a, const PredictedPose& b) {
+      return std::make_pair(a.time, a.predicted_from) < std::make_pair(b.time, b.predicted_from);
+    });
     out.push_back(std::move(inst));
   }
   return out;

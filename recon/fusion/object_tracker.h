@@ -40,11 +40,18 @@ class ObjectTracker {
   std::vector<int> add_frame(int frame_index, double time, const std::vector<ObservedObject>& objects);
   // The track whose position at `time` (nearest key) lies within the gate of a cluster, or -1.
   int match(const Eigen::Vector3f& centroid, float radius, double time) const;
+  // A cluster of a predicted (future) frame matched to `track`: its pose is fitted by ICP against the
+  // track's model (which the prediction does not change) from the track's motion at that time, and
+  // kept as a predicted pose. Call after every observed frame was added.
+  void add_predicted(int track, int frame_index, double time, int predicted_from, const ObservedObject& object);
   // Tracks with at least min_frames frames as instances; instance_of_track maps track -> index or -1.
   std::vector<DynamicInstance> instances(std::vector<int>& instance_of_track) const;
 
  private:
   struct Track;
+  // The track's object-to-world pose at `time`: translation interpolated between its keys (rotation of
+  // the nearer key), extrapolated at the last velocity beyond its ends.
+  Eigen::Matrix4f pose_at(const Track& track, double time) const;
   // ICP from `initial`; cost = mean squared distance of the closest 70 % of the pairs at the end.
   Eigen::Matrix4f fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial, float& cost) const;
   float voxel_size_;

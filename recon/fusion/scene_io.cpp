@@ -113,16 +113,22 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   std::vector<double> times;
   std::vector<int32_t> frame_index;
   std::vector<uint8_t> future;
+  std::vector<int32_t> predicted_from;  // >= 0: a pose of DynamicInstance::predicted
   std::vector<int64_t> pose_offsets{0};
+  auto add_pose = [&](const Eigen::Matrix4f& m, double time, int frame, bool is_future, int from) {
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) poses.push_back(m(r, c));
+    times.push_back(time);
+    frame_index.push_back(frame);
+    future.push_back(is_future);
+    predicted_from.push_back(from);
+  };
   for (const auto& inst : s.instances) {
     objects.push_back(&inst.points);
-    for (size_t k = 0; k < inst.times.size(); ++k) {
-      for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) poses.push_back(inst.object_to_world[k](r, c));
-      times.push_back(inst.times[k]);
-      frame_index.push_back(k < inst.frame_index.size() ? inst.frame_index[k] : -1);
-      future.push_back(k < inst.is_future.size() && inst.is_future[k]);
-    }
+    for (size_t k = 0; k < inst.times.size(); ++k)
+      add_pose(inst.object_to_world[k], inst.times[k], k < inst.frame_index.size() ? inst.frame_index[k] : -1,
+               k < inst.is_future.size() && inst.is_future[k], -1);
+    for (const auto& p : inst.predicted) add_pose(p.object_to_world, p.time, p.frame_index, true, p.predicted_from);
     pose_offsets.push_back(static_cast<int64_t>(times.size()));
   }
   PointCloud object_points;
@@ -133,6 +139,7 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   npz.add("instance_time", {t}, times);
   npz.add("instance_frame_index", {t}, frame_index);
   npz.add("instance_is_future", {t}, future);
+  npz.add("instance_predicted_from", {t}, predicted_from);
   npz.add("instance_pose_offsets", {static_cast<int64_t>(pose_offsets.size())}, pose_offsets);
 
   const int64_t k = static_cast<int64_t>(s.cameras.size());
@@ -252,6 +259,9 @@ Scene4D load_scene(const std::filesystem::path& dir) {
     const auto times = array_of<double>(npz, "instance_time", {t}, file);
     const auto frame_index = array_of<int32_t>(npz, "instance_frame_index", {t}, file);
     const auto future = array_of<uint8_t>(npz, "instance_is_future", {t}, file);
+    // Absent in scenes written before predicted instance poses existed: every pose is then a track key.
+    const auto predicted_from = npz.count("instance_predicted_from") ? array_of<int32_t>(npz, "instance_predicted_from", {t}, file)
+                                                                      : std::vector<int32_t>(static_cast<size_t>(t), -1);
     for (int64_t i = 0; i < ni; ++i) {
       DynamicInstance inst;
       inst.id = ji[i].at("id").get<int>();
@@ -261,6 +271,10 @@ Scene4D load_scene(const std::filesystem::path& dir) {
         Eigen::Matrix4f m;
         for (int r = 0; r < 4; ++r)
           for (int c = 0; c < 4; ++c) m(r, c) = poses[k * 16 + r * 4 + c];
+        if (future[k] && predicted_from[k] >= 0) {
+          inst.predicted.push_back({times[k], frame_index[k], predicted_from[k], m});
+          continue;
+        }
         inst.object_to_world.push_back(m);
         inst.times.push_back(times[k]);
         inst.frame_index.push_back(frame_index[k]);
