@@ -122,8 +122,13 @@ void SplatPass::draw(const FrameContext& frame, bool wait) {
   const auto sorted = wait ? sorter_.wait() : sorter_.latest();
   if (!sorted) return;  // the first order is still being computed
   if (sorted->generation != uploaded_generation_) {
-    upload_buffer(GL_ARRAY_BUFFER, order_, sorted->order.data(), sorted->order.size() * sizeof(uint32_t),
-                  GL_STREAM_DRAW);
+    const size_t bytes = sorted->order.size() * sizeof(uint32_t);
+    if (sorted->order.size() == uploaded_order_size_ && bytes > 0) {  // same size: rewrite, no new storage
+      glBindBuffer(GL_ARRAY_BUFFER, order_.id());
+      glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), sorted->order.data());
+    } else {
+      upload_buffer(GL_ARRAY_BUFFER, order_, sorted->order.data(), bytes, GL_STREAM_DRAW);
+    }
     uploaded_generation_ = sorted->generation;
     uploaded_order_size_ = sorted->order.size();
     last_sort_ms_ = sorted->milliseconds;

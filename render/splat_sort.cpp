@@ -119,7 +119,8 @@ void SplatSorter::run() {
     if (!fixed && !moving) continue;
     busy_ = true;
     lock.unlock();
-    auto result = std::make_shared<Result>();
+    // Reusing the order nobody holds any more spares 4 MB of fresh pages per 1 M splats each sort.
+    auto result = spare_ ? std::move(spare_) : std::make_shared<Result>();
     const auto start = std::chrono::steady_clock::now();
     sort_far_to_near(fixed ? *fixed : none, moving ? *moving : none, row, result->order, scratch);
     result->milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -128,6 +129,8 @@ void SplatSorter::run() {
     busy_ = false;
     if (version == static_version_) {  // drop an order of static positions replaced meanwhile
       result->generation = ++generation_;
+      // The sorter made latest_ and nobody else holds it: its memory can be written again.
+      if (latest_ && latest_.use_count() == 1) spare_ = std::const_pointer_cast<Result>(latest_);
       latest_ = std::move(result);
     }
     changed_.notify_all();

@@ -75,6 +75,7 @@ class SplatSorter {
   std::optional<Eigen::Vector4f> pending_;          // requested view not yet sorted
   std::optional<Eigen::Vector4f> last_requested_;   // to skip requests that change nothing
   std::shared_ptr<const Result> latest_;
+  std::shared_ptr<Result> spare_;  // a former latest_ to sort into next (used by the worker thread only)
   uint64_t generation_ = 0;
   bool busy_ = false, stop_ = false;
   std::thread worker_;
