@@ -58,6 +58,9 @@ TEST(FusionSceneIo, RoundTripKeepsEverything) {
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
   const Scene4D b = load_scene(dir);
+  size_t predicted_poses = 0;
+  for (const auto& inst : a.instances) predicted_poses += inst.predicted.size();
+  EXPECT_GT(predicted_poses, 0u);  // the moving boxes are seen in predicted frames too
   EXPECT_EQ(b.voxel_size, a.voxel_size);
   EXPECT_EQ(b.has_semantics, a.has_semantics);
   EXPECT_EQ(b.has_motion, a.has_motion);
@@ -84,6 +87,14 @@ TEST(FusionSceneIo, RoundTripKeepsEverything) {
     EXPECT_EQ(b.instances[i].object_to_world, a.instances[i].object_to_world);
     EXPECT_EQ(b.instances[i].times, a.instances[i].times);
     EXPECT_EQ(b.instances[i].label, a.instances[i].label);
+    ASSERT_EQ(b.instances[i].predicted.size(), a.instances[i].predicted.size());
+    for (size_t k = 0; k < a.instances[i].predicted.size(); ++k) {
+      const PredictedPose &pa = a.instances[i].predicted[k], &pb = b.instances[i].predicted[k];
+      EXPECT_EQ(pb.time, pa.time);
+      EXPECT_EQ(pb.frame_index, pa.frame_index);
+      EXPECT_EQ(pb.predicted_from, pa.predicted_from);
+      EXPECT_EQ(pb.object_to_world, pa.object_to_world);
+    }
   }
   ASSERT_EQ(b.dynamic_frames.size(), a.dynamic_frames.size());
   for (size_t i = 0; i < a.dynamic_frames.size(); ++i) {
