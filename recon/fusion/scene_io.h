@@ -11,7 +11,10 @@
 //                 offsets [F+1] i8 (frame f owns points offsets[f]..offsets[f+1])
 //     instance_*: the same per object-frame point, concatenated, with offsets [I+1] i8; poses:
 //                 instance_pose [T,4,4] f4 (object to world), instance_time [T] f8,
-//                 instance_frame_index [T] i4, instance_is_future [T] u1, instance_pose_offsets [I+1] i8
+//                 instance_frame_index [T] i4, instance_is_future [T] u1, instance_pose_offsets [I+1] i8,
+//                 instance_predicted_from [T] i4: per instance its observed poses (-1), then the poses
+//                 of predicted frames (DynamicInstance::predicted: is_future 1, the predicting window's
+//                 last observed frame; optional when loading, older scenes have none)
 //     camera_pose [K,4,4] f4 (camera to world), camera_intrinsics [K,4] f4 (fx fy cx cy),
 //     camera_images [J,H,W,3] u1 and camera_image [K] i4 (row of camera_images, -1 when none)
 // Both files are written atomically, the arrays first, so a folder with a scene.json is complete.
