@@ -4,11 +4,13 @@
 //    (depth, index) pairs;
 //  - frames of 1 M splats at 1280x720 with a new view each frame (so every frame re-sorts), split into
 //    sort and draw, against an empty frame (clear + finish);
-//  - frames per second for 100 k splats, 1 M splats and 1 M points.
+//  - frames per second for 100 k splats, 1 M splats and 1 M points, with the CPU time of all threads per
+//    frame (steadier than wall time on a shared machine: llvmpipe renders on the CPU).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <random>
 
@@ -58,6 +60,7 @@ render::Camera bench_camera(int frame, int width, int height) {
 
 struct FrameTimes {
   double total = 0, sort = 0;
+  double cpu = 0;  // CPU time of the whole process (llvmpipe's threads and the sorter's included)
 };
 
 // Mean over FRAMES of draw-to-finish time with a new view each frame (the first frame, which compiles
@@ -68,10 +71,12 @@ FrameTimes time_frames(render::Renderer& renderer, render::Framebuffer& fb, int 
     const render::Camera cam = bench_camera(f + 1, fb.width(), fb.height());
     fb.bind();
     const auto t0 = Clock::now();
+    const std::clock_t cpu0 = std::clock();
     renderer.draw(cam, {0, 0, fb.width(), fb.height()});
     glFinish();
     if (f < 0) continue;
     t.total += ms_since(t0) / frames;
+    t.cpu += 1000.0 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC / frames;
     t.sort += renderer.last_sort_ms() / frames;
   }
   return t;
@@ -118,8 +123,9 @@ void run(const BenchRenderOptions& opt) {
   std::printf("  empty frame (clear + finish, the baseline):            %7.2f ms\n", base.total);
 
   auto report = [&](const char* what, const FrameTimes& t) {
-    std::printf("  %-22s %8.1f ms/frame = sort %6.1f + draw %7.1f   %6.2f fps  (%.0fx the empty frame)\n", what,
-                t.total, t.sort, t.total - t.sort, 1000 / t.total, t.total / base.total);
+    std::printf("  %-22s %8.1f ms/frame = sort %6.1f + draw %7.1f   %6.2f fps  (%.0fx the empty frame)  CPU %7.1f "
+                "ms/frame\n",
+                what, t.total, t.sort, t.total - t.sort, 1000 / t.total, t.total / base.total, t.cpu);
   };
   render::SceneLayers layers;
   layers.splats.assign(splats_1m.begin(), splats_1m.begin() + 100000);
