@@ -69,7 +69,7 @@ MotionFallbackResult geometric_motion(int count, const std::function<AlignedFram
                                       const std::vector<double>& times, const MotionFallbackOptions& o) {
   MotionFallbackResult result;
   result.moving_pixels.resize(count);
-  std::map<int, AlignedFrame> cache;  // at most the previous, current and next frame
+  std::map<int, AlignedFrame> cache;  // at most the current frame and `neighbour_frames` on each side
   auto get = [&](int k) -> const AlignedFrame& {
     auto it = cache.find(k);
     if (it == cache.end()) it = cache.emplace(k, frame(k)).first;
@@ -77,11 +77,13 @@ MotionFallbackResult geometric_motion(int count, const std::function<AlignedFram
   };
   std::vector<Region> regions;
   for (int k = 0; k < count; ++k) {
-    while (!cache.empty() && cache.begin()->first < k - 1) cache.erase(cache.begin());
+    while (!cache.empty() && cache.begin()->first < k - o.neighbour_frames) cache.erase(cache.begin());
     const AlignedFrame& cur = get(k);
-    std::vector<const AlignedFrame*> neighbours;
-    if (k > 0) neighbours.push_back(&get(k - 1));
-    if (k + 1 < count) neighbours.push_back(&get(k + 1));
+    std::vector<const AlignedFrame*> neighbours;  // nearest first: most pixels are settled by the first
+    for (int d = 1; d <= o.neighbour_frames; ++d) {
+      if (k - d >= 0) neighbours.push_back(&get(k - d));
+      if (k + d < count) neighbours.push_back(&get(k + d));
+    }
     const auto mask = candidates(cur, neighbours, o.reprojection_rtol);
     FrameGeometry g{cur.width, cur.height, cur.world.data(), cur.depth.data(), cur.labels.empty() ? nullptr : cur.labels.data()};
     for (auto& c : cluster_pixels(g, mask, o.clusters)) {

@@ -381,16 +381,13 @@ TEST(FusionSynth, GeometricFallbackFindsTheMovingObjectsAndLeavesParkedCarsStati
               iou, true_pixels, flagged_pixels, precision, parked_flagged, parked);
   for (const auto& [id, found] : car_found) std::printf(" %d: %.3f", id, static_cast<double>(found.first) / found.second);
   std::printf("\n");
-  // Known shortfall, measured here: of the three moving cars the rule finds most of car 88 (recall 0.62)
-  // but none of cars 70 and 74, and few of the 10-40 pixel pedestrians, so the IoU over all moving
-  // pixels is 0.37 (0.95 on the analytic street). What it flags is right (precision 1.0) and no parked
-  // car is flagged. The thresholds hold the measured level against regressions.
-  EXPECT_GT(iou, 0.3);
+  // Measured: recall 0.95, 0.55 and 0.99 of the three moving cars (car 74 drives ahead only a little
+  // faster than the ego), few of the 10-40 pixel pedestrians, so IoU 0.78 over all moving pixels (0.37
+  // when only the next and previous frames were compared); what it flags is right (precision 1.0).
+  EXPECT_GT(iou, 0.7);
   EXPECT_GT(precision, 0.95);
   ASSERT_EQ(car_found.size(), cars.size());
-  size_t cars_found = 0;
-  for (const auto& [id, found] : car_found) cars_found += found.first * 2 > found.second;
-  EXPECT_GE(cars_found, 1u);
+  for (const auto& [id, found] : car_found) EXPECT_GT(static_cast<double>(found.first) / found.second, 0.5) << "car " << id;
   ASSERT_GT(parked, 500u) << "the seed's clip should show parked cars";
   EXPECT_LT(parked_flagged, parked / 100);
 }
