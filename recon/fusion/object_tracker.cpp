@@ -94,7 +94,8 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
     if (tr.missed > options_.max_missed) continue;
     for (size_t o = 0; o < objects.size(); ++o) {
       const float d = (tr.predicted(time) - objects[o].centroid).norm();
-      if (d < options_.gate_radii * std::max(tr.radius, objects[o].radius) + voxel_size_)
+      const float reach = tr.times.size() < 2 ? options_.first_step_voxels * voxel_size_ : 0.0f;
+      if (d < options_.gate_radii * std::max(tr.radius, objects[o].radius) + voxel_size_ + reach)
         pairs.push_back({d, static_cast<int>(t), static_cast<int>(o)});
     }
   }

@@ -16,6 +16,9 @@ namespace lfg::fusion {
 
 struct ObjectTrackOptions {
   float gate_radii = 2.0f;  // a cluster may join a track within this many object radii of its predicted centroid
+  // A track seen once has no velocity yet: its gate widens by this many voxels (40 = 20 % of the median
+  // depth at the default voxel fraction), or a car 1.7 m further each frame never gets a second key.
+  float first_step_voxels = 40.0f;
   int max_missed = 3;       // frames a track may go unseen before it ends
   int icp_iterations = 25;
   int icp_points = 2000;    // cluster points used per ICP iteration (evenly subsampled)

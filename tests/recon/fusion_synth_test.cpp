@@ -296,8 +296,8 @@ TEST(FusionSynth, EachMovingObjectBecomesOneInstanceOnItsTrueTrajectory) {
     if (!car) continue;
     EXPECT_GT(static_cast<double>(best) / assigned, 0.95) << "object " << object << " is split over instances";
     EXPECT_GT(static_cast<double>(best) / instance_total, 0.95) << "object " << object << "'s instance holds others";
-    EXPECT_GT(static_cast<double>(assigned) / total, 0.5) << "object " << object;
-    EXPECT_GE(inst.times.size(), 6u);
+    EXPECT_GT(static_cast<double>(assigned) / total, 0.9) << "object " << object;
+    EXPECT_GE(inst.times.size(), 12u);  // seen in every frame, one instance throughout
     EXPECT_LT(error, 0.05 * travelled) << "object " << object;
   }
   // Parked cars stay in the static cloud: their ground-truth pixels have a static point within a voxel.
