@@ -18,6 +18,7 @@ struct PointLayer {
   std::vector<Eigen::Vector3f> positions;
   std::vector<std::array<uint8_t, 3>> colors;  // RGB, one per position
   float point_size_px = 2;
+  bool in_locality_order = false;  // already in render::locality_order (the pass then skips reordering)
 };
 
 // Line segments (pairs of vertices) of a fixed pixel width: frustums, trajectories, grid, boxes, trails.

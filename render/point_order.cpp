@@ -62,4 +62,18 @@ std::vector<uint32_t> locality_order(const std::vector<Eigen::Vector3f>& positio
   return order;
 }
 
+void order_for_locality(PointLayer& layer) {
+  if (layer.in_locality_order) return;
+  const std::vector<uint32_t> order = locality_order(layer.positions);
+  std::vector<Eigen::Vector3f> positions(order.size());
+  std::vector<std::array<uint8_t, 3>> colors(order.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    positions[i] = layer.positions[order[i]];
+    colors[i] = order[i] < layer.colors.size() ? layer.colors[order[i]] : std::array<uint8_t, 3>{255, 255, 255};
+  }
+  layer.positions = std::move(positions);
+  layer.colors = std::move(colors);
+  layer.in_locality_order = true;
+}
+
 }  // namespace lfg::render

@@ -8,10 +8,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/layers.h"
+
 namespace lfg::render {
 
 // Indices of POSITIONS in Z-order of their cells on a 1024^3 grid over the bounding box (a permutation;
 // non-finite positions go to the first cell).
 std::vector<uint32_t> locality_order(const std::vector<Eigen::Vector3f>& positions);
+
+// Puts LAYER's points (and colours, white where missing) in locality_order and marks it so, so a
+// worker thread can do it instead of the point pass's upload on the GL thread.
+void order_for_locality(PointLayer& layer);
 
 }  // namespace lfg::render

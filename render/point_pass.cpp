@@ -15,19 +15,25 @@ void PointPass::upload(const std::vector<PointLayer>& layers) {
     b.vao = make_vertex_array();
     glBindVertexArray(b.vao.id());
     // Drawn in Z-order (render/point_order.h): the same image, several times faster on llvmpipe.
-    const std::vector<uint32_t> order = locality_order(layer.positions);
-    std::vector<Eigen::Vector3f> positions(order.size());
-    std::vector<std::array<uint8_t, 3>> colors(order.size());
-    for (size_t i = 0; i < order.size(); ++i) {
-      positions[i] = layer.positions[order[i]];
-      colors[i] = order[i] < layer.colors.size() ? layer.colors[order[i]] : std::array<uint8_t, 3>{255, 255, 255};
+    PointLayer ordered;
+    if (!layer.in_locality_order) {
+      ordered = layer;
+      order_for_locality(ordered);
+    }
+    const PointLayer& l = layer.in_locality_order ? layer : ordered;
+    std::vector<std::array<uint8_t, 3>> padded;
+    const std::array<uint8_t, 3>* colors = l.colors.data();
+    if (l.colors.size() < l.positions.size()) {
+      padded = l.colors;
+      padded.resize(l.positions.size(), {255, 255, 255});
+      colors = padded.data();
     }
     b.positions = make_buffer();
-    upload_buffer(GL_ARRAY_BUFFER, b.positions, positions.data(), positions.size() * 12);
+    upload_buffer(GL_ARRAY_BUFFER, b.positions, l.positions.data(), l.positions.size() * 12);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
     b.colors = make_buffer();
-    upload_buffer(GL_ARRAY_BUFFER, b.colors, colors.data(), colors.size() * 3);
+    upload_buffer(GL_ARRAY_BUFFER, b.colors, colors, l.positions.size() * 3);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 3, nullptr);
     b.count = static_cast<GLsizei>(layer.positions.size());

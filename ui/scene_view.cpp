@@ -2,6 +2,8 @@
 
 #include <tuple>
 
+#include "render/point_order.h"
+
 namespace lfg::ui {
 
 // Everything the static layers depend on.
@@ -88,7 +90,9 @@ void SceneView::refresh_static(const ViewerState& state, const VisibleAt& visibl
                                        : scale_.center;
     static_job_.start(
         [scene = scene_, layers = state.layers, origin, scale = scale_](Progress&) {
-          return build_static_layers(scene->scene, &scene->splats, layers, origin, scale);
+          StaticLayers built = build_static_layers(scene->scene, &scene->splats, layers, origin, scale);
+          render::order_for_locality(built.points);  // here, not in the upload on the UI thread
+          return built;
         },
         "static layers");
   }

@@ -53,3 +53,29 @@ TEST(RenderPointOrder, NonFinitePositionsAndEdgeCases) {
 
 }  // namespace
 }  // namespace lfg::render
+
+namespace lfg::render {
+namespace {
+
+TEST(RenderPointOrder, LayerIsReorderedOnceWithItsColours) {
+  PointLayer layer;
+  for (int k = 7; k >= 0; --k) layer.positions.push_back(Eigen::Vector3f(k & 1, (k >> 1) & 1, (k >> 2) & 1));
+  layer.colors = {{7, 7, 7}, {6, 6, 6}};  // the rest missing: white
+  order_for_locality(layer);
+  EXPECT_TRUE(layer.in_locality_order);
+  ASSERT_EQ(layer.positions.size(), 8u);
+  ASSERT_EQ(layer.colors.size(), 8u);
+  EXPECT_EQ(layer.positions.front(), Eigen::Vector3f(0, 0, 0));
+  EXPECT_EQ(layer.positions.back(), Eigen::Vector3f(1, 1, 1));
+  EXPECT_EQ(layer.colors.back(), (std::array<uint8_t, 3>{7, 7, 7}));
+  EXPECT_EQ(layer.colors[6], (std::array<uint8_t, 3>{6, 6, 6}));
+  EXPECT_EQ(layer.colors.front(), (std::array<uint8_t, 3>{255, 255, 255}));
+  // A layer marked as ordered is left alone.
+  std::swap(layer.positions.front(), layer.positions.back());
+  const PointLayer before = layer;
+  order_for_locality(layer);
+  EXPECT_EQ(layer.positions, before.positions);
+}
+
+}  // namespace
+}  // namespace lfg::render
