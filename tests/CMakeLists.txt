@@ -3,8 +3,10 @@ include(GoogleTest)
 add_library(lfg_test_common STATIC common/test_support.cpp)
 target_link_libraries(lfg_test_common PUBLIC lfg_recon GTest::gtest)
 target_include_directories(lfg_test_common PUBLIC ${CMAKE_SOURCE_DIR})
+# Absolute source and build paths (golden images, the bundled model, the lfg4d binary): never derived
+# from __FILE__, which a compiler cache may make relative.
 target_compile_definitions(lfg_test_common PUBLIC LFG_SHARED_DIR="${LFG_SHARED_DIR}"
-                           LFG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+                           LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LFG_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 function(lfg_test_area area)
   cmake_parse_arguments(ARG "" "LABEL" "LIBS" ${ARGN})
@@ -33,7 +35,6 @@ lfg_test_area(render_nogl LIBS lfg_render)
 lfg_test_area(ui LIBS lfg_ui)
 lfg_test_area(ui_gl LIBS lfg_ui lfg_model LABEL gl)
 if(TARGET test_ui_gl)
-  target_compile_definitions(test_ui_gl PRIVATE LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # golden images, bundled model
   target_link_libraries(test_ui_gl PRIVATE glfw)
   target_sources(test_ui_gl PRIVATE ${CMAKE_SOURCE_DIR}/app/view_predictor.cpp)  # the viewer's background inference
   add_dependencies(test_ui_gl lfg4d)  # the window tests run `lfg4d view`

@@ -59,7 +59,7 @@ ImageDiff compare(const cv::Mat& a, const cv::Mat& b, int tolerance) {
 }
 
 void expect_matches_golden(const cv::Mat& image, const std::string& name) {
-  const std::filesystem::path golden = std::filesystem::path(__FILE__).parent_path() / "golden" / (name + ".png");
+  const std::filesystem::path golden = std::filesystem::path(LFG_SOURCE_DIR) / "tests/render/golden" / (name + ".png");
   cv::Mat bgra;
   cv::cvtColor(image, bgra, cv::COLOR_RGBA2BGRA);
   if (!std::filesystem::exists(golden)) {
