@@ -306,6 +306,9 @@ void Viewer::draw_help() {
     }
     ImGui::EndTable();
   }
+  // Centred on the display, the overlay can cover the "?" that opened it: it closes itself too.
+  if (ImGui::Button("Close")) state_.show_help = false;
+  remember_item("Close help");
   ImGui::End();
 }
 

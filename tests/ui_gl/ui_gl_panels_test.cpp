@@ -244,7 +244,7 @@ bool window_shown(const char* name) {
   return w && w->Active && !w->Hidden;
 }
 
-TEST(UiGlHelpOverlay, TheQuestionMarkOpensItAndHClosesIt) {
+TEST(UiGlHelpOverlay, TheQuestionMarkOpensItAndHOrItsCloseButtonCloseIt) {
   auto h = test::make_headless_viewer();
   REQUIRE_VIEWER(h);
   Viewer& v = h->viewer();
@@ -260,6 +260,15 @@ TEST(UiGlHelpOverlay, TheQuestionMarkOpensItAndHClosesIt) {
   // Every shortcut and mouse gesture has a row of about 17 pixels.
   EXPECT_GT(help->Size.y, 17.0f * (shortcuts().size() + 7)) << "the table of keys is missing";
   h->step(0, 0, false, GLFW_KEY_H);
+  h->idle();
+  EXPECT_FALSE(v.state().show_help);
+  EXPECT_FALSE(window_shown("Help"));
+  // Its own Close button closes it as well (in this small window the overlay covers the "?").
+  h->click("?");
+  h->idle();
+  h->idle();
+  ASSERT_TRUE(v.state().show_help);
+  h->click("Close help");
   h->idle();
   EXPECT_FALSE(v.state().show_help);
   EXPECT_FALSE(window_shown("Help"));
