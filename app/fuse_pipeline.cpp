@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "recon/atomic_file.h"
+#include "recon/fusion/prediction_error.h"
 #include "recon/fusion/scene_io.h"
 #include "splat/export_all.h"
 #include "splat/init_from_scene.h"
@@ -61,6 +62,30 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
 
 namespace {
 
+nlohmann::json error_json(const fusion::PredictionErrorStats& s) {
+  return {{"pairs", s.pairs}, {"mean_translation", s.mean_translation}, {"max_translation", s.max_translation},
+          {"mean_rotation_deg", s.mean_rotation_deg}};
+}
+
+// Predicted-versus-later-observed poses of the moving objects.
+nlohmann::json prediction_error_json(const fusion::PredictionErrorReport& e) {
+  nlohmann::json j;
+  j["all"] = error_json(e.all);
+  j["by_horizon"] = nlohmann::json::array();
+  for (const auto& h : e.horizons) {
+    nlohmann::json row = error_json(h.stats);
+    row["horizon"] = h.horizon;
+    j["by_horizon"].push_back(row);
+  }
+  j["by_instance"] = nlohmann::json::array();
+  for (const auto& i : e.instances) {
+    nlohmann::json row = error_json(i.stats);
+    row["instance"] = i.instance_id;
+    j["by_instance"].push_back(row);
+  }
+  return j;
+}
+
 nlohmann::json counts_json(const fusion::FilterCounts& c) {
   return {{"total", c.total}, {"kept", c.kept}, {"non_finite", c.non_finite}, {"behind_camera", c.behind_camera},
           {"low_confidence", c.low_confidence}, {"sky", c.sky}, {"depth_edge", c.depth_edge}, {"normal_edge", c.normal_edge}};
@@ -85,6 +110,8 @@ void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& opti
   r["observed_pixels"] = counts_json(report.observed);
   r["future_pixels"] = counts_json(report.future);
   r["moving_pixels"] = report.moving_pixels;
+  const fusion::PredictionErrorReport prediction_error = fusion::instance_prediction_errors(scene);
+  r["instance_prediction_error"] = prediction_error_json(prediction_error);
   r["warnings"] = report.warnings;
   r["seconds"] = fuse_seconds;
   write_file_atomic(out / "fusion_report.json", r.dump(1) + "\n");
@@ -100,6 +127,10 @@ void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& opti
   std::printf("  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
               scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),
               scene.dynamic_frames.size());
+  if (prediction_error.all.pairs > 0)
+    std::printf("  predicted object poses vs later observed: %d pairs, mean %.3g (max %.3g) world units, %.2f deg\n",
+                prediction_error.all.pairs, prediction_error.all.mean_translation, prediction_error.all.max_translation,
+                prediction_error.all.mean_rotation_deg);
   std::printf("wrote %s (scene.json, scene.npz, fusion_report.json)\n", out.string().c_str());
   if (options.no_export) return;
 
