@@ -1,4 +1,5 @@
 // lfg4d: explore driving videos in 4D with LFG. Subcommands are the product's verbs.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   for (auto add : {add_synth, add_predict, add_fuse, add_run, add_render, add_figure, add_view, add_eval, add_validate,
                    add_train, add_bench, add_doctor})
     add(app);
+  // Logs go to stderr: stdout carries what a command prints as its result (tables, `--json`).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("lfg4d"));
   app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
   try {
     app.parse(argc, argv);

@@ -15,15 +15,19 @@ TEST(ValidateCli, MeansOverHeldOutClipsWithObservedFutureAndBaselineColumns) {
   LFG_REQUIRE_FILE(lfg::bundled_model_path());
   const fs::path out = lfg::test::scratch_dir("validate") / "mean.json";
   std::string output;
-  ASSERT_EQ(lfg::test::run_command(lfg::test::lfg4d_binary().string() + " validate --clips 2 --seed 2000000 --threads 1 --out " +
-                                       out.string(),
+  // Only stdout (the logs go to stderr): it must be the JSON alone, the same as the --out file.
+  ASSERT_EQ(lfg::test::run_command("{ " + lfg::test::lfg4d_binary().string() +
+                                       " validate --clips 2 --seed 2000000 --threads 1 --json --out " + out.string() +
+                                       " 2>/dev/null; }",
                                    &output),
             0)
       << output;
-  EXPECT_NE(output.find("observed"), std::string::npos) << output;
-  EXPECT_NE(output.find("seeds 2000000..2000001"), std::string::npos) << output;
+  const nlohmann::json printed = nlohmann::json::parse(output, nullptr, false);
+  ASSERT_FALSE(printed.is_discarded()) << "stdout is not JSON alone:\n" << output;
+  EXPECT_EQ(printed["ground_truth"], "synthetic seeds 2000000..2000001");
   std::ifstream in(out);
   const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j, printed);
   EXPECT_EQ(j["reports"], 2);
   EXPECT_EQ(j["clips"]["observed"], 3);
   EXPECT_EQ(j["clips"]["future"], 3);
