@@ -54,6 +54,8 @@ void run_validate(const ValidateCommand& opt) {
   const int future = predictor.future_frames(po);
   if (future == 0) throw file_error(model_path, "predicts no future frames (a pi3 checkpoint?): nothing to validate");
   po.future = future;
+  // Clips are rendered at the size the network takes (the checkpoint's, e.g. 154x84 for the bundled
+  // model; the paper's 518x294 rule otherwise), so nothing is resized between synth and predict.
   InputSize size = predictor.input_size(518, 294, po);
   if (!opt.size.empty()) {
     const Size s = parse_size(opt.size);
@@ -78,7 +80,7 @@ void run_validate(const ValidateCommand& opt) {
   nlohmann::json mean = metrics::mean_report_json(reports);
   mean["prediction"] = model_path;
   mean["ground_truth"] = "synthetic seeds " + std::to_string(opt.seed) + ".." + std::to_string(opt.seed + opt.clips - 1);
-  mean["clips"] = {{"count", opt.clips},     {"first_seed", opt.seed}, {"hz", {2, 5, 10}},
+  mean["clips"] = {{"count", opt.clips},     {"first_seed", opt.seed}, {"hz", kRates},
                    {"observed", opt.observed}, {"future", future},     {"width", size.width},
                    {"height", size.height}};
   if (!opt.out.empty()) write_file_atomic(opt.out, mean.dump(1) + "\n");
