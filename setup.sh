@@ -40,7 +40,7 @@ case "${1:-}" in
     # through the model (predict, fuse, export), then figures, a render and the scores against the
     # clip's exact ground truth.
     demo=out/demo
-    ./build/lfg4d synth --seed 7 --frames 24 --hz 10 --size 154x84 --out "$demo/clip"
+    ./build/lfg4d synth --seed 7 --frames 24 --hz 10 --size 224x126 --out "$demo/clip"
     ./build/lfg4d run "$demo/clip/clip.mp4" --hz 10 --out "$demo/run"
     ./build/lfg4d figure --pred "$demo/run/prediction.npz" --ref "$demo/clip/gt.npz" --out "$demo/figure.png"
     ./build/lfg4d render --scene "$demo/run" --camera orbit:30,25,25 --size 1280x720 --out "$demo/orbit.png"

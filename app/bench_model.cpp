@@ -98,7 +98,7 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
 }
 
 void run_bench_model(const BenchModelCommand& opt) {
-  set_torch_threads(opt.threads);
+  configure_torch_cpu(opt.threads);
   const TorchRuntimeInfo rt = torch_runtime_info();
   std::printf("LibTorch %s, %d threads, BLAS %s\n", rt.torch_version.c_str(), rt.intra_op_threads, loaded_blas().c_str());
   const double sgemm = measure_sgemm_gflops(1024);

@@ -54,7 +54,7 @@ void run_validate(const ValidateCommand& opt) {
   const int future = predictor.future_frames(po);
   if (future == 0) throw file_error(model_path, "predicts no future frames (a pi3 checkpoint?): nothing to validate");
   po.future = future;
-  // Clips are rendered at the size the network takes (the checkpoint's, e.g. 154x84 for the bundled
+  // Clips are rendered at the size the network takes (the checkpoint's, e.g. 224x126 for the bundled
   // model; the paper's 518x294 rule otherwise), so nothing is resized between synth and predict.
   InputSize size = predictor.input_size(518, 294, po);
   if (!opt.size.empty()) {

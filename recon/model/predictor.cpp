@@ -87,7 +87,7 @@ NpyArray to_npy(const torch::Tensor& t) {
 
 std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options) {
   if (frames.empty()) throw Error("predict_window: no frames");
-  set_torch_threads(options.threads);
+  configure_torch_cpu(options.threads);
   impl_->set_precision(options.bf16);
   torch::InferenceMode inference;
   const InputSize size = input_size(frames[0].cols, frames[0].rows, options);

@@ -1,11 +1,17 @@
 #include "recon/model/runtime_info.h"
 
 #include <ATen/Parallel.h>
+#include <dlfcn.h>
 #include <link.h>
 #include <torch/version.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <thread>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace lfg {
 
@@ -17,7 +23,38 @@ TorchRuntimeInfo torch_runtime_info() {
   return info;
 }
 
-void set_torch_threads(int threads) {
+namespace {
+
+// Debian's LibTorch calls the pthreads build of OpenBLAS, whose worker pool spin-yields between calls
+// (a quarter of a training step's CPU time was sched_yield in perf) and competes with LibTorch's own
+// intra-op threads and the trainer's render thread. LibTorch parallelises the work itself, so BLAS gets
+// one thread. Looked up at run time: the symbol exists only when OpenBLAS is the BLAS loaded.
+void keep_blas_to_one_thread() {
+  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return;  // the user's choice stands
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+}
+
+// LibTorch's CPU allocator frees and re-allocates multi-MB activations on every op; glibc returns large
+// blocks to the kernel (mmap threshold, heap trimming), so each one is page-faulted and zeroed again
+// (14% of a training step in perf). Keeping freed memory in the heap costs only that the process's peak
+// heap stays resident until it exits.
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+#endif
+}
+
+}  // namespace
+
+void configure_torch_cpu(int threads) {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    keep_blas_to_one_thread();
+    keep_freed_memory();
+  });
   at::set_num_threads(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 }
 

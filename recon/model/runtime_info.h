@@ -11,8 +11,10 @@ struct TorchRuntimeInfo {
 };
 TorchRuntimeInfo torch_runtime_info();
 
-// Sets LibTorch's intra-op threads (0 = all cores).
-void set_torch_threads(int threads);
+// Sets how this process runs LibTorch on the CPU: `threads` intra-op threads (0 = all cores), the
+// BLAS library's own thread pool kept to one thread unless OPENBLAS_NUM_THREADS is set, and glibc
+// malloc told to keep freed memory for reuse. The .cpp says why, with the figures.
+void configure_torch_cpu(int threads);
 
 // The BLAS library this process has loaded (resolved path of libblas.so.3 or an OpenBLAS/MKL
 // library), or "none loaded".

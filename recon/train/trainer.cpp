@@ -14,6 +14,7 @@
 #include "recon/error.h"
 #include "recon/model/net.h"
 #include "recon/model/random_weights.h"
+#include "recon/model/runtime_info.h"
 #include "recon/train/batch.h"
 #include "recon/train/loss_log.h"
 #include "recon/train/losses.h"
@@ -101,7 +102,7 @@ struct Trainer::Impl {
   int last_checkpoint = -1;
 
   Impl(TrainConfig config, TrainOptions options) : c(std::move(config)), o(std::move(options)) {
-    torch::set_num_threads(c.threads);
+    configure_torch_cpu(c.threads);
     dir = o.checkpoint_dir.empty() ? fs::path(o.out.string() + ".train") : o.checkpoint_dir;
     ensure_writable_dir(dir);
     net = net::Pi3Net(c.model);

@@ -1,6 +1,7 @@
 #pragma once
-// A tiny clip for the viewer's inference tests: synthetic frames at the bundled model's 154x84 as PNGs
-// in a folder (read at 10 Hz: windows of 3 frames start every 2 frames).
+// A tiny clip for the viewer's inference tests: small synthetic frames (154x84; the predictor resizes
+// them to the bundled model's input) as PNGs in a folder (read at 10 Hz: windows of 3 frames start
+// every 2 frames).
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>

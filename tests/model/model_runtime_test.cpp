@@ -1,0 +1,44 @@
+// configure_torch_cpu: LibTorch gets the threads asked for, OpenBLAS's own pool is kept to one thread,
+// and a large freed block stays in the heap for the next op instead of going back to the kernel.
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
+#include "recon/model/runtime_info.h"
+
+namespace lfg {
+namespace {
+
+TEST(TorchCpu, SetsIntraOpThreadsAndKeepsOpenBlasToOneThread) {
+  configure_torch_cpu(1);
+  EXPECT_EQ(torch_runtime_info().intra_op_threads, 1);
+  configure_torch_cpu(2);
+  EXPECT_EQ(torch_runtime_info().intra_op_threads, 2);
+  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) GTEST_SKIP() << "OPENBLAS_NUM_THREADS is set: it is left alone";
+  using GetThreads = int (*)();
+  const auto get = reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  if (get == nullptr) GTEST_SKIP() << "the BLAS loaded is not OpenBLAS (" << loaded_blas() << ")";
+  EXPECT_EQ(get(), 1);
+}
+
+#ifdef __GLIBC__
+TEST(TorchCpu, AFreedLargeBlockStaysInTheHeapForReuse) {
+  configure_torch_cpu(1);
+  // 64 MB: above glibc's default mmap threshold (at most 32 MB), so by default it would be mapped on
+  // malloc and unmapped on free, and be page-faulted again by the next op that needs it.
+  const size_t bytes = size_t{64} << 20;
+  const size_t free_before = mallinfo2().fordblks;
+  void* block = std::malloc(bytes);
+  ASSERT_NE(block, nullptr);
+  static_cast<volatile char*>(block)[0] = 1;
+  std::free(block);
+  EXPECT_GE(mallinfo2().fordblks, free_before + bytes);
+}
+#endif
+
+}  // namespace
+}  // namespace lfg
