@@ -27,11 +27,15 @@ void print_gl_contexts(std::ostream& out) {
 void add_doctor(CLI::App& root) {
   auto* cmd = root.add_subcommand("doctor", "Print the BLAS, threads, GL contexts and library versions in use");
   cmd->callback([] {
+    configure_torch_cpu(0);  // as every command that runs the network does, so the figures below are theirs
     const auto torch = torch_runtime_info();
+    const int blas_threads = openblas_threads();
     std::cout << "lfg4d " << LFG_VERSION << "\n"
               << "cores:         " << std::thread::hardware_concurrency() << "\n"
               << "torch threads: " << torch.intra_op_threads << "\n"
               << "BLAS:          " << loaded_blas() << "\n";
+    if (blas_threads > 0)
+      std::cout << "BLAS threads:  " << blas_threads << " (OpenBLAS's own pool; OPENBLAS_NUM_THREADS sets it)\n";
     const double gflops = measure_sgemm_gflops(1024);
     std::cout << "sgemm 1024:    " << static_cast<int>(gflops) << " GFLOP/s"
               << (gflops < 20 ? "  (slow: install libopenblas0-pthread; the reference BLAS is ~10x slower)" : "") << "\n";

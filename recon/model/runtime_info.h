@@ -16,6 +16,9 @@ TorchRuntimeInfo torch_runtime_info();
 // malloc told to keep freed memory for reuse. The .cpp says why, with the figures.
 void configure_torch_cpu(int threads);
 
+// OpenBLAS's own thread count, or 0 when the BLAS loaded is not OpenBLAS.
+int openblas_threads();
+
 // The BLAS library this process has loaded (resolved path of libblas.so.3 or an OpenBLAS/MKL
 // library), or "none loaded".
 std::string loaded_blas();

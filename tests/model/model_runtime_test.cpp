@@ -1,6 +1,5 @@
 // configure_torch_cpu: LibTorch gets the threads asked for, OpenBLAS's own pool is kept to one thread,
 // and a large freed block stays in the heap for the next op instead of going back to the kernel.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -19,10 +18,8 @@ TEST(TorchCpu, SetsIntraOpThreadsAndKeepsOpenBlasToOneThread) {
   configure_torch_cpu(2);
   EXPECT_EQ(torch_runtime_info().intra_op_threads, 2);
   if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) GTEST_SKIP() << "OPENBLAS_NUM_THREADS is set: it is left alone";
-  using GetThreads = int (*)();
-  const auto get = reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
-  if (get == nullptr) GTEST_SKIP() << "the BLAS loaded is not OpenBLAS (" << loaded_blas() << ")";
-  EXPECT_EQ(get(), 1);
+  if (openblas_threads() == 0) GTEST_SKIP() << "the BLAS loaded is not OpenBLAS (" << loaded_blas() << ")";
+  EXPECT_EQ(openblas_threads(), 1);
 }
 
 #ifdef __GLIBC__
