@@ -49,6 +49,9 @@ void keep_freed_memory() {
 
 }  // namespace
 
+// Together, on the 2-core machine: a training step of the bundled model 0.47 -> 0.19 s, one 518x294
+// window of it 2.59 -> 0.54 s; the full-size pi3, whose large matmuls do gain from BLAS threads, 11.0 ->
+// 11.6 s per 224x126 window (README, "Set-up").
 void configure_torch_cpu(int threads) {
   static std::once_flag once;
   std::call_once(once, [] {

@@ -13,7 +13,7 @@ TorchRuntimeInfo torch_runtime_info();
 
 // Sets how this process runs LibTorch on the CPU: `threads` intra-op threads (0 = all cores), the
 // BLAS library's own thread pool kept to one thread unless OPENBLAS_NUM_THREADS is set, and glibc
-// malloc told to keep freed memory for reuse. The .cpp says why, with the figures.
+// malloc told to keep freed memory for reuse. The .cpp says why and what it gains.
 void configure_torch_cpu(int threads);
 
 // OpenBLAS's own thread count, or 0 when the BLAS loaded is not OpenBLAS.
