@@ -9,8 +9,10 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/fuse_pipeline.h"
 #include "recon/clip.h"
 #include "recon/model/predictor.h"
+#include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
 
 namespace lfg::app {
@@ -21,6 +23,7 @@ struct PredictCommand {
   double hz = 0;
   int observed = 3, future = -1, stride = 0, threads = 0, max_frames = 0;
   bool bf16 = false, no_cache = false;
+  std::string pose_refine = "auto";
 };
 
 // "[#####.....] 3/10 windows  1.2 frames/s  ETA 0:42" on a terminal; nothing otherwise.
@@ -69,8 +72,11 @@ void run_predict(const PredictCommand& opt) {
 
   ProgressBar bar(std::min<int>(opt.observed, static_cast<int>(clip.size())));
   PredictStats stats;
-  const Prediction prediction = predictor.predict(clip, options, [&](int done, int total) { bar.update(done, total); },
-                                                  nullptr, &stats);
+  Prediction prediction = predictor.predict(clip, options, [&](int done, int total) { bar.update(done, total); },
+                                            nullptr, &stats);
+  pose::RefineOptions refine;
+  refine.mode = pose::parse_refine_mode(opt.pose_refine);
+  pose::refine_poses_once(prediction, refine);
   save_prediction(prediction, opt.out);
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
             << prediction.observed << " observed + " << future << " future) at " << size.width << "x" << size.height
@@ -104,6 +110,7 @@ void add_predict(CLI::App& root) {
   cmd->add_flag("--bf16", opt->bf16, "Run the transformer trunk in bfloat16 (heads stay float32)");
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");
   cmd->add_flag("--no-cache", opt->no_cache, "Do not read or write the per-window cache");
+  add_pose_refine_option(*cmd, opt->pose_refine);
   cmd->footer(
       "Every window's N observed and M predicted frames are written, window-major, with their source frame\n"
       "indices and times (future frames: extrapolated with the sampling stride, is_future = 1, predicted_from = the\n"

@@ -9,6 +9,7 @@
 #include "recon/bundled_model.h"
 #include "recon/clip.h"
 #include "recon/model/predictor.h"
+#include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
 
 namespace lfg::app {
@@ -40,9 +41,12 @@ void run_run(const RunCommand& c) {
   options.cache_dir = fs::path(c.out) / "prediction.cache";
   ensure_writable_dir(c.out);
   PredictStats stats;
-  const Prediction prediction = predictor.predict(clip, options, {}, nullptr, &stats);
+  Prediction prediction = predictor.predict(clip, options, {}, nullptr, &stats);
   std::printf("predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
               stats.computed, stats.seconds, stats.reused, clip.size(), clip.source.c_str());
+  pose::RefineOptions refine;  // before saving, so prediction.npz holds the poses the scene was fused with
+  refine.mode = pose::parse_refine_mode(c.fuse.pose_refine);
+  pose::refine_poses_once(prediction, refine);
   save_prediction(prediction, fs::path(c.out) / "prediction.npz");
   fuse_and_write(prediction, c.fuse, c.out);
 }

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/fuse_pipeline.h"
 #include "app/view_predictor.h"
 #include "recon/bundled_model.h"
 #include "recon/error.h"
@@ -17,6 +18,7 @@ struct ViewOptions {
   int frames = 3;
   double time = -1;
   double hz = 10;
+  std::string pose_refine = "auto";
 };
 
 void run_view(const ViewOptions& o) {
@@ -32,6 +34,7 @@ void run_view(const ViewOptions& o) {
   app::ViewPredictorOptions predictor;
   predictor.model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
   predictor.hz = o.hz;
+  predictor.pose_refine = o.pose_refine;
   predictor.cache_root = default_predict_cache_root();
   run.predict = make_view_predictor(predictor);
   const ui::ViewerRunReport report = ui::run_viewer(run);
@@ -56,6 +59,7 @@ void add_view(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--model", o->model, "Weights for clips (.safetensors; default: the bundled model)");
   cmd->add_option("--hz", o->hz, "Sampling rate for clips")->capture_default_str();
+  add_pose_refine_option(*cmd, o->pose_refine);
   cmd->callback([o] { run_view(*o); });
 }
 

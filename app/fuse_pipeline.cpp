@@ -10,12 +10,21 @@
 #include "recon/atomic_file.h"
 #include "recon/fusion/prediction_error.h"
 #include "recon/fusion/scene_io.h"
+#include "recon/pose/pose_refine.h"
 #include "splat/export_all.h"
 #include "splat/init_from_scene.h"
 
 namespace lfg::app {
 
+void add_pose_refine_option(CLI::App& cmd, std::string& mode) {
+  cmd.add_option("--pose-refine", mode,
+                 "Re-solve each window's cameras from point tracks and the model's depth: auto (where it lowers the "
+                 "reprojection error), on, off")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "on", "off"}));
+}
+
 void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
+  add_pose_refine_option(cmd, o.pose_refine);
   const char* group = "Fusion";
   cmd.add_option("--voxel", o.voxel, "Voxel size in world units (0 = --voxel-fraction x median depth)")
       ->check(CLI::NonNegativeNumber)->group(group);
@@ -93,7 +102,10 @@ nlohmann::json counts_json(const fusion::FilterCounts& c) {
 
 }  // namespace
 
-void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out) {
+void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out) {
+  pose::RefineOptions refine;
+  refine.mode = pose::parse_refine_mode(options.pose_refine);
+  const nlohmann::json refinement = pose::refine_poses_once(prediction, refine);
   const auto start = std::chrono::steady_clock::now();
   fusion::FuseReport report;
   const Scene4D scene = fusion::fuse_prediction(prediction, to_fuse_options(options), &report);
@@ -112,6 +124,7 @@ void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& opti
   r["moving_pixels"] = report.moving_pixels;
   const fusion::PredictionErrorReport prediction_error = fusion::instance_prediction_errors(scene);
   r["instance_prediction_error"] = prediction_error_json(prediction_error);
+  r["pose_refinement"] = refinement;
   r["warnings"] = report.warnings;
   r["seconds"] = fuse_seconds;
   write_file_atomic(out / "fusion_report.json", r.dump(1) + "\n");
@@ -123,6 +136,9 @@ void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& opti
       std::printf("  window %d: scale %.4f, residual %s, %d correspondences%s\n", w.window, w.scale,
                   std::isfinite(w.residual) ? std::to_string(w.residual).c_str() : "n/a (gap)", w.correspondences,
                   w.segment > 0 ? (", segment " + std::to_string(w.segment)).c_str() : "");
+  if (refinement.is_object())
+    std::printf("  pose refinement (%s): %d of %zu windows refined\n", refinement["mode"].get<std::string>().c_str(),
+                refinement["applied"].get<int>(), refinement["windows"].size());
   std::printf("  observed pixels: %s\n", report.observed.summary().c_str());
   std::printf("  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
               scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),

@@ -15,14 +15,18 @@ struct FuseCommandOptions {
   float depth_edge = 0.05f, normal_edge = 0, max_motion = 0.5f;
   bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false;
   std::string motion = "auto";
+  std::string pose_refine = "auto";
   int sh_degree = 3;
 };
 
-void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);
+// `--pose-refine auto|on|off` (recon/pose/pose_refine.h), declared once for predict, fuse, run and view.
+void add_pose_refine_option(CLI::App& cmd, std::string& mode);
+void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);  // includes --pose-refine
 fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
 
-// Fuses, then writes OUT/scene.json + scene.npz, OUT/fusion_report.json and (unless --no-export) the
+// Refines the poses (unless the prediction records an earlier refinement; recon/pose/pose_refine.h),
+// fuses, then writes OUT/scene.json + scene.npz, OUT/fusion_report.json and (unless --no-export) the
 // splat exports; prints a summary. Nothing is written when fusion fails.
-void fuse_and_write(const Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out);
+void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out);
 
 }  // namespace lfg::app

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "recon/clip.h"
+#include "recon/pose/pose_refine.h"
 
 namespace lfg::app {
 namespace fs = std::filesystem;
@@ -54,6 +55,9 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
     if (o.on_finished) o.on_finished(stats);
     if (stats.cancelled || progress.cancelled()) throw ui::Cancelled();
     spdlog::info("view: {} windows ({} from the cache at {})", stats.windows, stats.reused, options.cache_dir.string());
+    pose::RefineOptions refine;
+    refine.mode = pose::parse_refine_mode(o.pose_refine);
+    pose::refine_poses_once(prediction, refine);
     return prediction;
   };
 }

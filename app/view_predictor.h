@@ -21,6 +21,7 @@ struct ViewPredictorOptions {
   double hz = 10;                    // sampling rate of the clip
   std::filesystem::path cache_root;  // where per-clip caches go
   int threads = 0;                   // LibTorch threads; 0 = all cores
+  std::string pose_refine = "auto";  // --pose-refine (recon/pose/pose_refine.h)
   // Called after each run with what was computed and what came from the cache (tests, logging).
   std::function<void(const PredictStats&)> on_finished;
 };

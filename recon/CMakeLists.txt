@@ -1,10 +1,11 @@
-# Video, data model, synthetic world, metrics and fusion. No GL, no LibTorch (that is recon/model).
+# Video, data model, synthetic world, metrics, geometric pose refinement and fusion. No GL, no LibTorch (that is recon/model).
 lfg_library(lfg_recon)
 file(GLOB subdir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/synth/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fusion/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fusion/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/pose/*.cpp)
 target_sources(lfg_recon PRIVATE ${subdir_sources})
 target_link_libraries(lfg_recon PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog
-                      ${OpenCV_LIBS} nanoflann::nanoflann PRIVATE ZLIB::ZLIB)
+                      ${OpenCV_LIBS} nanoflann::nanoflann PRIVATE ZLIB::ZLIB Ceres::ceres)
 target_include_directories(lfg_recon SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(lfg_recon PUBLIC LFG_VERSION="${PROJECT_VERSION}")
 # The bundled model's source-tree location (recon/bundled_model.cpp), baked in at build time.

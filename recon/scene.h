@@ -1,6 +1,7 @@
 #pragma once
 // The fused 4D scene: what fusion produces from a prediction and what splats, the renderer and the
-// viewer consume. World frame = the first window's frame after chaining; OpenCV camera axes.
+// viewer consume. World frame = the first observed camera's frame (its pose is the identity); OpenCV
+// camera axes.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>

@@ -8,6 +8,7 @@
 #include "recon/fusion/clip_colours.h"
 #include "recon/fusion/fuse.h"
 #include "recon/fusion/scene_io.h"
+#include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
 #include "splat/init_from_scene.h"
 
@@ -38,6 +39,7 @@ void attach_neighbouring_clip(Prediction& prediction, const fs::path& npz) {
 LoadedScene fuse_and_splat(Prediction prediction, std::string source, Progress& progress) {
   progress.set(0.8, "fusing windows");
   LoadedScene out;
+  pose::refine_poses_once(prediction, pose::RefineOptions{});  // a prediction that records no refinement: auto
   out.scene = fusion::fuse_prediction(prediction, fusion::FuseOptions{});
   out.prediction = std::move(prediction);
   check_cancel(progress);

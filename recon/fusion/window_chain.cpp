@@ -88,6 +88,24 @@ const PredictedFrame* first_observed(const std::vector<const PredictedFrame*>& f
   return out;
 }
 
+// Moves every window by the rigid transform that makes the first observed camera of the first
+// window the identity (the scale stays the model's), so the world frame is that camera's axes.
+void to_first_camera_frame(const Prediction& p, ChainResult& r) {
+  for (int w = 0; w < static_cast<int>(r.window_to_world.size()); ++w) {
+    const auto frames = p.window_frames(w);
+    const PredictedFrame* first = frames.empty() ? nullptr : first_observed(frames, false);
+    if (!first) continue;
+    Sim3 camera = Sim3::from_matrix(r.window_to_world[w].apply_to_pose(first->cam_to_world));
+    camera.scale = 1;
+    const Sim3 world_from_old = camera.inverse();
+    for (size_t k = 0; k < r.window_to_world.size(); ++k) {
+      r.window_to_world[k] = world_from_old * r.window_to_world[k];
+      r.alignments[k].window_to_world = r.window_to_world[k].matrix();
+    }
+    return;
+  }
+}
+
 }  // namespace
 
 ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, const ChainOptions& o) {
@@ -169,6 +187,7 @@ ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, cons
     prev = frames;
     prev_window = w;
   }
+  to_first_camera_frame(p, r);
   return r;
 }
 

@@ -3,7 +3,8 @@
 // similarity, so window w is fitted to window w-1 (already in the world frame) on the frames both
 // contain: the same pixel of the same source frame is one correspondence, weighted by confidence,
 // with moving pixels (motion > max_motion), sky, low-confidence and depth-edge pixels left out, and
-// a robust Sim(3) fit (RANSAC + Cauchy IRLS). Window 0 defines the world frame.
+// a robust Sim(3) fit (RANSAC + Cauchy IRLS). The world frame is the first observed camera of the first
+// window: its pose is the identity in every result (the scale stays the model's).
 //
 // Overlap rules, in order: observed frames of both windows; failing that, window w-1's predicted
 // frames that window w observes (a warning says so: predicted geometry is less exact). A window with

@@ -120,7 +120,7 @@ TEST(FusionChain, ExactWindowsUnderRandomSimilaritiesFuseToTheTruth) {
   const Scene4D scene = fuse_prediction(windows, {}, &report);
   ASSERT_EQ(scene.windows.size(), 3u);
   // Window w in the world frame (= window 0's) relative to window 0: S_0^-1 S_w exactly.
-  const Sim3 s0 = Sim3::from_matrix(truth[0]);
+  const Sim3 s0 = test::scene_to_truth(scene, truth);
   for (int w = 1; w < 3; ++w) {
     const Sim3 expected = s0.inverse() * Sim3::from_matrix(truth[w]);
     const Sim3 got = Sim3::from_matrix(scene.windows[w].window_to_world);
@@ -151,7 +151,7 @@ TEST(FusionChain, NoisyWindowsWithOutliersStayAligned) {
   // 1 % depth noise on every pixel, 10 % of the pixels with their depth scaled by U(0.3, 3).
   const Prediction windows = test::cut_into_windows(gt, {6, 4, 0, 0.01f, 0.10f, 13}, &truth);
   const Scene4D scene = fuse_prediction(windows, {});
-  const Sim3 s0 = Sim3::from_matrix(truth[0]);
+  const Sim3 s0 = test::scene_to_truth(scene, truth);
   double worst_scale = 0;
   for (int w = 1; w < 3; ++w) {
     const Sim3 expected = s0.inverse() * Sim3::from_matrix(truth[w]);

@@ -62,7 +62,7 @@ TEST(FusionDynamic, GroundTruthMasksGiveOneTrackedInstancePerMovingObject) {
   FuseReport report;
   const Scene4D scene = fuse_prediction(windows, {}, &report);
   EXPECT_EQ(report.motion_source, "motion head");
-  const Sim3 to_truth = Sim3::from_matrix(truth[0]);
+  const Sim3 to_truth = test::scene_to_truth(scene, truth);
   ASSERT_EQ(scene.instances.size(), 2u);
   const int car = instance_near(scene, to_truth, box(world, 4));
   const int walker = instance_near(scene, to_truth, box(world, 5));

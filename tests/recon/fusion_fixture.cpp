@@ -197,4 +197,8 @@ double trajectory_ate(const std::vector<std::pair<int, Eigen::Vector3f>>& estima
   return std::sqrt(sum / src.size());
 }
 
+fusion::Sim3 scene_to_truth(const Scene4D& scene, const std::vector<Eigen::Matrix4f>& window_to_truth) {
+  return fusion::Sim3::from_matrix(window_to_truth.at(0)) * fusion::Sim3::from_matrix(scene.windows.at(0).window_to_world).inverse();
+}
+
 }  // namespace lfg::test

@@ -9,7 +9,9 @@
 #include <random>
 #include <vector>
 
+#include "recon/fusion/sim3.h"
 #include "recon/prediction.h"
+#include "recon/scene.h"
 
 namespace lfg::test {
 
@@ -44,6 +46,10 @@ struct WindowCut {
 // Windows of ground truth, each in its own frame: window w's maps are S_w^-1 of the truth, S_w a random
 // similarity (scale 0.5..2, any rotation). The true S_w are returned (window to truth world).
 Prediction cut_into_windows(const Prediction& gt, const WindowCut& cut, std::vector<Eigen::Matrix4f>* window_to_truth = nullptr);
+
+// The similarity from a fused scene's world frame (its first observed camera, in window 0's units) to
+// the truth world, for windows cut by cut_into_windows: S_0 * (window 0 to world)^-1.
+fusion::Sim3 scene_to_truth(const Scene4D& scene, const std::vector<Eigen::Matrix4f>& window_to_truth);
 
 // Sim(3) Umeyama ATE of camera centres against ground truth, matched by frame index.
 double trajectory_ate(const std::vector<std::pair<int, Eigen::Vector3f>>& estimate, const Prediction& gt);

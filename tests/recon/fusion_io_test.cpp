@@ -33,7 +33,7 @@ TEST(FusionFuture, PredictedFramesAreFusedApartAndMarked) {
   EXPECT_EQ(future_cameras, 4u);  // windows 0 and 1 have 2 future frames each; window 2 ends the clip
   ASSERT_GT(scene.predicted_cloud.size(), 1000u);
   // A perfect prediction lies on the true static surfaces.
-  const Sim3 to_truth = Sim3::from_matrix(truth[0]);
+  const Sim3 to_truth = test::scene_to_truth(scene, truth);
   double mean = 0;
   for (const auto& p : scene.predicted_cloud.position) mean += world.static_surface_distance(to_truth(p.cast<double>()).cast<float>());
   mean /= scene.predicted_cloud.size();

@@ -154,7 +154,7 @@ TEST(FusionSynth, ExactWindowsFuseToTheTrueStaticSceneAndTrajectory) {
   const Prediction windows = test::cut_into_windows(gt, windows_of_six(0, 0, 0, 31), &truth);
   ASSERT_EQ(windows.num_windows(), 3);
   const Scene4D scene = fuse_prediction(windows, {});
-  const Sim3 s0 = Sim3::from_matrix(truth[0]);
+  const Sim3 s0 = test::scene_to_truth(scene, truth);
   const double voxel = scene.voxel_size * s0.scale;  // metres
   const double ate = test::trajectory_ate(observed_centres(scene), gt);
   const CloudError e = cloud_error(scene.static_cloud, s0);
@@ -173,7 +173,7 @@ TEST(FusionSynth, NoisyWindowsWithOutliersStayAligned) {
   // 1 % Gaussian depth noise on every pixel, 10 % of the pixels with their depth scaled by U(0.3, 3).
   const Prediction windows = test::cut_into_windows(gt, windows_of_six(0, 0.01f, 0.10f, 37), &truth);
   const Scene4D scene = fuse_prediction(windows, {});
-  const Sim3 s0 = Sim3::from_matrix(truth[0]);
+  const Sim3 s0 = test::scene_to_truth(scene, truth);
   double worst_scale = 0, worst_rotation = 0;
   for (int w = 1; w < 3; ++w) {
     const Sim3 expected = s0.inverse() * Sim3::from_matrix(truth[w]);
@@ -255,7 +255,7 @@ TEST(FusionSynth, EachMovingObjectBecomesOneInstanceOnItsTrueTrajectory) {
   FuseReport report;
   const Scene4D scene = fuse_prediction(windows, {}, &report);
   EXPECT_EQ(report.motion_source, "motion head");
-  const Sim3 to_truth = Sim3::from_matrix(truth[0]);
+  const Sim3 to_truth = test::scene_to_truth(scene, truth);
   // Asserted for the moving cars of the clip (100+ pixels in 6+ frames); pedestrians (10-40 pixels, legs
   // and arms swinging: not rigid) and glimpses are printed only.
   const auto objects = visible_moving_objects(gt, 10, 3);

@@ -1,0 +1,157 @@
+#include "recon/pose/pose_refine.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "recon/error.h"
+
+namespace lfg::pose {
+namespace {
+
+Eigen::Isometry3d rigid(const Eigen::Matrix4f& m) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.matrix() = m.cast<double>();
+  return t;
+}
+
+cv::Mat gray_of(const PredictedFrame& f, int width, int height) {
+  const cv::Mat rgb(height, width, CV_8UC3, const_cast<uint8_t*>(f.image.data()));
+  cv::Mat gray;
+  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
+  return gray;
+}
+
+void scale_local_points(PredictedFrame& f, double s) {
+  if (s == 1.0) return;
+  for (float& v : f.local_points) v = static_cast<float>(v * s);
+}
+
+WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>& window, int index,
+                               const RefineOptions& o) {
+  WindowRefinement r;
+  r.window = index;
+  std::vector<PredictedFrame*> observed, future;
+  for (PredictedFrame* f : window) (f->is_future ? future : observed).push_back(f);
+  if (observed.size() < 2) {
+    r.reason = "fewer than two observed frames";
+    return r;
+  }
+  const size_t pixels = p.pixels();
+  for (const PredictedFrame* f : observed)
+    if (f->image.size() != pixels * 3 || f->local_points.size() != pixels * 3) {
+      r.reason = "frames without images";
+      return r;
+    }
+  std::vector<cv::Mat> gray;
+  std::vector<DepthMap> depth;
+  std::vector<Eigen::Isometry3d> initial;
+  const Eigen::Isometry3d ref_to_world = rigid(observed[0]->cam_to_world);
+  for (const PredictedFrame* f : observed) {
+    gray.push_back(gray_of(*f, p.width, p.height));
+    depth.push_back({f->local_points.data() + 2, p.width, p.height, 3});
+    initial.push_back(ref_to_world.inverse() * rigid(f->cam_to_world));
+  }
+  Intrinsics K = observed[0]->intrinsics;
+  if (!K.valid()) K = fit_intrinsics(observed[0]->local_points, p.width, p.height);
+
+  r.solve = solve_window_poses(track_features(gray, {}, o.tracks), depth, K, initial, o.solver);
+  const WindowPoses& s = r.solve;
+  if (!std::isfinite(s.error_after)) {
+    r.reason = "too few tracks (" + std::to_string(s.tracks) + ")";
+    return r;
+  }
+  if (o.mode == RefineMode::Auto && !(s.error_after < o.auto_margin * s.error_before)) {
+    r.reason = "model poses kept: refinement does not lower the reprojection error";
+    return r;
+  }
+  r.applied = true;
+  r.reason = "refined";
+  const Eigen::Isometry3d last_before = rigid(observed.back()->cam_to_world);
+  for (size_t k = 1; k < observed.size(); ++k) {
+    observed[k]->cam_to_world = (ref_to_world * s.cam_to_ref[k]).matrix().cast<float>();
+    scale_local_points(*observed[k], s.depth_scale[k]);
+  }
+  const Eigen::Isometry3d last_after = rigid(observed.back()->cam_to_world);
+  for (PredictedFrame* f : future) {  // the model's predicted motion from the last observed camera
+    f->cam_to_world = (last_after * last_before.inverse() * rigid(f->cam_to_world)).matrix().cast<float>();
+    scale_local_points(*f, s.depth_scale.back());
+  }
+  for (PredictedFrame* f : window) update_world_points(*f);
+  return r;
+}
+
+}  // namespace
+
+RefineMode parse_refine_mode(const std::string& text) {
+  if (text == "auto") return RefineMode::Auto;
+  if (text == "on") return RefineMode::On;
+  if (text == "off") return RefineMode::Off;
+  throw Error("--pose-refine takes auto, on or off, not '" + text + "'");
+}
+
+std::string to_string(RefineMode mode) {
+  switch (mode) {
+    case RefineMode::Auto: return "auto";
+    case RefineMode::On: return "on";
+    case RefineMode::Off: return "off";
+  }
+  return "off";
+}
+
+nlohmann::json RefineReport::to_json() const {
+  nlohmann::json j{{"mode", mode}, {"applied", applied}, {"seconds", seconds}, {"windows", nlohmann::json::array()}};
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  for (const WindowRefinement& w : windows)
+    j["windows"].push_back({{"window", w.window},
+                            {"applied", w.applied},
+                            {"reason", w.reason},
+                            {"tracks", w.solve.tracks},
+                            {"observations", w.solve.observations},
+                            {"inliers", w.solve.inliers},
+                            {"error_before_px", number(w.solve.error_before)},
+                            {"error_after_px", number(w.solve.error_after)},
+                            {"depth_scale", w.solve.depth_scale},
+                            {"seconds", w.seconds}});
+  return j;
+}
+
+RefineReport refine_poses(Prediction& p, const RefineOptions& o) {
+  RefineReport report;
+  report.mode = to_string(o.mode);
+  if (o.mode == RefineMode::Off || p.kind == Prediction::Kind::GroundTruth) return report;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int windows = p.num_windows();
+  std::vector<std::vector<PredictedFrame*>> by_window(windows);
+  for (PredictedFrame& f : p.frames) by_window[f.window].push_back(&f);
+  for (int w = 0; w < windows; ++w) {
+    const auto tw = std::chrono::steady_clock::now();
+    WindowRefinement r = refine_window(p, by_window[w], w, o);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
+    report.applied += r.applied;
+    spdlog::debug("pose refinement, window {}: {} (tracks {}, reprojection {:.2f} -> {:.2f} px, inliers {}/{})", w,
+                  r.reason, r.solve.tracks, r.solve.error_before, r.solve.error_after, r.solve.inliers,
+                  r.solve.observations);
+    report.windows.push_back(std::move(r));
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("pose refinement ({}): {} of {} windows refined in {:.2f} s", report.mode, report.applied, windows,
+               report.seconds);
+  return report;
+}
+
+nlohmann::json refine_poses_once(Prediction& p, const RefineOptions& o) {
+  nlohmann::json options = nlohmann::json::parse(p.options.empty() ? "{}" : p.options, nullptr, false);
+  if (!options.is_object()) options = nlohmann::json::object();
+  if (options.contains("pose_refinement")) return options["pose_refinement"];
+  if (p.kind == Prediction::Kind::GroundTruth) return nullptr;
+  const nlohmann::json report = refine_poses(p, o).to_json();  // mode off records that it was off
+  options["pose_refinement"] = report;
+  p.options = options.dump();
+  return report;
+}
+
+}  // namespace lfg::pose

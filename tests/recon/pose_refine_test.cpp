@@ -1,0 +1,241 @@
+// Geometric pose refinement (recon/pose/) against the synthetic world's exact ground truth: a street
+// clip rendered small (308x168, 10 Hz, about 1 m between frames). Tracks come from the rendered images,
+// depth from the true maps (perturbed where a test says so), and the solved camera motion is compared
+// with the true one.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "recon/error.h"
+#include "recon/fusion/fuse.h"
+#include "recon/pose/feature_tracks.h"
+#include "recon/pose/pose_refine.h"
+#include "recon/pose/window_pose_solver.h"
+#include "recon/synth/world.h"
+#include "tests/recon/fusion_fixture.h"
+
+namespace lfg::pose {
+namespace {
+
+const SynthClip& clip() {
+  static const SynthClip c = [] {
+    SynthOptions o;
+    o.seed = 3;
+    o.frames = 12;
+    o.hz = 10;
+    o.width = 308;
+    o.height = 168;
+    return render_synthetic_clip(o);
+  }();
+  return c;
+}
+
+cv::Mat gray(int frame) {
+  cv::Mat g;
+  cv::cvtColor(clip().frames[frame], g, cv::COLOR_RGB2GRAY);
+  return g;
+}
+
+Eigen::Isometry3d rigid(const Eigen::Matrix4f& m) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.matrix() = m.cast<double>();
+  return t;
+}
+
+// Camera `frame` relative to camera `ref`, from the ground truth.
+Eigen::Isometry3d true_relative(int ref, int frame) {
+  return rigid(clip().gt.frames[ref].cam_to_world).inverse() * rigid(clip().gt.frames[frame].cam_to_world);
+}
+
+// A rigid error: `degrees` about a fixed oblique axis and `metres` along another.
+Eigen::Isometry3d perturbation(double degrees, double metres) {
+  Eigen::Isometry3d d = Eigen::Isometry3d::Identity();
+  d.linear() = Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d(0.3, 1, -0.2).normalized()).toRotationMatrix();
+  d.translation() = metres * Eigen::Vector3d(0.6, -0.3, 0.74).normalized();
+  return d;
+}
+
+double rotation_degrees(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle() * 180 / M_PI;
+}
+
+DepthMap true_depth(int frame) {
+  const PredictedFrame& f = clip().gt.frames[frame];
+  return {f.local_points.data() + 2, clip().gt.width, clip().gt.height, 3};
+}
+
+struct Solved {
+  WindowPoses poses;
+  std::vector<Eigen::Isometry3d> truth;
+};
+
+Solved solve(const std::vector<int>& frames, const std::vector<Track>& tracks, const std::vector<DepthMap>& depth) {
+  Solved s;
+  std::vector<Eigen::Isometry3d> initial;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    s.truth.push_back(true_relative(frames[0], frames[k]));
+    initial.push_back(s.truth.back() * perturbation(3.0 * k, 0.5 * k));
+  }
+  s.poses = solve_window_poses(tracks, depth, clip().K, initial);
+  return s;
+}
+
+TEST(PoseSolver, RecoversPerturbedPosesFromExactDepth) {
+  const std::vector<int> frames{0, 1, 2};
+  const auto tracks = track_features({gray(0), gray(1), gray(2)});
+  ASSERT_GT(tracks.size(), 200u);
+  const Solved s = solve(frames, tracks, {true_depth(0), true_depth(1), true_depth(2)});
+  for (size_t k = 1; k < frames.size(); ++k) {
+    const double moved = s.truth[k].translation().norm();
+    const double t_err = (s.poses.cam_to_ref[k].translation() - s.truth[k].translation()).norm();
+    const double r_err = rotation_degrees(s.poses.cam_to_ref[k], s.truth[k]);
+    std::printf("[ exact depth ] frame %zu: moved %.3f m, translation error %.4f m, rotation error %.4f deg, scale %.4f\n", k,
+                moved, t_err, r_err, s.poses.depth_scale[k]);
+    EXPECT_GT(moved, 0.5);
+    // Lucas-Kanade measures 1.2-1.7 % less flow than the exact geometry predicts on this expanding
+    // view (checked by projecting the true depth with the true poses), so the solved forward motion is
+    // short by about 3 %; that is the tracker's accuracy, not the solver's.
+    EXPECT_LT(t_err, 0.04 * moved + 0.005);
+    EXPECT_LT(r_err, 0.1);
+    EXPECT_NEAR(s.poses.depth_scale[k], 1.0, 0.01);
+  }
+  std::printf("[ exact depth ] reprojection %.3f -> %.3f px, %d of %d observations inliers\n", s.poses.error_before,
+              s.poses.error_after, s.poses.inliers, s.poses.observations);
+  EXPECT_GT(s.poses.error_before, 5.0);  // the perturbation is visible
+  EXPECT_LT(s.poses.error_after, 0.3);
+}
+
+TEST(PoseSolver, HoldsWithDepthNoiseAndThirtyPercentOutlierTracks) {
+  const std::vector<int> frames{3, 4, 5};
+  auto tracks = track_features({gray(3), gray(4), gray(5)});
+  ASSERT_GT(tracks.size(), 200u);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int outliers = 0;
+  for (auto& t : tracks)  // 30 % of the tracks land 3-15 px off in the later frames
+    if (unit(rng) < 0.3) {
+      ++outliers;
+      for (size_t f = 1; f < t.pixel.size(); ++f) {
+        const double a = 2 * M_PI * unit(rng), r = 3 + 12 * unit(rng);
+        t.pixel[f] += r * Eigen::Vector2d(std::cos(a), std::sin(a));
+      }
+    }
+  // 5 % multiplicative Gaussian noise on every depth.
+  std::normal_distribution<float> noise(0, 0.05f);
+  std::vector<std::vector<float>> noisy(frames.size());
+  std::vector<DepthMap> depth;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const PredictedFrame& f = clip().gt.frames[frames[k]];
+    for (size_t i = 0; i < clip().gt.pixels(); ++i) noisy[k].push_back(f.local_points[3 * i + 2] * (1 + noise(rng)));
+    depth.push_back({noisy[k].data(), clip().gt.width, clip().gt.height, 1});
+  }
+  const Solved s = solve(frames, tracks, depth);
+  for (size_t k = 1; k < frames.size(); ++k) {
+    const double moved = s.truth[k].translation().norm();
+    const double t_err = (s.poses.cam_to_ref[k].translation() - s.truth[k].translation()).norm();
+    const double r_err = rotation_degrees(s.poses.cam_to_ref[k], s.truth[k]);
+    std::printf("[ noise + %d/%zu outlier tracks ] frame %zu: moved %.3f m, translation error %.4f m, rotation error %.4f deg\n",
+                outliers, tracks.size(), k, moved, t_err, r_err);
+    EXPECT_LT(t_err, 0.08 * moved);  // 3 % from the tracker (see above), the rest from 5 % depth noise
+    EXPECT_LT(r_err, 0.2);
+  }
+}
+
+TEST(PoseSolver, AStaticSceneGivesZeroMotion) {
+  const auto tracks = track_features({gray(6), gray(6), gray(6)});
+  ASSERT_GT(tracks.size(), 200u);
+  std::vector<Eigen::Isometry3d> initial{Eigen::Isometry3d::Identity(), perturbation(2, 0.4), perturbation(4, 0.8)};
+  const WindowPoses p = solve_window_poses(tracks, {true_depth(6), true_depth(6), true_depth(6)}, clip().K, initial);
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_LT(p.cam_to_ref[k].translation().norm(), 2e-3) << "frame " << k;
+    EXPECT_LT(rotation_degrees(p.cam_to_ref[k], Eigen::Isometry3d::Identity()), 0.01) << "frame " << k;
+  }
+}
+
+// The clip cut into windows of 3 observed frames sharing one frame, each window in its own similarity
+// frame (as a model's output is), with the later cameras of every window knocked off by `degrees` and
+// `metres` (window units).
+Prediction perturbed_windows(double degrees, double metres) {
+  Prediction p = test::cut_into_windows(clip().gt, {3, 2, 0, 0, 0, 17});
+  int previous_window = -1, k = 0;
+  for (PredictedFrame& f : p.frames) {
+    k = f.window == previous_window ? k + 1 : 0;
+    previous_window = f.window;
+    f.cam_to_world = (rigid(f.cam_to_world) * perturbation(degrees * k, metres * k)).matrix().cast<float>();
+    update_world_points(f);
+  }
+  return p;
+}
+
+std::vector<std::pair<int, Eigen::Vector3f>> centres(const Scene4D& scene) {
+  std::vector<std::pair<int, Eigen::Vector3f>> c;
+  for (const auto& cam : scene.cameras)
+    if (!cam.is_future) c.emplace_back(cam.frame_index, cam.cam_to_world.topRightCorner<3, 1>());
+  return c;
+}
+
+TEST(PoseRefine, RefinedWindowsChainIntoTheTrueTrajectory) {
+  Prediction p = perturbed_windows(3.0, 0.5);
+  const double ate_before = test::trajectory_ate(centres(fusion::fuse_prediction(p, {})), clip().gt);
+  RefineOptions o;
+  o.mode = RefineMode::On;
+  const RefineReport report = refine_poses(p, o);
+  EXPECT_EQ(report.applied, p.num_windows());
+  const Scene4D scene = fusion::fuse_prediction(p, {});
+  const double ate = test::trajectory_ate(centres(scene), clip().gt);
+  std::printf("[ chained ] %d windows: whole-clip ATE %.3f m with perturbed poses, %.4f m refined (%.2f s)\n",
+              p.num_windows(), ate_before, ate, report.seconds);
+  EXPECT_GT(ate_before, 0.1);
+  EXPECT_LT(ate, 0.03);  // metres over an ~11 m drive
+}
+
+TEST(PoseRefine, TheWorldFrameIsTheFirstObservedCamera) {
+  Prediction p = perturbed_windows(2.0, 0.3);
+  const Scene4D scene = fusion::fuse_prediction(p, {});
+  ASSERT_FALSE(scene.cameras.empty());
+  EXPECT_EQ(scene.cameras[0].frame_index, 0);
+  EXPECT_LT((scene.cameras[0].cam_to_world - Eigen::Matrix4f::Identity()).norm(), 1e-5);
+}
+
+TEST(PoseRefine, AutoKeepsExactPosesAndGroundTruthIsNeverTouched) {
+  Prediction exact = test::cut_into_windows(clip().gt, {3, 2, 0, 0, 0, 17});
+  const Prediction original = exact;
+  const RefineReport report = refine_poses(exact, RefineOptions{});
+  for (size_t i = 0; i < exact.frames.size(); ++i) {
+    const Eigen::Isometry3d a = rigid(original.frames[i].cam_to_world), b = rigid(exact.frames[i].cam_to_world);
+    const double scale = Eigen::Matrix3d(a.linear()).determinant();
+    EXPECT_LT((a.translation() - b.translation()).norm(), 2e-3 * std::cbrt(scale) + 2e-3) << "frame " << i;
+  }
+  std::printf("[ auto, exact poses ] %d of %d windows refined\n", report.applied, exact.num_windows());
+
+  Prediction gt = clip().gt;
+  EXPECT_TRUE(refine_poses_once(gt, RefineOptions{}).is_null());
+  EXPECT_EQ(gt.frames[3].cam_to_world, clip().gt.frames[3].cam_to_world);
+}
+
+TEST(PoseRefine, APredictionIsRefinedOnceAndRecordsIt) {
+  Prediction p = perturbed_windows(2.0, 0.3);
+  RefineOptions o;
+  o.mode = RefineMode::On;
+  const nlohmann::json first = refine_poses_once(p, o);
+  ASSERT_TRUE(first.is_object());
+  EXPECT_EQ(first["mode"], "on");
+  EXPECT_EQ(first["windows"].size(), static_cast<size_t>(p.num_windows()));
+  const Eigen::Matrix4f after = p.frames[2].cam_to_world;
+  EXPECT_EQ(refine_poses_once(p, o), first);  // recorded in the options: not run again
+  EXPECT_EQ(p.frames[2].cam_to_world, after);
+  EXPECT_EQ(nlohmann::json::parse(p.options)["pose_refinement"], first);
+}
+
+TEST(PoseRefine, ModeNamesParseAndOthersAreRefused) {
+  EXPECT_EQ(parse_refine_mode("auto"), RefineMode::Auto);
+  EXPECT_EQ(parse_refine_mode("on"), RefineMode::On);
+  EXPECT_EQ(parse_refine_mode("off"), RefineMode::Off);
+  EXPECT_THROW(parse_refine_mode("yes"), Error);
+}
+
+}  // namespace
+}  // namespace lfg::pose
