@@ -40,8 +40,8 @@ struct TeacherTargets {
 struct LossWeights {
   double points = 1.0;
   double confidence = 0.05;
-  double pose = 0.1;
-  double translation = 1.0;     // lambda_trans inside the pose loss
+  double pose = 1.0;
+  double translation = 5.0;     // lambda_trans inside the pose loss
   double segmentation = 1.0;
   double motion = 1.0;
   double motion_pos_weight = 1.0;  // BCE weight of moving pixels (1 = the paper's plain BCE)

@@ -48,7 +48,7 @@ struct OptimConfig {
 };
 
 struct LossConfig {  // see recon/train/losses.h
-  double points = 1.0, confidence = 0.05, pose = 0.1, translation = 1.0, segmentation = 1.0, motion = 1.0;
+  double points = 1.0, confidence = 0.05, pose = 1.0, translation = 5.0, segmentation = 1.0, motion = 1.0;
   double motion_pos_weight = 1.0;
   double future = 10.0, huber_delta = 0.1, conf_threshold = 0.05;
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
