@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 
+#include "app/clip_flags.h"
 #include "app/commands.h"
 #include "recon/clip.h"
 #include "recon/prediction_io.h"
@@ -15,13 +16,14 @@ namespace {
 
 struct FigureCommand {
   std::string pred, clip, ref, out;
+  ClipFlags clip_flags;
   int window = 0, cell_width = 320;
 };
 
 void run(const FigureCommand& opt) {
   const Prediction pred = load_prediction(opt.pred);
   std::optional<Clip> clip;
-  if (!opt.clip.empty()) clip = load_clip(opt.clip);
+  if (!opt.clip.empty()) clip = load_clip(opt.clip, clip_options_for(pred, opt.clip_flags));
   std::optional<Prediction> ref;
   if (!opt.ref.empty()) ref = load_prediction(opt.ref);
   render::FigureOptions options;
@@ -40,6 +42,7 @@ void add_figure(CLI::App& root) {
   auto opt = std::make_shared<FigureCommand>();
   cmd->add_option("--pred", opt->pred, "Prediction .npz")->required();
   cmd->add_option("--clip", opt->clip, "The clip the prediction came from (RGB when the .npz has no images)");
+  add_fps_flag(*cmd, opt->clip_flags);
   cmd->add_option("--ref", opt->ref, "Reference or ground truth .npz for extra columns");
   cmd->add_option("--out", opt->out, "Output PNG")->required();
   cmd->add_option("--window", opt->window, "Which window's frames form the rows")->capture_default_str();

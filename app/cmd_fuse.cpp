@@ -1,9 +1,9 @@
 // `lfg4d fuse`: a prediction (or a gt.npz from `lfg4d synth`, a perfect prediction) -> scene folder
 // with splats and exports (layout in the README, "Output folder").
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/fuse_pipeline.h"
 #include "recon/clip.h"
@@ -15,22 +15,15 @@ namespace {
 
 struct FuseCommand {
   std::string pred, clip, out;
+  ClipFlags clip_flags;
   FuseCommandOptions fuse;
 };
-
-// The sampling rate the prediction was made at (its options JSON), so the clip is decoded the same way.
-double prediction_hz(const Prediction& p) {
-  const auto options = nlohmann::json::parse(p.options, nullptr, false);
-  return options.is_object() && options.contains("hz") && options["hz"].is_number() ? options["hz"].get<double>() : 0.0;
-}
 
 void run_fuse(const FuseCommand& c) {
   Prediction prediction = load_prediction(c.pred);
   const bool has_images = std::all_of(prediction.frames.begin(), prediction.frames.end(), [](const auto& f) { return !f.image.empty(); });
   if (!c.clip.empty() && !has_images) {
-    ClipOptions clip_options;
-    clip_options.hz = prediction_hz(prediction);
-    const Clip clip = load_clip(c.clip, clip_options);
+    const Clip clip = load_clip(c.clip, clip_options_for(prediction, c.clip_flags));
     if (const int missing = fusion::attach_clip_images(prediction, clip); missing > 0)
       spdlog::warn("{}: {} of {} frames have no matching clip frame and stay grey", c.clip, missing, prediction.frames.size());
   } else if (c.clip.empty() && !has_images) {
@@ -46,6 +39,7 @@ void add_fuse(CLI::App& root) {
   auto c = std::make_shared<FuseCommand>();
   cmd->add_option("--pred", c->pred, "Prediction .npz (or gt.npz from lfg4d synth)")->required();
   cmd->add_option("--clip", c->clip, "The clip the prediction came from (colours, when the prediction has no images)");
+  add_fps_flag(*cmd, c->clip_flags);
   cmd->add_option("--out", c->out, "Output folder")->required();
   add_fuse_options(*cmd, c->fuse);
   cmd->footer(

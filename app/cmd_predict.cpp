@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/fuse_pipeline.h"
 #include "recon/clip.h"
@@ -20,8 +21,8 @@ namespace {
 
 struct PredictCommand {
   std::string model, input, out, size, cache;
-  double hz = 0;
-  int observed = 3, future = -1, stride = 0, threads = 0, max_frames = 0;
+  ClipFlags clip;
+  int observed = 3, future = -1, stride = 0, threads = 0;
   bool bf16 = false, no_cache = false;
   std::string pose_refine = "auto";
 };
@@ -49,10 +50,7 @@ class ProgressBar {
 };
 
 void run_predict(const PredictCommand& opt) {
-  ClipOptions clip_options;
-  clip_options.hz = opt.hz;
-  clip_options.max_frames = opt.max_frames;
-  const Clip clip = load_clip(opt.input, clip_options);
+  const Clip clip = load_clip(opt.input, opt.clip.clip_options());
   Predictor predictor = Predictor::load(opt.model);
   spdlog::info("{}: {}", opt.model, predictor.info().summary());
 
@@ -62,12 +60,17 @@ void run_predict(const PredictCommand& opt) {
   options.stride = opt.stride;
   options.threads = opt.threads;
   options.bf16 = opt.bf16;
+  options.aspect = opt.clip.aspect_mode();
   if (!opt.size.empty()) {
     const Size s = parse_size(opt.size);
     options.size = {s.width, s.height};
   }
   if (!opt.no_cache) options.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
-  const InputSize size = predictor.input_size(clip.width(), clip.height(), options);
+  const NetworkView view = predictor.network_view(clip.width(), clip.height(), options);
+  if (view.kind != NetworkView::Kind::Whole)
+    spdlog::info("{}x{} frames {} to {}x{} at ({}, {}) for the {}x{} network input", clip.width(), clip.height(),
+                 view.kind == NetworkView::Kind::Crop ? "centre-cropped" : "padded", view.region.width, view.region.height,
+                 view.region.x, view.region.y, view.width, view.height);
   const int future = predictor.future_frames(options);
 
   ProgressBar bar(std::min<int>(opt.observed, static_cast<int>(clip.size())));
@@ -79,7 +82,7 @@ void run_predict(const PredictCommand& opt) {
   pose::refine_poses_once(prediction, refine);
   save_prediction(prediction, opt.out);
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
-            << prediction.observed << " observed + " << future << " future) at " << size.width << "x" << size.height
+            << prediction.observed << " observed + " << future << " future) at " << view.width << "x" << view.height
             << " from " << clip.size() << " sampled frames of " << clip.source << "\n"
             << stats.computed << " windows computed";
   if (stats.computed > 0)
@@ -97,9 +100,7 @@ void add_predict(CLI::App& root) {
   cmd->add_option("--model", opt->model, "Weights (.safetensors: pi3, LFG, or trained by lfg4d train)")->required();
   cmd->add_option("--input", opt->input, "Video file or folder of frames")->required();
   cmd->add_option("--out", opt->out, "Output prediction .npz")->required();
-  cmd->add_option("--hz", opt->hz, "Sampling rate (0 = every frame)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--max-frames", opt->max_frames, "Use at most this many sampled frames (0 = all)")
-      ->check(CLI::NonNegativeNumber);
+  add_model_clip_flags(*cmd, opt->clip);
   cmd->add_option("--observed", opt->observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--future", opt->future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
       ->check(CLI::NonNegativeNumber);
@@ -113,8 +114,9 @@ void add_predict(CLI::App& root) {
   add_pose_refine_option(*cmd, opt->pose_refine);
   cmd->footer(
       "Every window's N observed and M predicted frames are written, window-major, with their source frame\n"
-      "indices and times (future frames: extrapolated with the sampling stride, is_future = 1, predicted_from = the\n"
-      "window's last observed frame). A rerun with the same weights and options reuses finished windows.");
+      "indices and times (future frame j: the source frame on sampling tick last observed + j, is_future = 1,\n"
+      "predicted_from = the window's last observed frame). A rerun with the same weights and options reuses\n"
+      "finished windows.");
   cmd->callback([opt] { run_predict(*opt); });
 }
 

@@ -3,6 +3,7 @@
 #include <memory>
 #include <spdlog/spdlog.h>
 
+#include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/fuse_pipeline.h"
 #include "recon/atomic_file.h"
@@ -18,18 +19,15 @@ namespace fs = std::filesystem;
 
 struct RunCommand {
   std::string clip, model, out;
-  double hz = 10;
-  int max_frames = 0, observed = 3, future = -1, stride = 0, threads = 0;
+  ClipFlags clip_flags{10};
+  int observed = 3, future = -1, stride = 0, threads = 0;
   bool bf16 = false;
   FuseCommandOptions fuse;
 };
 
 void run_run(const RunCommand& c) {
   const fs::path model = c.model.empty() ? bundled_model_path() : fs::path(c.model);
-  ClipOptions clip_options;
-  clip_options.hz = c.hz;
-  clip_options.max_frames = c.max_frames;
-  const Clip clip = load_clip(c.clip, clip_options);
+  const Clip clip = load_clip(c.clip, c.clip_flags.clip_options());
   Predictor predictor = Predictor::load(model);
   spdlog::info("{}: {}", model.string(), predictor.info().summary());
   PredictOptions options;
@@ -38,6 +36,7 @@ void run_run(const RunCommand& c) {
   options.stride = c.stride;
   options.threads = c.threads;
   options.bf16 = c.bf16;
+  options.aspect = c.clip_flags.aspect_mode();
   options.cache_dir = fs::path(c.out) / "prediction.cache";
   ensure_writable_dir(c.out);
   PredictStats stats;
@@ -59,8 +58,7 @@ void add_run(CLI::App& root) {
   cmd->add_option("clip", c->clip, "Video file or folder of frames")->required();
   cmd->add_option("--model", c->model, "Weights (.safetensors; default: the bundled model)");
   cmd->add_option("--out", c->out, "Output folder")->required();
-  cmd->add_option("--hz", c->hz, "Sampling rate (0 = every frame)")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--max-frames", c->max_frames, "Use at most this many sampled frames (0 = all)")->check(CLI::NonNegativeNumber);
+  add_model_clip_flags(*cmd, c->clip_flags);
   cmd->add_option("--observed", c->observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--future", c->future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
       ->check(CLI::NonNegativeNumber);

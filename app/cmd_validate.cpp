@@ -36,11 +36,7 @@ Clip observed_frames(const SynthClip& synth, double hz, int observed) {
   clip.fps = hz;
   clip.source_frames = observed;
   clip.intrinsics = synth.K;
-  for (int f = 0; f < observed; ++f) {
-    clip.frames.push_back(synth.frames[f]);
-    clip.frame_index.push_back(f);
-    clip.time.push_back(f / hz);
-  }
+  for (int f = 0; f < observed; ++f) clip.add(synth.frames[f], f);  // every frame a tick: index f, time f / hz
   return clip;
 }
 

@@ -2,6 +2,7 @@
 // for automation (timed: it prints frames per second).
 #include <memory>
 
+#include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/fuse_pipeline.h"
 #include "app/view_predictor.h"
@@ -17,7 +18,7 @@ struct ViewOptions {
   std::string input, screenshot, size = "1280x800", gl = "auto", model;
   int frames = 3;
   double time = -1;
-  double hz = 10;
+  ClipFlags clip{10};
   std::string pose_refine = "auto";
 };
 
@@ -33,7 +34,8 @@ void run_view(const ViewOptions& o) {
   run.context = render::parse_context_kind(o.gl);
   app::ViewPredictorOptions predictor;
   predictor.model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
-  predictor.hz = o.hz;
+  predictor.clip = o.clip.clip_options();
+  predictor.aspect = o.clip.aspect_mode();
   predictor.pose_refine = o.pose_refine;
   predictor.cache_root = default_predict_cache_root();
   run.predict = make_view_predictor(predictor);
@@ -58,7 +60,7 @@ void add_view(CLI::App& root) {
   cmd->add_option("--gl", o->gl, "GL context: auto (a window when there is a display), window, osmesa, egl")
       ->capture_default_str();
   cmd->add_option("--model", o->model, "Weights for clips (.safetensors; default: the bundled model)");
-  cmd->add_option("--hz", o->hz, "Sampling rate for clips")->capture_default_str();
+  add_model_clip_flags(*cmd, o->clip);
   add_pose_refine_option(*cmd, o->pose_refine);
   cmd->callback([o] { run_view(*o); });
 }

@@ -36,12 +36,11 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
     Predictor predictor = Predictor::load(o.model);
     if (progress.cancelled()) throw ui::Cancelled();
     progress.set(0.03, "reading the clip");
-    ClipOptions clip_options;
-    clip_options.hz = o.hz;
-    const Clip clip = load_clip(path, clip_options);
+    const Clip clip = load_clip(path, o.clip);
     PredictOptions options;
     options.cache_dir = predict_cache_dir(path, o.cache_root);
     options.threads = o.threads;
+    options.aspect = o.aspect;
     PredictStats stats;
     std::atomic<bool> cancel{false};
     Prediction prediction = predictor.predict(

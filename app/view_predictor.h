@@ -18,7 +18,8 @@ std::filesystem::path default_predict_cache_root();
 
 struct ViewPredictorOptions {
   std::filesystem::path model;       // .safetensors weights
-  double hz = 10;                    // sampling rate of the clip
+  ClipOptions clip{10};              // how the clip is read: sampling rate (10 Hz), frame rate of a folder
+  AspectMode aspect = AspectMode::Crop;  // frames of another aspect than the network's
   std::filesystem::path cache_root;  // where per-clip caches go
   int threads = 0;                   // LibTorch threads; 0 = all cores
   std::string pose_refine = "auto";  // --pose-refine (recon/pose/pose_refine.h)

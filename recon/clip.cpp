@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <spdlog/spdlog.h>
 
 #include "recon/error.h"
 
@@ -16,18 +17,22 @@ double Clip::sample_interval() const {
   return fps > 0 ? 1.0 / fps : 0.0;
 }
 
+int tick_frame(int tick, double fps, double hz) {
+  if (hz <= 0 || fps <= 0 || hz >= fps) return tick;
+  return static_cast<int>(std::lround(tick * fps / hz));
+}
+
+void Clip::add(const cv::Mat& rgb, int k) {
+  frames.push_back(rgb);
+  tick.push_back(k);
+  frame_index.push_back(frame_of_tick(k));
+  time.push_back(time_of_frame(frame_index.back()));
+}
+
 std::vector<int> sample_indices(int count, double fps, double hz) {
+  // fps/hz > 1, so consecutive ticks never round to the same frame.
   std::vector<int> out;
-  if (count <= 0) return out;
-  if (hz <= 0 || fps <= 0 || hz >= fps) {
-    for (int i = 0; i < count; ++i) out.push_back(i);
-    return out;
-  }
-  for (int k = 0;; ++k) {
-    const int index = static_cast<int>(std::lround(k * fps / hz));
-    if (index >= count) break;
-    if (out.empty() || out.back() != index) out.push_back(index);
-  }
+  for (int k = 0; tick_frame(k, fps, hz) < count; ++k) out.push_back(tick_frame(k, fps, hz));
   return out;
 }
 
@@ -39,7 +44,9 @@ bool is_image(const fs::path& p) {
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp";
 }
 
-void add_frame(Clip& clip, const cv::Mat& bgr, int index, const std::string& where) {
+// Appends source frame `index`, the clip's tick `k`, converted to 8-bit RGB.
+void add_frame(Clip& clip, const cv::Mat& bgr, int k, const std::string& where) {
+  const int index = clip.frame_of_tick(k);
   if (bgr.empty()) throw file_error(where, "frame " + std::to_string(index) + " cannot be decoded");
   cv::Mat rgb;
   if (bgr.channels() == 1) cv::cvtColor(bgr, rgb, cv::COLOR_GRAY2RGB);
@@ -50,10 +57,11 @@ void add_frame(Clip& clip, const cv::Mat& bgr, int index, const std::string& whe
     throw file_error(where, "frame " + std::to_string(index) + " is " + std::to_string(rgb.cols) + "x" +
                                 std::to_string(rgb.rows) + ", the first frame is " + std::to_string(clip.width()) + "x" +
                                 std::to_string(clip.height()));
-  clip.frames.push_back(rgb);
-  clip.frame_index.push_back(index);
-  clip.time.push_back(clip.fps > 0 ? index / clip.fps : 0.0);
+  clip.add(rgb, k);
 }
+
+// The grid rate actually used: 0 (every frame) when sampling would not drop frames.
+double grid_hz(double hz, double fps) { return hz > 0 && fps > 0 && hz < fps ? hz : 0.0; }
 
 }  // namespace
 
@@ -61,10 +69,10 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
   Clip clip;
   clip.source = path.string();
   if (!fs::exists(path)) throw file_error(clip.source, "no such file or folder");
-  auto keep = [&](const std::vector<int>& wanted) {
-    return options.max_frames > 0 && static_cast<int>(wanted.size()) > options.max_frames
-               ? std::vector<int>(wanted.begin(), wanted.begin() + options.max_frames)
-               : wanted;
+  // Ticks 0, 1, ... while their source frame is below `count`, at most max_frames of them.
+  auto ticks = [&](int count) {
+    int n = static_cast<int>(sample_indices(count, clip.fps, clip.hz).size());
+    return options.max_frames > 0 ? std::min(n, options.max_frames) : n;
   };
   if (fs::is_directory(path)) {
     std::vector<fs::path> files;
@@ -72,25 +80,37 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
       if (e.is_regular_file() && is_image(e.path())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     if (files.empty()) throw file_error(clip.source, "folder holds no .png or .jpg frames");
-    clip.fps = options.folder_fps;
+    clip.fps = options.fps;
+    if (!(clip.fps > 0)) {
+      clip.fps = kDefaultFolderFps;
+      spdlog::warn("{}: a folder of frames states no frame rate; assuming {} fps (set it with --fps)", clip.source,
+                   kDefaultFolderFps);
+    }
+    clip.hz = grid_hz(options.hz, clip.fps);
     clip.source_frames = static_cast<int>(files.size());
-    for (int i : keep(sample_indices(clip.source_frames, clip.fps, options.hz)))
-      add_frame(clip, cv::imread(files[i].string(), cv::IMREAD_UNCHANGED), i, files[i].string());
+    for (int k = 0, n = ticks(clip.source_frames); k < n; ++k) {
+      const fs::path& file = files[clip.frame_of_tick(k)];
+      add_frame(clip, cv::imread(file.string(), cv::IMREAD_UNCHANGED), k, file.string());
+    }
     return clip;
   }
   cv::VideoCapture video(clip.source, cv::CAP_FFMPEG);
   if (!video.isOpened()) throw file_error(clip.source, "cannot open as a video (not a video file, or an unsupported codec)");
-  clip.fps = video.get(cv::CAP_PROP_FPS);
-  if (!(clip.fps > 0) || clip.fps > 1000) clip.fps = 25;
+  const double stated = video.get(cv::CAP_PROP_FPS);
+  clip.fps = stated > 0 && stated <= 1000 ? stated : options.fps > 0 ? options.fps : 25;
+  if (options.fps > 0 && std::abs(options.fps - clip.fps) > 1e-6 * clip.fps)
+    spdlog::warn("{}: the video states {} fps; --fps {} is used for folders of frames and videos that state none",
+                 clip.source, clip.fps, options.fps);
+  clip.hz = grid_hz(options.hz, clip.fps);
   // The frame count in the container can be wrong; decode sequentially and pick the sampled ones.
   const int reported = static_cast<int>(video.get(cv::CAP_PROP_FRAME_COUNT));
-  const auto wanted = keep(sample_indices(std::max(reported, 1) * 2 + 1000, clip.fps, options.hz));
-  size_t next = 0;
+  const int wanted = ticks(std::max(reported, 1) * 2 + 1000);
+  int next = 0;
   cv::Mat frame;
   int index = 0;
-  for (; next < wanted.size() && video.read(frame); ++index)
-    if (index == wanted[next]) {
-      add_frame(clip, frame, index, clip.source);
+  for (; next < wanted && video.read(frame); ++index)
+    if (index == clip.frame_of_tick(next)) {
+      add_frame(clip, frame, next, clip.source);
       ++next;
     }
   clip.source_frames = std::max(index, reported);

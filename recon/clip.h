@@ -10,32 +10,48 @@
 
 namespace lfg {
 
+// Frame rate assumed for a folder of images when none is given (load_clip logs that it assumed it).
+constexpr double kDefaultFolderFps = 10;
+
 struct ClipOptions {
-  double hz = 0;             // sampling rate; 0 keeps every frame
-  double folder_fps = 10;    // frame rate assumed for a folder of images
-  int max_frames = 0;        // 0 = no limit (after sampling)
+  double hz = 0;          // sampling rate; 0 keeps every frame
+  double fps = 0;         // frame rate of a folder of images (0: kDefaultFolderFps, with a warning); for a
+                          // video only used when its container states no rate
+  int max_frames = 0;     // 0 = no limit (after sampling)
 };
+
+// Sampling grid: tick k is at time k/hz and takes the source frame nearest to it (frame k when hz is
+// 0 or not below fps: every frame is a tick).
+int tick_frame(int tick, double fps, double hz);
 
 struct Clip {
   std::string source;
   double fps = 0;                   // source frame rate
+  double hz = 0;                    // sampling grid rate; 0 = every source frame is a tick
   int source_frames = 0;            // frames in the source before sampling
   std::vector<cv::Mat> frames;      // 8-bit RGB (CV_8UC3), all the same size
   std::vector<int> frame_index;     // source frame index of each sampled frame
-  std::vector<double> time;         // seconds of each sampled frame
+  std::vector<int> tick;            // grid tick of each sampled frame: frame_index = tick_frame(tick)
+  std::vector<double> time;         // seconds of each sampled frame: frame_index / fps
   Intrinsics intrinsics;            // when known (synthetic clips); invalid otherwise
 
   int width() const { return frames.empty() ? 0 : frames[0].cols; }
   int height() const { return frames.empty() ? 0 : frames[0].rows; }
   size_t size() const { return frames.size(); }
   double sample_interval() const;   // seconds between sampled frames
+  // The source frame on grid tick k (also past the end of the clip: what a future frame predicts).
+  int frame_of_tick(int k) const { return tick_frame(k, fps, hz); }
+  double time_of_frame(int index) const { return fps > 0 ? index / fps : 0.0; }
+  // Appends a sampled frame on tick k (its source frame and time follow from the grid).
+  void add(const cv::Mat& rgb, int k);
 };
 
-// Source frame indices kept when sampling `count` frames at `fps` down to `hz` (nearest frame to
-// each tick k/hz; every frame when hz is 0 or not below fps).
+// Source frame indices kept when sampling `count` frames at `fps` down to `hz`: tick_frame of
+// k = 0, 1, ... while inside the clip (every frame when hz is 0 or not below fps).
 std::vector<int> sample_indices(int count, double fps, double hz);
 
-// Reads a video file (anything FFmpeg decodes) or a folder of .png/.jpg frames (sorted by name).
+// Reads a video file (anything FFmpeg decodes) or a folder of .png/.jpg frames (sorted by name, at
+// options.fps). Sampled frames lie on the grid of options.hz (clip.hz = 0 when it keeps every frame).
 // Throws lfg::Error naming the path when it cannot be read or holds no frames.
 Clip load_clip(const std::filesystem::path& path, const ClipOptions& options = {});
 

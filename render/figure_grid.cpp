@@ -7,6 +7,7 @@
 #include <string>
 
 #include "recon/error.h"
+#include "recon/network_view.h"
 #include "recon/semantics.h"
 #include "render/color_maps.h"
 
@@ -42,11 +43,8 @@ cv::Mat rgb_of(const PredictedFrame& frame, const Prediction& pred, const Clip* 
   if (frame.image.size() == pred.pixels() * 3) return from_rgb_bytes(frame.image, pred.width, pred.height);
   if (clip)
     for (size_t i = 0; i < clip->size(); ++i)
-      if (clip->frame_index[i] == frame.frame_index) {
-        cv::Mat out;
-        cv::resize(clip->frames[i], out, cv::Size(pred.width, pred.height), 0, 0, cv::INTER_AREA);
-        return out;
-      }
+      if (clip->frame_index[i] == frame.frame_index)  // cut as the network saw it (crop or pad)
+        return prediction_network_view(pred, clip->width(), clip->height()).apply(clip->frames[i]);
   return {};
 }
 

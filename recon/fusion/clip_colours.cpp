@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <map>
-#include <opencv2/imgproc.hpp>
+
+#include "recon/error.h"
+#include "recon/network_view.h"
 
 namespace lfg::fusion {
 
@@ -10,6 +12,12 @@ int attach_clip_images(Prediction& p, const Clip& clip) {
   std::map<int, size_t> by_index;
   for (size_t k = 0; k < clip.size(); ++k) by_index.emplace(clip.frame_index[k], k);
   const double tolerance = 0.5 * clip.sample_interval();
+  NetworkView view;
+  try {
+    view = prediction_network_view(p, clip.width(), clip.height());
+  } catch (const Error& e) {
+    throw file_error(clip.source, e.what());
+  }
   int missing = 0;
   for (auto& f : p.frames) {
     if (!f.image.empty()) continue;
@@ -28,8 +36,7 @@ int attach_clip_images(Prediction& p, const Clip& clip) {
       ++missing;
       continue;
     }
-    cv::Mat rgb = clip.frames[k];
-    if (rgb.cols != p.width || rgb.rows != p.height) cv::resize(clip.frames[k], rgb, cv::Size(p.width, p.height), 0, 0, cv::INTER_AREA);
+    cv::Mat rgb = view.apply(clip.frames[k]);
     if (!rgb.isContinuous()) rgb = rgb.clone();
     f.image.assign(rgb.data, rgb.data + p.pixels() * 3);
   }

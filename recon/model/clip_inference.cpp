@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -44,28 +43,31 @@ Prediction Predictor::predict(const Clip& clip, const PredictOptions& options, c
                               std::atomic<bool>* cancel, PredictStats* stats) {
   if (clip.frames.empty()) throw file_error(clip.source, "clip holds no frames");
   if (options.observed < 1) throw Error("observed frames per window must be at least 1");
-  const InputSize size = input_size(clip.width(), clip.height(), options);
+  if (clip.frame_index.size() != clip.size() || clip.tick.size() != clip.size() || clip.time.size() != clip.size())
+    throw file_error(clip.source, "clip frames, frame indices, ticks and times differ in number");
+  const NetworkView view = network_view(clip.width(), clip.height(), options);
   const int future = future_frames(options);
   const auto windows = plan_windows(static_cast<int>(clip.size()), options.observed, options.stride);
 
   Prediction result;
-  result.width = size.width;
-  result.height = size.height;
+  result.width = view.width;
+  result.height = view.height;
   result.observed = windows.front().count;
   result.future = future;
   result.model = info().fingerprint;
-  const nlohmann::json run_options{{"model_path", info().path}, {"model_kind", info().config.kind()},
-                                   {"width", size.width},       {"height", size.height},
-                                   {"observed", result.observed}, {"future", future},
-                                   {"stride", windows.size() > 1 ? windows[1].first - windows[0].first : 0},
-                                   {"bf16", options.bf16},       {"source", clip.source},
-                                   {"fps", clip.fps}};
+  nlohmann::json run_options{{"model_path", info().path}, {"model_kind", info().config.kind()},
+                             {"width", view.width},       {"height", view.height},
+                             {"observed", result.observed}, {"future", future},
+                             {"stride", windows.size() > 1 ? windows[1].first - windows[0].first : 0},
+                             {"bf16", options.bf16},       {"source", clip.source},
+                             {"fps", clip.fps},            {"hz", clip.hz},
+                             {"aspect", aspect_mode_name(options.aspect)}, {"network_view", view.to_json()}};
+  if (clip.intrinsics.valid()) {
+    const Intrinsics k = view.to_network(clip.intrinsics);
+    run_options["clip_intrinsics"] = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}};
+  }
   result.options = run_options.dump();
 
-  // Source frames between samples, for extrapolating the frame indices of future frames.
-  const double interval = clip.sample_interval();
-  const int frame_step = clip.size() >= 2 ? std::max(1, clip.frame_index[1] - clip.frame_index[0])
-                                          : std::max(1, static_cast<int>(std::lround(interval * clip.fps)));
   if (!options.cache_dir.empty()) ensure_writable_dir(options.cache_dir);
 
   PredictStats local;
@@ -110,9 +112,8 @@ Prediction Predictor::predict(const Clip& clip, const PredictOptions& options, c
           f.time = clip.time[win.first + i];
           f.predicted_from = -1;
         } else {
-          const int ahead = i - win.count + 1;
-          f.frame_index = clip.frame_index[last] + ahead * frame_step;
-          f.time = clip.time[last] + ahead * interval;
+          f.frame_index = clip.frame_of_tick(clip.tick[last] + i - win.count + 1);
+          f.time = clip.time_of_frame(f.frame_index);
           f.predicted_from = clip.frame_index[last];
         }
       }

@@ -44,8 +44,11 @@ Predictor Predictor::load(const std::filesystem::path& path) {
 
 const ModelInfo& Predictor::info() const { return impl_->info; }
 
-InputSize Predictor::input_size(int width, int height, const PredictOptions& options) const {
-  const ModelConfig& c = impl_->info.config;
+namespace {
+
+// The input size a checkpoint or an explicit option fixes, whatever the frames' aspect; 0x0 when
+// pi3's size rule, which follows the frames, applies.
+InputSize fixed_input_size(const ModelConfig& c, const PredictOptions& options) {
   if (options.size.width > 0 || options.size.height > 0) {
     if (options.size.width <= 0 || options.size.height <= 0 || options.size.width % c.patch || options.size.height % c.patch)
       throw Error("input size " + std::to_string(options.size.width) + "x" + std::to_string(options.size.height) +
@@ -53,7 +56,21 @@ InputSize Predictor::input_size(int width, int height, const PredictOptions& opt
     return options.size;
   }
   if (c.input_width > 0 && c.input_height > 0) return {c.input_width, c.input_height};  // a trained small model
-  return c.autoregressive() ? lfg_input_size() : pi3_input_size(width, height, c.patch);
+  return c.autoregressive() ? lfg_input_size() : InputSize{};
+}
+
+}  // namespace
+
+InputSize Predictor::input_size(int width, int height, const PredictOptions& options) const {
+  const InputSize fixed = fixed_input_size(impl_->info.config, options);
+  return fixed.width > 0 ? fixed : pi3_input_size(width, height, impl_->info.config.patch);
+}
+
+NetworkView Predictor::network_view(int width, int height, const PredictOptions& options) const {
+  const InputSize fixed = fixed_input_size(impl_->info.config, options);
+  if (fixed.width > 0) return fit_network_view(width, height, fixed.width, fixed.height, options.aspect);
+  const InputSize size = pi3_input_size(width, height, impl_->info.config.patch);
+  return whole_frame_view(width, height, size.width, size.height);
 }
 
 int Predictor::future_frames(const PredictOptions& options) const {
@@ -90,7 +107,8 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
   configure_torch_cpu(options.threads);
   impl_->set_precision(options.bf16);
   torch::InferenceMode inference;
-  const InputSize size = input_size(frames[0].cols, frames[0].rows, options);
+  const NetworkView view = network_view(frames[0].cols, frames[0].rows, options);
+  const InputSize size{view.width, view.height};
   const int n = static_cast<int>(frames.size()), m = future_frames(options);
   const int64_t h = size.height, w = size.width, hw = h * w;
   const ModelConfig& c = impl_->info.config;
@@ -103,7 +121,8 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
   torch::Tensor images = torch::empty({1, n, 3, h, w});
   for (int i = 0; i < n; ++i) {
     if (frames[i].type() != CV_8UC3) throw Error("predict_window: frames must be 8-bit RGB");
-    resized.push_back(resize_for_network(frames[i], size));
+    if (frames[i].size() != frames[0].size()) throw Error("predict_window: frames must all have the same size");
+    resized.push_back(view.apply(frames[i]));
     const cv::Mat& rgb = resized.back().isContinuous() ? resized.back() : resized.back().clone();
     const torch::Tensor hwc = torch::from_blob(const_cast<uint8_t*>(rgb.ptr<uint8_t>()), {h, w, 3}, torch::kUInt8);
     images[0][i].copy_(hwc.permute({2, 0, 1}).to(torch::kFloat).div(255.0f));
@@ -124,6 +143,10 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
     f.local_points = to_vector(out.local_points[0][i]);
     f.world_points = to_vector(out.points[0][i]);
     f.confidence = to_vector(conf[0][i]);
+    if (view.kind == NetworkView::Kind::Pad)  // black bars are no scene: nothing there is fused
+      for (int y = 0; y < size.height; ++y)
+        for (int x = 0; x < size.width; ++x)
+          if (view.is_padding(x, y)) f.confidence[static_cast<size_t>(y) * w + x] = 0;
     if (semantics) f.semantics = to_vector(probs[0][i]);
     if (motion.defined()) f.motion = to_vector(motion[0][i]);
     const torch::Tensor pose = out.camera_poses[0][i].contiguous();

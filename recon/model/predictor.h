@@ -23,6 +23,7 @@ struct PredictOptions {
   int stride = 0;          // sampled frames between window starts; 0 = N-1 (one frame of overlap)
   int future = -1;         // M future frames per window; -1 = the checkpoint's default (pi3: 0)
   InputSize size;          // network input; 0x0 = the checkpoint's rule (pi3 rule / LFG 518x294)
+  AspectMode aspect = AspectMode::Crop;  // a fixed-size input of another aspect than the frames' (NetworkView)
   int threads = 0;         // LibTorch intra-op threads; 0 = all cores
   bool bf16 = false;       // transformer trunk in bfloat16 (heads stay float32)
   bool kv_cache = true;    // AR rollout with a key/value cache (same result, fewer frame passes)
@@ -57,16 +58,24 @@ class Predictor {
   // The size frames of width x height are resized to under `options`. Throws lfg::Error for an
   // explicit size that is not a multiple of the patch size.
   InputSize input_size(int width, int height, const PredictOptions& options) const;
+  // How frames of width x height become the network input: pi3's size rule keeps their aspect
+  // (the whole frame, resized); a fixed size (the checkpoint's, LFG's 518x294 or options.size) of
+  // another aspect takes a centre crop or a padded frame, by options.aspect.
+  NetworkView network_view(int width, int height, const PredictOptions& options) const;
   // M for `options`; a pi3 checkpoint gives 0 (and logs that it cannot predict future frames).
   int future_frames(const PredictOptions& options) const;
 
   // One window: RGB frames (any size, all equal) -> N + M frames with maps, poses, intrinsics and
   // images filled (a future frame gets the last observed image, its nearest colour source);
-  // window / frame_index / time / predicted_from are left to the caller, is_future is set.
+  // window / frame_index / time / predicted_from are left to the caller, is_future is set. Pixels
+  // of a padded view that show no scene (NetworkView::is_padding) get confidence 0.
   std::vector<PredictedFrame> predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options);
 
-  // A whole clip in windows (see plan_windows). Future frames get frame indices and times
-  // extrapolated with the sampling stride and predicted_from = the window's last observed frame.
+  // A whole clip in windows (see plan_windows). Future frame j of a window predicts the source frame
+  // on grid tick (last observed tick + j), with that frame's index and time (Clip::frame_of_tick),
+  // so it shares frame_index and time with the later observation of the same tick;
+  // predicted_from = the window's last observed frame. The options JSON records the sampling
+  // (fps, hz), the network_view and, when the clip knows its intrinsics, them in network pixels.
   // With options.cache_dir set, finished windows are stored there and reused on a rerun with the
   // same weights and options. `cancel` is checked between windows: the frames of the windows done
   // so far are returned and stats->cancelled is set.

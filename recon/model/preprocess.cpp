@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
 namespace lfg {
 
@@ -17,14 +16,6 @@ InputSize pi3_input_size(int width, int height, int patch, int pixel_limit) {
     else --m;
   }
   return {patch * std::max(1, k), patch * std::max(1, m)};
-}
-
-cv::Mat resize_for_network(const cv::Mat& rgb, InputSize size) {
-  if (rgb.cols == size.width && rgb.rows == size.height) return rgb;
-  const bool shrink = size.width <= rgb.cols && size.height <= rgb.rows;
-  cv::Mat out;
-  cv::resize(rgb, out, cv::Size(size.width, size.height), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LANCZOS4);
-  return out;
 }
 
 std::vector<Window> plan_windows(int frames, int observed, int stride) {

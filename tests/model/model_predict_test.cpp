@@ -76,12 +76,9 @@ Clip synthetic_clip(int frames) {
   Clip clip;
   clip.source = "synthetic";
   clip.fps = 10;
-  clip.source_frames = frames;
-  for (int i = 0; i < frames; ++i) {
-    clip.frames.push_back(synth.frames[i]);
-    clip.frame_index.push_back(2 * i);  // as if sampled every second frame of a 20 fps video
-    clip.time.push_back(0.2 * i);
-  }
+  clip.hz = 5;  // every second frame of a 10 fps video: frame_index 2i, time 0.2 i
+  clip.source_frames = 2 * frames;
+  for (int i = 0; i < frames; ++i) clip.add(synth.frames[i], i);
   return clip;
 }
 
@@ -129,7 +126,7 @@ TEST(ModelPredict, SyntheticClipWindowsFramesAndCache) {
     for (int k = 1; k <= 2; ++k) {
       const PredictedFrame& f = *frames[2 + k];
       EXPECT_TRUE(f.is_future);
-      EXPECT_EQ(f.frame_index, last + 2 * k);  // extrapolated with the sampling stride (2 source frames)
+      EXPECT_EQ(f.frame_index, last + 2 * k);  // the source frame of tick (last + k): 2 source frames a tick
       EXPECT_NEAR(f.time, clip.time[first + 2] + 0.2 * k, 1e-9);
       EXPECT_EQ(f.predicted_from, last);
       EXPECT_EQ(f.image, frames[2]->image);  // the last observed image, as the colour source

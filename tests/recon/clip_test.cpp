@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,6 +18,80 @@ TEST(Clip, SamplingPicksNearestFrameToEachTick) {
   EXPECT_TRUE(sample_indices(0, 25, 5).empty());
 }
 
+TEST(Clip, TicksOfA25FpsClipAt10HzAreTheNearestFrames) {
+  // Tick k at k/10 s is frame 2.5 k: ties round away from zero, so steps alternate 3 and 2.
+  EXPECT_EQ(sample_indices(26, 25, 10), (std::vector<int>{0, 3, 5, 8, 10, 13, 15, 18, 20, 23, 25}));
+  EXPECT_EQ(tick_frame(7, 25, 10), 18);
+  EXPECT_EQ(tick_frame(40, 25, 10), 100);  // 4 s
+  EXPECT_EQ(tick_frame(7, 25, 0), 7);      // no sampling: every frame is a tick
+  EXPECT_EQ(tick_frame(7, 25, 30), 7);     // asking for more than the source has
+  // 29.97 fps at 10 Hz: ticks stay on the nearest frames however long the clip (no drift).
+  EXPECT_EQ(tick_frame(1000, 30000.0 / 1001, 10), 2997);
+}
+
+// Frames 0..count-1 as PNGs, the blue channel of frame i = i (to tell them apart).
+std::filesystem::path write_numbered_frames(const std::string& name, int count) {
+  const auto dir = test::scratch_dir(name);
+  for (int i = 0; i < count; ++i) {
+    char file[32];
+    std::snprintf(file, sizeof file, "%03d.png", i);
+    cv::imwrite((dir / file).string(), cv::Mat(4, 6, CV_8UC3, cv::Scalar(i, 0, 0)));
+  }
+  return dir;
+}
+
+TEST(Clip, FolderFpsGivesTimesAndTheGridOfTheRate) {
+  const auto dir = write_numbered_frames("clip_fps", 16);
+  ClipOptions options;
+  options.fps = 25;
+  options.hz = 10;
+  const Clip clip = load_clip(dir, options);
+  EXPECT_EQ(clip.fps, 25);
+  EXPECT_EQ(clip.hz, 10);
+  EXPECT_EQ(clip.source_frames, 16);
+  EXPECT_EQ(clip.frame_index, (std::vector<int>{0, 3, 5, 8, 10, 13, 15}));
+  EXPECT_EQ(clip.tick, (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
+  const std::vector<double> times{0, 0.12, 0.2, 0.32, 0.4, 0.52, 0.6};  // frame_index / 25
+  ASSERT_EQ(clip.time.size(), times.size());
+  for (size_t i = 0; i < times.size(); ++i) {
+    EXPECT_NEAR(clip.time[i], times[i], 1e-12);
+    EXPECT_EQ(clip.frames[i].at<cv::Vec3b>(0, 0)[2], clip.frame_index[i]);  // blue was written first (BGR)
+  }
+  EXPECT_EQ(clip.frame_of_tick(7), 18);  // past the end: what a future frame on tick 7 predicts
+  EXPECT_NEAR(clip.time_of_frame(18), 0.72, 1e-12);
+
+  ClipOptions every;  // every frame at the given rate
+  every.fps = 25;
+  const Clip all = load_clip(dir, every);
+  ASSERT_EQ(all.size(), 16u);
+  EXPECT_EQ(all.hz, 0);
+  EXPECT_EQ(all.tick[9], 9);
+  EXPECT_NEAR(all.time[9], 9 / 25.0, 1e-12);
+
+  ClipOptions first;  // max_frames counts sampled frames
+  first.fps = 25;
+  first.hz = 10;
+  first.max_frames = 3;
+  EXPECT_EQ(load_clip(dir, first).frame_index, (std::vector<int>{0, 3, 5}));
+}
+
+TEST(Clip, FolderWithoutFpsAssumesTheDefault) {
+  const auto dir = write_numbered_frames("clip_no_fps", 4);
+  const Clip clip = load_clip(dir);  // logs a warning naming the folder and --fps
+  EXPECT_EQ(clip.fps, kDefaultFolderFps);
+  EXPECT_NEAR(clip.time[3], 3 / kDefaultFolderFps, 1e-12);
+}
+
+TEST(Clip, HandMadeClipFollowsItsGrid) {
+  Clip clip;
+  clip.fps = 25;
+  clip.hz = 10;
+  for (int k = 0; k < 3; ++k) clip.add(cv::Mat(2, 2, CV_8UC3), k);
+  EXPECT_EQ(clip.frame_index, (std::vector<int>{0, 3, 5}));
+  EXPECT_NEAR(clip.time[1], 0.12, 1e-12);
+  EXPECT_NEAR(clip.sample_interval(), 0.1, 1e-12);
+}
+
 TEST(Clip, FolderOfFramesLoadsSortedAsRgbWithTimes) {
   const auto dir = test::scratch_dir("clip_folder");
   for (int i = 0; i < 5; ++i) {
@@ -24,7 +99,7 @@ TEST(Clip, FolderOfFramesLoadsSortedAsRgbWithTimes) {
     cv::imwrite((dir / ("f" + std::to_string(i) + ".png")).string(), bgr);
   }
   ClipOptions options;
-  options.folder_fps = 10;
+  options.fps = 10;
   options.hz = 5;
   const Clip clip = load_clip(dir, options);
   ASSERT_EQ(clip.size(), 3u);
@@ -60,4 +135,6 @@ TEST(Clip, RealDashcamClipDecodesIgnoringAudio) {
   EXPECT_GE(clip.source_frames, 220);
   EXPECT_EQ(clip.size(), 18u);  // 0, 0.5, ..., 8.5 s of an 8.8 s clip
   EXPECT_EQ(clip.frame_index[1], 13);  // 12.5 rounds away from zero
+  EXPECT_EQ(clip.tick[1], 1);
+  EXPECT_NEAR(clip.time[1], 13 / clip.fps, 1e-12);  // the frame's own time, not the tick's 0.5 s
 }

@@ -40,7 +40,8 @@ struct InferenceFixture {
     clip = test::synthetic_frames(dir, frames);
     app::ViewPredictorOptions p;
     p.model = fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
-    p.hz = 10;
+    p.clip.hz = 10;
+    p.clip.fps = 10;  // the folder's frame rate (not assumed)
     p.cache_root = cache_root;
     p.threads = 1;  // the tests share the machine
     p.on_finished = [log = log](const PredictStats& s) {

@@ -1,0 +1,47 @@
+#include "app/clip_flags.h"
+
+#include <nlohmann/json.hpp>
+
+namespace lfg::app {
+
+ClipOptions ClipFlags::clip_options() const {
+  ClipOptions o;
+  o.hz = hz;
+  o.fps = fps;
+  o.max_frames = max_frames;
+  return o;
+}
+
+void add_fps_flag(CLI::App& cmd, ClipFlags& flags) {
+  cmd.add_option("--fps", flags.fps,
+                 "Frame rate of a folder of frames (default " + std::to_string(static_cast<int>(kDefaultFolderFps)) +
+                     ", with a warning); a video's own rate wins")
+      ->check(CLI::PositiveNumber);
+}
+
+void add_model_clip_flags(CLI::App& cmd, ClipFlags& flags) {
+  cmd.add_option("--hz", flags.hz, "Sampling rate: the source frame nearest each tick k/hz (0 = every frame)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  add_fps_flag(cmd, flags);
+  cmd.add_option("--max-frames", flags.max_frames, "Use at most this many sampled frames (0 = all)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--aspect", flags.aspect,
+                 "Frames of another aspect than a fixed-size network input: centre-crop or pad them to it (never "
+                 "squashed; pi3's size rule keeps the frames' aspect)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"crop", "pad"}));
+}
+
+ClipOptions clip_options_for(const Prediction& prediction, const ClipFlags& flags) {
+  const auto recorded = nlohmann::json::parse(prediction.options, nullptr, false);
+  auto number = [&](const char* key) {
+    return recorded.is_object() && recorded.contains(key) && recorded[key].is_number() ? recorded[key].get<double>() : 0.0;
+  };
+  ClipOptions o;
+  o.hz = number("hz");
+  o.fps = flags.fps > 0 ? flags.fps : number("fps");
+  return o;
+}
+
+}  // namespace lfg::app
