@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "recon/camera_calibration.h"
+
 namespace lfg::app {
 
 ClipOptions ClipFlags::clip_options() const {
@@ -9,6 +11,7 @@ ClipOptions ClipFlags::clip_options() const {
   o.hz = hz;
   o.fps = fps;
   o.max_frames = max_frames;
+  if (!intrinsics.empty()) o.intrinsics = parse_intrinsics(intrinsics);
   return o;
 }
 
@@ -31,6 +34,9 @@ void add_model_clip_flags(CLI::App& cmd, ClipFlags& flags) {
                  "squashed; pi3's size rule keeps the frames' aspect)")
       ->capture_default_str()
       ->check(CLI::IsMember({"crop", "pad"}));
+  cmd.add_option("--intrinsics", flags.intrinsics,
+                 "The camera's fx,fy,cx,cy in source pixels, for pose refinement (default: a calib.txt in or beside a "
+                 "folder of frames, else the model's own estimate)");
 }
 
 ClipOptions clip_options_for(const Prediction& prediction, const ClipFlags& flags) {

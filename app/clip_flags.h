@@ -15,6 +15,7 @@ struct ClipFlags {
   double fps = 0;  // 0: a folder of frames is read at kDefaultFolderFps, with a warning
   int max_frames = 0;
   std::string aspect = "crop";
+  std::string intrinsics;  // --intrinsics fx,fy,cx,cy (source pixels); empty: a calib.txt beside frames, else unknown
 
   ClipOptions clip_options() const;
   AspectMode aspect_mode() const { return parse_aspect_mode(aspect); }

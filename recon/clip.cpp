@@ -7,6 +7,7 @@
 #include <opencv2/videoio.hpp>
 #include <spdlog/spdlog.h>
 
+#include "recon/camera_calibration.h"
 #include "recon/error.h"
 
 namespace lfg {
@@ -92,6 +93,12 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
       const fs::path& file = files[clip.frame_of_tick(k)];
       add_frame(clip, cv::imread(file.string(), cv::IMREAD_UNCHANGED), k, file.string());
     }
+    clip.intrinsics = options.intrinsics;
+    if (const fs::path calib = find_calib_beside(path); !clip.intrinsics.valid() && !calib.empty()) {
+      clip.intrinsics = read_projection_calib(calib);
+      spdlog::info("{}: camera intrinsics from {}: fx {} fy {} cx {} cy {}", clip.source, calib.string(),
+                   clip.intrinsics.fx, clip.intrinsics.fy, clip.intrinsics.cx, clip.intrinsics.cy);
+    }
     return clip;
   }
   cv::VideoCapture video(clip.source, cv::CAP_FFMPEG);
@@ -115,6 +122,7 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
     }
   clip.source_frames = std::max(index, reported);
   if (clip.frames.empty()) throw file_error(clip.source, "video holds no decodable frames");
+  clip.intrinsics = options.intrinsics;
   return clip;
 }
 

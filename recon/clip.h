@@ -18,6 +18,8 @@ struct ClipOptions {
   double fps = 0;         // frame rate of a folder of images (0: kDefaultFolderFps, with a warning); for a
                           // video only used when its container states no rate
   int max_frames = 0;     // 0 = no limit (after sampling)
+  Intrinsics intrinsics;  // the camera's, in source pixels; invalid: a calib.txt beside a folder of
+                          // frames (recon/camera_calibration.h) if there is one, else unknown
 };
 
 // Sampling grid: tick k is at time k/hz and takes the source frame nearest to it (frame k when hz is

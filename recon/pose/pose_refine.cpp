@@ -30,8 +30,20 @@ void scale_local_points(PredictedFrame& f, double s) {
   for (float& v : f.local_points) v = static_cast<float>(v * s);
 }
 
+// The clip's own camera in network pixels when `predict` recorded it (a known camera beats the model's
+// estimate: a wrong focal length turns into wrong rotations).
+Intrinsics recorded_intrinsics(const Prediction& p) {
+  const auto options = nlohmann::json::parse(p.options.empty() ? "{}" : p.options, nullptr, false);
+  Intrinsics k;
+  if (!options.is_object() || !options.contains("clip_intrinsics") || !options["clip_intrinsics"].is_object()) return k;
+  const auto& j = options["clip_intrinsics"];
+  for (const char* key : {"fx", "fy", "cx", "cy"})
+    if (!j.contains(key) || !j[key].is_number()) return k;
+  return {j["fx"].get<float>(), j["fy"].get<float>(), j["cx"].get<float>(), j["cy"].get<float>()};
+}
+
 WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>& window, int index,
-                               const RefineOptions& o) {
+                               const Intrinsics& known, const RefineOptions& o) {
   WindowRefinement r;
   r.window = index;
   std::vector<PredictedFrame*> observed, future;
@@ -55,7 +67,7 @@ WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>
     depth.push_back({f->local_points.data() + 2, p.width, p.height, 3});
     initial.push_back(ref_to_world.inverse() * rigid(f->cam_to_world));
   }
-  Intrinsics K = observed[0]->intrinsics;
+  Intrinsics K = known.valid() ? known : observed[0]->intrinsics;
   if (!K.valid()) K = fit_intrinsics(observed[0]->local_points, p.width, p.height);
 
   r.solve = solve_window_poses(track_features(gray, {}, o.tracks), depth, K, initial, o.solver);
@@ -127,9 +139,11 @@ RefineReport refine_poses(Prediction& p, const RefineOptions& o) {
   const int windows = p.num_windows();
   std::vector<std::vector<PredictedFrame*>> by_window(windows);
   for (PredictedFrame& f : p.frames) by_window[f.window].push_back(&f);
+  const Intrinsics known = recorded_intrinsics(p);
+  if (known.valid()) spdlog::info("pose refinement uses the clip's camera: fx {:.1f} fy {:.1f} (network pixels)", known.fx, known.fy);
   for (int w = 0; w < windows; ++w) {
     const auto tw = std::chrono::steady_clock::now();
-    WindowRefinement r = refine_window(p, by_window[w], w, o);
+    WindowRefinement r = refine_window(p, by_window[w], w, known, o);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
     report.applied += r.applied;
     spdlog::debug("pose refinement, window {}: {} (tracks {}, reprojection {:.2f} -> {:.2f} px, inliers {}/{})", w,
