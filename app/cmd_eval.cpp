@@ -1,32 +1,76 @@
-// `lfg4d eval`: scores a prediction against ground truth and prints a table or JSON.
+// `lfg4d eval`: scores a prediction against ground truth and prints a table or JSON. Two modes: per
+// window (--pred P.npz --gt G.npz), and whole clip (--scene DIR, or --pred P.npz --whole-clip, against a
+// gt.npz, a KITTI poses.txt or a TUM trajectory).
 #include <iostream>
 #include <memory>
 
 #include "app/commands.h"
+#include "app/fuse_pipeline.h"
+#include "recon/error.h"
+#include "recon/fusion/scene_io.h"
+#include "recon/metrics/clip_trajectory.h"
 #include "recon/metrics/evaluate.h"
+#include "recon/metrics/scene_eval.h"
 #include "recon/prediction_io.h"
 
 namespace lfg::app {
 namespace {
+
 struct EvalCommand {
-  std::string pred, gt;
-  bool json = false;
+  std::string pred, scene, gt;
+  bool whole_clip = false, json = false;
 };
+
+void per_window(const EvalCommand& c) {
+  const Prediction pred = load_prediction(c.pred);
+  const Prediction gt = load_prediction(c.gt);
+  const metrics::EvalReport report = metrics::evaluate(pred, gt, c.pred, c.gt);
+  if (c.json) std::cout << metrics::report_json(report).dump(2) << "\n";
+  else std::cout << metrics::report_table(report);
+}
+
+void whole_clip(const EvalCommand& c) {
+  const metrics::GroundTruth truth = metrics::load_ground_truth(c.gt);
+  metrics::SceneEvalReport report;
+  if (!c.scene.empty()) {
+    const Scene4D scene = fusion::load_scene(c.scene);
+    report = metrics::evaluate_whole_clip(metrics::scene_trajectory(scene), truth, c.scene, "scene", &scene.static_cloud);
+  } else {
+    const Prediction pred = load_prediction(c.pred);
+    // Chained exactly as `lfg4d fuse` chains it with its default options.
+    const fusion::FuseOptions fuse = to_fuse_options(FuseCommandOptions{});
+    std::vector<metrics::TrajectoryFrame> trajectory;
+    try {
+      trajectory = metrics::chained_trajectory(pred, fuse.filter, fuse.chain);
+    } catch (const Error& e) {
+      throw file_error(c.pred, e.what());
+    }
+    report = metrics::evaluate_whole_clip(trajectory, truth, c.pred, "prediction", nullptr);
+  }
+  if (c.json) std::cout << metrics::scene_report_json(report).dump(2) << "\n";
+  else std::cout << metrics::scene_report_table(report);
+}
+
 }  // namespace
 
 void add_eval(CLI::App& root) {
-  auto* cmd = root.add_subcommand("eval", "Score a prediction against ground truth (depth, pose, semantics, motion)");
+  auto* cmd = root.add_subcommand("eval", "Score a prediction or a fused scene against ground truth (per window, or the whole clip)");
   auto opt = std::make_shared<EvalCommand>();
-  cmd->add_option("--pred", opt->pred, "Prediction .npz (lfg4d predict)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--gt", opt->gt, "Ground truth .npz (lfg4d synth)")->required()->check(CLI::ExistingFile);
+  auto* input = cmd->add_option_group("Input", "What to score (exactly one)");
+  auto* pred = input->add_option("--pred", opt->pred, "Prediction .npz (lfg4d predict)")->check(CLI::ExistingFile);
+  input->add_option("--scene", opt->scene, "Scene folder (lfg4d fuse / run): whole-clip scoring of its trajectory and static cloud")
+      ->check(CLI::ExistingDirectory);
+  input->require_option(1);
+  cmd->add_option("--gt", opt->gt,
+                  "Ground truth: a gt.npz (lfg4d synth); whole clip also a KITTI poses.txt or a TUM trajectory")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_flag("--whole-clip", opt->whole_clip, "Chain the prediction's windows as lfg4d fuse does and score the whole clip")
+      ->needs(pred);
   cmd->add_flag("--json", opt->json, "Print JSON instead of a table");
-  cmd->footer(std::string(metrics::kEvalJsonKeys) + "\n");
+  cmd->footer(std::string(metrics::kEvalJsonKeys) + "\n\n" + metrics::kSceneEvalJsonKeys + "\n");
   cmd->callback([opt] {
-    const Prediction pred = load_prediction(opt->pred);
-    const Prediction gt = load_prediction(opt->gt);
-    const metrics::EvalReport report = metrics::evaluate(pred, gt, opt->pred, opt->gt);
-    if (opt->json) std::cout << metrics::report_json(report).dump(2) << "\n";
-    else std::cout << metrics::report_table(report);
+    if (opt->scene.empty() && !opt->whole_clip) per_window(*opt);
+    else whole_clip(*opt);
   });
 }
 

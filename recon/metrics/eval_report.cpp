@@ -26,11 +26,19 @@ const char* const kEvalJsonKeys = R"(JSON keys (lfg4d eval --json); a metric tha
                                     from one confusion matrix; classes with an empty union excluded
     motion.{iou,mean_frame_iou,pixels,frames}   threshold 0.5; pooled IoU and mean per-frame IoU)";
 
-namespace {
-
 using nlohmann::json;
 
 json number_or_null(bool valid, double v) { return valid && std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string cell(const json& column, const std::string& pointer, int decimals) {
+  const json::json_pointer at(pointer);
+  if (!column.contains(at) || !column.at(at).is_number()) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, column.at(at).get<double>());
+  return buf;
+}
+
+namespace {
 
 json column_json(const ColumnScores& c) {
   json j;
@@ -73,15 +81,6 @@ json conventions() {
       {"motion", "probability > 0.5; IoU pooled over pixels and the mean of per-frame IoU (1 when both masks are empty)"},
       {"baseline", "static baseline: the ground truth of each window's last observed frame (depth, pose, labels, motion) "
                    "copied to its future frames (the paper's baseline); scored on future frames only"}};
-}
-
-// A metric of a column as text ("-" when null or absent), found by a '/'-separated JSON pointer.
-std::string cell(const json& column, const std::string& pointer, int decimals = 3) {
-  const json::json_pointer at(pointer);
-  if (!column.contains(at) || !column.at(at).is_number()) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, column.at(at).get<double>());
-  return buf;
 }
 
 bool is_count(const std::string& key) {

@@ -69,4 +69,9 @@ nlohmann::json mean_report_json(const std::vector<nlohmann::json>& reports);
 // Documentation of every JSON key, for `lfg4d eval --help` and the README.
 extern const char* const kEvalJsonKeys;
 
+// Shared by the report writers: a number, or null when not valid or not finite; and a number of a
+// JSON object as table text ("-" when null or absent), found by a '/'-separated JSON pointer.
+nlohmann::json number_or_null(bool valid, double v);
+std::string cell(const nlohmann::json& object, const std::string& pointer, int decimals = 3);
+
 }  // namespace lfg::metrics
