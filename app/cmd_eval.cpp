@@ -57,7 +57,7 @@ void add_eval(CLI::App& root) {
   auto* cmd = root.add_subcommand("eval", "Score a prediction or a fused scene against ground truth (per window, or the whole clip)");
   auto opt = std::make_shared<EvalCommand>();
   auto* input = cmd->add_option_group("Input", "What to score (exactly one)");
-  auto* pred = input->add_option("--pred", opt->pred, "Prediction .npz (lfg4d predict)")->check(CLI::ExistingFile);
+  auto* pred = input->add_option("--pred", opt->pred, "Prediction .npz (lfg4d predict): scored per window, or as one trajectory with --whole-clip")->check(CLI::ExistingFile);
   input->add_option("--scene", opt->scene, "Scene folder (lfg4d fuse / run): whole-clip scoring of its trajectory and static cloud")
       ->check(CLI::ExistingDirectory);
   input->require_option(1);
@@ -67,7 +67,8 @@ void add_eval(CLI::App& root) {
   cmd->add_flag("--whole-clip", opt->whole_clip, "Chain the prediction's windows as lfg4d fuse does and score the whole clip")
       ->needs(pred);
   cmd->add_flag("--json", opt->json, "Print JSON instead of a table");
-  cmd->footer(std::string(metrics::kEvalJsonKeys) + "\n\n" + metrics::kSceneEvalJsonKeys + "\n");
+  cmd->footer("Per window (--pred P.npz --gt G.npz). " + std::string(metrics::kEvalJsonKeys) + "\n\n" +
+              metrics::kSceneEvalJsonKeys + "\n");
   cmd->callback([opt] {
     if (opt->scene.empty() && !opt->whole_clip) per_window(*opt);
     else whole_clip(*opt);
