@@ -110,16 +110,16 @@ TEST(EvalSceneCli, KittiAndTumGroundTruthOfTheSamePoses) {
 }
 
 TEST(EvalSceneCli, ModesAndBadGroundTruth) {
-  const Fixture& f = fixture();
+  // The ground truth is read before the scene, so any folder will do: no fixture needed.
+  const fs::path dir = test::scratch_dir("eval_scene_cli_modes");
+  const std::string scene = dir.string(), gt = (dir / "bad_poses.txt").string();
+  std::ofstream(gt) << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0\n";
   std::string output;
-  EXPECT_EQ(run("eval --gt " + f.gt.string() + " 2>&1", &output), 2) << output;  // neither --pred nor --scene
-  EXPECT_EQ(run("eval --scene " + f.scene.string() + " --pred " + f.gt.string() + " --gt " + f.gt.string() + " 2>&1", &output), 2)
-      << output;
-  EXPECT_EQ(run("eval --scene " + f.scene.string() + " --whole-clip --gt " + f.gt.string() + " 2>&1", &output), 2) << output;
-  const fs::path bad = f.dir / "bad_poses.txt";
-  std::ofstream(bad) << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0\n";
-  ASSERT_EQ(run("eval --scene " + f.scene.string() + " --gt " + bad.string() + " 2>&1", &output), 1) << output;
-  EXPECT_EQ(output, "lfg4d: error: " + bad.string() + ": line 2: 7 numbers, a KITTI pose has 12 (row-major 3x4 camera-to-world)\n");
+  EXPECT_EQ(run("eval --gt " + gt + " 2>&1", &output), 2) << output;  // neither --pred nor --scene
+  EXPECT_EQ(run("eval --scene " + scene + " --pred " + gt + " --gt " + gt + " 2>&1", &output), 2) << output;
+  EXPECT_EQ(run("eval --scene " + scene + " --whole-clip --gt " + gt + " 2>&1", &output), 2) << output;
+  ASSERT_EQ(run("eval --scene " + scene + " --gt " + gt + " 2>&1", &output), 1) << output;
+  EXPECT_EQ(output, "lfg4d: error: " + gt + ": line 2: 7 numbers, a KITTI pose has 12 (row-major 3x4 camera-to-world)\n");
   ASSERT_EQ(run("eval --help", &output), 0);
   EXPECT_NE(output.find("trajectories.{prediction,zero_motion,constant_velocity}"), std::string::npos) << output;
   EXPECT_NE(output.find("columns.{all,observed,future,static_baseline_future}"), std::string::npos) << output;
