@@ -11,6 +11,7 @@
 #include "recon/metrics/clip_trajectory.h"
 #include "recon/metrics/evaluate.h"
 #include "recon/metrics/scene_eval.h"
+#include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
 
 namespace lfg::app {
@@ -19,6 +20,7 @@ namespace {
 struct EvalCommand {
   std::string pred, scene, gt;
   bool whole_clip = false, json = false;
+  FuseCommandOptions fuse;  // --whole-clip chains as `lfg4d fuse` does: its defaults and its --pose-refine
 };
 
 void per_window(const EvalCommand& c) {
@@ -36,9 +38,12 @@ void whole_clip(const EvalCommand& c) {
     const Scene4D scene = fusion::load_scene(c.scene);
     report = metrics::evaluate_whole_clip(metrics::scene_trajectory(scene), truth, c.scene, "scene", &scene.static_cloud);
   } else {
-    const Prediction pred = load_prediction(c.pred);
-    // Chained exactly as `lfg4d fuse` chains it with its default options.
-    const fusion::FuseOptions fuse = to_fuse_options(FuseCommandOptions{});
+    Prediction pred = load_prediction(c.pred);
+    // Refined and chained exactly as `lfg4d fuse` does with its default options.
+    pose::RefineOptions refine;
+    refine.mode = pose::parse_refine_mode(c.fuse.pose_refine);
+    const nlohmann::json refinement = pose::refine_poses_once(pred, refine);
+    const fusion::FuseOptions fuse = to_fuse_options(c.fuse);
     std::vector<metrics::TrajectoryFrame> trajectory;
     try {
       trajectory = metrics::chained_trajectory(pred, fuse.filter, fuse.chain);
@@ -46,6 +51,10 @@ void whole_clip(const EvalCommand& c) {
       throw file_error(c.pred, e.what());
     }
     report = metrics::evaluate_whole_clip(trajectory, truth, c.pred, "prediction", nullptr);
+    if (refinement.is_object())
+      report.notes.push_back("pose refinement (" + refinement["mode"].get<std::string>() + "): " +
+                             std::to_string(refinement["applied"].get<int>()) + " of " +
+                             std::to_string(refinement["windows"].size()) + " windows refined before chaining");
   }
   if (c.json) std::cout << metrics::scene_report_json(report).dump(2) << "\n";
   else std::cout << metrics::scene_report_table(report);
@@ -64,12 +73,16 @@ void add_eval(CLI::App& root) {
   cmd->add_option("--gt", opt->gt,
                   "Ground truth: a gt.npz (lfg4d synth); whole clip also a KITTI poses.txt or a TUM trajectory")
       ->required()->check(CLI::ExistingFile);
-  cmd->add_flag("--whole-clip", opt->whole_clip, "Chain the prediction's windows as lfg4d fuse does and score the whole clip")
+  cmd->add_flag("--whole-clip", opt->whole_clip,
+                "Refine and chain the prediction's windows as lfg4d fuse does (--pose-refine) and score the whole clip")
       ->needs(pred);
+  add_pose_refine_option(*cmd, opt->fuse.pose_refine);
   cmd->add_flag("--json", opt->json, "Print JSON instead of a table");
   cmd->footer("Per window (--pred P.npz --gt G.npz). " + std::string(metrics::kEvalJsonKeys) + "\n\n" +
               metrics::kSceneEvalJsonKeys + "\n");
-  cmd->callback([opt] {
+  cmd->callback([opt, cmd] {
+    if (cmd->count("--pose-refine") > 0 && !opt->whole_clip)
+      throw CLI::ValidationError("--pose-refine", "applies to --whole-clip only (a scene folder is already fused)");
     if (opt->scene.empty() && !opt->whole_clip) per_window(*opt);
     else whole_clip(*opt);
   });

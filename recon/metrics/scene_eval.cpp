@@ -1,7 +1,6 @@
 #include "recon/metrics/scene_eval.h"
 
 #include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
 
 #include "recon/error.h"
@@ -12,10 +11,6 @@ namespace {
 constexpr double kDegrees = 180.0 / M_PI;
 
 Eigen::Vector3d centre(const Eigen::Matrix4d& pose) { return pose.topRightCorner<3, 1>(); }
-
-double rotation_angle_deg(const Eigen::Matrix3d& r) {
-  return std::acos(std::clamp((r.trace() - 1) / 2, -1.0, 1.0)) * kDegrees;
-}
 
 // The optical axis projected onto the plane normal to `up`, unit length (zero when it points along up).
 Eigen::Vector3d heading(const Eigen::Matrix4d& pose, const Eigen::Vector3d& up) {

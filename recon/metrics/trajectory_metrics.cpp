@@ -37,13 +37,17 @@ Sim3 umeyama_sim3(const std::vector<Eigen::Vector3d>& pred, const std::vector<Ei
   return sim;
 }
 
+double rotation_angle_deg(const Eigen::Matrix3d& r) {
+  const Eigen::Vector3d skew(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+  return std::atan2(skew.norm() / 2, (r.trace() - 1) / 2) * 180.0 / M_PI;
+}
+
 RelativeError relative_pose_error(const Eigen::Matrix4d& gt_i, const Eigen::Matrix4d& gt_j, const Eigen::Matrix4d& pred_i,
                                   const Eigen::Matrix4d& pred_j) {
   const Eigen::Matrix4d e = (gt_i.inverse() * gt_j).inverse() * (pred_i.inverse() * pred_j);
   RelativeError r;
   r.translation = e.topRightCorner<3, 1>().norm();
-  const double c = std::clamp((e.topLeftCorner<3, 3>().trace() - 1) / 2, -1.0, 1.0);
-  r.rotation_deg = std::acos(c) * 180.0 / M_PI;
+  r.rotation_deg = rotation_angle_deg(e.topLeftCorner<3, 3>());
   return r;
 }
 

@@ -20,6 +20,11 @@ struct Sim3 {
 // points, or all predicted points equal, it falls back to a translation of the means.
 Sim3 umeyama_sim3(const std::vector<Eigen::Vector3d>& pred, const std::vector<Eigen::Vector3d>& gt);
 
+// Rotation angle of a 3x3 rotation in degrees, atan2(sin, cos) with sin from the skew part and cos from
+// the trace: exact for small angles, where acos of the trace alone loses half the digits (float poses
+// would read 0.001 degrees as 0.006).
+double rotation_angle_deg(const Eigen::Matrix3d& rotation);
+
 // Relative pose error of one consecutive pair: E = (G_i^-1 G_j)^-1 (P_i^-1 P_j).
 struct RelativeError {
   double rotation_deg = 0, translation = 0;

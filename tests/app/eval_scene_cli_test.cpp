@@ -118,6 +118,7 @@ TEST(EvalSceneCli, ModesAndBadGroundTruth) {
   EXPECT_EQ(run("eval --gt " + gt + " 2>&1", &output), 2) << output;  // neither --pred nor --scene
   EXPECT_EQ(run("eval --scene " + scene + " --pred " + gt + " --gt " + gt + " 2>&1", &output), 2) << output;
   EXPECT_EQ(run("eval --scene " + scene + " --whole-clip --gt " + gt + " 2>&1", &output), 2) << output;
+  EXPECT_EQ(run("eval --scene " + scene + " --pose-refine off --gt " + gt + " 2>&1", &output), 2) << output;
   ASSERT_EQ(run("eval --scene " + scene + " --gt " + gt + " 2>&1", &output), 1) << output;
   EXPECT_EQ(output, "lfg4d: error: " + gt + ": line 2: 7 numbers, a KITTI pose has 12 (row-major 3x4 camera-to-world)\n");
   ASSERT_EQ(run("eval --help", &output), 0);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "recon/error.h"
@@ -251,6 +252,14 @@ TEST(MetricsScene, BaselinesScoreTheirKnownAnswers) {
   EXPECT_EQ(zero.alignment.scale, 1.0);
   EXPECT_EQ(zero.motion.path_length, 0.0);
   EXPECT_NEAR(rep.truth.path_length, speed * (n - 1), 1e-9);
+}
+
+TEST(MetricsScene, RotationAngleIsExactForSmallAndLargeAngles) {
+  // acos of the trace would give 1e-6 degrees as ~1.2e-6 (the trace rounds to 3 - 3e-16).
+  for (const double degrees : {1e-6, 0.087, 2.0, 90.0, 179.0}) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d(1, 2, -3).normalized()).toRotationMatrix();
+    EXPECT_NEAR(rotation_angle_deg(r), degrees, 1e-12 * std::max(1.0, degrees)) << degrees;
+  }
 }
 
 TEST(MetricsScene, FewerThanThreeFramesIsAnErrorNamingTheSource) {
