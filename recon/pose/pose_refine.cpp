@@ -25,6 +25,16 @@ cv::Mat gray_of(const PredictedFrame& f, int width, int height) {
   return gray;
 }
 
+// Where corners may be taken: not on pixels the motion head calls moving (grown by a few pixels, so
+// corners on an outline go too). Empty (everywhere) without a motion head.
+cv::Mat static_mask(const PredictedFrame& f, int width, int height, const RefineOptions& o) {
+  if (!o.mask_moving || f.motion.size() != static_cast<size_t>(width) * height) return {};
+  cv::Mat moving(height, width, CV_8U);
+  for (size_t i = 0; i < f.motion.size(); ++i) moving.data[i] = f.motion[i] > 0.5f ? 255 : 0;
+  cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
+  return 255 - moving;
+}
+
 void scale_local_points(PredictedFrame& f, double s) {
   if (s == 1.0) return;
   for (float& v : f.local_points) v = static_cast<float>(v * s);
@@ -70,7 +80,8 @@ WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>
   Intrinsics K = known.valid() ? known : observed[0]->intrinsics;
   if (!K.valid()) K = fit_intrinsics(observed[0]->local_points, p.width, p.height);
 
-  r.solve = solve_window_poses(track_features(gray, {}, o.tracks), depth, K, initial, o.solver);
+  r.solve = solve_window_poses(track_features(gray, static_mask(*observed[0], p.width, p.height, o), o.tracks), depth, K,
+                               initial, o.solver);
   const WindowPoses& s = r.solve;
   if (!std::isfinite(s.error_after)) {
     r.reason = "too few tracks (" + std::to_string(s.tracks) + ")";

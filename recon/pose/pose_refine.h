@@ -23,6 +23,7 @@ std::string to_string(RefineMode mode);
 struct RefineOptions {
   RefineMode mode = RefineMode::Auto;
   double auto_margin = 0.95;  // auto applies the refinement when error_after < margin * error_before
+  bool mask_moving = true;    // no corners on pixels the motion head calls moving (they break the static-scene model)
   TrackOptions tracks;
   SolverOptions solver;
 };
