@@ -1,0 +1,61 @@
+// The real-drive benchmark of the ego-motion issue, end to end: `lfg4d run` with the bundled model and
+// the default pose refinement on ../shared/clips/kitti-seq1 (51 real KITTI frames at 10 Hz, about 60 m
+// nearly straight, calib.txt beside the frames), then `lfg4d eval --scene` against the KITTI poses.
+// Goals: whole-clip ATE at most 2 % of the path, heading change within 2 degrees of the truth's, path
+// length within 15 %. Skipped, saying so, when the clip is absent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "recon/fusion/scene_io.h"
+#include "tests/common/test_support.h"
+
+using namespace lfg;
+
+TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
+  const auto clip = test::shared_dir() / "clips" / "kitti-seq1";
+  LFG_REQUIRE_FILE(clip / "poses.txt");
+  const auto out = test::scratch_dir("kitti_drive");
+  const std::string lfg4d = test::lfg4d_binary().string();
+  std::string log;
+  ASSERT_EQ(test::run_command(lfg4d + " run " + (clip / "image_l").string() + " --fps 10 --hz 10 --no-export --out " +
+                                  (out / "run").string(),
+                              &log),
+            0)
+      << log;
+  std::string json;
+  ASSERT_EQ(test::run_command(lfg4d + " eval --scene " + (out / "run").string() + " --gt " + (clip / "poses.txt").string() +
+                                  " --json 2>/dev/null",
+                              &json),
+            0)
+      << json;
+  const auto j = nlohmann::json::parse(json, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << json;
+  ASSERT_EQ(j["frames"], 51);
+  const auto& p = j["trajectories"]["prediction"];
+  const auto& truth = j["trajectories"]["ground_truth"];
+  const double path = truth["path_length"].get<double>(), ate = p["ate"].get<double>();
+  std::printf("[ kitti-seq1 ] ATE %.3f m over %.1f m (%.2f %%), path ratio %.3f, first-to-last rotation %.2f deg (truth %.2f)\n",
+              ate, path, 100 * ate / path, p["path_ratio"].get<double>(), p["end_rotation_deg"].get<double>(),
+              truth["end_rotation_deg"].get<double>());
+  EXPECT_LT(ate, 0.02 * path);
+  EXPECT_NEAR(p["path_ratio"].get<double>(), 1.0, 0.15);
+  EXPECT_NEAR(p["end_rotation_deg"].get<double>(), truth["end_rotation_deg"].get<double>(), 2.0);
+  EXPECT_NEAR(p["heading_net_deg"].get<double>(), truth["heading_net_deg"].get<double>(), 2.0);
+
+  // Forward: the camera moves along +z of the first camera (the world frame) on every step.
+  const Scene4D scene = fusion::load_scene(out / "run");
+  int steps = 0, forward = 0;
+  const SceneCamera* previous = nullptr;
+  for (const SceneCamera& c : scene.cameras) {
+    if (c.is_future) continue;
+    if (previous && c.frame_index > previous->frame_index) {
+      ++steps;
+      forward += c.cam_to_world(2, 3) > previous->cam_to_world(2, 3);
+    }
+    previous = &c;
+  }
+  EXPECT_EQ(steps, 50);
+  EXPECT_GE(forward, 0.9 * steps);
+}
