@@ -25,14 +25,18 @@ cv::Mat gray_of(const PredictedFrame& f, int width, int height) {
   return gray;
 }
 
-// Where corners may be taken: not on pixels the motion head calls moving (grown by a few pixels, so
-// corners on an outline go too). Empty (everywhere) without a motion head.
+// Where corners may be taken: not on pixels the motion head calls moving, nor on pixels of confidence
+// exactly 0 (the black bars of --aspect pad, whose edges do not move with the scene; ground-truth sky),
+// each grown by a few pixels so corners on their outlines go too.
 cv::Mat static_mask(const PredictedFrame& f, int width, int height, const RefineOptions& o) {
-  if (!o.mask_moving || f.motion.size() != static_cast<size_t>(width) * height) return {};
-  cv::Mat moving(height, width, CV_8U);
-  for (size_t i = 0; i < f.motion.size(); ++i) moving.data[i] = f.motion[i] > 0.5f ? 255 : 0;
-  cv::dilate(moving, moving, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
-  return 255 - moving;
+  const size_t n = static_cast<size_t>(width) * height;
+  const bool motion = o.mask_moving && f.motion.size() == n, confidence = f.confidence.size() == n;
+  if (!motion && !confidence) return {};
+  cv::Mat excluded(height, width, CV_8U);
+  for (size_t i = 0; i < n; ++i)
+    excluded.data[i] = (motion && f.motion[i] > 0.5f) || (confidence && f.confidence[i] == 0.0f) ? 255 : 0;
+  cv::dilate(excluded, excluded, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
+  return 255 - excluded;
 }
 
 void scale_local_points(PredictedFrame& f, double s) {
