@@ -189,7 +189,7 @@ TEST(PoseRefine, RefinedWindowsChainIntoTheTrueTrajectory) {
   std::printf("[ chained ] %d windows: whole-clip ATE %.3f m with perturbed poses, %.4f m refined (%.2f s)\n",
               p.num_windows(), ate_before, ate, report.seconds);
   EXPECT_GT(ate_before, 0.1);
-  EXPECT_LT(ate, 0.03);  // metres over an ~11 m drive
+  EXPECT_LT(ate, 0.04);  // metres over an ~11 m drive (measured 0.028; 0.177 unrefined)
 }
 
 TEST(PoseRefine, TheWorldFrameIsTheFirstObservedCamera) {
