@@ -102,14 +102,6 @@ StaticError static_error(const Scene4D& scene, const Prediction& gt, const Fixtu
   return e;
 }
 
-// Camera centres of the observed trajectory.
-std::vector<std::pair<int, Eigen::Vector3f>> centres(const Scene4D& s) {
-  std::vector<std::pair<int, Eigen::Vector3f>> out;
-  for (const auto& c : s.cameras)
-    if (!c.is_future) out.emplace_back(c.frame_index, c.cam_to_world.topRightCorner<3, 1>());
-  return out;
-}
-
 TEST(FusionChain, ExactWindowsUnderRandomSimilaritiesFuseToTheTruth) {
   const FixtureScene world;
   const Prediction gt = world.render();
@@ -130,7 +122,7 @@ TEST(FusionChain, ExactWindowsUnderRandomSimilaritiesFuseToTheTruth) {
     EXPECT_LT(scene.windows[w].residual, 1e-3 * s0.inverse().scale);
   }
   EXPECT_EQ(scene.cameras.size(), 12u);  // each observed frame once
-  const double ate = test::trajectory_ate(centres(scene), gt);
+  const double ate = test::trajectory_ate(test::observed_centres(scene), gt);
   EXPECT_LT(ate, 1e-3);  // metres over a 5.5 m path
 
   const auto err = static_error(scene, gt, world, s0);
@@ -160,7 +152,7 @@ TEST(FusionChain, NoisyWindowsWithOutliersStayAligned) {
     EXPECT_LT((got.rotation - expected.rotation).norm(), 5e-3) << "window " << w;
   }
   EXPECT_LT(worst_scale, 5e-3);
-  const double ate = test::trajectory_ate(centres(scene), gt);
+  const double ate = test::trajectory_ate(test::observed_centres(scene), gt);
   EXPECT_LT(ate, 0.02);  // metres
   const auto err = static_error(scene, gt, world, s0);
   const double voxel = scene.voxel_size * s0.scale;

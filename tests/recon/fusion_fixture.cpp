@@ -197,6 +197,13 @@ double trajectory_ate(const std::vector<std::pair<int, Eigen::Vector3f>>& estima
   return std::sqrt(sum / src.size());
 }
 
+std::vector<std::pair<int, Eigen::Vector3f>> observed_centres(const Scene4D& scene) {
+  std::vector<std::pair<int, Eigen::Vector3f>> out;
+  for (const auto& c : scene.cameras)
+    if (!c.is_future) out.emplace_back(c.frame_index, c.cam_to_world.topRightCorner<3, 1>());
+  return out;
+}
+
 fusion::Sim3 scene_to_truth(const Scene4D& scene, const std::vector<Eigen::Matrix4f>& window_to_truth) {
   return fusion::Sim3::from_matrix(window_to_truth.at(0)) * fusion::Sim3::from_matrix(scene.windows.at(0).window_to_world).inverse();
 }

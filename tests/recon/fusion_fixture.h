@@ -51,6 +51,9 @@ Prediction cut_into_windows(const Prediction& gt, const WindowCut& cut, std::vec
 // the truth world, for windows cut by cut_into_windows: S_0 * (window 0 to world)^-1.
 fusion::Sim3 scene_to_truth(const Scene4D& scene, const std::vector<Eigen::Matrix4f>& window_to_truth);
 
+// (frame index, camera centre) of every observed camera of a fused scene, for trajectory_ate.
+std::vector<std::pair<int, Eigen::Vector3f>> observed_centres(const Scene4D& scene);
+
 // Sim(3) Umeyama ATE of camera centres against ground truth, matched by frame index.
 double trajectory_ate(const std::vector<std::pair<int, Eigen::Vector3f>>& estimate, const Prediction& gt);
 

@@ -129,13 +129,6 @@ CloudError cloud_error(const PointCloud& cloud, const Sim3& world_to_truth) {
   return e;
 }
 
-std::vector<std::pair<int, Eigen::Vector3f>> observed_centres(const Scene4D& s) {
-  std::vector<std::pair<int, Eigen::Vector3f>> out;
-  for (const auto& c : s.cameras)
-    if (!c.is_future) out.emplace_back(c.frame_index, c.cam_to_world.topRightCorner<3, 1>());
-  return out;
-}
-
 // 12 frames in windows of 6 with a stride of 3 (3 shared frames): windows start at 0, 3, 6.
 test::WindowCut windows_of_six(int future, float noise, float outliers, uint32_t seed) {
   test::WindowCut cut;
@@ -156,7 +149,7 @@ TEST(FusionSynth, ExactWindowsFuseToTheTrueStaticSceneAndTrajectory) {
   const Scene4D scene = fuse_prediction(windows, {});
   const Sim3 s0 = test::scene_to_truth(scene, truth);
   const double voxel = scene.voxel_size * s0.scale;  // metres
-  const double ate = test::trajectory_ate(observed_centres(scene), gt);
+  const double ate = test::trajectory_ate(test::observed_centres(scene), gt);
   const CloudError e = cloud_error(scene.static_cloud, s0);
   std::printf("[ synth exact ] voxel %.3f m, %zu static points: ATE %.2e m, accuracy %.2e m (%.3f voxel), completeness "
               "median %.3f m (%.2f voxel), 90th percentile %.3f m (pixels are %.2f m apart at 10 m)\n",
@@ -181,7 +174,7 @@ TEST(FusionSynth, NoisyWindowsWithOutliersStayAligned) {
     worst_scale = std::max(worst_scale, std::abs(got.scale / expected.scale - 1));
     worst_rotation = std::max(worst_rotation, (got.rotation - expected.rotation).norm());
   }
-  const double ate = test::trajectory_ate(observed_centres(scene), gt);
+  const double ate = test::trajectory_ate(test::observed_centres(scene), gt);
   const CloudError e = cloud_error(scene.static_cloud, s0);
   const double voxel = scene.voxel_size * s0.scale;
   std::printf("[ synth noisy ] 1%% depth noise + 10%% outliers: scale error %.2e, rotation error %.2e, ATE %.4f m, "

@@ -170,22 +170,15 @@ Prediction perturbed_windows(double degrees, double metres) {
   return p;
 }
 
-std::vector<std::pair<int, Eigen::Vector3f>> centres(const Scene4D& scene) {
-  std::vector<std::pair<int, Eigen::Vector3f>> c;
-  for (const auto& cam : scene.cameras)
-    if (!cam.is_future) c.emplace_back(cam.frame_index, cam.cam_to_world.topRightCorner<3, 1>());
-  return c;
-}
-
 TEST(PoseRefine, RefinedWindowsChainIntoTheTrueTrajectory) {
   Prediction p = perturbed_windows(3.0, 0.5);
-  const double ate_before = test::trajectory_ate(centres(fusion::fuse_prediction(p, {})), clip().gt);
+  const double ate_before = test::trajectory_ate(test::observed_centres(fusion::fuse_prediction(p, {})), clip().gt);
   RefineOptions o;
   o.mode = RefineMode::On;
   const RefineReport report = refine_poses(p, o);
   EXPECT_EQ(report.applied, p.num_windows());
   const Scene4D scene = fusion::fuse_prediction(p, {});
-  const double ate = test::trajectory_ate(centres(scene), clip().gt);
+  const double ate = test::trajectory_ate(test::observed_centres(scene), clip().gt);
   std::printf("[ chained ] %d windows: whole-clip ATE %.3f m with perturbed poses, %.4f m refined (%.2f s)\n",
               p.num_windows(), ate_before, ate, report.seconds);
   EXPECT_GT(ate_before, 0.1);
