@@ -1,5 +1,6 @@
 // `lfg4d run`: predict (recon/model/predictor.h), fuse and export a clip in one go. The prediction
-// is kept in OUT/prediction.npz (and per-window results in OUT/prediction.cache, reused on a rerun).
+// is kept in OUT/prediction.npz (and per-window results in OUT/prediction.cache, reused on a rerun);
+// OUT/figure.png is the paper-style grid of the first window.
 #include <memory>
 #include <spdlog/spdlog.h>
 
@@ -12,6 +13,8 @@
 #include "recon/model/predictor.h"
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
+#include "render/figure_grid.h"
+#include "render/image_io.h"
 
 namespace lfg::app {
 namespace {
@@ -48,6 +51,10 @@ void run_run(const RunCommand& c) {
   pose::refine_poses_once(prediction, refine);
   save_prediction(prediction, fs::path(c.out) / "prediction.npz");
   fuse_and_write(prediction, c.fuse, c.out);
+  // The paper-style grid of the first window (RGB, depth, semantics, motion of its observed and predicted frames).
+  const fs::path figure = fs::path(c.out) / "figure.png";
+  render::write_png(figure, render::make_figure(prediction, &clip, nullptr, render::FigureOptions{}));
+  std::printf("wrote %s (window 0 of %d)\n", figure.string().c_str(), prediction.num_windows());
 }
 
 }  // namespace
