@@ -21,6 +21,7 @@ struct FigureCommand {
 };
 
 void run(const FigureCommand& opt) {
+  refuse_output_over_input("--out", opt.out, {{"--pred", opt.pred}, {"--ref", opt.ref}, {"--clip", opt.clip}});
   const Prediction pred = load_prediction(opt.pred);
   std::optional<Clip> clip;
   if (!opt.clip.empty()) clip = load_clip(opt.clip, clip_options_for(pred, opt.clip_flags));

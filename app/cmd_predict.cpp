@@ -50,6 +50,7 @@ class ProgressBar {
 };
 
 void run_predict(const PredictCommand& opt) {
+  refuse_output_over_input("--out", opt.out, {{"--input", opt.input}, {"--model", opt.model}});
   const Clip clip = load_clip(opt.input, opt.clip.clip_options());
   Predictor predictor = Predictor::load(opt.model);
   spdlog::info("{}: {}", opt.model, predictor.info().summary());

@@ -26,6 +26,7 @@ void add_train(CLI::App& root) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args] {
+    refuse_output_over_input("--out", args->out, {{"--config", args->config}});
     train::TrainOptions options;
     options.out = args->out;
     options.checkpoint_dir = args->checkpoint_dir;

@@ -3,6 +3,8 @@
 // lfg::Error for failures (exit 1); CLI11 reports bad usage (exit 2).
 #include <CLI/CLI.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace lfg::app {
 
@@ -18,6 +20,11 @@ void add_validate(CLI::App& root);
 void add_train(CLI::App& root);
 void add_bench(CLI::App& root);
 void add_doctor(CLI::App& root);
+
+// Throws lfg::Error when the output path (out_option's value) is one of the inputs (option name,
+// path) by any spelling or link: a command must never overwrite what it reads.
+void refuse_output_over_input(const std::string& out_option, const std::string& out,
+                              const std::vector<std::pair<std::string, std::string>>& inputs);
 
 // Parses "WxH" (e.g. 518x294); throws CLI::ValidationError on anything else.
 struct Size {

@@ -16,4 +16,17 @@ inline Error file_error(const std::string& path, const std::string& what) {
   return Error(path + ": " + what);
 }
 
+// Text taken from a file, made fit to quote in a one-line message: bytes outside printable ASCII
+// become '?', and anything past max_chars is cut with "...". A hostile header must not put control
+// characters (or a megabyte of them) on the user's terminal.
+inline std::string printable_excerpt(const std::string& text, size_t max_chars = 60) {
+  std::string out;
+  for (size_t i = 0; i < text.size() && i < max_chars; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    out.push_back(c >= 0x20 && c < 0x7f ? static_cast<char>(c) : '?');
+  }
+  if (text.size() > max_chars) out += "...";
+  return out;
+}
+
 }  // namespace lfg

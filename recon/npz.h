@@ -57,8 +57,10 @@ class NpzWriter {
     add(name, std::move(shape), values.data());
   }
   void add_string(const std::string& name, const std::string& text);  // |u1 bytes (UTF-8)
-  // Writes the archive atomically (temporary file, then rename).
-  void write(const std::filesystem::path& path) const;
+  // Writes the archive atomically (temporary file, then rename). ZIP64 records are written where a
+  // size or offset needs them, or everywhere with Zip64::Always (so small files exercise that form).
+  enum class Zip64 { WhenNeeded, Always };
+  void write(const std::filesystem::path& path, Zip64 zip64 = Zip64::WhenNeeded) const;
 
  private:
   std::vector<std::pair<std::string, NpyArray>> arrays_;

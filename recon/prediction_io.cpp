@@ -1,5 +1,7 @@
 #include "recon/prediction_io.h"
 
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "recon/npz.h"
@@ -7,6 +9,10 @@
 
 namespace lfg {
 namespace {
+
+// Bounds on what a prediction file may say, so later index arithmetic cannot overflow.
+constexpr int kMaxFrameNumber = 1 << 30;
+constexpr int64_t kMaxSide = 1 << 15;
 
 // Stacks one per-frame vector member into a [K, ...] array; returns false when no frame has it.
 template <class T>
@@ -99,7 +105,8 @@ Prediction load_prediction(const std::filesystem::path& path) {
   const NpzArchive npz = read_npz(path);
   Prediction p;
   if (auto it = npz.find("format_version"); it != npz.end()) {
-    const int v = it->second.values<int32_t>().at(0);
+    if (it->second.count() != 1) throw file_error(file, "format_version is not a single number");
+    const int v = it->second.values<int32_t>()[0];
     if (v != kPredictionFormatVersion)
       throw file_error(file, "prediction format version " + std::to_string(v) + " is not supported (this lfg4d reads version " +
                                  std::to_string(kPredictionFormatVersion) + ")");
@@ -109,10 +116,19 @@ Prediction load_prediction(const std::filesystem::path& path) {
   if (auto it = npz.find("meta"); it != npz.end()) {
     const auto meta = nlohmann::json::parse(npz_string(it->second), nullptr, false);
     if (meta.is_object()) {
-      p.observed = meta.value("observed", 0);
-      p.future = meta.value("future", 0);
-      p.model = meta.value("model", "");
-      p.options = meta.value("options", "");
+      // Each key only when it has the right type and range: the meta is advisory.
+      auto count = [&](const char* key, int& value) {
+        if (meta.contains(key) && meta[key].is_number_integer() && meta[key].get<int64_t>() >= 0 &&
+            meta[key].get<int64_t>() <= kMaxFrameNumber)
+          value = meta[key].get<int>();
+      };
+      auto text = [&](const char* key, std::string& value) {
+        if (meta.contains(key) && meta[key].is_string()) value = meta[key].get<std::string>();
+      };
+      count("observed", p.observed);
+      count("future", p.future);
+      text("model", p.model);
+      text("options", p.options);
     }
   }
   const auto& poses = npz_require(npz, "camera_poses", file);
@@ -121,6 +137,10 @@ Prediction load_prediction(const std::filesystem::path& path) {
   if (k == 0) throw file_error(file, "holds no frames");
   const auto& local = npz_require(npz, "local_points", file);
   npz_check_shape(local, {k, -1, -1, 3}, "local_points", file);
+  if (local.shape[1] < 1 || local.shape[2] < 1 || local.shape[1] > kMaxSide || local.shape[2] > kMaxSide)
+    throw file_error(file, "local_points has frames of " + std::to_string(local.shape[2]) + "x" +
+                               std::to_string(local.shape[1]) + " pixels (each side must be 1.." +
+                               std::to_string(kMaxSide) + ")");
   p.height = static_cast<int>(local.shape[1]);
   p.width = static_cast<int>(local.shape[2]);
   const int64_t h = p.height, w = p.width;
@@ -169,10 +189,21 @@ Prediction load_prediction(const std::filesystem::path& path) {
       for (int64_t i = 0; i < k; ++i) setter(p.frames[i], v[i]);
     }
   };
+  // Frame numbers index arrays later: whole numbers in lowest..kMaxFrameNumber, or the file is refused.
+  auto frame_number = [&](const char* name, double v, int lowest) {
+    if (!(v >= lowest && v <= kMaxFrameNumber && v == std::floor(v))) {
+      char shown[32];
+      std::snprintf(shown, sizeof shown, "%g", v);
+      throw file_error(file, std::string(name) + " holds " + shown + ", not a whole number in " +
+                                 std::to_string(lowest) + ".." + std::to_string(kMaxFrameNumber));
+    }
+    return static_cast<int>(v);
+  };
   for (int64_t i = 0; i < k; ++i) p.frames[i].frame_index = static_cast<int>(i);
-  per_frame("window", [](PredictedFrame& f, double v) { f.window = static_cast<int>(v); });
-  per_frame("frame_index", [](PredictedFrame& f, double v) { f.frame_index = static_cast<int>(v); });
-  per_frame("predicted_from", [](PredictedFrame& f, double v) { f.predicted_from = static_cast<int>(v); });
+  per_frame("window", [&](PredictedFrame& f, double v) { f.window = frame_number("window", v, 0); });
+  per_frame("frame_index", [&](PredictedFrame& f, double v) { f.frame_index = frame_number("frame_index", v, 0); });
+  per_frame("predicted_from",
+            [&](PredictedFrame& f, double v) { f.predicted_from = frame_number("predicted_from", v, -1); });
   per_frame("time", [](PredictedFrame& f, double v) { f.time = v; });
   per_frame("is_future", [](PredictedFrame& f, double v) { f.is_future = v != 0; });
   if (p.observed == 0) {

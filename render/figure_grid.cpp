@@ -125,6 +125,10 @@ cv::Mat make_figure(const Prediction& pred, const Clip* clip, const Prediction* 
     throw Error("the prediction has no window " + std::to_string(options.window) + " (it has " +
                 std::to_string(pred.num_windows()) + ")");
   const int w = pred.width, h = pred.height;
+  for (const Prediction* p : {&pred, ref})
+    if (p && (p->width <= 0 || p->height <= 0))
+      throw Error(std::string(p == ref ? "the reference's" : "the prediction's") + " frames are " +
+                  std::to_string(p->width) + "x" + std::to_string(p->height) + " pixels");
   const bool semantics = frames[0]->has_semantics(), motion = frames[0]->has_motion();
   const bool ref_semantics = ref && !ref->frames.empty() && ref->frames[0].has_semantics();
   const bool ref_motion = ref && !ref->frames.empty() && ref->frames[0].has_motion();

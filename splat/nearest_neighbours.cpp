@@ -6,6 +6,8 @@
 #include <nanoflann.hpp>
 #include <thread>
 
+#include "recon/thread_count.h"
+
 namespace lfg::splat {
 namespace {
 
@@ -23,7 +25,7 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<
 // Runs body(begin, end) over [0, n) split into contiguous ranges, one per thread.
 template <class Body>
 void parallel_ranges(size_t n, int threads, const Body& body) {
-  size_t count = threads > 0 ? static_cast<size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
+  size_t count = static_cast<size_t>(usable_threads(threads));
   count = std::max<size_t>(1, std::min(count, n / 4096));  // small sets are not worth a thread
   if (count == 1) return body(size_t{0}, n);
   std::vector<std::thread> workers;

@@ -8,6 +8,7 @@
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
+#include "recon/file_read.h"
 #include "splat/ply_header.h"
 
 namespace lfg::splat {
@@ -63,7 +64,7 @@ void write_3dgs_ply(const fs::path& path, const std::vector<Gaussian>& gaussians
       float* v = &buffer[(i - begin) * floats];
       v[0] = g.position.x(), v[1] = g.position.y(), v[2] = g.position.z();
       for (int c = 0; c < 3; ++c) v[6 + c] = (g.color[c] - 0.5f) / kShC0;
-      if (sh_rest) std::memcpy(v + 9, &(*sh_rest)[i * rest], rest * sizeof(float));
+      if (sh_rest && rest > 0) std::memcpy(v + 9, &(*sh_rest)[i * rest], rest * sizeof(float));
       float* tail = v + 9 + rest;
       tail[0] = logit(g.opacity);
       for (int a = 0; a < 3; ++a) tail[1 + a] = std::log(std::max(g.scale[a], kMinScale));
@@ -77,6 +78,7 @@ void write_3dgs_ply(const fs::path& path, const std::vector<Gaussian>& gaussians
 
 Ply3dgs read_3dgs_ply(const fs::path& path) {
   const std::string name = path.string();
+  const uint64_t file_bytes = regular_file_size(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw file_error(name, "cannot open for reading");
   const PlyHeader header = read_ply_header(in, name);
@@ -91,12 +93,13 @@ Ply3dgs read_3dgs_ply(const fs::path& path) {
   for (size_t i = 0; i < vertex.properties.size(); ++i) {
     const PlyProperty& p = vertex.properties[i];
     if (p.type != "float" && p.type != "float32")
-      throw file_error(name, "property '" + p.name + "' is " + p.type + "; a 3DGS PLY has only float properties");
+      throw file_error(name, "property '" + printable_excerpt(p.name) + "' is " + printable_excerpt(p.type) +
+                                 "; a 3DGS PLY has only float properties");
     column[p.name] = i;
     if (p.name.rfind("f_rest_", 0) == 0) {
       const std::string digits = p.name.substr(7);
       if (digits.empty() || digits.size() > 3 || digits.find_first_not_of("0123456789") != std::string::npos)
-        throw file_error(name, "property '" + p.name + "' is no numbered f_rest_ coefficient");
+        throw file_error(name, "property '" + printable_excerpt(p.name) + "' is no numbered f_rest_ coefficient");
       rest_column[std::stoi(digits)] = i;
     }
   }
@@ -120,10 +123,10 @@ Ply3dgs read_3dgs_ply(const fs::path& path) {
   for (const auto& [index, col] : rest_column) rest_order.push_back(col);
 
   const size_t floats = vertex.properties.size(), n = vertex.count;
-  in.seekg(0, std::ios::end);
-  const auto file_bytes = static_cast<size_t>(in.tellg());
   const size_t record_bytes = floats * sizeof(float);
-  if (n > (file_bytes - header.header_bytes) / record_bytes)  // a division: a corrupt count cannot overflow
+  // A division on the bytes after the header (the header cannot be longer than the file it was read
+  // from): a corrupt count can neither overflow nor allocate more than the file holds.
+  if (header.header_bytes > file_bytes || n > (file_bytes - header.header_bytes) / record_bytes)
     throw file_error(name, "truncated: header announces " + std::to_string(n) + " splats of " +
                                std::to_string(record_bytes) + " bytes but the file has " + std::to_string(file_bytes) +
                                " bytes");

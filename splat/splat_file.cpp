@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <numeric>
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
+#include "recon/file_read.h"
 
 namespace lfg::splat {
 namespace fs = std::filesystem;
@@ -69,13 +69,8 @@ void write_splat_file(const fs::path& path, const std::vector<Gaussian>& gaussia
 
 std::vector<Gaussian> read_splat_file(const fs::path& path) {
   const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw file_error(name, "cannot open for reading");
-  const auto bytes = static_cast<size_t>(in.tellg());
-  in.seekg(0);
-  std::vector<uint8_t> data(bytes);
-  if (!in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(bytes)))
-    throw file_error(name, "read error");
+  const std::vector<uint8_t> data = read_file_bytes(path);
+  const size_t bytes = data.size();
   if (bytes >= 4 && std::memcmp(data.data(), "ply\n", 4) == 0)
     throw file_error(name, "this is a PLY file, not a .splat (read it as a 3DGS PLY)");
   if (bytes % kSplatRecordBytes != 0)

@@ -23,7 +23,7 @@ function(lfg_test_area area)
   gtest_discover_tests(test_${area} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-lfg_test_area(recon LIBS lfg_recon)
+lfg_test_area(recon LIBS lfg_recon ZLIB::ZLIB)  # the hostile .npz tests deflate members themselves
 lfg_test_area(model LIBS lfg_model)
 lfg_test_area(train LIBS lfg_train ${TORCH_LIBRARIES})
 if(TARGET test_train)

@@ -5,12 +5,33 @@
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
+#include "recon/file_read.h"
 #include "recon/npz.h"
 
 namespace lfg::fusion {
 namespace {
 
 using nlohmann::json;
+
+// The arrays file scene.json names: a file inside the scene folder, never a path out of it (a
+// shared scene must not make the reader open ../../anything or /dev/zero).
+std::filesystem::path scene_arrays_path(const std::filesystem::path& dir, const json& j, const std::string& jfile) {
+  if (!j.contains("arrays")) return dir / "scene.npz";
+  if (!j["arrays"].is_string()) throw file_error(jfile, "'arrays' is not a file name");
+  const std::filesystem::path name = j["arrays"].get<std::string>();
+  bool plain = !name.empty() && name.is_relative();
+  for (const auto& part : name) plain = plain && part != ".." && part != ".";
+  if (!plain)
+    throw file_error(jfile, "'arrays' names '" + printable_excerpt(name.string()) +
+                                "'; it must be a file inside the scene folder");
+  std::error_code ec;
+  const auto folder = std::filesystem::weakly_canonical(dir, ec);
+  const auto target = std::filesystem::weakly_canonical(dir / name, ec);
+  const auto rel = target.lexically_relative(folder);
+  if (ec || rel.empty() || *rel.begin() == "..")
+    throw file_error(jfile, "'arrays' leads out of the scene folder (through a link)");
+  return dir / name;
+}
 
 void add_cloud(NpzWriter& npz, const std::string& prefix, const PointCloud& c) {
   const int64_t n = static_cast<int64_t>(c.size());
@@ -201,14 +222,13 @@ Scene4D load_scene(const std::filesystem::path& dir) {
   const auto json_path = dir / "scene.json";
   const std::string jfile = json_path.string();
   if (!std::filesystem::exists(json_path)) throw file_error(jfile, "not found (not a scene folder written by lfg4d fuse or run)");
-  std::ifstream in(json_path);
-  const json j = json::parse(in, nullptr, false);
-  if (!j.is_object() || j.value("format", "") != "lfg4d-scene") throw file_error(jfile, "not an lfg4d scene description");
-  const int version = j.value("version", 0);
-  if (version != kSceneFormatVersion)
-    throw file_error(jfile, "scene format version " + std::to_string(version) + " is not supported (this lfg4d reads version " +
-                                std::to_string(kSceneFormatVersion) + ")");
-  const std::string file = (dir / j.value("arrays", "scene.npz")).string();
+  const json j = json::parse(read_text_file(json_path), nullptr, false);
+  if (!j.is_object() || !j.contains("format") || j["format"] != "lfg4d-scene")
+    throw file_error(jfile, "not an lfg4d scene description");
+  if (!j.contains("version") || j["version"] != kSceneFormatVersion)
+    throw file_error(jfile, "scene format version " + printable_excerpt(j.contains("version") ? j["version"].dump() : "none") +
+                                " is not supported (this lfg4d reads version " + std::to_string(kSceneFormatVersion) + ")");
+  const std::string file = scene_arrays_path(dir, j, jfile).string();
   const NpzArchive npz = read_npz(file);
   Scene4D s;
   try {
@@ -311,7 +331,10 @@ Scene4D load_scene(const std::filesystem::path& dir) {
       s.cameras.push_back(std::move(c));
     }
   } catch (const json::exception& e) {
-    throw file_error(jfile, std::string("malformed scene description: ") + e.what());
+    // nlohmann's messages start with an internal tag, "[json.exception.type_error.302] ".
+    const std::string what = e.what();
+    const size_t tag_end = what.find("] ");
+    throw file_error(jfile, "malformed scene description: " + (tag_end == std::string::npos ? what : what.substr(tag_end + 2)));
   }
   return s;
 }

@@ -25,9 +25,29 @@ int count_indexed(const SafetensorsFile& f, const std::string& prefix, const std
   return n;
 }
 
+// Largest width, depth or count any config may have: far above the full-size model (1024 wide, 36
+// deep), far below sizes whose products overflow.
+constexpr int kMaxSize = 1 << 16;
+
 int heads_from(const nlohmann::json& cfg, const char* key, int dim, int default_head_dim) {
-  if (cfg.contains(key) && cfg[key].is_number_integer()) return cfg[key].get<int>();
+  if (cfg.contains(key) && cfg[key].is_number_integer()) {
+    const int64_t v = cfg[key].get<int64_t>();
+    return v < 0 || v > kMaxSize ? -1 : static_cast<int>(v);  // out of range: refused by model_config_problem
+  }
   return std::max(1, dim / default_head_dim);
+}
+
+// A tensor dimension as a config size; beyond int range it is reported as -1 (an invalid size).
+int size_of(int64_t v) { return v < 0 || v > kMaxSize ? -1 : static_cast<int>(v); }
+
+std::string dims_problem(const TransformerDims& d, const std::string& name) {
+  if (d.dim <= 0 || d.depth <= 0 || d.heads <= 0 || d.mlp <= 0 || d.dim > kMaxSize || d.depth > kMaxSize ||
+      d.heads > kMaxSize || d.mlp > kMaxSize)
+    return name + " needs a width, depth, head count and MLP width in 1.." + std::to_string(kMaxSize) + " (has " +
+           std::to_string(d.dim) + ", " + std::to_string(d.depth) + ", " + std::to_string(d.heads) + ", " +
+           std::to_string(d.mlp) + ")";
+  if (d.dim % d.heads) return name + " width " + std::to_string(d.dim) + " is not divisible by its " + std::to_string(d.heads) + " heads";
+  return "";
 }
 
 void add_linear(Tensors& t, const std::string& name, int64_t out, int64_t in, bool bias = true) {
@@ -158,33 +178,40 @@ ModelConfig infer_model_config(const SafetensorsFile& f) {
   auto number = [&](const char* key, double fallback) {
     return cfg.contains(key) && cfg[key].is_number() ? cfg[key].get<double>() : fallback;
   };
+  // A whole number from the config; anything else (2.5, 1e300, -7) becomes -1 for the checks to refuse.
+  auto count = [&](const char* key, int fallback) {
+    const double v = number(key, fallback);
+    return v >= 0 && v <= kMaxSize && v == std::floor(v) ? static_cast<int>(v) : -1;
+  };
 
   ModelConfig c;
   const std::string fc1 = ".mlp.fc1.weight";
-  c.encoder.dim = static_cast<int>(dim(f, "encoder.patch_embed.proj.weight", 0));
-  c.patch = static_cast<int>(dim(f, "encoder.patch_embed.proj.weight", 2));
+  c.encoder.dim = size_of(dim(f, "encoder.patch_embed.proj.weight", 0));
+  c.patch = size_of(dim(f, "encoder.patch_embed.proj.weight", 2));
   const int64_t pos_rows = dim(f, "encoder.pos_embed", 1) - 1;
+  if (pos_rows < 1 || pos_rows > kMaxSize * int64_t(kMaxSize))
+    throw file_error(f.path(), "encoder.pos_embed has " + std::to_string(pos_rows) + " grid rows");
   c.pos_grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(pos_rows))));
   if (static_cast<int64_t>(c.pos_grid) * c.pos_grid != pos_rows)
     throw file_error(f.path(), "encoder.pos_embed has " + std::to_string(pos_rows) + " grid rows, not a square grid");
-  c.encoder_registers = f.find("encoder.register_tokens") ? static_cast<int>(dim(f, "encoder.register_tokens", 1)) : 0;
+  c.encoder_registers = f.find("encoder.register_tokens") ? size_of(dim(f, "encoder.register_tokens", 1)) : 0;
   c.encoder.depth = count_indexed(f, "encoder.blocks.", ".norm1.weight");
-  c.encoder.mlp = static_cast<int>(dim(f, "encoder.blocks.0" + fc1, 0));
+  c.encoder.mlp = size_of(dim(f, "encoder.blocks.0" + fc1, 0));
   c.encoder.heads = heads_from(cfg, "enc_num_heads", c.encoder.dim, 64);
 
-  c.decoder.dim = static_cast<int>(dim(f, "decoder.0.norm1.weight", 0));
+  c.decoder.dim = size_of(dim(f, "decoder.0.norm1.weight", 0));
   c.decoder.depth = count_indexed(f, "decoder.", ".norm1.weight");
-  c.decoder.mlp = static_cast<int>(dim(f, "decoder.0" + fc1, 0));
-  const int qk_width = static_cast<int>(dim(f, "decoder.0.attn.q_norm.weight", 0));
+  c.decoder.mlp = size_of(dim(f, "decoder.0" + fc1, 0));
+  const int qk_width = size_of(dim(f, "decoder.0.attn.q_norm.weight", 0));
   c.decoder.heads = heads_from(cfg, "dec_num_heads", c.decoder.dim, std::max(1, qk_width));
-  c.registers = static_cast<int>(dim(f, "register_token", 2));
+  c.registers = size_of(dim(f, "register_token", 2));
 
-  c.head_decoder.dim = static_cast<int>(dim(f, "point_decoder.projects.weight", 0));
+  c.head_decoder.dim = size_of(dim(f, "point_decoder.projects.weight", 0));
   c.head_decoder.depth = count_indexed(f, "point_decoder.blocks.", ".norm1.weight");
-  c.head_decoder.mlp = static_cast<int>(dim(f, "point_decoder.blocks.0" + fc1, 0));
+  c.head_decoder.mlp = size_of(dim(f, "point_decoder.blocks.0" + fc1, 0));
   c.head_decoder.heads = heads_from(cfg, "head_dec_num_heads", c.head_decoder.dim, 64);
-  c.point_out = static_cast<int>(dim(f, "point_decoder.linear_out.weight", 0));
-  c.camera_out = static_cast<int>(dim(f, "camera_decoder.linear_out.weight", 0));
+  c.point_out = size_of(dim(f, "point_decoder.linear_out.weight", 0));
+  c.camera_out = size_of(dim(f, "camera_decoder.linear_out.weight", 0));
 
   c.rope_freq = number("rope_freq", c.rope_freq);
   c.layernorm_eps = number("layernorm_eps", c.layernorm_eps);
@@ -192,39 +219,64 @@ ModelConfig infer_model_config(const SafetensorsFile& f) {
 
   const std::string ar = "autoregressive_transformer.";
   if (f.find(ar + "norm.weight")) {
-    c.ar.dim = static_cast<int>(dim(f, ar + "norm.weight", 0));
+    c.ar.dim = size_of(dim(f, ar + "norm.weight", 0));
     c.ar.depth = count_indexed(f, ar + "blocks.", ".norm1.weight");
-    c.ar.mlp = static_cast<int>(dim(f, ar + "blocks.0.mlp.0.weight", 0));
+    c.ar.mlp = size_of(dim(f, ar + "blocks.0.mlp.0.weight", 0));
     c.ar.heads = heads_from(cfg, "ar_n_heads", c.ar.dim, 256);
-    c.ar_max_frames = static_cast<int>(dim(f, ar + "temporal_pos_embed.temporal_embed", 0));
-    c.ar_spatial_rows = static_cast<int>(dim(f, ar + "temporal_pos_embed.spatial_embed", 0));
+    c.ar_max_frames = size_of(dim(f, ar + "temporal_pos_embed.temporal_embed", 0));
+    c.ar_spatial_rows = size_of(dim(f, ar + "temporal_pos_embed.spatial_embed", 0));
     c.ar_layernorm_eps = number("ar_layernorm_eps", c.ar_layernorm_eps);
-    c.future_frames = static_cast<int>(number("n_future_frames", 3));
+    c.future_frames = count("n_future_frames", 3);
   }
-  const int64_t patch_area = static_cast<int64_t>(c.patch) * c.patch;
+  const int64_t patch_area = std::max<int64_t>(1, static_cast<int64_t>(c.patch) * c.patch);  // 0: refused below
   if (f.find("segmentation_head.proj.weight"))
-    c.segmentation_classes = static_cast<int>(dim(f, "segmentation_head.proj.weight", 0) / patch_area);
+    c.segmentation_classes = size_of(dim(f, "segmentation_head.proj.weight", 0) / patch_area);
   if (f.find("motion_head.proj.weight"))
-    c.motion_channels = static_cast<int>(dim(f, "motion_head.proj.weight", 0) / patch_area);
+    c.motion_channels = size_of(dim(f, "motion_head.proj.weight", 0) / patch_area);
   c.modality_decoder = f.find("modality_decoder.projects.weight") != nullptr;
-  c.input_width = static_cast<int>(number("input_width", 0));
-  c.input_height = static_cast<int>(number("input_height", 0));
+  c.input_width = count("input_width", 0);
+  c.input_height = count("input_height", 0);
 
-  auto require = [&](bool ok, const std::string& what) {
-    if (!ok) throw file_error(f.path(), "inconsistent architecture: " + what);
-  };
-  require(c.encoder.depth > 0 && c.decoder.depth >= 2 && c.head_decoder.depth > 0, "empty encoder or decoders");
-  require(c.encoder.dim == c.decoder.dim, "encoder width " + std::to_string(c.encoder.dim) + " differs from decoder width " +
-                                              std::to_string(c.decoder.dim));
-  require(c.encoder.dim % c.encoder.heads == 0 && c.decoder.dim % c.decoder.heads == 0 &&
-              c.head_decoder.dim % c.head_decoder.heads == 0,
-          "a width is not divisible by its head count");
-  require(c.decoder.head_dim() % 4 == 0 && c.head_decoder.head_dim() % 4 == 0, "RoPE-2D needs head dims divisible by 4");
-  if (c.autoregressive()) {
-    require(c.ar.dim == 2 * c.decoder.dim, "AR width " + std::to_string(c.ar.dim) + " is not twice the decoder width");
-    require(c.ar.dim % c.ar.heads == 0, "AR width is not divisible by its head count");
-  }
+  if (const std::string problem = model_config_problem(c); !problem.empty())
+    throw file_error(f.path(), "inconsistent architecture: " + problem);
   return c;
+}
+
+std::string model_config_problem(const ModelConfig& c) {
+  auto in_range = [](int v, int lo, int hi) { return v >= lo && v <= hi; };
+  auto positive_finite = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!in_range(c.patch, 1, 1024)) return "patch size " + std::to_string(c.patch) + " is not in 1..1024";
+  if (!in_range(c.pos_grid, 1, 4096)) return "position grid side " + std::to_string(c.pos_grid) + " is not in 1..4096";
+  for (const auto& [d, name] : {std::pair{&c.encoder, "encoder"}, {&c.decoder, "decoder"}, {&c.head_decoder, "head decoder"}})
+    if (std::string p = dims_problem(*d, name); !p.empty()) return p;
+  if (c.decoder.depth < 2) return "the decoder needs at least 2 blocks (frame and global)";
+  if (c.encoder.dim != c.decoder.dim)
+    return "encoder width " + std::to_string(c.encoder.dim) + " differs from decoder width " + std::to_string(c.decoder.dim);
+  if (c.decoder.head_dim() % 4 || c.head_decoder.head_dim() % 4) return "RoPE-2D needs head dims divisible by 4";
+  if (!in_range(c.encoder_registers, 0, kMaxSize) || !in_range(c.registers, 0, kMaxSize))
+    return "register token counts must be in 0.." + std::to_string(kMaxSize);
+  if (!in_range(c.point_out, 1, kMaxSize) || !in_range(c.camera_out, 1, kMaxSize))
+    return "point and camera decoder output widths must be in 1.." + std::to_string(kMaxSize);
+  if (!positive_finite(c.rope_freq) || !positive_finite(c.layernorm_eps) || !positive_finite(c.qk_norm_eps) ||
+      !positive_finite(c.ar_layernorm_eps))
+    return "rope_freq and the eps values must be positive finite numbers";
+  if (c.autoregressive()) {
+    if (std::string p = dims_problem(c.ar, "AR transformer"); !p.empty()) return p;
+    if (c.ar.dim != 2 * c.decoder.dim)
+      return "AR width " + std::to_string(c.ar.dim) + " is not twice the decoder width";
+    if (!in_range(c.ar_max_frames, 1, 4096) || !in_range(c.ar_spatial_rows, 1, kMaxSize))
+      return "the AR position tables must have 1..4096 frames and 1.." + std::to_string(kMaxSize) + " rows";
+    if (!in_range(c.future_frames, 0, c.ar_max_frames))
+      return "default future frames " + std::to_string(c.future_frames) + " is not in 0.." + std::to_string(c.ar_max_frames);
+  }
+  if (!in_range(c.segmentation_classes, 0, 1024) || !in_range(c.motion_channels, 0, 16))
+    return "segmentation classes must be in 0..1024 and motion channels in 0..16";
+  const bool no_size = c.input_width == 0 && c.input_height == 0;
+  if (!no_size && (!in_range(c.input_width, 1, 16384) || !in_range(c.input_height, 1, 16384) ||
+                   c.input_width % c.patch || c.input_height % c.patch))
+    return "input size " + std::to_string(c.input_width) + "x" + std::to_string(c.input_height) +
+           " is not a multiple of the patch size " + std::to_string(c.patch) + " up to 16384";
+  return "";
 }
 
 double estimate_forward_macs(const ModelConfig& c, int observed, int future, int width, int height, bool kv_cache) {

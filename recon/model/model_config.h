@@ -53,6 +53,11 @@ struct ModelConfig {
 // defines a size is missing or the sizes are inconsistent.
 ModelConfig infer_model_config(const SafetensorsFile& file);
 
+// Why a config cannot be built (a zero or negative size, a width its head count does not divide, a
+// size beyond any real model's, a non-finite eps), or "" when it can. Checked for checkpoints and
+// training configs alike, before any division by a head count or patch size.
+std::string model_config_problem(const ModelConfig& config);
+
 // Multiply-accumulates of one forward over `observed` frames of width x height rolling out `future`
 // frames (Linear, Conv, q·kᵀ and attention·v; FLOPs ≈ 2 × MACs), for benchmark figures.
 double estimate_forward_macs(const ModelConfig& config, int observed, int future, int width, int height,

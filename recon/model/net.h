@@ -210,6 +210,9 @@ TORCH_MODULE(Pi3Net);
 // Reads the architecture and weights (strictly: every key, every shape) from a safetensors file.
 // F32 tensors are zero-copy views of the private mapping; F16/BF16 are converted to float32.
 Pi3Net load_net(const std::filesystem::path& path, ModelConfig* config_out = nullptr);
+// LibTorch's message without its backtrace, cut to its first line: what a user is shown when a
+// LibTorch call fails on their input (rethrown as lfg::Error naming the file).
+std::string torch_message(const c10::Error& error);
 // Writes every parameter and buffer (float32) with the config in __metadata__.
 void save_net(Pi3Net& net, const std::filesystem::path& path);
 

@@ -130,10 +130,9 @@ NetOutputs Pi3NetImpl::forward(const Tensor& images, int64_t future, bool kv_cac
   return heads(hidden, b, n + std::max<int64_t>(future, 0), h, w, trace);
 }
 
-Pi3Net load_net(const std::filesystem::path& path, ModelConfig* config_out) {
-  const SafetensorsFile file = SafetensorsFile::open(path);
-  const ModelConfig config = infer_model_config(file);
-  check_tensor_set(file, expected_tensors(config));
+namespace {
+
+Pi3Net load_weights(const SafetensorsFile& file, const ModelConfig& config, ModelConfig* config_out) {
   Pi3Net net(config);
   torch::NoGradGuard no_grad;
   auto assign = [&](const std::string& name, Tensor& target) {
@@ -151,6 +150,9 @@ Pi3Net load_net(const std::filesystem::path& path, ModelConfig* config_out) {
     }
     if (value.sizes() != target.sizes())
       throw file_error(file.path(), "shape mismatch: " + name + " is " + shape_string(e->shape));
+    // NaN or infinite weights would fail deep inside a forward pass (an SVD that cannot converge).
+    if (!torch::isfinite(value).all().item<bool>())
+      throw file_error(file.path(), "tensor '" + name + "' holds NaN or infinite values");
     target.set_data(value);
   };
   for (auto& item : net->named_parameters()) assign(item.key(), item.value());
@@ -160,6 +162,24 @@ Pi3Net load_net(const std::filesystem::path& path, ModelConfig* config_out) {
   malloc_trim(0);
   if (config_out) *config_out = config;
   return net;
+}
+
+}  // namespace
+
+std::string torch_message(const c10::Error& error) {
+  const std::string what = error.what_without_backtrace();
+  return what.substr(0, what.find('\n'));
+}
+
+Pi3Net load_net(const std::filesystem::path& path, ModelConfig* config_out) {
+  const SafetensorsFile file = SafetensorsFile::open(path);
+  const ModelConfig config = infer_model_config(file);
+  check_tensor_set(file, expected_tensors(config));
+  try {
+    return load_weights(file, config, config_out);
+  } catch (const c10::Error& e) {
+    throw file_error(file.path(), "cannot build the network: " + torch_message(e));
+  }
 }
 
 void save_net(Pi3Net& net, const std::filesystem::path& path) {

@@ -128,7 +128,12 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
     images[0][i].copy_(hwc.permute({2, 0, 1}).to(torch::kFloat).div(255.0f));
   }
 
-  const net::NetOutputs out = impl_->net->forward(images, m, options.kv_cache);
+  net::NetOutputs out;
+  try {
+    out = impl_->net->forward(images, m, options.kv_cache);
+  } catch (const c10::Error& e) {
+    throw file_error(impl_->info.path, "inference failed: " + net::torch_message(e));
+  }
   const torch::Tensor conf = torch::sigmoid(out.conf);
   const bool semantics = out.segmentation.defined() && out.segmentation.size(-1) == kNumClasses;
   if (out.segmentation.defined() && !semantics)

@@ -8,10 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
+
+#include "recon/thread_count.h"
 
 namespace lfg {
 
@@ -58,7 +59,7 @@ void configure_torch_cpu(int threads) {
     keep_blas_to_one_thread();
     keep_freed_memory();
   });
-  at::set_num_threads(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  at::set_num_threads(usable_threads(threads));
 }
 
 int openblas_threads() {

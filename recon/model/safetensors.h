@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "recon/half_float.h"  // the 16-bit conversions the reader and writer use
+
 namespace lfg {
 
 enum class TensorDtype { F32, F16, BF16 };
@@ -103,11 +105,5 @@ class SafetensorsWriter {
   std::vector<std::vector<float>> values_;
   std::map<std::string, std::string> metadata_;
 };
-
-// Half-precision conversions used by the reader and writer.
-float half_to_float(uint16_t bits);
-float bfloat16_to_float(uint16_t bits);
-uint16_t float_to_half(float value);
-uint16_t float_to_bfloat16(float value);
 
 }  // namespace lfg

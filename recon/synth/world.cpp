@@ -13,6 +13,7 @@
 #include "recon/synth/shading.h"
 #include "recon/synth/shadows.h"
 #include "recon/synth/street.h"
+#include "recon/thread_count.h"
 
 namespace lfg {
 namespace {
@@ -248,7 +249,7 @@ PredictedFrame SynthWorld::render_frame(int frame) const {
     }
   };
   // Rows are independent, so splitting them over threads cannot change the result.
-  const int threads = std::max(1, std::min(m.options.threads, h));
+  const int threads = std::min(usable_threads(std::max(1, m.options.threads)), h);
   if (threads == 1) {
     for (int y = 0; y < h; ++y) render_row(y);
   } else {

@@ -56,7 +56,7 @@ class SynthSource : public SampleSource {
                     std::to_string(first);
     return s;
   }
-  const TrainConfig& c_;
+  const TrainConfig c_;  // a copy: the caller's config may be a temporary
 };
 
 // Nearest-neighbour resize of a per-pixel float map with `channels` values per pixel.
@@ -126,7 +126,7 @@ class TeacherFileSource : public SampleSource {
     s.description = file.filename().string();
     return s;
   }
-  const TrainConfig& c_;
+  const TrainConfig c_;  // a copy: the caller's config may be a temporary
   std::vector<fs::path> files_, validation_;
 };
 

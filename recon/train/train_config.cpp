@@ -1,11 +1,11 @@
 #include "recon/train/train_config.h"
 
-#include <fstream>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "recon/error.h"
+#include "recon/file_read.h"
 
 namespace lfg::train {
 namespace {
@@ -62,6 +62,7 @@ void read_dims(ObjectReader& r, const std::string& prefix, TransformerDims& d, c
   r.get(heads_key, d.heads);
   double ratio = 4.0;
   if (mlp_ratio_key) r.get(mlp_ratio_key, ratio);
+  if (!(ratio > 0 && ratio <= 64)) r.fail(prefix, "MLP ratio must be in (0, 64]");
   d.mlp = static_cast<int>(ratio * d.dim + 0.5);
   if (d.dim <= 0 || d.depth <= 0 || d.heads <= 0 || d.dim % d.heads)
     r.fail(prefix, "needs a positive width divisible by its head count and a positive depth");
@@ -75,6 +76,7 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
   ModelConfig c;
   ObjectReader r(j, "model", source);
   r.get("patch_size", c.patch);
+  if (c.patch < 1 || c.patch > 1024) r.fail("patch_size", "must be in 1..1024");
   int img = c.pos_grid * c.patch;
   r.get("enc_img_size", img);
   c.pos_grid = img / c.patch;
@@ -106,7 +108,7 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
     c.future_frames = 3;
     r.get("n_future_frames", c.future_frames);
     r.get("has_modality_decoder", c.modality_decoder);
-    if (c.ar.dim % c.ar.heads) r.fail("ar_n_heads", "does not divide the AR width (twice dec_embed_dim)");
+    if (c.ar.heads <= 0 || c.ar.dim % c.ar.heads) r.fail("ar_n_heads", "does not divide the AR width (twice dec_embed_dim)");
   }
   r.get("input_width", c.input_width);
   r.get("input_height", c.input_height);
@@ -115,6 +117,7 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
   if (c.decoder.dim != c.encoder.dim) r.fail("dec_embed_dim", "must equal enc_embed_dim");
   if (c.decoder.head_dim() % 4 || c.head_decoder.head_dim() % 4)
     r.fail("dec_num_heads", "must leave head dims divisible by 4 (RoPE-2D)");
+  if (const std::string problem = model_config_problem(c); !problem.empty()) r.fail("", problem);
   return c;
 }
 
@@ -211,7 +214,13 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     if (c.data.source == "teacher_files" && c.data.teacher_dir.empty()) d.fail("teacher_dir", "is needed for teacher_files");
     if (c.data.hz.empty()) d.fail("hz", "must list at least one rate");
     for (double hz : c.data.hz)
-      if (hz <= 0) d.fail("hz", "rates must be positive");
+      if (!(hz > 0 && hz <= 1000)) d.fail("hz", "rates must be in (0, 1000]");
+    // The synthetic clip starts at a random frame in [0, max_start_frame]: its street is built that far.
+    if (c.data.max_start_frame < 0 || c.data.max_start_frame > 100000) d.fail("max_start_frame", "must be in 0..100000");
+    if (c.data.render_threads < 1) d.fail("render_threads", "must be positive");
+    if (c.data.validation_clips < 0 || c.data.validation_clips > 100000) d.fail("validation_clips", "must be in 0..100000");
+    if (c.data.validation_files < 0) d.fail("validation_files", "must not be negative");
+    if (!std::isfinite(c.data.teacher_min_confidence)) d.fail("teacher_min_confidence", "must be a finite number");
   }
   if (r.has("augment")) {
     ObjectReader a(r.child("augment"), "augment", source);
@@ -228,12 +237,14 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
   if (c.input_width <= 0 || c.input_height <= 0 || c.input_width % c.model.patch || c.input_height % c.model.patch)
     r.fail("input_width", "and input_height must be positive multiples of the patch size " +
                               std::to_string(c.model.patch));
-  if (c.observed < 1 || c.future < 0) r.fail("observed", "must be >= 1 (and future >= 0)");
+  if (c.observed < 1 || c.future < 0 || c.observed + c.future > 1024)
+    r.fail("observed", "must be >= 1 (and future >= 0, together at most 1024)");
+  if (c.input_width > 16384 || c.input_height > 16384) r.fail("input_width", "and input_height must be at most 16384");
   if (c.future > 0 && !c.model.autoregressive()) r.fail("future", "needs an AR transformer (model.ar_n_layers > 0)");
   if (c.model.autoregressive() && c.observed + c.future > c.model.ar_max_frames)
     r.fail("future", "observed + future exceeds model.ar_max_seq_len");
-  if (c.batch < 1 || c.threads < 1 || c.checkpoint_every < 1 || c.validation_every < 1)
-    r.fail("batch", "batch, threads, checkpoint_every and validation_every must be positive");
+  if (c.batch < 1 || c.batch > 4096 || c.threads < 1 || c.checkpoint_every < 1 || c.validation_every < 1)
+    r.fail("batch", "batch (at most 4096), threads, checkpoint_every and validation_every must be positive");
   c.model.future_frames = c.future;
   c.model.input_width = c.input_width;  // stored in the checkpoint: the predictor runs at it
   c.model.input_height = c.input_height;
@@ -241,11 +252,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
 }
 
 TrainConfig load_train_config(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw file_error(path.string(), "cannot open the training config");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_train_config(ss.str(), path.string());
+  return parse_train_config(read_text_file(path), path.string());
 }
 
 std::string TrainConfig::to_json() const {

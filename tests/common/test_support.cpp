@@ -42,4 +42,16 @@ int run_command(const std::string& command_line, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+::testing::AssertionResult clean_file_message(const std::string& message, const std::string& path) {
+  if (message.compare(0, path.size() + 2, path + ": ") != 0)
+    return ::testing::AssertionFailure() << "does not start with '" << path << ": ': " << message;
+  if (message.size() >= 300) return ::testing::AssertionFailure() << message.size() << " characters: " << message;
+  for (unsigned char c : message)
+    if (c < 0x20 || c >= 0x7f) return ::testing::AssertionFailure() << "holds byte " << int(c) << ": " << message;
+  for (const char* internal : {"stoul", "stoll", "stoi", "_M_range_check", "max_size()", "json.exception", "Exception raised"})
+    if (message.find(internal) != std::string::npos)
+      return ::testing::AssertionFailure() << "leaks '" << internal << "': " << message;
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace lfg::test

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include "recon/error.h"
+
 namespace lfg::test {
 
 // ../shared beside the checkout (override with LFG_SHARED_DIR in the environment).
@@ -15,6 +17,28 @@ std::filesystem::path scratch_dir(const std::string& name);
 std::filesystem::path lfg4d_binary();
 // Runs a shell command line, returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command_line, std::string* output = nullptr);
+
+// What a hostile input must get: one printable line that starts with "PATH: " and says what is
+// wrong in under 300 characters (no raw bytes, no library internals such as "stoul").
+::testing::AssertionResult clean_file_message(const std::string& message, const std::string& path);
+// Calls fn, which must throw lfg::Error with a clean_file_message naming path; returns the message.
+template <class Fn>
+std::string expect_file_error(Fn&& fn, const std::string& path);
+
+template <class Fn>
+std::string expect_file_error(Fn&& fn, const std::string& path) {
+  try {
+    fn();
+  } catch (const lfg::Error& e) {
+    EXPECT_TRUE(clean_file_message(e.what(), path));
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a non-lfg::Error: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "did not throw for " << path;
+  return "";
+}
 
 }  // namespace lfg::test
 

@@ -23,7 +23,18 @@ TEST(TorchCpu, SetsIntraOpThreadsAndKeepsOpenBlasToOneThread) {
 }
 
 #ifdef __GLIBC__
+#if defined(__SANITIZE_ADDRESS__)
+#define LFG_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LFG_UNDER_ASAN 1
+#endif
+#endif
+
 TEST(TorchCpu, AFreedLargeBlockStaysInTheHeapForReuse) {
+#ifdef LFG_UNDER_ASAN
+  GTEST_SKIP() << "AddressSanitizer replaces malloc: glibc's mallopt settings do not apply and mallinfo2 reports 0";
+#endif
   configure_torch_cpu(1);
   // 64 MB: above glibc's default mmap threshold (at most 32 MB), so by default it would be mapped on
   // malloc and unmapped on free, and be page-faulted again by the next op that needs it.

@@ -1,0 +1,47 @@
+// Hostile training configs (issue 17): each value here once divided by zero (SIGFPE) or made the
+// synthetic street be built forever. Each must be refused by key, naming the config file.
+#include <gtest/gtest.h>
+
+#include "recon/train/train_config.h"
+#include "tests/common/test_support.h"
+
+namespace lfg::train {
+namespace {
+
+using lfg::test::expect_file_error;
+
+std::string config_with(const std::string& model_extra, const std::string& top_extra) {
+  return R"({"model": {"enc_embed_dim": 64, "enc_depth": 1, "dec_embed_dim": 64, "dec_depth": 2, "dec_num_heads": 4,
+                       "head_dec_embed_dim": 64, "head_dec_depth": 1, "head_dec_num_heads": 4, "ar_n_layers": 1)" +
+         model_extra + "}" + top_extra + "}";
+}
+
+TEST(TrainConfigHostile, ZeroPatchAndHeadCountsAreRefused) {
+  for (const std::string extra : {R"(, "patch_size": 0)", R"(, "ar_n_heads": 0)", R"(, "enc_num_heads": 0)",
+                                  R"(, "patch_size": -14)", R"(, "enc_mlp_ratio": -1)", R"(, "enc_embed_dim": 100000000)"}) {
+    SCOPED_TRACE(extra);
+    expect_file_error([&] { parse_train_config(config_with(extra, ""), "hostile.json"); }, "hostile.json");
+  }
+}
+
+TEST(TrainConfigHostile, StartFramesAndSizesOutOfRangeAreRefused) {
+  for (const std::string extra :
+       {R"(, "data": {"max_start_frame": -1})", R"(, "data": {"max_start_frame": -100})",
+        R"(, "data": {"max_start_frame": 2000000000})", R"(, "data": {"hz": [1e308]})",
+        R"(, "data": {"render_threads": 0})", R"(, "data": {"validation_clips": -3})", R"(, "batch": 100000000)",
+        R"(, "observed": 2000000000)", R"(, "input_width": 1400000, "input_height": 126)"}) {
+    SCOPED_TRACE(extra);
+    expect_file_error([&] { parse_train_config(config_with("", extra), "hostile.json"); }, "hostile.json");
+  }
+}
+
+TEST(TrainConfigHostile, ConfigFileThatIsADeviceIsRefused) {
+  expect_file_error([] { load_train_config("/dev/zero"); }, "/dev/zero");
+}
+
+TEST(TrainConfigHostile, TheValidBaseConfigParses) {
+  EXPECT_NO_THROW(parse_train_config(config_with("", ""), "ok.json"));
+}
+
+}  // namespace
+}  // namespace lfg::train
