@@ -214,6 +214,11 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   for (const auto& inst : s.instances)
     j["instances"].push_back({{"id", inst.id}, {"label", inst.label}, {"points", inst.points.size()}, {"poses", inst.times.size()}});
 
+  // scene.json is the folder's commit record: it goes first and comes back last, so a run killed
+  // between the two files leaves no scene.json beside a new scene.npz (an old description paired
+  // with new arrays would be taken for a whole scene).
+  std::error_code ec;
+  std::filesystem::remove(dir / "scene.json", ec);
   npz.write(dir / "scene.npz");
   write_file_atomic(dir / "scene.json", j.dump(1) + "\n");
 }
