@@ -12,6 +12,22 @@ set(CMAKE_SHARED_LINKER_FLAGS "${CMAKE_SHARED_LINKER_FLAGS} -Wl,--no-undefined")
 set(BUILD_SHARED_LIBS ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for the whole project, in a build folder of its own
+# (README, "Sanitizer and fuzzing builds"). Any report fails the run: UBSan does not recover.
+option(LFG_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# libFuzzer targets in tests/fuzz (needs clang: -DCMAKE_CXX_COMPILER=clang++); implies the sanitizers.
+option(LFG_FUZZ "Build the libFuzzer targets of tests/fuzz" OFF)
+if(LFG_SANITIZE OR LFG_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(LFG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LFG_FUZZ needs clang (apt-get install clang; cmake -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library it reaches
+endif()
+
 # Every dependency is a Debian package; a missing one names the package to install.
 function(lfg_require found debian_package what)
   if(NOT ${found})
@@ -78,3 +94,6 @@ add_subdirectory(app)
 
 enable_testing()
 add_subdirectory(tests)
+if(LFG_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
