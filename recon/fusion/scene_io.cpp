@@ -6,6 +6,7 @@
 #include "recon/atomic_file.h"
 #include "recon/error.h"
 #include "recon/file_read.h"
+#include "recon/json_integer.h"
 #include "recon/npz.h"
 
 namespace lfg::fusion {
@@ -235,6 +236,13 @@ Scene4D load_scene(const std::filesystem::path& dir) {
                                 " is not supported (this lfg4d reads version " + std::to_string(kSceneFormatVersion) + ")");
   const std::string file = scene_arrays_path(dir, j, jfile).string();
   const NpzArchive npz = read_npz(file);
+  // Integer fields: a float or an out-of-range number is a malformed description, not an int.
+  auto whole = [&](const json& v, int64_t lo = INT32_MIN, int64_t hi = INT32_MAX) {
+    if (!json_integer_in(v, lo, hi)) throw file_error(jfile, "malformed scene description: " + printable_excerpt(v.dump()) +
+                                                                  " is not a whole number in " + std::to_string(lo) + ".." +
+                                                                  std::to_string(hi));
+    return static_cast<int>(v.get<int64_t>());
+  };
   Scene4D s;
   try {
     s.voxel_size = j.at("voxel_size").get<float>();
@@ -245,12 +253,12 @@ Scene4D load_scene(const std::filesystem::path& dir) {
 
     for (const auto& w : j.at("windows")) {
       WindowAlignment a;
-      a.window = w.at("window").get<int>();
+      a.window = whole(w.at("window"));
       a.window_to_world = matrix_from(w.at("window_to_world"), jfile);
       a.scale = w.at("scale").get<double>();
       a.residual = w.at("residual").is_null() ? std::nan("") : w.at("residual").get<double>();
-      a.correspondences = w.at("correspondences").get<int>();
-      a.segment = w.value("segment", 0);
+      a.correspondences = whole(w.at("correspondences"));
+      a.segment = w.contains("segment") ? whole(w["segment"]) : 0;
       s.windows.push_back(a);
     }
 
@@ -261,10 +269,10 @@ Scene4D load_scene(const std::filesystem::path& dir) {
     const auto dyn_inst = array_of<int32_t>(npz, "dynamic_instance", {static_cast<int64_t>(dynamic.size())}, file);
     for (size_t f = 0; f < jd.size(); ++f) {
       DynamicFrame d;
-      d.frame_index = jd[f].at("frame_index").get<int>();
+      d.frame_index = whole(jd[f].at("frame_index"));
       d.time = jd[f].at("time").get<double>();
       d.is_future = jd[f].at("is_future").get<bool>();
-      d.predicted_from = jd[f].at("predicted_from").get<int>();
+      d.predicted_from = whole(jd[f].at("predicted_from"));
       d.points = slice(dynamic, dyn_off[f], dyn_off[f + 1]);
       d.instance.assign(dyn_inst.begin() + dyn_off[f], dyn_inst.begin() + dyn_off[f + 1]);
       s.dynamic_frames.push_back(std::move(d));
@@ -289,8 +297,8 @@ Scene4D load_scene(const std::filesystem::path& dir) {
                                                                       : std::vector<int32_t>(static_cast<size_t>(t), -1);
     for (int64_t i = 0; i < ni; ++i) {
       DynamicInstance inst;
-      inst.id = ji[i].at("id").get<int>();
-      inst.label = ji[i].at("label").get<uint8_t>();
+      inst.id = whole(ji[i].at("id"));
+      inst.label = static_cast<uint8_t>(whole(ji[i].at("label"), 0, 255));
       inst.points = slice(objects, obj_off[i], obj_off[i + 1]);
       for (int64_t k = pose_off[i]; k < pose_off[i + 1]; ++k) {
         Eigen::Matrix4f m;
@@ -317,13 +325,13 @@ Scene4D load_scene(const std::filesystem::path& dir) {
     npz_check_shape(images, {-1, -1, -1, 3}, "camera_images", file);
     for (int64_t i = 0; i < k; ++i) {
       SceneCamera c;
-      c.window = jc[i].at("window").get<int>();
-      c.frame_index = jc[i].at("frame_index").get<int>();
+      c.window = whole(jc[i].at("window"));
+      c.frame_index = whole(jc[i].at("frame_index"));
       c.time = jc[i].at("time").get<double>();
       c.is_future = jc[i].at("is_future").get<bool>();
-      c.predicted_from = jc[i].at("predicted_from").get<int>();
-      c.width = jc[i].at("width").get<int>();
-      c.height = jc[i].at("height").get<int>();
+      c.predicted_from = whole(jc[i].at("predicted_from"));
+      c.width = whole(jc[i].at("width"));
+      c.height = whole(jc[i].at("height"));
       for (int r = 0; r < 4; ++r)
         for (int col = 0; col < 4; ++col) c.cam_to_world(r, col) = cam_pose[i * 16 + r * 4 + col];
       c.intrinsics = {intr[i * 4], intr[i * 4 + 1], intr[i * 4 + 2], intr[i * 4 + 3]};

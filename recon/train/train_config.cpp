@@ -1,11 +1,14 @@
 #include "recon/train/train_config.h"
 
 #include <cmath>
+#include <limits>
+#include <type_traits>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "recon/error.h"
 #include "recon/file_read.h"
+#include "recon/json_integer.h"
 
 namespace lfg::train {
 namespace {
@@ -28,8 +31,14 @@ class ObjectReader {
   void get(const char* key, T& value) {
     used_.insert(key);
     if (!object_.contains(key)) return;
+    const json& v = object_.at(key);
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      constexpr int64_t lo = static_cast<int64_t>(std::numeric_limits<T>::min());
+      constexpr int64_t hi = static_cast<int64_t>(std::min<uint64_t>(std::numeric_limits<T>::max(), INT64_MAX));
+      if (!json_integer_in(v, lo, hi)) fail(key, "must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+    }
     try {
-      value = object_.at(key).get<T>();
+      value = v.get<T>();
     } catch (const json::exception&) {
       fail(key, "has the wrong type");
     }

@@ -50,3 +50,25 @@ TEST(SceneIoHostile, ArraysInsideTheFolderStillLoad) {
 
 }  // namespace
 }  // namespace lfg::fusion
+
+namespace lfg::fusion {
+namespace {
+
+TEST(SceneIoHostile, IntegersThatAreNotIntsAreRefused) {
+  // nlohmann converts 2e38 to int with undefined behaviour (the fuzzer's finding in the training config).
+  const auto dir = test::scratch_dir("scene_hostile_int") / "scene";
+  Scene4D scene;
+  scene.windows.emplace_back();
+  save_scene(scene, dir);
+  std::ifstream in(dir / "scene.json");
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = json.find("\"window\": 0");
+  ASSERT_NE(at, std::string::npos) << json;
+  json.replace(at, 11, "\"window\": 2e38");
+  std::ofstream(dir / "scene.json") << json;
+  const std::string m = test::expect_file_error([&] { load_scene(dir); }, (dir / "scene.json").string());
+  EXPECT_NE(m.find("not a whole number"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace lfg::fusion

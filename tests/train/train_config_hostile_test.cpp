@@ -35,6 +35,17 @@ TEST(TrainConfigHostile, StartFramesAndSizesOutOfRangeAreRefused) {
   }
 }
 
+TEST(TrainConfigHostile, IntegersOutOfTheirTypeAreRefused) {
+  // fuzz_train_config: 2.2e38 for an int key was converted with undefined behaviour (UBSan).
+  for (const std::string extra : {R"(, "batch": 2.2e38)", R"(, "batch": 2.5)", R"(, "seed": -1)",
+                                  R"(, "observed": 18446744073709551615)", R"(, "checkpoint_every": 4294967296)"}) {
+    SCOPED_TRACE(extra);
+    const std::string m = expect_file_error([&] { parse_train_config(config_with("", extra), "hostile.json"); }, "hostile.json");
+    EXPECT_NE(m.find("must be a whole number"), std::string::npos) << m;
+  }
+  expect_file_error([] { parse_train_config(config_with(R"(, "enc_depth": 1e300)", ""), "hostile.json"); }, "hostile.json");
+}
+
 TEST(TrainConfigHostile, ConfigFileThatIsADeviceIsRefused) {
   expect_file_error([] { load_train_config("/dev/zero"); }, "/dev/zero");
 }
