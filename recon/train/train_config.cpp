@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <limits>
-#include <type_traits>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <type_traits>
 
 #include "recon/error.h"
 #include "recon/file_read.h"
