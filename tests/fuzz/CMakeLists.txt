@@ -7,7 +7,7 @@ set(src ${CMAKE_SOURCE_DIR})
 add_library(lfg_fuzz_parsers STATIC
   ${src}/recon/atomic_file.cpp ${src}/recon/file_read.cpp ${src}/recon/half_float.cpp ${src}/recon/npy_header.cpp
   ${src}/recon/npz.cpp ${src}/recon/prediction.cpp ${src}/recon/prediction_io.cpp ${src}/recon/scene.cpp
-  ${src}/recon/fusion/scene_io.cpp
+  ${src}/recon/fusion/scene_io.cpp ${src}/recon/metrics/trajectory_io.cpp
   ${src}/splat/gaussian.cpp ${src}/splat/ply_header.cpp ${src}/splat/ply_3dgs.cpp ${src}/splat/splat_file.cpp
   ${src}/recon/model/safetensors.cpp ${src}/recon/model/model_config.cpp ${src}/recon/train/train_config.cpp)
 target_include_directories(lfg_fuzz_parsers PUBLIC ${src})
@@ -15,7 +15,7 @@ target_include_directories(lfg_fuzz_parsers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS}
 target_link_libraries(lfg_fuzz_parsers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog ${OpenCV_LIBS}
                       ZLIB::ZLIB)
 
-set(targets npz npy prediction scene ply splat safetensors train_config)
+set(targets npz npy prediction scene ply splat safetensors train_config trajectory)
 foreach(name ${targets})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE lfg_fuzz_parsers)

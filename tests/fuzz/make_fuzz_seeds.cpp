@@ -14,6 +14,7 @@
 #include "recon/train/train_config.h"
 #include "splat/ply_3dgs.h"
 #include "splat/splat_file.h"
+#include "splat/tum_export.h"
 #include "tests/common/zip_builder.h"
 
 namespace fs = std::filesystem;
@@ -82,7 +83,7 @@ ModelConfig small_model(bool lfg) {
 }
 
 void write_seeds(const fs::path& out) {
-  for (const char* t : {"npz", "npy", "prediction", "ply", "splat", "scene", "safetensors", "train_config"})
+  for (const char* t : {"npz", "npy", "prediction", "ply", "splat", "scene", "safetensors", "train_config", "trajectory"})
     fs::create_directories(out / t);
 
   const Prediction clip = small_clip();
@@ -113,6 +114,15 @@ void write_seeds(const fs::path& out) {
   const fs::path scene_dir = out / "scene_folder";
   fusion::FuseOptions fo;
   fusion::save_scene(fusion::fuse_prediction(clip, fo), scene_dir);
+  const Scene4D fused = fusion::load_scene(scene_dir);
+  splat::write_tum_trajectory(out / "trajectory" / "tum.txt", fused, false);
+  std::string kitti;  // KITTI poses.txt: the 3x4 rows of each camera-to-world pose (lfg4d writes none)
+  for (const auto& f : clip.frames) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) kitti += std::to_string(f.cam_to_world(r, c)) + (r == 2 && c == 3 ? "\n" : " ");
+  }
+  write_bytes(out / "trajectory" / "poses.txt", kitti);
+  fs::copy_file(out / "prediction" / "gt.npz", out / "trajectory" / "gt.npz");
   const std::string json = read_bytes(scene_dir / "scene.json");
   std::string packed;
   test::zip::put(packed, json.size(), 4);
