@@ -76,6 +76,7 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   options.observed = opt.observed;
   options.future = opt.future;
   options.size = {size.width, size.height};
+  options.untrained_size = true;  // speed does not depend on what the weights learned
   options.threads = opt.threads;
   options.bf16 = opt.bf16;
   const int m = predictor.future_frames(options);

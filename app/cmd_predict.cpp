@@ -23,7 +23,7 @@ struct PredictCommand {
   std::string model, input, out, size, cache;
   ClipFlags clip;
   int observed = 3, future = -1, stride = 0, threads = 0;
-  bool bf16 = false, no_cache = false;
+  bool bf16 = false, no_cache = false, untrained_size = false;
   std::string pose_refine = "auto";
 };
 
@@ -62,6 +62,7 @@ void run_predict(const PredictCommand& opt) {
   options.threads = opt.threads;
   options.bf16 = opt.bf16;
   options.aspect = opt.clip.aspect_mode();
+  options.untrained_size = opt.untrained_size;
   if (!opt.size.empty()) {
     const Size s = parse_size(opt.size);
     options.size = {s.width, s.height};
@@ -107,7 +108,10 @@ void add_predict(CLI::App& root) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--stride", opt->stride, "Sampled frames between window starts (default N-1: one frame of overlap)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--size", opt->size, "Network input size WxH, multiples of 14 (default: pi3 rule / LFG 518x294)");
+  cmd->add_option("--size", opt->size,
+                  "Network input size WxH, multiples of 14 (default: the checkpoint's training size, else pi3 rule / LFG "
+                  "518x294)");
+  add_untrained_size_flag(*cmd, opt->untrained_size);
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bf16", opt->bf16, "Run the transformer trunk in bfloat16 (heads stay float32)");
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");

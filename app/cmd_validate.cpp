@@ -7,11 +7,15 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "app/commands.h"
+#include "app/fuse_pipeline.h"
 #include "recon/atomic_file.h"
 #include "recon/error.h"
 #include "recon/bundled_model.h"
+#include "recon/datasets/camvid.h"
+#include "recon/metrics/camvid_scores.h"
 #include "recon/metrics/evaluate.h"
 #include "recon/model/predictor.h"
 #include "recon/synth/world.h"
@@ -20,10 +24,10 @@ namespace lfg::app {
 namespace {
 
 struct ValidateCommand {
-  std::string model, size, out;
+  std::string model, size, out, camvid;
   int clips = 12, observed = 3, future = -1, threads = 0;
   uint64_t seed = 2000000;
-  bool json = false;
+  bool json = false, untrained_size = false;
 };
 
 // Clip i is rendered at 2, 5 or 10 Hz in turn, the frame rates the trainer samples.
@@ -40,6 +44,56 @@ Clip observed_frames(const SynthClip& synth, double hz, int observed) {
   return clip;
 }
 
+// CamVid's val split (never trained on) in windows of N consecutive labelled frames, every frame an
+// observed frame of exactly one window; each window's future frames are scored against the later
+// labels the run has. Returns {"observed": segmentation_json, "future": ..., "frames", "windows", ...}.
+nlohmann::json score_camvid(Predictor& predictor, const PredictOptions& po, const std::string& dir) {
+  const NetworkView view = predictor.network_view(camvid::kWidth, camvid::kHeight, po);
+  metrics::CamvidScorer observed, future;
+  int windows = 0;
+  for (const camvid::Run& run : camvid::load_split(dir, "val")) {
+    const int n = static_cast<int>(run.frames.size());
+    if (n < po.observed) continue;
+    for (int start = 0; start < n; start += po.observed) {
+      const int first = std::min(start, n - po.observed);  // the last window ends at the run's end
+      std::vector<cv::Mat> frames;
+      for (int i = 0; i < po.observed; ++i) frames.push_back(camvid::read_image(run.frames[first + i].image));
+      const std::vector<PredictedFrame> out = predictor.predict_window(frames, po);
+      for (size_t k = 0; k < out.size(); ++k) {
+        const int index = first + static_cast<int>(k);
+        if (index >= n || (!out[k].is_future && index < start)) continue;  // scored by the window before
+        const cv::Mat labels = view.apply_labels(camvid::read_allowed(run.frames[index].label));
+        (out[k].is_future ? future : observed).add(labels, out[k], view.width, view.height);
+      }
+      ++windows;
+    }
+  }
+  return {{"observed", metrics::segmentation_json(observed.scores())},
+          {"future", metrics::segmentation_json(future.scores())},
+          {"frames", observed.frames()},
+          {"future_frames", future.frames()},
+          {"windows", windows},
+          {"dir", dir},
+          {"view", view.to_json()}};
+}
+
+std::string camvid_table(const nlohmann::json& c) {
+  std::ostringstream t;
+  auto row = [&](const std::string& name, const std::string& pointer) {
+    t << "  " << name << std::string(name.size() < 22 ? 22 - name.size() : 1, ' ') << metrics::cell(c, "/observed" + pointer)
+      << "     " << metrics::cell(c, "/future" + pointer) << "\n";
+  };
+  t << "  " << std::string(22, ' ') << "observed  future\n";
+  row("mIoU (6 classes)", "/miou");
+  for (int k = 0; k < kNumClasses; ++k) {
+    if (k == static_cast<int>(SemanticClass::TrafficSign)) continue;  // merged into light-or-sign
+    const std::string name = k == static_cast<int>(SemanticClass::TrafficLight) ? "light or sign" : kClassNames[k];
+    row("IoU " + name, std::string("/iou/") + kClassNames[k]);
+  }
+  row("pixel accuracy", "/pa");
+  return t.str();
+}
+
 void run_validate(const ValidateCommand& opt) {
   const std::string model_path = opt.model.empty() ? bundled_model_path().string() : opt.model;
   Predictor predictor = Predictor::load(model_path);
@@ -47,6 +101,7 @@ void run_validate(const ValidateCommand& opt) {
   po.observed = opt.observed;
   po.future = opt.future;
   po.threads = opt.threads;
+  po.untrained_size = opt.untrained_size;
   const int future = predictor.future_frames(po);
   if (future == 0) throw file_error(model_path, "predicts no future frames (a pi3 checkpoint?): nothing to validate");
   po.future = future;
@@ -59,6 +114,13 @@ void run_validate(const ValidateCommand& opt) {
   }
   po.size = size;
 
+  nlohmann::json camvid;
+  if (!opt.camvid.empty()) {
+    PredictOptions cpo = po;
+    cpo.size = {};  // the checkpoint's own size; CamVid's 4:3 frames get its centre crop, as in predict
+    camvid = score_camvid(predictor, cpo, opt.camvid);
+    spdlog::info("validate: CamVid val scored ({} frames)", camvid["frames"].get<int>());
+  }
   std::vector<nlohmann::json> reports;
   for (int i = 0; i < opt.clips; ++i) {
     SynthOptions so;
@@ -79,6 +141,7 @@ void run_validate(const ValidateCommand& opt) {
   mean["clips"] = {{"count", opt.clips},     {"first_seed", opt.seed}, {"hz", kRates},
                    {"observed", opt.observed}, {"future", future},     {"width", size.width},
                    {"height", size.height}};
+  if (!camvid.is_null()) mean["camvid"] = camvid;
   if (!opt.out.empty()) write_file_atomic(opt.out, mean.dump(1) + "\n");
   if (opt.json) {
     std::cout << mean.dump(2) << "\n";
@@ -90,6 +153,12 @@ void run_validate(const ValidateCommand& opt) {
             << future << " future frames; means over clips\n"
             << "alignment: one fit per clip over all its frames (observed + future); depth on non-sky pixels\n\n"
             << metrics::report_table(mean);
+  if (!camvid.is_null())
+    std::cout << "\nCamVid val: " << camvid["frames"].get<int>() << " real labelled frames (" << opt.camvid
+              << "), " << camvid["view"]["size"][0].get<int>() << "x" << camvid["view"]["size"][1].get<int>()
+              << " centre crop; " << camvid["windows"].get<int>() << " windows of " << opt.observed
+              << "; light and sign as one class; unlabelled pixels skipped\n"
+              << camvid_table(camvid);
 }
 
 }  // namespace
@@ -104,8 +173,12 @@ void add_validate(CLI::App& root) {
   cmd->add_option("--observed", opt->observed, "N observed frames per clip")->check(CLI::PositiveNumber);
   cmd->add_option("--future", opt->future, "M future frames (default: the checkpoint's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--size", opt->size, "Clip and network size WxH (default: the checkpoint's input size)");
+  add_untrained_size_flag(*cmd, opt->untrained_size);
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", opt->out, "Also write the mean report as JSON to this file");
+  cmd->add_option("--camvid", opt->camvid,
+                  "Also score semantics on CamVid's val split in this folder (e.g. ../shared/data/camvid)")
+      ->check(CLI::ExistingDirectory);
   cmd->add_flag("--json", opt->json, "Print JSON (lfg4d eval's keys, averaged over clips) instead of a table");
   cmd->callback([opt] { run_validate(*opt); });
 }

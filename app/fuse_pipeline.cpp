@@ -23,6 +23,11 @@ void add_pose_refine_option(CLI::App& cmd, std::string& mode) {
       ->capture_default_str()->check(CLI::IsMember({"auto", "on", "off"}));
 }
 
+void add_untrained_size_flag(CLI::App& cmd, bool& allow) {
+  cmd.add_flag("--untrained-size", allow,
+               "Run a checkpoint trained at one input size at another --size anyway (its output is not to be trusted)");
+}
+
 void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
   add_pose_refine_option(cmd, o.pose_refine);
   const char* group = "Fusion";

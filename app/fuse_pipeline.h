@@ -21,6 +21,8 @@ struct FuseCommandOptions {
 
 // `--pose-refine auto|on|off` (recon/pose/pose_refine.h), declared once for predict, fuse, run and view.
 void add_pose_refine_option(CLI::App& cmd, std::string& mode);
+// `--untrained-size` (PredictOptions::untrained_size), declared once for predict and validate.
+void add_untrained_size_flag(CLI::App& cmd, bool& allow);
 void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);  // includes --pose-refine
 fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
 

@@ -48,22 +48,26 @@ bool NetworkView::is_padding(int x, int y) const {
   return s.x() < -0.5 || s.y() < -0.5 || s.x() > source_width - 0.5 || s.y() > source_height - 0.5;
 }
 
-cv::Mat NetworkView::apply(const cv::Mat& rgb) const {
-  if (rgb.cols != source_width || rgb.rows != source_height)
-    throw Error("frame is " + std::to_string(rgb.cols) + "x" + std::to_string(rgb.rows) + ", the network view was made for " +
-                std::to_string(source_width) + "x" + std::to_string(source_height));
+cv::Mat NetworkView::cut(const cv::Mat& image) const {
+  if (image.cols != source_width || image.rows != source_height)
+    throw Error("frame is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                ", the network view was made for " + std::to_string(source_width) + "x" + std::to_string(source_height));
   const cv::Rect frame(0, 0, source_width, source_height);
-  cv::Mat cut;
-  if (region == frame) {
-    cut = rgb;
-  } else if ((region & frame) == region) {
-    cut = rgb(region);
-  } else {  // padding: the frame on a black canvas of the region's size
-    cut = cv::Mat(region.size(), rgb.type(), cv::Scalar::all(0));
-    const cv::Rect inside = region & frame;
-    rgb(inside).copyTo(cut(inside - region.tl()));
-  }
-  return resize_for_network(cut, {width, height});
+  if (region == frame) return image;
+  if ((region & frame) == region) return image(region);
+  // padding: the frame on a zero canvas of the region's size (black, or "no label")
+  cv::Mat canvas(region.size(), image.type(), cv::Scalar::all(0));
+  const cv::Rect inside = region & frame;
+  image(inside).copyTo(canvas(inside - region.tl()));
+  return canvas;
+}
+
+cv::Mat NetworkView::apply(const cv::Mat& rgb) const { return resize_for_network(cut(rgb), {width, height}); }
+
+cv::Mat NetworkView::apply_labels(const cv::Mat& labels) const {
+  cv::Mat out;
+  cv::resize(cut(labels), out, cv::Size(width, height), 0, 0, cv::INTER_NEAREST);
+  return out;
 }
 
 nlohmann::json NetworkView::to_json() const {

@@ -51,9 +51,15 @@ struct NetworkView {
   // The network input: 8-bit RGB cut (or padded) to `region` and resized to width x height
   // (resize_for_network). A frame of another size than source_width x source_height is an error.
   cv::Mat apply(const cv::Mat& rgb) const;
+  // A label image (one integer per pixel) through the same rectangle, resized nearest-neighbour so
+  // no label is blended; padding gets 0.
+  cv::Mat apply_labels(const cv::Mat& labels) const;
 
   nlohmann::json to_json() const;
   static NetworkView from_json(const nlohmann::json& j);  // throws lfg::Error on a malformed object
+
+ private:
+  cv::Mat cut(const cv::Mat& image) const;  // `region` of the frame, zero outside it
 };
 
 // The view of a source_width x source_height frame for a network input of `size`: the largest

@@ -30,6 +30,15 @@ using nlohmann::json;
 
 json number_or_null(bool valid, double v) { return valid && std::isfinite(v) ? json(v) : json(nullptr); }
 
+json segmentation_json(const SegmentationScores& s) {
+  json iou = json::object();
+  for (int k = 0; k < kNumClasses; ++k) iou[kClassNames[k]] = number_or_null(s.valid, s.iou[k]);
+  return {{"pa", number_or_null(s.valid, s.pa)},       {"miou", number_or_null(s.valid, s.miou)},
+          {"mdice", number_or_null(s.valid, s.mdice)}, {"fwiou", number_or_null(s.valid, s.fwiou)},
+          {"pixels", s.pixels},                        {"iou", iou},
+          {"excluded_classes", s.excluded_classes}};
+}
+
 std::string cell(const json& column, const std::string& pointer, int decimals) {
   const json::json_pointer at(pointer);
   if (!column.contains(at) || !column.at(at).is_number()) return "-";
@@ -54,13 +63,7 @@ json column_json(const ColumnScores& c) {
   const TrajectoryScores& t = c.trajectory;
   j["trajectory"] = {{"ate", number_or_null(t.valid, t.ate)}, {"rpe_rot_deg", number_or_null(t.pairs > 0, t.rpe_rot_deg)},
                      {"rpe_trans", number_or_null(t.pairs > 0, t.rpe_trans)}, {"frames", t.frames}, {"pairs", t.pairs}};
-  const SegmentationScores& s = c.segmentation;
-  json iou = json::object();
-  for (int k = 0; k < kNumClasses; ++k) iou[kClassNames[k]] = number_or_null(s.valid, s.iou[k]);
-  j["segmentation"] = {{"pa", number_or_null(s.valid, s.pa)},       {"miou", number_or_null(s.valid, s.miou)},
-                       {"mdice", number_or_null(s.valid, s.mdice)}, {"fwiou", number_or_null(s.valid, s.fwiou)},
-                       {"pixels", s.pixels},                        {"iou", iou},
-                       {"excluded_classes", s.excluded_classes}};
+  j["segmentation"] = segmentation_json(c.segmentation);
   const MotionScores& m = c.motion;
   j["motion"] = {{"iou", number_or_null(m.valid, m.iou)}, {"mean_frame_iou", number_or_null(m.valid, m.mean_frame_iou)},
                  {"pixels", m.pixels}, {"frames", m.frames}};

@@ -72,6 +72,8 @@ extern const char* const kEvalJsonKeys;
 // Shared by the report writers: a number, or null when not valid or not finite; and a number of a
 // JSON object as table text ("-" when null or absent), found by a '/'-separated JSON pointer.
 nlohmann::json number_or_null(bool valid, double v);
+// A SegmentationScores as the "segmentation" object of report_json.
+nlohmann::json segmentation_json(const SegmentationScores& scores);
 std::string cell(const nlohmann::json& object, const std::string& pointer, int decimals = 3);
 
 }  // namespace lfg::metrics

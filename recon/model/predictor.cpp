@@ -48,11 +48,17 @@ namespace {
 
 // The input size a checkpoint or an explicit option fixes, whatever the frames' aspect; 0x0 when
 // pi3's size rule, which follows the frames, applies.
-InputSize fixed_input_size(const ModelConfig& c, const PredictOptions& options) {
+InputSize fixed_input_size(const ModelInfo& info, const PredictOptions& options) {
+  const ModelConfig& c = info.config;
   if (options.size.width > 0 || options.size.height > 0) {
+    const std::string asked = std::to_string(options.size.width) + "x" + std::to_string(options.size.height);
     if (options.size.width <= 0 || options.size.height <= 0 || options.size.width % c.patch || options.size.height % c.patch)
-      throw Error("input size " + std::to_string(options.size.width) + "x" + std::to_string(options.size.height) +
-                  " is not a positive multiple of the patch size " + std::to_string(c.patch));
+      throw Error("input size " + asked + " is not a positive multiple of the patch size " + std::to_string(c.patch));
+    const InputSize trained{c.input_width, c.input_height};
+    if (trained.width > 0 && !(options.size == trained) && !options.untrained_size)
+      throw file_error(info.path, "was trained at " + std::to_string(trained.width) + "x" + std::to_string(trained.height) +
+                                      " only; at " + asked + " its depth and semantics are not to be trusted. Leave out --size, "
+                                      "or pass --untrained-size to run it anyway");
     return options.size;
   }
   if (c.input_width > 0 && c.input_height > 0) return {c.input_width, c.input_height};  // a trained small model
@@ -62,12 +68,12 @@ InputSize fixed_input_size(const ModelConfig& c, const PredictOptions& options) 
 }  // namespace
 
 InputSize Predictor::input_size(int width, int height, const PredictOptions& options) const {
-  const InputSize fixed = fixed_input_size(impl_->info.config, options);
+  const InputSize fixed = fixed_input_size(impl_->info, options);
   return fixed.width > 0 ? fixed : pi3_input_size(width, height, impl_->info.config.patch);
 }
 
 NetworkView Predictor::network_view(int width, int height, const PredictOptions& options) const {
-  const InputSize fixed = fixed_input_size(impl_->info.config, options);
+  const InputSize fixed = fixed_input_size(impl_->info, options);
   if (fixed.width > 0) return fit_network_view(width, height, fixed.width, fixed.height, options.aspect);
   const InputSize size = pi3_input_size(width, height, impl_->info.config.patch);
   return whole_frame_view(width, height, size.width, size.height);

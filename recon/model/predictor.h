@@ -23,6 +23,9 @@ struct PredictOptions {
   int stride = 0;          // sampled frames between window starts; 0 = N-1 (one frame of overlap)
   int future = -1;         // M future frames per window; -1 = the checkpoint's default (pi3: 0)
   InputSize size;          // network input; 0x0 = the checkpoint's rule (pi3 rule / LFG 518x294)
+  // A checkpoint `lfg4d train` made records the one size it was trained at; another explicit size
+  // is refused (a small network collapses on inputs it has never seen) unless this is set.
+  bool untrained_size = false;
   AspectMode aspect = AspectMode::Crop;  // a fixed-size input of another aspect than the frames' (NetworkView)
   int threads = 0;         // LibTorch intra-op threads; 0 = all cores
   bool bf16 = false;       // transformer trunk in bfloat16 (heads stay float32)
@@ -56,7 +59,8 @@ class Predictor {
 
   const ModelInfo& info() const;
   // The size frames of width x height are resized to under `options`. Throws lfg::Error for an
-  // explicit size that is not a multiple of the patch size.
+  // explicit size that is not a multiple of the patch size, or (naming the checkpoint) not the
+  // size it was trained at without options.untrained_size.
   InputSize input_size(int width, int height, const PredictOptions& options) const;
   // How frames of width x height become the network input: pi3's size rule keeps their aspect
   // (the whole frame, resized); a fixed size (the checkpoint's, LFG's 518x294 or options.size) of

@@ -15,8 +15,9 @@ struct Batch {
   int observed = 0;
 };
 
-// All samples must have the same frame counts and size. Semantic (motion) targets are set only when
-// every sample has them.
+// All samples must have the same frame counts and size, and the same kind (geometry teachers or
+// not, partial labels or not, photometric or not: the trainer draws a step's batch from one source).
+// Semantic (motion) targets are set only when every sample has them.
 Batch make_batch(const std::vector<TrainSample>& samples);
 
 }  // namespace lfg::train

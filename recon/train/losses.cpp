@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include "recon/train/photometric_loss.h"
+
 namespace lfg::train {
 namespace F = torch::nn::functional;
 using torch::indexing::Slice;
@@ -21,6 +23,18 @@ torch::Tensor combine_frames(const torch::Tensor& per_frame, int observed, doubl
   torch::Tensor current = per_frame.index({Slice(), Slice(0, observed)}).mean();
   if (per_frame.size(1) <= observed) return current;
   return current + future_weight * per_frame.index({Slice(), Slice(observed)}).mean();
+}
+
+// combine_frames over the frames flagged in `has` [B,F] only (frames without labels count nothing).
+torch::Tensor combine_flagged_frames(const torch::Tensor& per_frame, const torch::Tensor& has, int observed,
+                                     double future_weight) {
+  auto part = [&](const Slice& frames) {
+    const torch::Tensor h = has.index({Slice(), frames});
+    return (per_frame.index({Slice(), frames}) * h).sum() / h.sum().clamp_min(1.0);
+  };
+  torch::Tensor current = part(Slice(0, observed));
+  if (per_frame.size(1) <= observed) return current;
+  return current + future_weight * part(Slice(observed));
 }
 
 torch::Tensor zero_like_loss(const torch::Tensor& reference) { return torch::zeros({}, reference.options()); }
@@ -64,13 +78,13 @@ torch::Tensor huber(const torch::Tensor& x, double delta) {
 }  // namespace
 
 const std::vector<std::string>& LossTerms::names() {
-  static const std::vector<std::string> n{"points", "confidence", "pose", "segmentation", "motion"};
+  static const std::vector<std::string> n{"points", "confidence", "pose", "segmentation", "motion", "photometric"};
   return n;
 }
 
 std::vector<double> LossTerms::values() const {
   std::vector<double> v;
-  for (const torch::Tensor* t : {&points, &confidence, &pose, &segmentation, &motion})
+  for (const torch::Tensor* t : {&points, &confidence, &pose, &segmentation, &motion, &photometric})
     v.push_back(t->defined() ? t->item<double>() : 0.0);
   return v;
 }
@@ -131,6 +145,21 @@ torch::Tensor segmentation_loss(const torch::Tensor& logits, const torch::Tensor
   return (bce * w_pixel).mean({2, 3});
 }
 
+torch::Tensor partial_label_loss(const torch::Tensor& logits, const torch::Tensor& allowed,
+                                 const std::array<double, 7>& class_weights, torch::Tensor* labelled_frames) {
+  const torch::Tensor w_class = torch::tensor(std::vector<double>(class_weights.begin(), class_weights.end()),
+                                              logits.options());
+  const torch::Tensor count = allowed.sum(-1);
+  const torch::Tensor labelled = (count > 0).to(logits.scalar_type());
+  const torch::Tensor w_pixel = (allowed * w_class).sum(-1) / count.clamp_min(1.0);
+  // A large finite penalty rather than -inf keeps the log-sum-exp (and its gradient) finite on
+  // pixels that allow nothing; they are multiplied by 0 below.
+  const torch::Tensor log_p = torch::log_softmax(logits, -1) + (allowed - 1.0) * 1e4;
+  const torch::Tensor nll = -torch::logsumexp(log_p, -1) * labelled * w_pixel;
+  if (labelled_frames) *labelled_frames = (labelled.sum({2, 3}) > 0).to(logits.scalar_type());
+  return nll.sum({2, 3}) / labelled.sum({2, 3}).clamp_min(1.0);
+}
+
 torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target, double pos_weight) {
   auto options = F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone);
   if (pos_weight != 1.0) options.pos_weight(torch::full({1}, pos_weight, logits.options()));
@@ -159,41 +188,55 @@ torch::Tensor pose_pair_loss(const StudentOutputs& student, const TeacherTargets
 
 LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets, const LossWeights& weights,
                    const ActiveLosses& active, int observed) {
-  const ScaleAlignment align = align_scales(student.local_points, targets);
   const torch::Tensor zero = zero_like_loss(student.local_points);
   LossTerms terms;
-  terms.points = active.points
-                     ? weights.points * combine_frames(point_loss(student, targets, align), observed, weights.future)
-                     : zero;
-  terms.confidence = active.confidence ? weights.confidence * combine_frames(confidence_loss(student, targets, align,
-                                                                                             weights.conf_threshold),
-                                                                             observed, weights.future)
-                                       : zero;
-  terms.pose = zero;
-  if (active.pose) {
-    std::vector<bool> future;
-    const torch::Tensor pairs = pose_pair_loss(student, targets, align, weights, observed, &future);
-    std::vector<int64_t> current_idx, future_idx;
-    for (size_t p = 0; p < future.size(); ++p) (future[p] ? future_idx : current_idx).push_back(int64_t(p));
-    const auto opts = torch::TensorOptions().dtype(torch::kLong).device(pairs.device());
-    torch::Tensor pose = zero;
-    if (!current_idx.empty()) pose = pose + pairs.index_select(1, torch::tensor(current_idx, opts)).mean();
-    if (!future_idx.empty())
-      pose = pose + weights.future * pairs.index_select(1, torch::tensor(future_idx, opts)).mean();
-    terms.pose = weights.pose * pose;
+  terms.points = terms.confidence = terms.pose = zero;
+  if (targets.local_points.defined()) {  // geometry and pose teachers (not on real video)
+    const ScaleAlignment align = align_scales(student.local_points, targets);
+    if (active.points)
+      terms.points = weights.points * combine_frames(point_loss(student, targets, align), observed, weights.future);
+    if (active.confidence)
+      terms.confidence = weights.confidence * combine_frames(confidence_loss(student, targets, align,
+                                                                             weights.conf_threshold),
+                                                             observed, weights.future);
+    if (active.pose) {
+      std::vector<bool> future;
+      const torch::Tensor pairs = pose_pair_loss(student, targets, align, weights, observed, &future);
+      std::vector<int64_t> current_idx, future_idx;
+      for (size_t p = 0; p < future.size(); ++p) (future[p] ? future_idx : current_idx).push_back(int64_t(p));
+      const auto opts = torch::TensorOptions().dtype(torch::kLong).device(pairs.device());
+      torch::Tensor pose = zero;
+      if (!current_idx.empty()) pose = pose + pairs.index_select(1, torch::tensor(current_idx, opts)).mean();
+      if (!future_idx.empty())
+        pose = pose + weights.future * pairs.index_select(1, torch::tensor(future_idx, opts)).mean();
+      terms.pose = weights.pose * pose;
+    }
   }
-  const bool seg = active.segmentation && student.segmentation.defined() && targets.semantics.defined();
-  terms.segmentation =
-      seg ? weights.segmentation *
-                combine_frames(segmentation_loss(student.segmentation, targets.semantics, weights.class_weights),
-                               observed, weights.future)
-          : zero;
+  terms.segmentation = zero;
+  if (active.segmentation && student.segmentation.defined()) {
+    if (targets.semantics.defined()) {
+      terms.segmentation = weights.segmentation * combine_frames(segmentation_loss(student.segmentation, targets.semantics,
+                                                                                   weights.class_weights),
+                                                                 observed, weights.future);
+    } else if (targets.allowed.defined()) {
+      torch::Tensor labelled;
+      const torch::Tensor per_frame =
+          partial_label_loss(student.segmentation, targets.allowed, weights.class_weights, &labelled);
+      terms.segmentation = weights.segmentation * combine_flagged_frames(per_frame, labelled, observed, weights.future);
+    }
+  }
   const bool mot = active.motion && student.motion.defined() && targets.motion.defined();
   terms.motion =
       mot ? weights.motion * combine_frames(motion_loss(student.motion, targets.motion, weights.motion_pos_weight), observed,
                                                 weights.future)
           : zero;
-  terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion;
+  terms.photometric = zero;
+  if (active.photometric && targets.frames.defined())
+    terms.photometric =
+        weights.photometric * combine_frames(photometric_loss(student.local_points, student.poses, targets.frames,
+                                                              {weights.ssim, weights.smoothness}),
+                                             observed, weights.future);
+  terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion + terms.photometric;
   return terms;
 }
 

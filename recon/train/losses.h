@@ -34,6 +34,12 @@ struct TeacherTargets {
   torch::Tensor poses;         // [B,F,4,4] camera-to-world
   torch::Tensor semantics;     // [B,F,H,W,7] class probabilities; undefined: no segmentation loss
   torch::Tensor motion;        // [B,F,H,W] moving probability; undefined: no motion loss
+  // Partial labels (CamVid): [B,F,H,W,7] 1 where the pixel's label allows the class, all 0 where the
+  // pixel (or the whole frame) has no label. Used when `semantics` is undefined.
+  torch::Tensor allowed;
+  // Real video without teachers: [B,F,3,H,W] RGB in [0,1], the frames the photometric loss rebuilds.
+  // With it, local_points, valid and poses are undefined (no geometry targets).
+  torch::Tensor frames;
 };
 
 // Paper Sec. 4.1 and supplement A.
@@ -48,6 +54,9 @@ struct LossWeights {
   double future = 10.0;         // omega on every loss of a future frame
   double huber_delta = 0.1;     // Huber delta on normalised relative translations
   double conf_threshold = 0.05; // confidence target: depth-normalised point error below this
+  double photometric = 1.0;     // self-supervised reprojection on real video (photometric_loss.h)
+  double ssim = 0.85;
+  double smoothness = 1e-3;
   // road, vehicle, person, traffic light, traffic sign, sky, background
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };
@@ -55,12 +64,13 @@ struct LossWeights {
 // Which terms are on; the paper's stages switch them on in order.
 struct ActiveLosses {
   bool points = true, confidence = true, pose = true, segmentation = false, motion = false;
+  bool photometric = true;  // geometry and pose from real video, in every stage like the geometry terms
 };
 
 // One scalar tensor per term, each already combined as current + omega * future and multiplied by
 // its weight; total is their sum. A term that is off is a zero tensor.
 struct LossTerms {
-  torch::Tensor total, points, confidence, pose, segmentation, motion;
+  torch::Tensor total, points, confidence, pose, segmentation, motion, photometric;
   static const std::vector<std::string>& names();  // "points", "confidence", ... (not "total")
   std::vector<double> values() const;              // in names() order
 };
@@ -81,6 +91,13 @@ torch::Tensor confidence_loss(const StudentOutputs& student, const TeacherTarget
 // pixels (not divided by the weights, so a weight scales the loss directly).
 torch::Tensor segmentation_loss(const torch::Tensor& logits, const torch::Tensor& target,
                                 const std::array<double, 7>& class_weights);
+// Partial-label cross-entropy: minus the log of the summed softmax probability of the classes the
+// label allows (one class: plain cross-entropy; CamVid's sign-or-light: either is right), weighted
+// by the mean class weight of the allowed classes. Pixels with no allowed class are left out.
+// Returns the per-frame mean over labelled pixels [B,F] and, in `labelled_frames`, 1 for frames
+// that have any label.
+torch::Tensor partial_label_loss(const torch::Tensor& logits, const torch::Tensor& allowed,
+                                 const std::array<double, 7>& class_weights, torch::Tensor* labelled_frames);
 torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target, double pos_weight = 1.0);
 
 // Relative pose loss over all frame pairs i < j: geodesic angle (radians) between the relative

@@ -8,6 +8,7 @@
 #include "recon/prediction_io.h"
 #include "recon/synth/world.h"
 #include "recon/train/augment.h"
+#include "recon/train/real_sources.h"
 
 namespace lfg::train {
 namespace fs = std::filesystem;
@@ -130,6 +131,47 @@ class TeacherFileSource : public SampleSource {
   std::vector<fs::path> files_, validation_;
 };
 
+// Several sources by weight: one draw per step picks the source of the whole batch (the batch's
+// tensors need one kind of sample). Validation takes every source's held-out samples.
+class MixedSource : public SampleSource {
+ public:
+  MixedSource(uint64_t seed, std::vector<std::pair<double, std::unique_ptr<SampleSource>>> parts)
+      : seed_(seed), parts_(std::move(parts)) {
+    for (const auto& [weight, source] : parts_) total_ += weight;
+  }
+  TrainSample train_sample(int step, int b) const override {
+    std::mt19937_64 rng(stream_seed(seed_ ^ 0x313Cu, static_cast<uint64_t>(step)));
+    double u = std::uniform_real_distribution<double>(0.0, total_)(rng);
+    for (const auto& [weight, source] : parts_) {
+      if (u < weight) return source->train_sample(step, b);
+      u -= weight;
+    }
+    return parts_.back().second->train_sample(step, b);  // u == total_ up to rounding
+  }
+  int validation_count() const override {
+    int n = 0;
+    for (const auto& part : parts_) n += part.second->validation_count();
+    return n;
+  }
+  TrainSample validation_sample(int i) const override {
+    for (const auto& part : parts_) {
+      if (i < part.second->validation_count()) return part.second->validation_sample(i);
+      i -= part.second->validation_count();
+    }
+    throw Error("validation sample index out of range");
+  }
+
+ private:
+  uint64_t seed_;
+  std::vector<std::pair<double, std::unique_ptr<SampleSource>>> parts_;
+  double total_ = 0;
+};
+
+std::unique_ptr<SampleSource> make_base_source(const TrainConfig& config) {
+  if (config.data.source == "teacher_files") return std::make_unique<TeacherFileSource>(config);
+  return std::make_unique<SynthSource>(config);
+}
+
 }  // namespace
 
 uint64_t stream_seed(uint64_t seed, uint64_t index) {
@@ -155,8 +197,13 @@ std::vector<PredictedFrame> render_training_frames(uint64_t seed, double hz, int
 }
 
 std::unique_ptr<SampleSource> make_sample_source(const TrainConfig& config) {
-  if (config.data.source == "teacher_files") return std::make_unique<TeacherFileSource>(config);
-  return std::make_unique<SynthSource>(config);
+  const DataConfig& d = config.data;
+  if (d.mix_camvid <= 0 && d.mix_video <= 0) return make_base_source(config);
+  std::vector<std::pair<double, std::unique_ptr<SampleSource>>> parts;
+  if (d.mix_base > 0) parts.emplace_back(d.mix_base, make_base_source(config));
+  if (d.mix_camvid > 0) parts.emplace_back(d.mix_camvid, make_camvid_source(config));
+  if (d.mix_video > 0) parts.emplace_back(d.mix_video, make_video_source(config));
+  return std::make_unique<MixedSource>(config.seed, std::move(parts));
 }
 
 }  // namespace lfg::train

@@ -1,10 +1,11 @@
 #pragma once
 // Training clips: what the student sees (its first N frames, augmented) and what the teachers say
-// about all N + M frames. Two sources: the synthetic world, whose exact ground truth plays the
+// about all N + M frames. Two base sources: the synthetic world, whose exact ground truth plays the
 // teachers (pi3 for geometry and pose, SegFormer for semantics, the motion pseudo-labels), and a
 // folder of teacher predictions (.npz as `lfg4d predict` writes them, e.g. pi3 run on all N + M
 // frames), optionally with semantic and motion labels. Every sample is a pure function of the
-// config and its index, so a resumed run sees exactly the data an uninterrupted one would.
+// config and its index, so a resumed run sees exactly the data an uninterrupted one would. Real
+// CamVid labels and real video mix in by weight (real_sources.h, DataConfig::mix_*).
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -18,9 +19,14 @@ namespace lfg::train {
 
 struct TrainSample {
   std::vector<cv::Mat> student;  // N RGB8 frames at the input size (augmented for training)
-  // N + M frames at the input size: local_points, cam_to_world and confidence always; semantics
-  // and motion when the teachers give them. Geometry counts where confidence > min_confidence.
+  // N + M frames at the input size with their images: local_points, cam_to_world and confidence
+  // from geometry teachers (none on real video or CamVid: then every frame's maps are empty);
+  // semantics and motion when the teachers give them. Geometry counts where confidence > min_confidence.
   std::vector<PredictedFrame> teacher;
+  // Partial semantic labels: one CV_8U allowed-class mask per frame (recon/datasets/camvid.h), an
+  // empty Mat for a frame without labels; an empty vector when the sample has none.
+  std::vector<cv::Mat> allowed;
+  bool photometric = false;  // real video: the photometric loss rebuilds teacher[].image
   double min_confidence = 0.5;
   std::string description;  // "synthetic seed 17 at 5 Hz from frame 3", or the file name
 };

@@ -205,6 +205,10 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     l.get("huber_delta", c.losses.huber_delta);
     l.get("conf_threshold", c.losses.conf_threshold);
     l.get("class_weights", c.losses.class_weights);
+    l.get("photometric", c.losses.photometric);
+    l.get("ssim", c.losses.ssim);
+    l.get("smoothness", c.losses.smoothness);
+    if (!(c.losses.ssim >= 0 && c.losses.ssim <= 1)) l.fail("ssim", "must be in [0, 1]");
   }
   if (r.has("data")) {
     ObjectReader d(r.child("data"), "data", source);
@@ -218,6 +222,31 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     d.get("validation_clips", c.data.validation_clips);
     d.get("max_start_frame", c.data.max_start_frame);
     d.get("render_threads", c.data.render_threads);
+    d.path("camvid_dir", c.data.camvid_dir);
+    std::vector<std::string> videos;
+    d.get("videos", videos);
+    c.data.videos.assign(videos.begin(), videos.end());
+    if (d.has("mix")) {
+      ObjectReader m(d.child("mix"), "data.mix", source);
+      m.get("base", c.data.mix_base);
+      m.get("camvid", c.data.mix_camvid);
+      m.get("video", c.data.mix_video);
+    }
+    d.get("camvid_validation_windows", c.data.camvid_validation_windows);
+    d.get("video_max_stride", c.data.video_max_stride);
+    d.get("video_validation_fraction", c.data.video_validation_fraction);
+    d.get("video_validation_windows", c.data.video_validation_windows);
+    for (double w : {c.data.mix_base, c.data.mix_camvid, c.data.mix_video})
+      if (!(w >= 0 && w <= 1e6)) d.fail("mix", "weights must be in [0, 1e6]");
+    if (!(c.data.mix_base + c.data.mix_camvid + c.data.mix_video > 0)) d.fail("mix", "needs a positive weight");
+    if (c.data.mix_camvid > 0 && c.data.camvid_dir.empty()) d.fail("camvid_dir", "is needed for mix.camvid > 0");
+    if (c.data.mix_video > 0 && c.data.videos.empty()) d.fail("videos", "must list a clip for mix.video > 0");
+    if (c.data.video_max_stride < 1 || c.data.video_max_stride > 100) d.fail("video_max_stride", "must be in 1..100");
+    if (!(c.data.video_validation_fraction >= 0 && c.data.video_validation_fraction < 1))
+      d.fail("video_validation_fraction", "must be in [0, 1)");
+    if (c.data.camvid_validation_windows < 0 || c.data.camvid_validation_windows > 10000 ||
+        c.data.video_validation_windows < 0 || c.data.video_validation_windows > 10000)
+      d.fail("camvid_validation_windows", "and video_validation_windows must be in 0..10000");
     if (c.data.source != "synthetic" && c.data.source != "teacher_files")
       d.fail("source", "'" + c.data.source + "' is not synthetic or teacher_files");
     if (c.data.source == "teacher_files" && c.data.teacher_dir.empty()) d.fail("teacher_dir", "is needed for teacher_files");
@@ -267,6 +296,8 @@ TrainConfig load_train_config(const std::filesystem::path& path) {
 std::string TrainConfig::to_json() const {
   json stages_json = json::array();
   for (const StageConfig& s : stages) stages_json.push_back({{"name", s.name}, {"steps", s.steps}});
+  json videos_json = json::array();
+  for (const auto& v : data.videos) videos_json.push_back(v.string());
   json j = {{"model", json::parse(model.to_json())},
             {"input_width", input_width},
             {"input_height", input_height},
@@ -285,13 +316,20 @@ std::string TrainConfig::to_json() const {
               {"translation", losses.translation}, {"segmentation", losses.segmentation}, {"motion", losses.motion},
               {"motion_pos_weight", losses.motion_pos_weight},
               {"future", losses.future}, {"huber_delta", losses.huber_delta}, {"conf_threshold", losses.conf_threshold},
-              {"class_weights", losses.class_weights}}},
+              {"class_weights", losses.class_weights}, {"photometric", losses.photometric}, {"ssim", losses.ssim},
+              {"smoothness", losses.smoothness}}},
             {"data",
              {{"source", data.source}, {"teacher_dir", data.teacher_dir.string()},
               {"validation_files", data.validation_files}, {"teacher_min_confidence", data.teacher_min_confidence},
               {"hz", data.hz}, {"train_seed", data.train_seed}, {"validation_seed", data.validation_seed},
               {"validation_clips", data.validation_clips}, {"max_start_frame", data.max_start_frame},
-              {"render_threads", data.render_threads}}},
+              {"render_threads", data.render_threads}, {"camvid_dir", data.camvid_dir.string()},
+              {"videos", videos_json},
+              {"mix", {{"base", data.mix_base}, {"camvid", data.mix_camvid}, {"video", data.mix_video}}},
+              {"camvid_validation_windows", data.camvid_validation_windows},
+              {"video_max_stride", data.video_max_stride},
+              {"video_validation_fraction", data.video_validation_fraction},
+              {"video_validation_windows", data.video_validation_windows}}},
             {"augment",
              {{"enabled", augment.enabled}, {"brightness", augment.brightness}, {"contrast", augment.contrast},
               {"saturation", augment.saturation}, {"hue", augment.hue}, {"grayscale_p", augment.grayscale_p},

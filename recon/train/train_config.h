@@ -37,6 +37,15 @@ struct DataConfig {
   int validation_clips = 4;
   int max_start_frame = 20;             // synthetic: the clip starts at a random frame in [0, this]
   int render_threads = 1;
+  // Real data mixed into the run. Each step's whole batch comes from one source, drawn with these
+  // weights (normalised): "base" is the source above (synthetic or teacher_files).
+  std::filesystem::path camvid_dir;          // real semantic labels (recon/datasets/camvid.h); "" = none
+  std::vector<std::filesystem::path> videos; // real unlabelled clips for the photometric loss
+  double mix_base = 1.0, mix_camvid = 0.0, mix_video = 0.0;
+  int camvid_validation_windows = 4;         // CamVid val windows in the validation loss
+  int video_max_stride = 3;                  // video: a window takes every k-th frame, k in 1..this
+  double video_validation_fraction = 0.15;   // video: the last part of each clip is held out
+  int video_validation_windows = 2;          // per clip
 };
 
 struct OptimConfig {
@@ -51,6 +60,7 @@ struct LossConfig {  // see recon/train/losses.h
   double points = 1.0, confidence = 0.05, pose = 1.0, translation = 5.0, segmentation = 1.0, motion = 1.0;
   double motion_pos_weight = 1.0;
   double future = 10.0, huber_delta = 0.1, conf_threshold = 0.05;
+  double photometric = 1.0, ssim = 0.85, smoothness = 1e-3;
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };
 

@@ -47,6 +47,9 @@ LossWeights weights_of(const LossConfig& l) {
   w.huber_delta = l.huber_delta;
   w.conf_threshold = l.conf_threshold;
   w.class_weights = l.class_weights;
+  w.photometric = l.photometric;
+  w.ssim = l.ssim;
+  w.smoothness = l.smoothness;
   return w;
 }
 
@@ -75,6 +78,22 @@ void copy_weights(net::Pi3Net& from, net::Pi3Net& to, const std::string& source)
   };
   copy(from->named_parameters(), to->named_parameters());
   copy(from->named_buffers(), to->named_buffers());
+}
+
+// "synthetic", or the mix: "synthetic 50 %, CamVid 30 %, video 20 %".
+std::string data_summary(const DataConfig& d) {
+  const double total = d.mix_base + d.mix_camvid + d.mix_video;
+  if (d.mix_camvid <= 0 && d.mix_video <= 0) return d.source;
+  std::string out;
+  auto part = [&](const std::string& name, double w) {
+    if (w <= 0) return;
+    if (!out.empty()) out += ", ";
+    out += name + " " + std::to_string(static_cast<int>(100 * w / total + 0.5)) + " %";
+  };
+  part(d.source, d.mix_base);
+  part("CamVid", d.mix_camvid);
+  part("video", d.mix_video);
+  return out;
 }
 
 std::string step_name(const char* prefix, int step, const char* ext) {
@@ -230,7 +249,7 @@ struct Trainer::Impl {
     for (int i = 0; i < source->validation_count(); ++i) validation.push_back(source->validation_sample(i));
     const int total = c.total_steps();
     const int end = o.stop_after > 0 ? std::min(total, step + o.stop_after) : total;
-    spdlog::info("training {} steps ({} to go) on {}; checkpoints in {}", total, end - step, c.data.source,
+    spdlog::info("training {} steps ({} to go) on {}; checkpoints in {}", total, end - step, data_summary(c.data),
                  dir.string());
     auto fetch = [&source, this](int s) {
       std::vector<TrainSample> batch;

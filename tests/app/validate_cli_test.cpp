@@ -52,3 +52,37 @@ TEST(ValidateCli, ANonCheckpointIsAnErrorNamingTheFile) {
             1);
   EXPECT_NE(output.find(bad.string()), std::string::npos) << output;
 }
+
+TEST(ValidateCli, ASizeTheBundledModelWasNotTrainedAtIsRefusedNamingIt) {
+  LFG_REQUIRE_FILE(lfg::bundled_model_path());
+  std::string output;
+  EXPECT_EQ(lfg::test::run_command(lfg::test::lfg4d_binary().string() + " validate --clips 1 --threads 1 --size 518x294",
+                                   &output),
+            1);
+  EXPECT_NE(output.find(lfg::bundled_model_path().string() + ": was trained at 224x126 only"), std::string::npos) << output;
+  EXPECT_NE(output.find("--untrained-size"), std::string::npos) << output;
+}
+
+// CamVid's val split: every one of its 101 labelled frames scored once as an observed frame, each
+// window's future frames against the later labels, six classes.
+TEST(ValidateCli, ScoresSemanticsOnCamvidVal) {
+  LFG_REQUIRE_FILE(lfg::bundled_model_path());
+  const fs::path camvid = lfg::test::shared_dir() / "data" / "camvid";
+  LFG_REQUIRE_FILE(camvid);
+  std::string output;
+  ASSERT_EQ(lfg::test::run_command("{ " + lfg::test::lfg4d_binary().string() + " validate --clips 1 --threads 1 --json --camvid " +
+                                       camvid.string() + " 2>/dev/null; }",
+                                   &output),
+            0)
+      << output;
+  const nlohmann::json j = nlohmann::json::parse(output, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << output;
+  const auto& c = j["camvid"];
+  EXPECT_EQ(c["frames"], 101);
+  EXPECT_EQ(c["windows"], 34);                 // ceil(101 / 3)
+  EXPECT_EQ(c["future_frames"], 32 * 3 + 2);  // windows from 0 to 93 have 3 later labels, 96 has 2, 98 none
+  EXPECT_TRUE(c["observed"]["iou"]["traffic sign"].is_null());  // merged into light-or-sign
+  const double miou = c["observed"]["miou"].get<double>();
+  EXPECT_GT(miou, 0.30) << "CamVid val mIoU of the bundled model";
+  EXPECT_LE(miou, 1.0);
+}

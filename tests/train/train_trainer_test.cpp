@@ -53,8 +53,65 @@ TEST(TrainTrainer, StepsOnAFixedBatchLowerEveryLoss) {
   const StepLosses after = trainer.evaluate(batch);
   EXPECT_LT(after.total, before.total);
   for (size_t i = 0; i < before.terms.size(); ++i) {
+    if (Trainer::term_names()[i] == "photometric") {  // real video only: zero on a synthetic batch
+      EXPECT_EQ(before.terms[i], 0);
+      continue;
+    }
     EXPECT_GT(before.terms[i], 0) << Trainer::term_names()[i];
     EXPECT_LT(after.terms[i], before.terms[i]) << Trainer::term_names()[i];
+  }
+}
+
+// A fixed batch of real data lowers the terms that data has, and only those: CamVid's partial-label
+// segmentation, and the real clip's photometric loss.
+TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
+  const auto camvid = test::shared_dir() / "data" / "camvid";
+  const auto video = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
+  LFG_REQUIRE_FILE(camvid);
+  LFG_REQUIRE_FILE(video);
+  const std::string data = R"("validation_clips": 0, "camvid_dir": ")" + camvid.string() + R"(", "videos": [")" +
+                           video.string() + R"("], "video_max_stride": 8, "mix": {"base": 1, "camvid": 1, "video": 1})";
+  const TrainConfig config = parse_train_config(
+      tiny_config(R"(, "stages": [{"name": "all", "steps": 200}], "augment": {"enabled": false},
+                     "optimizer": {"lr": 0.003, "warmup_steps": 0})",
+                  data),
+      "tiny");
+  TrainOptions options;
+  options.out = test::scratch_dir("fixed-real-batch") / "w.safetensors";
+  options.progress = false;
+  Trainer trainer(config, options);
+  const auto source = make_sample_source(config);
+  // The first step whose batch is of a kind (the mix draws one source per step).
+  auto batch_of = [&](const std::string& kind) {
+    std::vector<TrainSample> batch;
+    for (int step = 0; batch.empty() && step < 100; ++step) {
+      TrainSample s = source->train_sample(step, 0);
+      const std::string k = s.photometric ? "photometric" : s.allowed.empty() ? "synthetic" : "segmentation";
+      if (k == kind) batch.push_back(std::move(s));
+    }
+    return batch;
+  };
+  // A random student's cameras explain no real motion: every pixel is better explained by the
+  // un-warped neighbour, so auto-masking leaves the photometric loss nothing to learn from (as
+  // Monodepth2 starts its pose net near zero motion). A few synthetic steps give it cameras first.
+  const std::vector<TrainSample> synthetic = batch_of("synthetic");
+  ASSERT_FALSE(synthetic.empty());
+  for (int i = 0; i < 30; ++i) trainer.train_step(synthetic);
+  for (const std::string kind : {"segmentation", "photometric"}) {
+    const std::vector<TrainSample> batch = batch_of(kind);
+    ASSERT_FALSE(batch.empty()) << kind;
+    const StepLosses before = trainer.evaluate(batch);
+    for (int i = 0; i < 60; ++i) trainer.train_step(batch);
+    const StepLosses after = trainer.evaluate(batch);
+    for (size_t i = 0; i < before.terms.size(); ++i) {
+      const std::string& name = Trainer::term_names()[i];
+      if (name == kind) {
+        EXPECT_GT(before.terms[i], 0) << name;
+        EXPECT_LT(after.terms[i], 0.95 * before.terms[i]) << name;
+      } else {
+        EXPECT_EQ(before.terms[i], 0) << kind << " batch has no " << name << " target";
+      }
+    }
   }
 }
 

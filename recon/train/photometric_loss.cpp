@@ -1,0 +1,103 @@
+#include "recon/train/photometric_loss.h"
+
+#include <torch/torch.h>
+
+namespace lfg::train {
+namespace F = torch::nn::functional;
+using torch::indexing::Slice;
+
+namespace {
+
+constexpr double kMinDepth = 1e-3;
+
+// Pixel coordinates relative to the image centre (pixel centres at 0..W-1), each [H,W].
+std::pair<torch::Tensor, torch::Tensor> centred_grid(int64_t h, int64_t w, const torch::TensorOptions& o) {
+  const torch::Tensor u = torch::arange(w, o) - (w - 1) * 0.5, v = torch::arange(h, o) - (h - 1) * 0.5;
+  return {u.view({1, w}).expand({h, w}), v.view({h, 1}).expand({h, w})};
+}
+
+torch::Tensor ssim_distance(const torch::Tensor& a, const torch::Tensor& b) {
+  auto pool = [](const torch::Tensor& x) {
+    return F::avg_pool2d(F::pad(x, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReflect)),
+                         F::AvgPool2dFuncOptions(3).stride(1));
+  };
+  constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+  const torch::Tensor mu_a = pool(a), mu_b = pool(b);
+  const torch::Tensor var_a = pool(a * a) - mu_a * mu_a, var_b = pool(b * b) - mu_b * mu_b;
+  const torch::Tensor cov = pool(a * b) - mu_a * mu_b;
+  const torch::Tensor ssim = (2 * mu_a * mu_b + c1) * (2 * cov + c2) / ((mu_a * mu_a + mu_b * mu_b + c1) * (var_a + var_b + c2));
+  return ((1 - ssim) * 0.5).clamp(0, 1);
+}
+
+// Edge-aware smoothness of the mean-normalised inverse depth: depth [B,H,W], image [B,3,H,W] -> [B].
+torch::Tensor smoothness(const torch::Tensor& depth, const torch::Tensor& image) {
+  torch::Tensor disp = 1.0 / depth.clamp_min(kMinDepth);
+  disp = disp / disp.mean({1, 2}, true).clamp_min(1e-9);
+  const torch::Tensor dx = (disp.index({Slice(), Slice(), Slice(1)}) - disp.index({Slice(), Slice(), Slice(0, -1)})).abs();
+  const torch::Tensor dy = (disp.index({Slice(), Slice(1)}) - disp.index({Slice(), Slice(0, -1)})).abs();
+  const torch::Tensor ix =
+      (image.index({Slice(), Slice(), Slice(), Slice(1)}) - image.index({Slice(), Slice(), Slice(), Slice(0, -1)})).abs().mean(1);
+  const torch::Tensor iy =
+      (image.index({Slice(), Slice(), Slice(1)}) - image.index({Slice(), Slice(), Slice(0, -1)})).abs().mean(1);
+  return (dx * torch::exp(-ix)).mean({1, 2}) + (dy * torch::exp(-iy)).mean({1, 2});
+}
+
+}  // namespace
+
+torch::Tensor photometric_error(const torch::Tensor& a, const torch::Tensor& b, double ssim_weight) {
+  return ssim_weight * ssim_distance(a, b).mean(1) + (1 - ssim_weight) * (a - b).abs().mean(1);
+}
+
+torch::Tensor implied_focal(const torch::Tensor& points) {
+  const int64_t h = points.size(1), w = points.size(2);
+  const auto [u, v] = centred_grid(h, w, points.options());
+  const torch::Tensor z = points.select(-1, 2).clamp_min(kMinDepth);
+  const torch::Tensor x = points.select(-1, 0) / z, y = points.select(-1, 1) / z;
+  const torch::Tensor f = (x * u + y * v).sum({1, 2}) / (x * x + y * y).sum({1, 2}).clamp_min(1e-9);
+  // An untrained student may imply no sensible camera: keep the focal between 0.2 and 5 widths.
+  return f.clamp(0.2 * w, 5.0 * w).detach();
+}
+
+torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& target_points,
+                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal) {
+  const int64_t b = target_points.size(0), h = target_points.size(1), w = target_points.size(2);
+  const torch::Tensor R = target_to_source.index({Slice(), Slice(0, 3), Slice(0, 3)});
+  const torch::Tensor t = target_to_source.index({Slice(), Slice(0, 3), 3});
+  const torch::Tensor p = torch::matmul(target_points.reshape({b, -1, 3}), R.transpose(1, 2)) + t.unsqueeze(1);
+  const torch::Tensor z = p.select(-1, 2).clamp_min(kMinDepth);
+  const torch::Tensor f = source_focal.view({b, 1});
+  const torch::Tensor u = f * p.select(-1, 0) / z + (w - 1) * 0.5, v = f * p.select(-1, 1) / z + (h - 1) * 0.5;
+  const torch::Tensor grid = torch::stack({u / (w - 1) * 2 - 1, v / (h - 1) * 2 - 1}, -1).view({b, h, w, 2});
+  return F::grid_sample(source, grid,
+                        F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(true));
+}
+
+torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::Tensor& poses,
+                               const torch::Tensor& frames, const PhotometricWeights& weights) {
+  const int64_t nf = local_points.size(1);
+  std::vector<torch::Tensor> per_frame;
+  for (int64_t t = 0; t < nf; ++t) {
+    const torch::Tensor target = frames.select(1, t), points = local_points.select(1, t);
+    std::vector<torch::Tensor> errors;  // warped sources, then the un-warped ones (auto-masking)
+    std::vector<torch::Tensor> identity;
+    for (int64_t s : {t - 1, t + 1}) {
+      if (s < 0 || s >= nf) continue;
+      const torch::Tensor to_source = torch::matmul(torch::inverse(poses.select(1, s)), poses.select(1, t));
+      const torch::Tensor warped =
+          warp_source(frames.select(1, s), points, to_source, implied_focal(local_points.select(1, s)));
+      errors.push_back(photometric_error(warped, target, weights.ssim));
+      // A hair above the warped error on ties, so a perfectly static pixel counts as "unchanged".
+      identity.push_back(photometric_error(frames.select(1, s), target, weights.ssim) + 1e-5);
+    }
+    if (errors.empty()) {  // a one-frame clip has nothing to rebuild from
+      per_frame.push_back(torch::zeros({local_points.size(0)}, local_points.options()));
+      continue;
+    }
+    errors.insert(errors.end(), identity.begin(), identity.end());
+    const torch::Tensor reprojection = std::get<0>(torch::stack(errors, 1).min(1)).mean({1, 2});
+    per_frame.push_back(reprojection + weights.smoothness * smoothness(points.select(-1, 2), target));
+  }
+  return torch::stack(per_frame, 1);
+}
+
+}  // namespace lfg::train

@@ -1,0 +1,39 @@
+#pragma once
+// INTERNAL (includes torch): self-supervised depth and ego-motion from unlabelled video, the recipe
+// of Monodepth2 (Godard et al., ICCV 2019) written for LFG's outputs. Each frame t is rebuilt from
+// its neighbours s = t - 1 and t + 1 of the same clip: the student's point map of t, moved by the
+// student's relative pose T_s^-1 T_t, projected into s and sampled there (bilinear, border
+// padding). The error is 0.85 (1 - SSIM) / 2 + 0.15 L1 (3x3 SSIM), the per-pixel minimum over
+// sources (occlusions show in one neighbour, not both), and auto-masked: the minimum also runs
+// over the un-warped neighbours, so a pixel that does not change between frames (a car at the
+// ego's speed, a static camera, the bonnet) teaches nothing. Plus edge-aware smoothness of the
+// mean-normalised inverse depth.
+//
+// The projection uses the focal length the student's own point map implies (the least-squares f
+// of u - cx = f x / z, principal point at the image centre), so no intrinsics are needed and the
+// loss is consistent with how the network describes its cameras. Future frames are rebuilt the
+// same way from the real future frames of the clip: it trains the predicted depth and motion too.
+#include <torch/types.h>
+
+namespace lfg::train {
+
+struct PhotometricWeights {
+  double ssim = 0.85;         // alpha of the SSIM term (1 - alpha on L1)
+  double smoothness = 1e-3;   // edge-aware smoothness weight
+};
+
+// local_points [B,F,H,W,3] camera-frame points, poses [B,F,4,4] camera-to-world, frames [B,F,3,H,W]
+// RGB in [0,1]. Returns the per-frame loss [B,F] (reprojection + smoothness).
+torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::Tensor& poses,
+                               const torch::Tensor& frames, const PhotometricWeights& weights);
+
+// The parts, for tests: the per-pixel error [B,H,W] between images [B,3,H,W], and the image of
+// `source` [B,3,H,W] seen from the target camera (points [B,H,W,3] in the target's frame, relative
+// transform target -> source [B,4,4], source focal [B]).
+torch::Tensor photometric_error(const torch::Tensor& a, const torch::Tensor& b, double ssim_weight);
+torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& target_points,
+                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal);
+// Focal length in pixels implied by point maps [B,H,W,3] (principal point at the image centre): [B].
+torch::Tensor implied_focal(const torch::Tensor& points);
+
+}  // namespace lfg::train

@@ -1,0 +1,143 @@
+// The losses of real data on hand-made cases with known answers: the partial-label cross-entropy
+// (CamVid's sign-or-light) and the photometric reprojection loss (real video).
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "recon/train/losses.h"
+#include "recon/train/photometric_loss.h"
+
+namespace lfg::train {
+namespace {
+
+using torch::indexing::Slice;
+
+constexpr int kLight = 3, kSign = 4, kRoad = 0;
+
+// One frame of three pixels: [1,1,1,3,7].
+torch::Tensor one_frame(const std::vector<std::vector<float>>& pixels) {
+  std::vector<torch::Tensor> rows;
+  for (const auto& p : pixels) rows.push_back(torch::tensor(p));
+  return torch::stack(rows).view({1, 1, 1, static_cast<int64_t>(pixels.size()), 7});
+}
+
+std::array<double, 7> unit_weights() { return {1, 1, 1, 1, 1, 1, 1}; }
+
+TEST(PartialLabelLoss, IsZeroWhenTheAllowedClassesHoldAllTheProbability) {
+  // Logits: light and sign share everything, the other classes have none (to float precision).
+  std::vector<float> shared(7, -40.f);
+  shared[kLight] = shared[kSign] = 5.f;
+  std::vector<float> allowed(7, 0.f);
+  allowed[kLight] = allowed[kSign] = 1.f;
+  torch::Tensor labelled;
+  const torch::Tensor loss = partial_label_loss(one_frame({shared}), one_frame({allowed}), unit_weights(), &labelled);
+  EXPECT_NEAR(loss.item<double>(), 0.0, 1e-6);
+  EXPECT_EQ(labelled.item<float>(), 1.f);
+}
+
+TEST(PartialLabelLoss, DoesNotPenaliseEitherOfTheAllowedClasses) {
+  std::vector<float> allowed(7, 0.f);
+  allowed[kLight] = allowed[kSign] = 1.f;
+  std::vector<float> says_light(7, 0.f), says_sign(7, 0.f);
+  says_light[kLight] = 4.f;
+  says_sign[kSign] = 4.f;
+  const double light = partial_label_loss(one_frame({says_light}), one_frame({allowed}), unit_weights(), nullptr).item<double>();
+  const double sign = partial_label_loss(one_frame({says_sign}), one_frame({allowed}), unit_weights(), nullptr).item<double>();
+  EXPECT_NEAR(light, sign, 1e-6);
+  // Known answer: -log((e^4 + 1) / (e^4 + 6)).
+  EXPECT_NEAR(light, -std::log((std::exp(4.0) + 1) / (std::exp(4.0) + 6)), 1e-5);
+  // Saying road instead costs more.
+  std::vector<float> says_road(7, 0.f);
+  says_road[kRoad] = 4.f;
+  EXPECT_GT(partial_label_loss(one_frame({says_road}), one_frame({allowed}), unit_weights(), nullptr).item<double>(),
+            light + 2.0);
+}
+
+TEST(PartialLabelLoss, OneAllowedClassIsCrossEntropyAndUnlabelledPixelsCountNothing) {
+  std::vector<float> logits{1.f, 2.f, 0.5f, 0.f, 0.f, -1.f, 3.f};
+  std::vector<float> road(7, 0.f), none(7, 0.f);
+  road[kRoad] = 1.f;
+  std::array<double, 7> weights = unit_weights();
+  weights[kRoad] = 0.5;
+  const torch::Tensor l = torch::tensor(logits);
+  const double ce = -torch::log_softmax(l, 0)[kRoad].item<double>();
+  torch::Tensor labelled;
+  // The unlabelled pixel has huge logits for a class it does not allow: it must not matter.
+  std::vector<float> wild(7, 0.f);
+  wild[2] = 50.f;
+  const torch::Tensor loss =
+      partial_label_loss(one_frame({logits, wild}), one_frame({road, none}), weights, &labelled);
+  EXPECT_NEAR(loss.item<double>(), 0.5 * ce, 1e-5);  // mean over the one labelled pixel
+  // A frame with no label at all is flagged as such.
+  const torch::Tensor none_loss = partial_label_loss(one_frame({logits}), one_frame({none}), weights, &labelled);
+  EXPECT_EQ(none_loss.item<double>(), 0.0);
+  EXPECT_EQ(labelled.item<float>(), 0.f);
+}
+
+// Two frames of a fronto-parallel wall at depth 5 seen by a camera of focal 20 px that moves
+// sideways by 0.5 between them: a 2 px image shift. The texture varies only in the middle columns
+// (constant near the edges), so border padding makes the warp exact everywhere.
+constexpr int kH = 8, kW = 24;
+constexpr double kFocal = 20, kDepth = 5, kShift = 0.5;
+
+torch::Tensor texture(double shift_px) {
+  torch::Tensor img = torch::empty({3, kH, kW});
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const double u = std::clamp(x - shift_px, 5.0, kW - 6.0);
+      img[0][y][x] = 0.5 + 0.4 * std::sin(u * 0.9);
+      img[1][y][x] = 0.5 + 0.3 * std::cos(u * 0.5 + y * 0.3);
+      img[2][y][x] = 0.2 + 0.03 * u;
+    }
+  return img;
+}
+
+torch::Tensor wall_points() {
+  torch::Tensor p = torch::empty({kH, kW, 3});
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      p[y][x][0] = (x - (kW - 1) * 0.5) * kDepth / kFocal;
+      p[y][x][1] = (y - (kH - 1) * 0.5) * kDepth / kFocal;
+      p[y][x][2] = kDepth;
+    }
+  return p;
+}
+
+torch::Tensor camera_at(double x) {
+  torch::Tensor T = torch::eye(4);
+  T[0][3] = x;
+  return T;
+}
+
+// Frame 0 at x = 0; frame 1 at x = kShift sees the wall kFocal * kShift / kDepth = 2 px to the left.
+double two_frame_loss(double student_x) {
+  const torch::Tensor frames = torch::stack({texture(0), texture(kFocal * kShift / kDepth)}).unsqueeze(0);
+  const torch::Tensor points = torch::stack({wall_points(), wall_points()}).unsqueeze(0);
+  const torch::Tensor poses = torch::stack({camera_at(0), camera_at(student_x)}).unsqueeze(0);
+  return photometric_loss(points, poses, frames, PhotometricWeights{}).mean().item<double>();
+}
+
+TEST(PhotometricLoss, TheWallImpliesItsFocalLength) {
+  EXPECT_NEAR(implied_focal(wall_points().unsqueeze(0)).item<double>(), kFocal, 1e-3);
+}
+
+TEST(PhotometricLoss, IsZeroForAnExactWarpAndGrowsWithThePoseError) {
+  const double exact = two_frame_loss(-kShift);
+  EXPECT_LT(exact, 1e-5);
+  const double quarter = two_frame_loss(-kShift * 1.25), half = two_frame_loss(-kShift * 1.5);
+  EXPECT_GT(quarter, exact + 1e-3);
+  EXPECT_GT(half, quarter);
+}
+
+TEST(PhotometricLoss, AutoMaskingIgnoresPixelsThatDoNotChange) {
+  // Two identical frames: the un-warped neighbour explains every pixel, so even a wrong pose costs
+  // nothing (a static camera or a car at the ego's speed must not teach the depth).
+  const torch::Tensor frames = torch::stack({texture(0), texture(0)}).unsqueeze(0);
+  const torch::Tensor points = torch::stack({wall_points(), wall_points()}).unsqueeze(0);
+  const torch::Tensor poses = torch::stack({camera_at(0), camera_at(1.0)}).unsqueeze(0);
+  EXPECT_LT(photometric_loss(points, poses, frames, PhotometricWeights{}).max().item<double>(), 1e-4);
+}
+
+}  // namespace
+}  // namespace lfg::train
