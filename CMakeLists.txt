@@ -53,8 +53,48 @@ find_package(nanoflann QUIET)
 lfg_require(nanoflann_FOUND libnanoflann-dev "nanoflann")
 find_package(Ceres QUIET)
 lfg_require(Ceres_FOUND libceres-dev "Ceres Solver")
-find_package(Torch QUIET PATHS /usr/share/cmake/Torch /usr/lib/x86_64-linux-gnu/cmake/Torch)
-lfg_require(Torch_FOUND libtorch-dev "LibTorch")
+# LibTorch: Debian's CPU build (libtorch-dev) by default. LFG_TORCH=official takes another one, found
+# only through Torch_DIR or CMAKE_PREFIX_PATH: a libtorch download or the one inside a PyTorch wheel,
+# CUDA included (README, "Building against another LibTorch"; tools/gpu-check.sh does it on a GPU machine).
+set(LFG_TORCH "debian" CACHE STRING "LibTorch to build against: debian (libtorch-dev) or official (Torch_DIR / CMAKE_PREFIX_PATH)")
+set_property(CACHE LFG_TORCH PROPERTY STRINGS debian official)
+if(LFG_TORCH STREQUAL "debian")
+  find_package(Torch QUIET PATHS /usr/share/cmake/Torch /usr/lib/x86_64-linux-gnu/cmake/Torch)
+  lfg_require(Torch_FOUND libtorch-dev "LibTorch")
+elseif(LFG_TORCH STREQUAL "official")
+  find_package(Torch QUIET NO_CMAKE_SYSTEM_PATH NO_SYSTEM_ENVIRONMENT_PATH)
+  if(NOT Torch_FOUND)
+    message(FATAL_ERROR "LFG_TORCH=official: no LibTorch found; pass -DTorch_DIR=LIBTORCH/share/cmake/Torch or "
+                        "-DCMAKE_PREFIX_PATH=\"$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')\"")
+  endif()
+  # Debian's OpenCV, spdlog, Ceres... use the C++11 string ABI; a LibTorch built with the old one
+  # cannot link with them (undefined std::string symbols).
+  if(TORCH_CXX_FLAGS MATCHES "_GLIBCXX_USE_CXX11_ABI=0")
+    message(FATAL_ERROR "${Torch_DIR}: this LibTorch uses the pre-C++11 string ABI (_GLIBCXX_USE_CXX11_ABI=0); "
+                        "take a cxx11-ABI build (PyTorch wheels from 2.6 on, or libtorch-cxx11-abi-*)")
+  endif()
+else()
+  message(FATAL_ERROR "LFG_TORCH must be debian or official, not '${LFG_TORCH}'")
+endif()
+# A CUDA LibTorch registers its GPU backend from libtorch_cuda's static initialisers; nothing of ours
+# calls into it, so a linker that drops unreferenced libraries (--as-needed) would leave
+# torch::cuda::is_available() false.
+set(LFG_TORCH_CUDA OFF)
+if(TARGET torch_cuda)
+  set(LFG_TORCH_CUDA ON)
+  add_link_options(LINKER:--no-as-needed)
+endif()
+message(STATUS "LibTorch ${Torch_VERSION} (${LFG_TORCH}) from ${Torch_DIR}, CUDA: ${LFG_TORCH_CUDA}")
+# c10d's backends for distributed training (recon/train/distributed.cpp): Gloo's headers (Debian:
+# libgloo-dev; an official LibTorch ships them among its own), NCCL's where the LibTorch has CUDA.
+find_path(GLOO_INCLUDE_DIR gloo/config.h HINTS ${TORCH_INCLUDE_DIRS})
+if(LFG_TORCH STREQUAL "debian")
+  lfg_require(GLOO_INCLUDE_DIR libgloo-dev "Gloo")
+endif()
+if(LFG_TORCH_CUDA)
+  find_path(NCCL_INCLUDE_DIR nccl.h HINTS ${TORCH_INCLUDE_DIRS} ENV NCCL_INCLUDE_DIR)
+endif()
+message(STATUS "c10d backends: Gloo ${GLOO_INCLUDE_DIR}, NCCL ${NCCL_INCLUDE_DIR}")
 find_package(assimp QUIET)
 lfg_require(assimp_FOUND libassimp-dev "assimp")
 find_package(glfw3 QUIET)

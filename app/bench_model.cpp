@@ -13,6 +13,7 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
+#include "app/device_option.h"
 #include "recon/model/predictor.h"
 #include "recon/model/random_weights.h"
 #include "recon/model/runtime_info.h"
@@ -28,6 +29,8 @@ struct BenchModelCommand {
   int observed = 3, future = -1, threads = 0, repeats = 3;
   std::string size = "518x294";
   bool bf16 = false;
+  std::string device = "auto";
+  Device resolved = Device::Cpu;  // --device, resolved when the command runs
 };
 
 double peak_rss_gb() {
@@ -78,6 +81,7 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   options.size = {size.width, size.height};
   options.threads = opt.threads;
   options.bf16 = opt.bf16;
+  options.device = opt.resolved;
   const int m = predictor.future_frames(options);
   const auto frames = random_frames(opt.observed, size);
   if (repeats > 1) predictor.predict_window(frames, options);  // warm-up (first touch of weights, allocator)
@@ -90,19 +94,21 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   const double gflop = 2 * estimate_forward_macs(c, opt.observed, m, size.width, size.height, options.kv_cache) / 1e9;
   std::printf("%s: %s\n", label.c_str(), c.summary().c_str());
   std::printf("  window %d observed + %d future at %dx%d%s: %.3f s per window (best of %d), %.3f observed frames/s, load %.1f s\n",
-              opt.observed, m, size.width, size.height, opt.bf16 ? " (bf16 trunk)" : "", best, repeats,
+              opt.observed, m, size.width, size.height, options.bf16_trunk() ? " (bf16 trunk)" : "", best, repeats,
               opt.observed / best, load_s);
   std::printf("  %.1f GFLOP per window (%.1f per observed frame): %.1f GFLOP/s = %.0f%% of sgemm\n", gflop,
               gflop / opt.observed, gflop / best, 100 * gflop / best / sgemm);
   std::printf("  peak resident memory so far: %.2f GB\n", peak_rss_gb());
 }
 
-void run_bench_model(const BenchModelCommand& opt) {
+void run_bench_model(BenchModelCommand opt) {
+  opt.resolved = resolve_device(opt.device);
   configure_torch_cpu(opt.threads);
   const TorchRuntimeInfo rt = torch_runtime_info();
-  std::printf("LibTorch %s, %d threads, BLAS %s\n", rt.torch_version.c_str(), rt.intra_op_threads, loaded_blas().c_str());
-  const double sgemm = measure_sgemm_gflops(1024);
-  std::printf("baseline: sgemm 1024^3 %.1f GFLOP/s\n", sgemm);
+  std::printf("LibTorch %s, %d threads, BLAS %s, device %s\n", rt.torch_version.c_str(), rt.intra_op_threads,
+              loaded_blas().c_str(), device_name(opt.resolved));
+  const double sgemm = measure_sgemm_gflops(1024, opt.resolved);
+  std::printf("baseline: sgemm 1024^3 %.1f GFLOP/s on the %s\n", sgemm, device_name(opt.resolved));
 
   const fs::path dir = fs::temp_directory_path() / ("lfg4d-bench-model-" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -142,6 +148,7 @@ void add_bench_model(CLI::App& bench) {
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)");
   cmd->add_option("--repeats", opt->repeats, "Timed runs of the small model (best is reported)")->capture_default_str();
   cmd->add_flag("--bf16", opt->bf16, "Transformer trunk in bfloat16");
+  add_device_option(*cmd, opt->device);
   cmd->callback([opt] { run_bench_model(*opt); });
 }
 

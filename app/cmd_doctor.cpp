@@ -40,6 +40,9 @@ void add_doctor(CLI::App& root) {
     std::cout << "sgemm 1024:    " << static_cast<int>(gflops) << " GFLOP/s"
               << (gflops < 20 ? "  (slow: install libopenblas0-pthread; the reference BLAS is ~10x slower)" : "") << "\n";
     std::cout << "LibTorch:      " << torch.torch_version << "\n"
+              << "CUDA:          "
+              << (cuda_built() ? std::to_string(cuda_device_count()) + " GPU(s) visible" : "not in this LibTorch build")
+              << "\n"
               << "OpenCV:        " << CV_VERSION << "\n"
               << "Eigen:         " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION << "\n"
               << "spdlog:        " << SPDLOG_VER_MAJOR << "." << SPDLOG_VER_MINOR << "." << SPDLOG_VER_PATCH << "\n"

@@ -10,6 +10,7 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/device_option.h"
 #include "app/fuse_pipeline.h"
 #include "recon/clip.h"
 #include "recon/model/predictor.h"
@@ -25,6 +26,7 @@ struct PredictCommand {
   int observed = 3, future = -1, stride = 0, threads = 0;
   bool bf16 = false, no_cache = false;
   std::string pose_refine = "auto";
+  std::string device = "auto";
 };
 
 // "[#####.....] 3/10 windows  1.2 frames/s  ETA 0:42" on a terminal; nothing otherwise.
@@ -50,6 +52,7 @@ class ProgressBar {
 };
 
 void run_predict(const PredictCommand& opt) {
+  const Device device = resolve_device(opt.device);
   refuse_output_over_input("--out", opt.out, {{"--input", opt.input}, {"--model", opt.model}});
   const Clip clip = load_clip(opt.input, opt.clip.clip_options());
   Predictor predictor = Predictor::load(opt.model);
@@ -61,6 +64,7 @@ void run_predict(const PredictCommand& opt) {
   options.stride = opt.stride;
   options.threads = opt.threads;
   options.bf16 = opt.bf16;
+  options.device = device;
   options.aspect = opt.clip.aspect_mode();
   if (!opt.size.empty()) {
     const Size s = parse_size(opt.size);
@@ -84,7 +88,8 @@ void run_predict(const PredictCommand& opt) {
   save_prediction(prediction, opt.out);
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
             << prediction.observed << " observed + " << future << " future) at " << view.width << "x" << view.height
-            << " from " << clip.size() << " sampled frames of " << clip.source << "\n"
+            << " on the " << device_name(device) << " from " << clip.size() << " sampled frames of " << clip.source
+            << "\n"
             << stats.computed << " windows computed";
   if (stats.computed > 0)
     std::printf(" in %.1f s (%.2f s per window, %.2f observed frames/s)", stats.seconds, stats.seconds / stats.computed,
@@ -110,6 +115,7 @@ void add_predict(CLI::App& root) {
   cmd->add_option("--size", opt->size, "Network input size WxH, multiples of 14 (default: pi3 rule / LFG 518x294)");
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bf16", opt->bf16, "Run the transformer trunk in bfloat16 (heads stay float32)");
+  add_device_option(*cmd, opt->device);
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");
   cmd->add_flag("--no-cache", opt->no_cache, "Do not read or write the per-window cache");
   add_pose_refine_option(*cmd, opt->pose_refine);

@@ -6,6 +6,7 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/device_option.h"
 #include "app/fuse_pipeline.h"
 #include "recon/atomic_file.h"
 #include "recon/bundled_model.h"
@@ -25,11 +26,13 @@ struct RunCommand {
   ClipFlags clip_flags{10};
   int observed = 3, future = -1, stride = 0, threads = 0;
   bool bf16 = false;
+  std::string device = "auto";
   FuseCommandOptions fuse;
 };
 
 void run_run(const RunCommand& c) {
   const fs::path model = c.model.empty() ? bundled_model_path() : fs::path(c.model);
+  const Device device = resolve_device(c.device);
   const Clip clip = load_clip(c.clip, c.clip_flags.clip_options());
   Predictor predictor = Predictor::load(model);
   spdlog::info("{}: {}", model.string(), predictor.info().summary());
@@ -39,6 +42,7 @@ void run_run(const RunCommand& c) {
   options.stride = c.stride;
   options.threads = c.threads;
   options.bf16 = c.bf16;
+  options.device = device;
   options.aspect = c.clip_flags.aspect_mode();
   options.cache_dir = fs::path(c.out) / "prediction.cache";
   ensure_writable_dir(c.out);
@@ -73,6 +77,7 @@ void add_run(CLI::App& root) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", c->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bf16", c->bf16, "Run the transformer trunk in bfloat16");
+  add_device_option(*cmd, c->device);
   add_fuse_options(*cmd, c->fuse);
   cmd->footer("Writes OUT/prediction.npz, then the same scene folder and exports as lfg4d fuse (README, \"Output folder\").");
   cmd->callback([c] { run_run(*c); });

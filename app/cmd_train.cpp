@@ -1,6 +1,10 @@
+#include <spdlog/spdlog.h>
+
 #include <memory>
 
 #include "app/commands.h"
+#include "app/device_option.h"
+#include "recon/train/distributed_env.h"
 #include "recon/train/trainer.h"
 
 namespace lfg::app {
@@ -10,6 +14,7 @@ struct TrainArgs {
   std::string config, out, checkpoint_dir;
   bool resume = false, quiet = false;
   int stop_after = 0;
+  std::string device = "auto";
 };
 }  // namespace
 
@@ -25,6 +30,11 @@ void add_train(CLI::App& root) {
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many steps of this run (with a checkpoint)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+  add_device_option(*cmd, args->device);
+  cmd->footer(
+      "Distributed: launch one process per GPU or CPU share the way torchrun or srun do (RANK, WORLD_SIZE,\n"
+      "LOCAL_RANK, MASTER_ADDR, MASTER_PORT, or SLURM_PROCID/SLURM_NTASKS/SLURM_LOCALID with MASTER_ADDR); the\n"
+      "config's batch is the global batch, split over the processes; rank 0 writes checkpoints and curves.");
   cmd->callback([args] {
     refuse_output_over_input("--out", args->out, {{"--config", args->config}});
     train::TrainOptions options;
@@ -32,7 +42,10 @@ void add_train(CLI::App& root) {
     options.checkpoint_dir = args->checkpoint_dir;
     options.resume = args->resume;
     options.stop_after = args->stop_after;
-    options.progress = !args->quiet;
+    options.device = resolve_device(args->device);
+    options.distributed = train::distributed_env();
+    options.progress = !args->quiet && options.distributed.is_main();
+    if (!options.distributed.is_main()) spdlog::set_level(spdlog::level::warn);  // rank 0 reports for all
     train::Trainer trainer(train::load_train_config(args->config), options);
     trainer.run();
   });

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/device_option.h"
 #include "recon/atomic_file.h"
 #include "recon/error.h"
 #include "recon/bundled_model.h"
@@ -24,6 +25,7 @@ struct ValidateCommand {
   int clips = 12, observed = 3, future = -1, threads = 0;
   uint64_t seed = 2000000;
   bool json = false;
+  std::string device = "auto";
 };
 
 // Clip i is rendered at 2, 5 or 10 Hz in turn, the frame rates the trainer samples.
@@ -42,8 +44,10 @@ Clip observed_frames(const SynthClip& synth, double hz, int observed) {
 
 void run_validate(const ValidateCommand& opt) {
   const std::string model_path = opt.model.empty() ? bundled_model_path().string() : opt.model;
+  const Device device = resolve_device(opt.device);
   Predictor predictor = Predictor::load(model_path);
   PredictOptions po;
+  po.device = device;
   po.observed = opt.observed;
   po.future = opt.future;
   po.threads = opt.threads;
@@ -105,6 +109,7 @@ void add_validate(CLI::App& root) {
   cmd->add_option("--future", opt->future, "M future frames (default: the checkpoint's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--size", opt->size, "Clip and network size WxH (default: the checkpoint's input size)");
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  add_device_option(*cmd, opt->device);
   cmd->add_option("--out", opt->out, "Also write the mean report as JSON to this file");
   cmd->add_flag("--json", opt->json, "Print JSON (lfg4d eval's keys, averaged over clips) instead of a table");
   cmd->callback([opt] { run_validate(*opt); });

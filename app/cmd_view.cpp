@@ -4,6 +4,7 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/device_option.h"
 #include "app/fuse_pipeline.h"
 #include "app/view_predictor.h"
 #include "recon/bundled_model.h"
@@ -20,6 +21,7 @@ struct ViewOptions {
   double time = -1;
   ClipFlags clip{10};
   std::string pose_refine = "auto";
+  std::string device = "auto";
 };
 
 void run_view(const ViewOptions& o) {
@@ -37,6 +39,7 @@ void run_view(const ViewOptions& o) {
   predictor.clip = o.clip.clip_options();
   predictor.aspect = o.clip.aspect_mode();
   predictor.pose_refine = o.pose_refine;
+  predictor.device = resolve_device(o.device);
   predictor.cache_root = default_predict_cache_root();
   run.predict = make_view_predictor(predictor);
   const ui::ViewerRunReport report = ui::run_viewer(run);
@@ -62,6 +65,7 @@ void add_view(CLI::App& root) {
   cmd->add_option("--model", o->model, "Weights for clips (.safetensors; default: the bundled model)");
   add_model_clip_flags(*cmd, o->clip);
   add_pose_refine_option(*cmd, o->pose_refine);
+  add_device_option(*cmd, o->device);
   cmd->callback([o] { run_view(*o); });
 }
 

@@ -40,6 +40,7 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
     PredictOptions options;
     options.cache_dir = predict_cache_dir(path, o.cache_root);
     options.threads = o.threads;
+    options.device = o.device;
     options.aspect = o.aspect;
     PredictStats stats;
     std::atomic<bool> cancel{false};

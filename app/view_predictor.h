@@ -22,6 +22,7 @@ struct ViewPredictorOptions {
   AspectMode aspect = AspectMode::Crop;  // frames of another aspect than the network's
   std::filesystem::path cache_root;  // where per-clip caches go
   int threads = 0;                   // LibTorch threads; 0 = all cores
+  Device device = Device::Cpu;       // --device, resolved
   std::string pose_refine = "auto";  // --pose-refine (recon/pose/pose_refine.h)
   // Called after each run with what was computed and what came from the cache (tests, logging).
   std::function<void(const PredictStats&)> on_finished;

@@ -28,6 +28,11 @@ lfg_test_area(model LIBS lfg_model)
 lfg_test_area(train LIBS lfg_train ${TORCH_LIBRARIES})
 if(TARGET test_train)
   target_include_directories(test_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})  # tests reach the internal losses.h
+  # One rank of the distributed test, which launches two of them on 127.0.0.1.
+  add_executable(train_worker train/worker/train_worker.cpp)
+  target_link_libraries(train_worker PRIVATE lfg_train)
+  target_compile_definitions(test_train PRIVATE LFG_TRAIN_WORKER="$<TARGET_FILE:train_worker>")
+  add_dependencies(test_train train_worker)
 endif()
 lfg_test_area(splat LIBS lfg_splat)
 lfg_test_area(render LIBS lfg_render LABEL gl)

@@ -59,9 +59,11 @@ Prediction Predictor::predict(const Clip& clip, const PredictOptions& options, c
                              {"width", view.width},       {"height", view.height},
                              {"observed", result.observed}, {"future", future},
                              {"stride", windows.size() > 1 ? windows[1].first - windows[0].first : 0},
-                             {"bf16", options.bf16},       {"source", clip.source},
+                             {"bf16", options.bf16_trunk()}, {"source", clip.source},
                              {"fps", clip.fps},            {"hz", clip.hz},
                              {"aspect", aspect_mode_name(options.aspect)}, {"network_view", view.to_json()}};
+  // Only a GPU run records its device: CPU runs keep the keys (and so the caches) they always had.
+  if (options.device != Device::Cpu) run_options["device"] = device_name(options.device);
   if (clip.intrinsics.valid()) {
     const Intrinsics k = view.to_network(clip.intrinsics);
     run_options["clip_intrinsics"] = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}};

@@ -19,6 +19,7 @@
 #include <map>
 #include <string>
 
+#include "recon/model/device.h"
 #include "recon/model/model_config.h"
 
 namespace lfg::net {
@@ -41,7 +42,8 @@ struct Rope {
   Rope repeat(int64_t frames) const;  // for global attention over frames (frame-major)
   Tensor apply(const Tensor& x) const;  // x [B, H, L, head_dim]
 };
-Rope make_rope(int registers, int rows, int cols, int head_dim, double freq, torch::ScalarType dtype);
+// Computed in float32 on the CPU (as the reference does), returned in `options`' dtype and device.
+Rope make_rope(int registers, int rows, int cols, int head_dim, double freq, const torch::TensorOptions& options);
 
 class LayerScaleImpl : public torch::nn::Module {
  public:
@@ -175,6 +177,8 @@ TORCH_MODULE(ARTransformer);
 struct NetOutputs {
   Tensor local_points, conf, camera_poses, points, segmentation, motion;
 };
+// The outputs in float32 (what autocast made bfloat16 comes back; float32 ones are returned as they are).
+NetOutputs in_float32(NetOutputs outputs);
 
 class Pi3NetImpl : public torch::nn::Module {
  public:
@@ -213,7 +217,23 @@ Pi3Net load_net(const std::filesystem::path& path, ModelConfig* config_out = nul
 // LibTorch's message without its backtrace, cut to its first line: what a user is shown when a
 // LibTorch call fails on their input (rethrown as lfg::Error naming the file).
 std::string torch_message(const c10::Error& error);
-// Writes every parameter and buffer (float32) with the config in __metadata__.
+// The torch device of `device`; CUDA GPU `index` (distributed training: LOCAL_RANK's), -1 = the current one.
+torch::Device torch_device(Device device, int index = -1);
+
+// bfloat16 autocast on CUDA for its scope (the trainer's forward pass over float32 weights); nothing
+// on the CPU, where training stays float32. Restores the previous state on exit.
+class CudaAutocast {
+ public:
+  explicit CudaAutocast(const torch::Device& device);
+  ~CudaAutocast();
+  CudaAutocast(const CudaAutocast&) = delete;
+  CudaAutocast& operator=(const CudaAutocast&) = delete;
+
+ private:
+  bool active_ = false, previous_ = false;
+};
+
+// Writes every parameter and buffer (float32, from any device) with the config in __metadata__.
 void save_net(Pi3Net& net, const std::filesystem::path& path);
 
 }  // namespace lfg::net

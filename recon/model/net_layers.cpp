@@ -57,7 +57,7 @@ Tensor chunked_attention(const Tensor& q, const Tensor& k, const Tensor& v, cons
   return torch::stack(parts, 0).reshape(out_shape);
 }
 
-Rope make_rope(int registers, int rows, int cols, int head_dim, double freq, torch::ScalarType dtype) {
+Rope make_rope(int registers, int rows, int cols, int head_dim, double freq, const torch::TensorOptions& options) {
   const int64_t half = head_dim / 2;
   const auto f32 = torch::TensorOptions().dtype(torch::kFloat);
   // 1 / freq^(2i/half), i = 0 .. half/2 - 1, as the reference computes it.
@@ -73,7 +73,7 @@ Rope make_rope(int registers, int rows, int cols, int head_dim, double freq, tor
     return torch::cat({a, a}, 1);
   };
   const Tensor all = torch::cat({angles(pos_row), angles(pos_col)}, 1);  // [L, head_dim]
-  return {all.cos().to(dtype), all.sin().to(dtype)};
+  return {all.cos().to(options), all.sin().to(options)};
 }
 
 Rope Rope::repeat(int64_t frames) const { return {cos.repeat({frames, 1}), sin.repeat({frames, 1})}; }
@@ -304,7 +304,7 @@ Tensor ARTransformerImpl::forward(const Tensor& x, int64_t tokens_per_frame, ARC
     throw std::runtime_error("the AR temporal table holds " + std::to_string(temporal_embed.size(0)) +
                              " frames; the rollout needs " + std::to_string(t0 + l));
   const Tensor spatial_index =
-      torch::arange(tokens_per_frame, torch::TensorOptions().dtype(torch::kLong)).remainder(spatial_embed.size(0));
+      torch::arange(tokens_per_frame, torch::TensorOptions().dtype(torch::kLong).device(x.device())).remainder(spatial_embed.size(0));
   const Tensor temporal = temporal_scale * temporal_embed.index({Slice(t0, t0 + l)});             // [L, D]
   const Tensor spatial = spatial_scale * spatial_embed.index_select(0, spatial_index);            // [T, D]
   const Tensor encoding = temporal.unsqueeze(0) + spatial.unsqueeze(1);                           // [T, L, D]

@@ -62,7 +62,8 @@ Tensor Pi3NetImpl::decode(const Tensor& patch_tokens, int64_t b, int64_t n, int6
   const int64_t c = config_.decoder.dim, regs = config_.registers;
   Tensor hidden = torch::cat({register_token.expand({b, n, regs, c}).reshape({b * n, regs, c}), patch_tokens}, 1);
   const int64_t t = hidden.size(1);
-  const Rope frame_rope = make_rope(config_.registers, rows, cols, config_.decoder.head_dim(), config_.rope_freq, dtype_);
+  const Rope frame_rope = make_rope(config_.registers, rows, cols, config_.decoder.head_dim(), config_.rope_freq,
+                                    register_token.options());  // the trunk's dtype, on its device
   const Rope global_rope = frame_rope.repeat(n);
   std::vector<Tensor> last_two;
   for (size_t i = 0; i < decoder->size(); ++i) {
@@ -97,7 +98,8 @@ Tensor Pi3NetImpl::rollout(const Tensor& hidden, int64_t b, int64_t n, int64_t f
 
 NetOutputs Pi3NetImpl::heads(const Tensor& hidden, int64_t b, int64_t f, int64_t h, int64_t w, Trace* trace) {
   const int64_t p = config_.patch, rows = h / p, cols = w / p, regs = config_.registers;
-  const Rope rope = make_rope(config_.registers, rows, cols, config_.head_decoder.head_dim(), config_.rope_freq, dtype_);
+  const Rope rope = make_rope(config_.registers, rows, cols, config_.head_decoder.head_dim(), config_.rope_freq,
+                              register_token.options());
   auto run = [&](TransformerDecoder& dec, const char* name) {
     Tensor out = dec(hidden, rope);
     if (trace) (*trace)[name] = out;
@@ -128,6 +130,12 @@ NetOutputs Pi3NetImpl::forward(const Tensor& images, int64_t future, bool kv_cac
   Tensor hidden = decode(encode(images, trace), b, n, h / p, w / p, trace);
   hidden = rollout(hidden, b, n, future, kv_cache, trace);
   return heads(hidden, b, n + std::max<int64_t>(future, 0), h, w, trace);
+}
+
+NetOutputs in_float32(NetOutputs o) {
+  for (Tensor* t : {&o.local_points, &o.conf, &o.camera_poses, &o.points, &o.segmentation, &o.motion})
+    if (t->defined()) *t = t->to(torch::kFloat);
+  return o;
 }
 
 namespace {
@@ -186,7 +194,7 @@ void save_net(Pi3Net& net, const std::filesystem::path& path) {
   SafetensorsWriter writer;
   torch::NoGradGuard no_grad;
   auto add = [&](const std::string& name, const Tensor& t) {
-    const Tensor c = t.detach().to(torch::kFloat).contiguous();
+    const Tensor c = t.detach().to(torch::kCPU, torch::kFloat).contiguous();
     writer.add(name, Shape(c.sizes().begin(), c.sizes().end()), c.data_ptr<float>());
   };
   // In the modules' registration order (the reference state_dict order), parameters before buffers

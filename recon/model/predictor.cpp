@@ -13,17 +13,20 @@ namespace lfg {
 struct Predictor::Impl {
   ModelInfo info;
   net::Pi3Net net{nullptr};
+  Device device = Device::Cpu;
   bool bf16 = false;
 
-  // Converts the trunk to the requested precision (going back to float32 reloads the weights).
-  void set_precision(bool want_bf16) {
-    if (want_bf16 == bf16) return;
-    if (want_bf16) {
-      net->set_compute_dtype(torch::kBFloat16);
-    } else {
+  // Puts the network on `want_device` with the trunk in the requested precision. Leaving bf16 or a
+  // GPU reloads the (memory-mapped, float32) weights rather than converting back.
+  void configure(Device want_device, bool want_bf16) {
+    if (want_device == device && want_bf16 == bf16) return;
+    if (bf16 || device != Device::Cpu) {
       net = net::load_net(info.path);
       net->eval();
     }
+    if (want_device != Device::Cpu) net->to(net::torch_device(want_device));
+    if (want_bf16) net->set_compute_dtype(torch::kBFloat16);
+    device = want_device;
     bf16 = want_bf16;
   }
 };
@@ -93,11 +96,18 @@ std::vector<float> to_vector(const torch::Tensor& t) {
 }
 
 NpyArray to_npy(const torch::Tensor& t) {
-  const torch::Tensor c = t.detach().to(torch::kFloat).contiguous();
+  const torch::Tensor c = t.detach().to(torch::kCPU, torch::kFloat).contiguous();  // intermediates stay on the device
   NpyArray a{npy_dtype<float>(), std::vector<int64_t>(c.sizes().begin(), c.sizes().end()), {}};
   a.data.resize(static_cast<size_t>(c.numel()) * 4);
   if (!a.data.empty()) std::memcpy(a.data.data(), c.data_ptr<float>(), a.data.size());
   return a;
+}
+
+// The network's outputs on the CPU, where everything after the network runs.
+net::NetOutputs on_cpu(net::NetOutputs o) {
+  for (torch::Tensor* t : {&o.local_points, &o.conf, &o.camera_poses, &o.points, &o.segmentation, &o.motion})
+    if (t->defined()) *t = t->to(torch::kCPU);
+  return o;
 }
 
 }  // namespace
@@ -105,7 +115,7 @@ NpyArray to_npy(const torch::Tensor& t) {
 std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options) {
   if (frames.empty()) throw Error("predict_window: no frames");
   configure_torch_cpu(options.threads);
-  impl_->set_precision(options.bf16);
+  impl_->configure(options.device, options.bf16_trunk());
   torch::InferenceMode inference;
   const NetworkView view = network_view(frames[0].cols, frames[0].rows, options);
   const InputSize size{view.width, view.height};
@@ -130,7 +140,7 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
 
   net::NetOutputs out;
   try {
-    out = impl_->net->forward(images, m, options.kv_cache);
+    out = on_cpu(impl_->net->forward(images.to(net::torch_device(options.device)), m, options.kv_cache));
   } catch (const c10::Error& e) {
     throw file_error(impl_->info.path, "inference failed: " + net::torch_message(e));
   }
@@ -168,13 +178,19 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
 }
 
 std::map<std::string, NpyArray> Predictor::run_arrays(const NpyArray& images, int future, bool kv_cache,
-                                                      bool intermediates) {
+                                                      bool intermediates, Device device) {
   if (images.shape.size() != 5 || images.shape[2] != 3) throw Error("run_arrays: images must be [B, N, 3, H, W]");
+  impl_->configure(device, false);
+  if (device == Device::Cuda) {  // TF32 matmuls and convolutions would be 1e-3 off the reference
+    at::globalContext().setAllowTF32CuBLAS(false);
+    at::globalContext().setAllowTF32CuDNN(false);
+  }
   const auto values = images.values<float>();
   const torch::Tensor input = torch::from_blob(const_cast<float*>(values.data()), images.shape, torch::kFloat);
   torch::InferenceMode inference;
   net::Trace trace;
-  const net::NetOutputs out = impl_->net->forward(input, future, kv_cache, intermediates ? &trace : nullptr);
+  const net::NetOutputs out = on_cpu(
+      impl_->net->forward(input.to(net::torch_device(device)), future, kv_cache, intermediates ? &trace : nullptr));
   std::map<std::string, NpyArray> result;
   for (auto& [name, t] : trace) result[name] = to_npy(t);
   result["local_points"] = to_npy(out.local_points);

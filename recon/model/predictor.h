@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "recon/clip.h"
+#include "recon/model/device.h"
 #include "recon/model/model_config.h"
 #include "recon/model/preprocess.h"
 #include "recon/npz.h"
@@ -27,7 +28,10 @@ struct PredictOptions {
   int threads = 0;         // LibTorch intra-op threads; 0 = all cores
   bool bf16 = false;       // transformer trunk in bfloat16 (heads stay float32)
   bool kv_cache = true;    // AR rollout with a key/value cache (same result, fewer frame passes)
+  Device device = Device::Cpu;  // weights and activations there; outputs come back to the CPU
   std::filesystem::path cache_dir;  // per-window results, reused when weights and options match
+
+  bool bf16_trunk() const { return bf16 || device == Device::Cuda; }  // CUDA always runs the trunk in bf16
 };
 
 struct PredictStats {
@@ -85,8 +89,9 @@ class Predictor {
   // Raw network outputs for images [B, N, 3, H, W] float32 RGB in [0,1], as the reference returns
   // them (local_points, conf, camera_poses, points, segmentation, motion: [B, N+M, ...], logits
   // unsquashed); with `intermediates`, also the parity fixtures' intermediate tensors by name.
+  // Always float32, on `device` (CUDA without TF32, so the fixtures' tolerance can hold there too).
   std::map<std::string, NpyArray> run_arrays(const NpyArray& images, int future, bool kv_cache = true,
-                                             bool intermediates = false);
+                                             bool intermediates = false, Device device = Device::Cpu);
 
  private:
   struct Impl;

@@ -89,18 +89,23 @@ std::string loaded_blas() {
 }  // namespace lfg
 
 #include <ATen/ATen.h>
+#include <torch/cuda.h>
+
 #include <chrono>
 
 namespace lfg {
 
-double measure_sgemm_gflops(int n) {
+double measure_sgemm_gflops(int n, Device device) {
   at::NoGradGuard no_grad;
-  const at::Tensor a = at::randn({n, n}), b = at::randn({n, n});
+  const auto on = at::TensorOptions().device(device == Device::Cuda ? at::kCUDA : at::kCPU);
+  const at::Tensor a = at::randn({n, n}, on), b = at::randn({n, n}, on);
   at::Tensor c = at::mm(a, b);  // warm-up
+  if (device == Device::Cuda) torch::cuda::synchronize();
   double best = 1e30;
   for (int i = 0; i < 3; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     c = at::mm(a, b);
+    if (device == Device::Cuda) torch::cuda::synchronize();  // kernels run asynchronously
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return 2.0 * n * n * static_cast<double>(n) / best / 1e9;

@@ -2,6 +2,8 @@
 // What LibTorch runs on, for `lfg4d doctor` and benchmark headers; no torch headers here.
 #include <string>
 
+#include "recon/model/device.h"
+
 namespace lfg {
 
 struct TorchRuntimeInfo {
@@ -26,7 +28,7 @@ std::string loaded_blas();
 }  // namespace lfg
 
 namespace lfg {
-// Achieved GFLOP/s of an n x n float matmul through LibTorch (best of a few runs): the baseline
-// every model benchmark is reported against.
-double measure_sgemm_gflops(int n = 1024);
+// Achieved GFLOP/s of an n x n float matmul through LibTorch on `device` (best of a few runs): the
+// baseline every model benchmark is reported against.
+double measure_sgemm_gflops(int n = 1024, Device device = Device::Cpu);
 }  // namespace lfg

@@ -65,4 +65,11 @@ Batch make_batch(const std::vector<TrainSample>& samples) {
   return b;
 }
 
+Batch to_device(Batch b, const torch::Device& device) {
+  for (torch::Tensor* t : {&b.images, &b.targets.local_points, &b.targets.valid, &b.targets.poses, &b.targets.semantics,
+                           &b.targets.motion})
+    if (t->defined()) *t = t->to(device);
+  return b;
+}
+
 }  // namespace lfg::train

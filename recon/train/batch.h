@@ -18,5 +18,7 @@ struct Batch {
 // All samples must have the same frame counts and size. Semantic (motion) targets are set only when
 // every sample has them.
 Batch make_batch(const std::vector<TrainSample>& samples);
+// The batch's tensors on `device` (the same tensors on the CPU).
+Batch to_device(Batch batch, const torch::Device& device);
 
 }  // namespace lfg::train

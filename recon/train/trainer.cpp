@@ -16,6 +16,7 @@
 #include "recon/model/random_weights.h"
 #include "recon/model/runtime_info.h"
 #include "recon/train/batch.h"
+#include "recon/train/distributed.h"
 #include "recon/train/loss_log.h"
 #include "recon/train/losses.h"
 #include "recon/train/progress.h"
@@ -100,9 +101,17 @@ struct Trainer::Impl {
   int step = 0;
   LossLog log{LossTerms::names()};
   int last_checkpoint = -1;
+  // Device and distributed hooks (recon/train/distributed.h); group is null for one process.
+  torch::Device device{torch::kCPU};
+  std::unique_ptr<ProcessGroup> group;
+  int rank() const { return o.distributed.rank; }
+  int world() const { return o.distributed.world_size; }
 
   Impl(TrainConfig config, TrainOptions options) : c(std::move(config)), o(std::move(options)) {
     configure_torch_cpu(c.threads);
+    check_batch_split(c.batch, o.distributed);
+    device = net::torch_device(o.device, o.distributed.active() ? o.distributed.local_rank : -1);
+    group = join_process_group(o.distributed, device);
     dir = o.checkpoint_dir.empty() ? fs::path(o.out.string() + ".train") : o.checkpoint_dir;
     ensure_writable_dir(dir);
     net = net::Pi3Net(c.model);
@@ -110,12 +119,13 @@ struct Trainer::Impl {
       net::Pi3Net start = net::load_net(c.init);
       copy_weights(start, net, c.init.string());
     } else {
-      const fs::path tmp = dir / "random-init.safetensors";
+      const fs::path tmp = dir / ("random-init-" + std::to_string(rank()) + ".safetensors");
       write_random_weights(tmp, c.model, c.init_seed);
       net::Pi3Net start = net::load_net(tmp);
       copy_weights(start, net, tmp.string());
       fs::remove(tmp);
     }
+    net->to(device);
     // AdamW; no weight decay on gains, biases, tokens and embeddings (1-D, or the few non-matrix
     // tables), the usual transformer practice.
     std::vector<torch::Tensor> decay, no_decay;
@@ -135,6 +145,13 @@ struct Trainer::Impl {
     groups.emplace_back(no_decay, std::make_unique<torch::optim::AdamWOptions>(adam_no_decay));
     opt = std::make_unique<torch::optim::AdamW>(std::move(groups), adam);
     if (o.resume) resume();
+    if (group) group->broadcast_from_main(all_tensors());
+  }
+
+  std::vector<torch::Tensor> all_tensors() {
+    std::vector<torch::Tensor> all = net->parameters();
+    for (const torch::Tensor& b : net->buffers()) all.push_back(b);
+    return all;
   }
 
   void resume() {
@@ -152,7 +169,7 @@ struct Trainer::Impl {
     copy_weights(saved, net, weights.string());
     const fs::path optimizer = dir / state["optimizer"].get<std::string>();
     try {
-      torch::load(*opt, optimizer.string());
+      torch::load(*opt, optimizer.string(), device);
     } catch (const c10::Error& e) {
       throw file_error(optimizer.string(), "cannot read the optimiser state");
     }
@@ -162,8 +179,12 @@ struct Trainer::Impl {
   }
 
   LossTerms forward(const std::vector<TrainSample>& samples, const std::string& stage) {
-    const Batch b = make_batch(samples);
-    const net::NetOutputs out = net->forward(b.images, c.future);
+    const Batch b = to_device(make_batch(samples), device);
+    net::NetOutputs out;
+    {
+      const net::CudaAutocast autocast(device);  // bf16 on CUDA; the losses run in float32
+      out = net::in_float32(net->forward(b.images, c.future));
+    }
     return lfg_loss(student_of(out), b.targets, weights_of(c.losses), active_for(stage), b.observed);
   }
 
@@ -174,18 +195,29 @@ struct Trainer::Impl {
     const std::string stage = c.stage_at(step).name;
     const double lr = learning_rate(c.optim, step, c.total_steps());
     for (auto& group : opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-    torch::manual_seed(stream_seed(c.seed ^ 0xD20Full, static_cast<uint64_t>(step)));  // dropout
+    const uint64_t dropout_seed = stream_seed(c.seed ^ 0xD20Full, static_cast<uint64_t>(step));
+    torch::manual_seed(rank() == 0 ? dropout_seed : stream_seed(dropout_seed, rank()));  // other masks per rank
     net->train();
     const LossTerms terms = forward(samples, stage);
     opt->zero_grad();
     terms.total.backward();
+    if (group) group->average_gradients(net->parameters());
     torch::nn::utils::clip_grad_norm_(net->parameters(), c.optim.grad_clip);
     opt->step();
     ++step;
     StepLosses v = values_of(terms);
+    if (group) v = global_mean(v);
     log.add({step, "train", stage, lr, v.total, v.terms,
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
     return v;
+  }
+
+  // The losses of the global batch: the mean of the ranks' (each a mean over its equal share).
+  StepLosses global_mean(const StepLosses& v) {
+    std::vector<double> all{v.total};
+    all.insert(all.end(), v.terms.begin(), v.terms.end());
+    all = group->mean(all);
+    return {all[0], std::vector<double>(all.begin() + 1, all.end())};
   }
 
   StepLosses evaluate(const std::vector<TrainSample>& samples, const std::string& stage) {
@@ -202,6 +234,10 @@ struct Trainer::Impl {
   }
 
   void save_checkpoint() {
+    if (rank() != 0) {  // rank 0 writes for all
+      last_checkpoint = step;
+      return;
+    }
     const std::string weights = step_name("weights", step, ".safetensors"),
                       optimizer = step_name("optimizer", step, ".pt");
     net::save_net(net, dir / (weights + ".tmp"));
@@ -226,15 +262,15 @@ struct Trainer::Impl {
 
   void run() {
     const std::unique_ptr<SampleSource> source = make_sample_source(c);
-    std::vector<TrainSample> validation;
-    for (int i = 0; i < source->validation_count(); ++i) validation.push_back(source->validation_sample(i));
+    std::vector<TrainSample> validation;  // rank 0 validates
+    for (int i = 0; i < source->validation_count() && rank() == 0; ++i) validation.push_back(source->validation_sample(i));
     const int total = c.total_steps();
     const int end = o.stop_after > 0 ? std::min(total, step + o.stop_after) : total;
     spdlog::info("training {} steps ({} to go) on {}; checkpoints in {}", total, end - step, c.data.source,
                  dir.string());
     auto fetch = [&source, this](int s) {
       std::vector<TrainSample> batch;
-      for (int b = 0; b < c.batch; ++b) batch.push_back(source->train_sample(s, b));
+      for (int b = rank(); b < c.batch; b += world()) batch.push_back(source->train_sample(s, b));
       return batch;
     };
     ProgressBar bar(total, step, o.progress);
@@ -278,6 +314,7 @@ StepLosses Trainer::evaluate(const std::vector<TrainSample>& samples) {
   return impl_->evaluate(samples, impl_->c.stage_at(impl_->step).name);
 }
 void Trainer::save_checkpoint() { impl_->save_checkpoint(); }
+void Trainer::write_weights(const fs::path& path) { net::save_net(impl_->net, path); }
 void Trainer::run() { impl_->run(); }
 const std::vector<std::string>& Trainer::term_names() { return LossTerms::names(); }
 

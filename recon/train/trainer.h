@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "recon/model/device.h"
+#include "recon/train/distributed_env.h"
 #include "recon/train/samples.h"
 #include "recon/train/train_config.h"
 
@@ -25,6 +27,10 @@ struct TrainOptions {
   bool resume = false;                   // continue from the checkpoint folder's state
   int stop_after = 0;                    // > 0: stop (with a checkpoint) after this many steps of this run
   bool progress = true;                  // progress bar on stderr
+  Device device = Device::Cpu;           // CUDA: bf16 autocast over float32 weights
+  // Several processes (recon/train/distributed.h): gradients averaged every step, rank r takes
+  // items r, r + W, ... of each step's batch, only rank 0 validates and writes.
+  DistributedEnv distributed;
 };
 
 struct StepLosses {
@@ -45,6 +51,8 @@ class Trainer {
   // Losses on `samples` in eval mode, without gradients (the current stage's terms).
   StepLosses evaluate(const std::vector<TrainSample>& samples);
   void save_checkpoint();
+  // The current weights as a complete model file, on any rank (tests compare the ranks with it).
+  void write_weights(const std::filesystem::path& path);
   // Streams data from the config's source until the last step (or options.stop_after), with
   // validation, checkpoints, the loss log and the progress bar; finally writes OUT.
   void run();

@@ -1,12 +1,16 @@
 // Numerical parity with the reference PyTorch implementation on the tiny random-weight fixtures
 // (../shared/fixtures/{pi3,lfg}-tiny): every output and every recorded intermediate must satisfy
 // max|ours - ref| <= 1e-5 * max|ref| (the fixtures' stated tolerance, 5-10x float32 noise).
+// LFG_TEST_DEVICE=cuda (tools/gpu-check.sh) runs them on the GPU in float32 without TF32, where
+// other kernels sum in other orders: 1e-4 there, a bound not yet measured on a GPU.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <cstdlib>
 #include <fstream>
 
+#include "recon/model/device.h"
 #include "recon/model/predictor.h"
 #include "recon/npz.h"
 #include "tests/common/test_support.h"
@@ -33,6 +37,11 @@ Comparison compare(const NpyArray& ours, const NpyArray& ref) {
   return c;
 }
 
+Device test_device() {
+  const char* name = std::getenv("LFG_TEST_DEVICE");
+  return resolve_device(name ? name : "cpu");  // a cuda request where there is none fails the test
+}
+
 // Runs the fixture through our network and checks every output and intermediate of the manifest.
 void check_fixture(const std::string& name, bool kv_cache) {
   const fs::path dir = test::shared_dir() / "fixtures" / name;
@@ -41,7 +50,9 @@ void check_fixture(const std::string& name, bool kv_cache) {
   const auto manifest = nlohmann::json::parse(manifest_file);
   Predictor predictor = Predictor::load(dir / "model.safetensors");
   const int future = manifest["config"].value("n_future_frames", 0);
-  const auto ours = predictor.run_arrays(read_npy(dir / "input.npy"), future, kv_cache, true);
+  const Device device = test_device();
+  const double tolerance = device == Device::Cuda ? 1e-4 : 1e-5;
+  const auto ours = predictor.run_arrays(read_npy(dir / "input.npy"), future, kv_cache, true, device);
   int checked = 0;
   for (const char* group : {"outputs", "intermediates"})
     for (const auto& [key, entry] : manifest[group].items()) {
@@ -49,9 +60,9 @@ void check_fixture(const std::string& name, bool kv_cache) {
       const auto it = ours.find(key);
       ASSERT_NE(it, ours.end()) << "no output named " << key;
       const Comparison c = compare(it->second, read_npy(dir / entry["file"].get<std::string>()));
-      std::printf("  %-10s %-26s max|err| %.3g  max|ref| %.3g  ratio %.2e\n", name.c_str(), key.c_str(), c.max_error,
-                  c.max_ref, c.max_error / c.max_ref);
-      EXPECT_LE(c.max_error, 1e-5 * c.max_ref);
+      std::printf("  %-10s %-26s max|err| %.3g  max|ref| %.3g  ratio %.2e (%s)\n", name.c_str(), key.c_str(),
+                  c.max_error, c.max_ref, c.max_error / c.max_ref, device_name(device));
+      EXPECT_LE(c.max_error, tolerance * c.max_ref);
       ++checked;
     }
   EXPECT_GE(checked, 10);
