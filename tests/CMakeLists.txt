@@ -47,6 +47,9 @@ endif()
 lfg_test_area(app LIBS lfg_recon)
 if(TARGET test_app)
   add_dependencies(test_app lfg4d)  # these tests run the command line itself
+  if(TARGET test_train)
+    add_dependencies(test_app test_model test_train)  # tools/gpu-check.sh --cpu runs their parity and distributed tests
+  endif()
 endif()
 
 # Seed corpora for the fuzz targets of tests/fuzz, written by the project's own writers.

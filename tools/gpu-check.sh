@@ -55,22 +55,24 @@ pack() {
   local roots closure
   roots=$(pack_packages | tr '\n' ' ')
   # Everything they need at build and run time, as apt resolves it on this machine.
-  closure=$(apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts --no-breaks --no-replaces \
-    --no-enhances $roots | grep -E '^[a-z0-9]' | sort -u)
-  local keep=() skipped=0 bytes=0
-  for p in $closure; do
-    local prio
-    prio=$(apt-cache show --no-all-versions "$p" 2>/dev/null | sed -n 's/^Priority: //p' | head -1)
-    # The base system, the toolchain and interpreters are the GPU machine's own.
-    if [[ "$prio" == required || "$prio" == important ]] ||
-      [[ "$p" =~ ^(gcc|g\+\+|cpp|binutils|libc6-dev|libc-dev-bin|linux-libc-dev|libstdc\+\+-[0-9]+-dev|libgcc-[0-9]+-dev|python3|perl|cmake|pkgconf|pkg-config|dpkg|debconf|tzdata) ]] ||
-      [[ "$p" =~ (-doc|-common-doc)$ ]]; then
-      skipped=$((skipped + 1))
-      continue
-    fi
-    keep+=("$p")
-    bytes=$((bytes + $(apt-cache show --no-all-versions "$p" 2>/dev/null | sed -n 's/^Size: //p' | head -1 || echo 0)))
-  done
+  # apt lists every provider of a virtual package (three OpenBLAS builds for libblas.so.3): keep the
+  # ones installed here, where the project builds and passes its tests.
+  closure=$(comm -12 <(apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts --no-breaks \
+    --no-replaces --no-enhances $roots | grep -E '^[a-z0-9]' | sort -u) \
+    <(dpkg-query -W -f='${db:Status-Abbrev} ${Package}\n' | awk '$1 == "ii" {print $2}' | sort -u))
+  # One look-up for all of them: name, priority and size of each; the base system (priority
+  # required/important), the toolchain, interpreters and documentation are the GPU machine's own.
+  local table keep=() skipped bytes
+  table=$(apt-cache show --no-all-versions $closure 2>/dev/null | awk '
+    /^Package: /  { name = $2 }
+    /^Priority: / { prio = $2 }
+    /^Size: /     { size = $2 }
+    /^$/          { if (name != "") print name, prio, size; name = ""; prio = ""; size = 0 }
+    END           { if (name != "") print name, prio, size }')
+  local base='^(gcc|g[+][+]|cpp|binutils|libc6-dev|libc-dev-bin|linux-libc-dev|libstdc[+][+]-[0-9]+-dev|libgcc-[0-9]+-dev|python3|perl|cmake|pkgconf|pkg-config|dpkg|debconf|tzdata)|-doc$'
+  mapfile -t keep < <(echo "$table" | awk -v base="$base" '$2 != "required" && $2 != "important" && $1 !~ base {print $1}')
+  bytes=$(echo "$table" | awk -v base="$base" '$2 != "required" && $2 != "important" && $1 !~ base {s += $3} END {print s + 0}')
+  skipped=$(( $(echo "$table" | wc -l) - ${#keep[@]} ))
   say "${#keep[@]} packages to carry ($((bytes / 1048576)) MiB of .deb files), $skipped left to the GPU machine"
   run mkdir -p "$pack_dir"
   if [ "$dry" = 1 ]; then printf '%s\n' "${keep[@]}"; return; fi
@@ -181,10 +183,14 @@ if [ "$failed" = 0 ]; then
   worst=$(grep -ho 'ratio [0-9.e+-]*' "$out/parity.log" 2>/dev/null | awk '{if ($2 > m) m = $2} END {if (NR) printf "%.2e", m}' || true)
   row "parity fixtures" "$device" "$status" "worst max|err|/max|ref| ${worst:-?} (bound: 1e-5 cpu, 1e-4 cuda)"
 
-  if [ "$device" = cuda ]; then bench=(bench model --full --device cuda); else bench=(bench model --device cpu --repeats 1); fi
+  if [ "$device" = cuda ]; then
+    bench=(bench model --full --device cuda) bench_label="bench model --full (small + full pi3)"
+  else
+    bench=(bench model --device cpu --repeats 1 --size 224x126) bench_label="bench model (small, 224x126)"
+  fi
   check bench "$lfg4d" "${bench[@]}"
   figure=$(grep -h 's per window' "$out/bench.log" 2>/dev/null | sed 's/^ *//; s/,.*//' | paste -sd ';' - || true)
-  row "${bench[*]}" "$device" "$status" "${figure:-?}"
+  row "$bench_label" "$device" "$status" "${figure:-?}"
 
   steps=50
   [ "$device" = cpu ] && steps=2
@@ -197,9 +203,9 @@ if [ "$failed" = 0 ]; then
   row "distributed, 2 ranks (Gloo)" cpu "$status" "$(grep -h 'max|dw|' "$out/distributed.log" 2>/dev/null | head -1 || true)"
 fi
 
-printf '\n%-34s %-6s %-8s %s\n' check device result figure
+printf '\n%-38s %-6s %-8s %s\n' check device result figure
 for r in "${rows[@]}"; do
   IFS='|' read -r name dev result figure <<< "$r"
-  printf '%-34s %-6s %-8s %s\n' "$name" "$dev" "$result" "$figure"
+  printf '%-38s %-6s %-8s %s\n' "$name" "$dev" "$result" "$figure"
 done
 exit "$failed"
