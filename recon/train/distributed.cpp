@@ -159,8 +159,10 @@ void ProcessGroup::average_gradients(const std::vector<torch::Tensor>& parameter
   flush();
 }
 
-void ProcessGroup::broadcast_from_main(const std::vector<torch::Tensor>& tensors) {
+void ProcessGroup::broadcast_from_main(torch::nn::Module& module) {
   torch::NoGradGuard no_grad;
+  std::vector<torch::Tensor> tensors = module.parameters();
+  for (const torch::Tensor& b : module.buffers()) tensors.push_back(b);
   for (const torch::Tensor& t : tensors) {
     std::vector<torch::Tensor> one{t.detach()};
     c10d::BroadcastOptions options;
@@ -169,11 +171,14 @@ void ProcessGroup::broadcast_from_main(const std::vector<torch::Tensor>& tensors
   }
 }
 
-std::vector<double> ProcessGroup::mean(const std::vector<double>& values) {
+StepLosses ProcessGroup::mean(const StepLosses& losses) {
+  std::vector<double> values{losses.total};
+  values.insert(values.end(), losses.terms.begin(), losses.terms.end());
   torch::Tensor t = torch::tensor(values, torch::TensorOptions().dtype(torch::kDouble)).to(impl_->device);
   impl_->allreduce_sum(t);
-  t = t.to(torch::kCPU) / impl_->env.world_size;
-  return std::vector<double>(t.data_ptr<double>(), t.data_ptr<double>() + t.numel());
+  t = (t.to(torch::kCPU) / impl_->env.world_size).contiguous();
+  const double* v = t.data_ptr<double>();
+  return {v[0], std::vector<double>(v + 1, v + t.numel())};
 }
 
 std::unique_ptr<ProcessGroup> join_process_group(const DistributedEnv& env, const torch::Device& device) {

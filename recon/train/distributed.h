@@ -4,12 +4,14 @@
 // build that has it, a ProcessGroupNCCL. What the trainer needs of it: identical starting weights,
 // gradients averaged over the ranks every step (so W ranks with b samples each take the step one
 // process takes with W·b samples: every loss is a mean over clips), and the mean of the loss values.
+#include <torch/nn/module.h>
 #include <torch/types.h>
 
 #include <memory>
 #include <vector>
 
 #include "recon/train/distributed_env.h"
+#include "recon/train/trainer.h"
 
 namespace lfg::train {
 
@@ -26,10 +28,10 @@ class ProcessGroup {
   // without a gradient on every rank keeps none; one with a gradient on some ranks only counts zeros
   // for the others.
   void average_gradients(const std::vector<torch::Tensor>& parameters);
-  // Every tensor takes rank 0's values.
-  void broadcast_from_main(const std::vector<torch::Tensor>& tensors);
-  // The mean over the ranks of each value (the loss curves of the global batch).
-  std::vector<double> mean(const std::vector<double>& values);
+  // Every parameter and buffer takes rank 0's values.
+  void broadcast_from_main(torch::nn::Module& module);
+  // The losses of the global batch: the mean over the ranks (each a mean over its equal share).
+  StepLosses mean(const StepLosses& losses);
 
  private:
   struct Impl;

@@ -145,13 +145,7 @@ struct Trainer::Impl {
     groups.emplace_back(no_decay, std::make_unique<torch::optim::AdamWOptions>(adam_no_decay));
     opt = std::make_unique<torch::optim::AdamW>(std::move(groups), adam);
     if (o.resume) resume();
-    if (group) group->broadcast_from_main(all_tensors());
-  }
-
-  std::vector<torch::Tensor> all_tensors() {
-    std::vector<torch::Tensor> all = net->parameters();
-    for (const torch::Tensor& b : net->buffers()) all.push_back(b);
-    return all;
+    if (group) group->broadcast_from_main(*net);
   }
 
   void resume() {
@@ -206,18 +200,10 @@ struct Trainer::Impl {
     opt->step();
     ++step;
     StepLosses v = values_of(terms);
-    if (group) v = global_mean(v);
+    if (group) v = group->mean(v);
     log.add({step, "train", stage, lr, v.total, v.terms,
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
     return v;
-  }
-
-  // The losses of the global batch: the mean of the ranks' (each a mean over its equal share).
-  StepLosses global_mean(const StepLosses& v) {
-    std::vector<double> all{v.total};
-    all.insert(all.end(), v.terms.begin(), v.terms.end());
-    all = group->mean(all);
-    return {all[0], std::vector<double>(all.begin() + 1, all.end())};
   }
 
   StepLosses evaluate(const std::vector<TrainSample>& samples, const std::string& stage) {
@@ -262,8 +248,9 @@ struct Trainer::Impl {
 
   void run() {
     const std::unique_ptr<SampleSource> source = make_sample_source(c);
-    std::vector<TrainSample> validation;  // rank 0 validates
-    for (int i = 0; i < source->validation_count() && rank() == 0; ++i) validation.push_back(source->validation_sample(i));
+    std::vector<TrainSample> validation;
+    if (rank() == 0)  // rank 0 validates for all
+      for (int i = 0; i < source->validation_count(); ++i) validation.push_back(source->validation_sample(i));
     const int total = c.total_steps();
     const int end = o.stop_after > 0 ? std::min(total, step + o.stop_after) : total;
     spdlog::info("training {} steps ({} to go) on {}; checkpoints in {}", total, end - step, c.data.source,
