@@ -86,7 +86,8 @@ if(TARGET torch_cuda)
 endif()
 message(STATUS "LibTorch ${Torch_VERSION} (${LFG_TORCH}) from ${Torch_DIR}, CUDA: ${LFG_TORCH_CUDA}")
 # c10d's backends for distributed training (recon/train/distributed.cpp): Gloo's headers (Debian:
-# libgloo-dev; an official LibTorch ships them among its own), NCCL's where the LibTorch has CUDA.
+# libgloo-dev; an official LibTorch ships none, tools/gpu-check.sh carries Debian's: c10d's headers
+# take only type names from them, all Gloo code runs inside LibTorch), NCCL's where the LibTorch has CUDA.
 find_path(GLOO_INCLUDE_DIR gloo/config.h HINTS ${TORCH_INCLUDE_DIRS})
 if(LFG_TORCH STREQUAL "debian")
   lfg_require(GLOO_INCLUDE_DIR libgloo-dev "Gloo")

@@ -12,7 +12,7 @@
 #   --out DIR                                logs and outputs (default: build-gpu-check/)
 #
 # How the libraries get there: --pack lists the Debian packages of the project's libraries (setup.sh's
-# -dev packages, less LibTorch, Gloo, compilers and tools) with everything they depend on, less the
+# -dev packages, less LibTorch, compilers and tools) with everything they depend on, less the
 # packages every Debian/Ubuntu system has (priority required/important), and downloads them with
 # apt-get download. On the GPU machine each file is unpacked with `dpkg-deb -x` into a prefix (no root,
 # no dpkg database), and CMake, pkg-config and the loader are pointed there. The unpacked libraries
@@ -47,9 +47,10 @@ run() {
 # --pack: the .deb files of the libraries, on a Debian 12 machine that reaches its package mirror.
 pack_packages() {
   # setup.sh's list, less what the GPU machine has or must not take from Debian: LibTorch (the wheel's),
-  # Gloo (must match the wheel's own), compilers and build tools, the test-only display and Python.
+  # compilers and build tools, the test-only display and Python. libgloo-dev stays: the wheel has no
+  # Gloo headers, and c10d's headers take only type names from them (Gloo's code is the wheel's own).
   sed -n '/^PACKAGES=(/,/)/p' "$ROOT/setup.sh" | tr -d '()' | sed 's/PACKAGES=//' | tr ' ' '\n' | grep -v '^$' |
-    grep -Ev '^(build-essential|cmake|pkg-config|git|ffmpeg|libtorch-dev|libgloo-dev|libopenblas0-pthread|xvfb|xauth|python3-numpy)$'
+    grep -Ev '^(build-essential|cmake|pkg-config|git|ffmpeg|libtorch-dev|libopenblas0-pthread|xvfb|xauth|python3-numpy)$'
 }
 pack() {
   local roots closure
