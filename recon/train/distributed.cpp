@@ -32,9 +32,9 @@ using Backend = c10d::ProcessGroup;
 // copy costs little next to the gradients themselves.
 constexpr int64_t kBucketElements = int64_t(16) << 20;  // 64 MB of float32
 
+#ifdef USE_C10D_GLOO
 bool is_loopback(const std::string& host) { return host == "localhost" || host.rfind("127.", 0) == 0; }
 
-#ifdef USE_C10D_GLOO
 // Where Gloo listens: GLOO_SOCKET_IFNAME as PyTorch honours it, the loopback interface for a run on
 // one machine at 127.0.0.1, else the address this host's name resolves to.
 std::shared_ptr<::gloo::transport::Device> gloo_device(const DistributedEnv& env) {
@@ -98,11 +98,12 @@ ProcessGroup::ProcessGroup(const DistributedEnv& env, const torch::Device& devic
       throw Error("distributed training needs Gloo, and this build found no Gloo headers (Debian: libgloo-dev)");
 #endif
     }
+  } catch (const Error&) {
+    throw;
   } catch (const c10::Error& e) {
     throw Error("distributed training, rank " + std::to_string(env.rank) + " of " + std::to_string(env.world_size) +
                 ": cannot join the group at " + where + ": " + net::torch_message(e));
   } catch (const std::exception& e) {  // Gloo's own exceptions on a failed connect
-    if (dynamic_cast<const Error*>(&e)) throw;
     throw Error("distributed training, rank " + std::to_string(env.rank) + " of " + std::to_string(env.world_size) +
                 ": cannot join the group at " + where + ": " + e.what());
   }
