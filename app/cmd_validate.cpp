@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/device_option.h"
 #include "app/fuse_pipeline.h"
 #include "recon/atomic_file.h"
 #include "recon/error.h"
@@ -28,6 +29,7 @@ struct ValidateCommand {
   int clips = 12, observed = 3, future = -1, threads = 0;
   uint64_t seed = 2000000;
   bool json = false, untrained_size = false;
+  std::string device = "auto";
 };
 
 // Clip i is rendered at 2, 5 or 10 Hz in turn, the frame rates the trainer samples.
@@ -96,8 +98,10 @@ std::string camvid_table(const nlohmann::json& c) {
 
 void run_validate(const ValidateCommand& opt) {
   const std::string model_path = opt.model.empty() ? bundled_model_path().string() : opt.model;
+  const Device device = resolve_device(opt.device);
   Predictor predictor = Predictor::load(model_path);
   PredictOptions po;
+  po.device = device;
   po.observed = opt.observed;
   po.future = opt.future;
   po.threads = opt.threads;
@@ -175,6 +179,7 @@ void add_validate(CLI::App& root) {
   cmd->add_option("--size", opt->size, "Clip and network size WxH (default: the checkpoint's input size)");
   add_untrained_size_flag(*cmd, opt->untrained_size);
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  add_device_option(*cmd, opt->device);
   cmd->add_option("--out", opt->out, "Also write the mean report as JSON to this file");
   cmd->add_option("--camvid", opt->camvid,
                   "Also score semantics on CamVid's val split in this folder (e.g. ../shared/data/camvid)")

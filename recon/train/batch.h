@@ -19,5 +19,7 @@ struct Batch {
 // not, partial labels or not, photometric or not: the trainer draws a step's batch from one source).
 // Semantic (motion) targets are set only when every sample has them.
 Batch make_batch(const std::vector<TrainSample>& samples);
+// The batch's tensors on `device` (the same tensors on the CPU).
+Batch to_device(Batch batch, const torch::Device& device);
 
 }  // namespace lfg::train
