@@ -11,6 +11,7 @@
 #include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/fuse_pipeline.h"
+#include "app/run_pipeline.h"
 #include "recon/clip.h"
 #include "recon/model/predictor.h"
 #include "recon/pose/pose_refine.h"
@@ -23,7 +24,7 @@ struct PredictCommand {
   std::string model, input, out, size, cache;
   ClipFlags clip;
   int observed = 3, future = -1, stride = 0, threads = 0;
-  bool bf16 = false, no_cache = false;
+  bool bf16 = false, no_cache = false, half = false;
   std::string pose_refine = "auto";
 };
 
@@ -81,7 +82,7 @@ void run_predict(const PredictCommand& opt) {
   pose::RefineOptions refine;
   refine.mode = pose::parse_refine_mode(opt.pose_refine);
   pose::refine_poses_once(prediction, refine);
-  save_prediction(prediction, opt.out);
+  save_prediction(prediction, opt.out, opt.half);
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
             << prediction.observed << " observed + " << future << " future) at " << view.width << "x" << view.height
             << " from " << clip.size() << " sampled frames of " << clip.source << "\n"
@@ -110,6 +111,7 @@ void add_predict(CLI::App& root) {
   cmd->add_option("--size", opt->size, "Network input size WxH, multiples of 14 (default: pi3 rule / LFG 518x294)");
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bf16", opt->bf16, "Run the transformer trunk in bfloat16 (heads stay float32)");
+  add_half_flag(*cmd, opt->half);
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");
   cmd->add_flag("--no-cache", opt->no_cache, "Do not read or write the per-window cache");
   add_pose_refine_option(*cmd, opt->pose_refine);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "recon/atomic_file.h"
+#include "recon/disk_usage.h"
 #include "recon/fusion/prediction_error.h"
 #include "recon/fusion/scene_io.h"
 #include "recon/pose/pose_refine.h"
@@ -46,6 +47,10 @@ void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
   cmd.add_flag("--allow-gaps", o.allow_gaps, "A window without overlap starts a new segment instead of failing")->group(group);
   cmd.add_flag("--no-future", o.no_future, "Do not fuse the predicted (future) frames")->group(group);
   cmd.add_flag("--no-export", o.no_export, "Write only the scene folder (no splats, PLY, GLB, TUM, COLMAP)")->group(group);
+  cmd.add_flag("--full-sequence", o.full_sequence,
+               "Write every static splat into each splats_sequence frame too (self-contained frames, about the size "
+               "of splats_static.ply each; the size is printed first)")
+      ->group(group);
   cmd.add_option("--sh-degree", o.sh_degree, "SH degree of the 3DGS PLY (3 = exact INRIA layout, 0 = DC only)")
       ->capture_default_str()->check(CLI::IsMember({0, 3}))->group(group);
 }
@@ -102,7 +107,8 @@ nlohmann::json counts_json(const fusion::FilterCounts& c) {
 
 }  // namespace
 
-void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out) {
+void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out,
+                    std::FILE* log) {
   pose::RefineOptions refine;
   refine.mode = pose::parse_refine_mode(options.pose_refine);
   const nlohmann::json refinement = pose::refine_poses_once(prediction, refine);
@@ -129,35 +135,41 @@ void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, c
   r["seconds"] = fuse_seconds;
   write_file_atomic(out / "fusion_report.json", r.dump(1) + "\n");
 
-  std::printf("fused %d observed + %d predicted frames from %zu windows in %.2f s (moving pixels from the %s)\n",
+  std::fprintf(log, "fused %d observed + %d predicted frames from %zu windows in %.2f s (moving pixels from the %s)\n",
               report.observed_frames, report.future_frames, scene.windows.size(), fuse_seconds, report.motion_source.c_str());
   for (const auto& w : scene.windows)
     if (w.window > 0)
-      std::printf("  window %d: scale %.4f, residual %s, %d correspondences%s\n", w.window, w.scale,
+      std::fprintf(log, "  window %d: scale %.4f, residual %s, %d correspondences%s\n", w.window, w.scale,
                   std::isfinite(w.residual) ? std::to_string(w.residual).c_str() : "n/a (gap)", w.correspondences,
                   w.segment > 0 ? (", segment " + std::to_string(w.segment)).c_str() : "");
   if (refinement.is_object())
-    std::printf("  pose refinement (%s): %d of %zu windows refined\n", refinement["mode"].get<std::string>().c_str(),
+    std::fprintf(log, "  pose refinement (%s): %d of %zu windows refined\n", refinement["mode"].get<std::string>().c_str(),
                 refinement["applied"].get<int>(), refinement["windows"].size());
-  std::printf("  observed pixels: %s\n", report.observed.summary().c_str());
-  std::printf("  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
+  std::fprintf(log, "  observed pixels: %s\n", report.observed.summary().c_str());
+  std::fprintf(log, "  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
               scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),
               scene.dynamic_frames.size());
   if (prediction_error.all.pairs > 0)
-    std::printf("  predicted object poses vs later observed: %d pairs, mean %.3g (max %.3g) world units, %.2f deg\n",
+    std::fprintf(log, "  predicted object poses vs later observed: %d pairs, mean %.3g (max %.3g) world units, %.2f deg\n",
                 prediction_error.all.pairs, prediction_error.all.mean_translation, prediction_error.all.max_translation,
                 prediction_error.all.mean_rotation_deg);
-  std::printf("wrote %s (scene.json, scene.npz, fusion_report.json)\n", out.string().c_str());
+  std::fprintf(log, "wrote %s (scene.json, scene.npz, fusion_report.json)\n", out.string().c_str());
   if (options.no_export) return;
 
   const auto splat_start = std::chrono::steady_clock::now();
   const splat::GaussianScene splats = splat::init_from_scene(scene);
   splat::ExportOptions export_options;
   export_options.sh_degree = options.sh_degree;
+  export_options.sequence_with_static = options.full_sequence;
+  if (options.full_sequence)
+    std::fprintf(log, "writing a full-frame splat sequence (static + moving splats in every frame): %s\n",
+                 byte_text(splat::sequence_bytes(scene, splats, export_options)).c_str());
   const auto files = splat::export_all(scene, splats, out, export_options);
   const double export_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - splat_start).count();
-  std::printf("splats and exports in %.2f s:\n", export_seconds);
-  for (const auto& f : files) std::printf("  %s  %s\n", f.path.filename().string().c_str(), f.description.c_str());
+  std::fprintf(log, "splats and exports in %.2f s:\n", export_seconds);
+  for (const auto& f : files)
+    std::fprintf(log, "  %-24s %9s  %s\n", f.path.filename().string().c_str(), byte_text(disk_bytes(f.path)).c_str(),
+                 f.description.c_str());
 }
 
 }  // namespace lfg::app

@@ -2,6 +2,7 @@
 // What `lfg4d fuse` and `lfg4d run` share: the fusion options on the command line and the step
 // prediction -> fused scene -> scene folder + splat exports + fusion report.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -13,7 +14,7 @@ namespace lfg::app {
 struct FuseCommandOptions {
   float voxel = 0, voxel_fraction = 0.005f, min_confidence = 0.1f, confidence_percentile = 0;
   float depth_edge = 0.05f, normal_edge = 0, max_motion = 0.5f;
-  bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false;
+  bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false, full_sequence = false;
   std::string motion = "auto";
   std::string pose_refine = "auto";
   int sh_degree = 3;
@@ -26,7 +27,8 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
 
 // Refines the poses (unless the prediction records an earlier refinement; recon/pose/pose_refine.h),
 // fuses, then writes OUT/scene.json + scene.npz, OUT/fusion_report.json and (unless --no-export) the
-// splat exports; prints a summary. Nothing is written when fusion fails.
-void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out);
+// splat exports; prints a summary, with each export's size, to `log`. Nothing is written when fusion fails.
+void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out,
+                    std::FILE* log = stdout);
 
 }  // namespace lfg::app

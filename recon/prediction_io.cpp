@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "recon/half_float.h"
 #include "recon/npz.h"
 #include "recon/semantics.h"
 
@@ -41,9 +42,23 @@ void unstack(const NpyArray& a, std::vector<PredictedFrame>& frames, std::vector
     (frames[i].*member).assign(all.begin() + i * per, all.begin() + (i + 1) * per);
 }
 
+// A float map as '<f4', or as '<f2' (round to nearest even) with half_maps.
+void add_map(NpzWriter& npz, const std::string& name, std::vector<int64_t> shape, const std::vector<float>& values,
+             bool half_maps) {
+  if (!half_maps) return npz.add(name, std::move(shape), values);
+  NpyArray a{"<f2", std::move(shape), {}};
+  a.data.resize(values.size() * 2);
+  for (size_t i = 0; i < values.size(); ++i) {
+    const uint16_t bits = float_to_half(values[i]);
+    a.data[2 * i] = static_cast<uint8_t>(bits & 0xff);
+    a.data[2 * i + 1] = static_cast<uint8_t>(bits >> 8);
+  }
+  npz.add(name, std::move(a));
+}
+
 }  // namespace
 
-void save_prediction(const Prediction& p, const std::filesystem::path& path) {
+void save_prediction(const Prediction& p, const std::filesystem::path& path, bool half_maps) {
   const int64_t k = static_cast<int64_t>(p.frames.size()), h = p.height, w = p.width;
   const size_t hw = p.pixels();
   NpzWriter npz;
@@ -54,16 +69,17 @@ void save_prediction(const Prediction& p, const std::filesystem::path& path) {
                              .dump());
   std::vector<float> f32;
   if (stack(p, &PredictedFrame::local_points, hw * 3, f32, "local_points")) {
-    npz.add("local_points", {k, h, w, 3}, f32);
+    add_map(npz, "local_points", {k, h, w, 3}, f32, half_maps);
     std::vector<float> depth(hw * k);
     for (size_t i = 0; i < depth.size(); ++i) depth[i] = f32[i * 3 + 2];
-    npz.add("depth", {k, h, w}, depth);
+    add_map(npz, "depth", {k, h, w}, depth, half_maps);
   }
-  if (stack(p, &PredictedFrame::world_points, hw * 3, f32, "world_points")) npz.add("points", {k, h, w, 3}, f32);
-  if (stack(p, &PredictedFrame::confidence, hw, f32, "confidence")) npz.add("conf", {k, h, w}, f32);
-  if (stack(p, &PredictedFrame::motion, hw, f32, "motion")) npz.add("motion", {k, h, w}, f32);
+  if (stack(p, &PredictedFrame::world_points, hw * 3, f32, "world_points"))
+    add_map(npz, "points", {k, h, w, 3}, f32, half_maps);
+  if (stack(p, &PredictedFrame::confidence, hw, f32, "confidence")) add_map(npz, "conf", {k, h, w}, f32, half_maps);
+  if (stack(p, &PredictedFrame::motion, hw, f32, "motion")) add_map(npz, "motion", {k, h, w}, f32, half_maps);
   if (stack(p, &PredictedFrame::semantics, hw * kNumClasses, f32, "semantics")) {
-    if (p.kind == Prediction::Kind::Prediction) npz.add("semantics", {k, h, w, kNumClasses}, f32);
+    if (p.kind == Prediction::Kind::Prediction) add_map(npz, "semantics", {k, h, w, kNumClasses}, f32, half_maps);
     std::vector<uint8_t> labels(hw * k);
     for (size_t i = 0; i < p.frames.size(); ++i)
       for (size_t px = 0; px < hw; ++px) labels[i * hw + px] = p.frames[i].label(px);

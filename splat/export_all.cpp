@@ -42,6 +42,16 @@ std::vector<SequenceFrame> observed_frames(const Scene4D& scene) {
 
 }  // namespace
 
+uint64_t sequence_bytes(const Scene4D& scene, const GaussianScene& splats, const ExportOptions& options) {
+  if (!options.sequence || splats.objects.empty()) return 0;
+  uint64_t bytes = 0;
+  for (const SequenceFrame& frame : observed_frames(scene))
+    bytes += ply_3dgs_bytes(splats.dynamic_at_time(frame.time).size() +
+                                (options.sequence_with_static ? splats.static_gaussians.size() : 0),
+                            options.sh_degree);
+  return bytes;
+}
+
 std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& splats, const fs::path& dir,
                                      const ExportOptions& options) {
   ensure_writable_dir(dir);
@@ -60,7 +70,8 @@ std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& 
     const std::vector<SequenceFrame> frames = observed_frames(scene);
     const auto files = write_ply_sequence(dir / "splats_sequence", splats, frames, options.sh_degree,
                                           options.sequence_with_static);
-    out.push_back({dir / "splats_sequence", "3DGS PLY sequence, " + count(files.size(), "frames") + " with " +
+    out.push_back({dir / "splats_sequence", "3DGS PLY sequence, " + count(files.size(), "frames") + " of " +
+                                                (options.sequence_with_static ? "static + " : "") +
                                                 count(splats.objects.size(), "moving objects")});
   }
   if (options.point_clouds) {

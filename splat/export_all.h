@@ -3,11 +3,13 @@
 // `lfg4d fuse/run` and the viewer's export dialog produce the same layout (see the README):
 //   splats_static.ply      3DGS PLY (INRIA layout) of the static splats
 //   splats_static.splat    the same as antimatter15 .splat records, importance order
-//   splats_sequence/frame_NNNN.ply   static + moving splats per observed frame (when objects move)
+//   splats_sequence/frame_NNNN.ply   the moving splats of each observed frame (when objects move); with
+//                          sequence_with_static, static + moving (a self-contained frame, ~static size each)
 //   cloud_static.ply, cloud_predicted.ply, cloud_dynamic.ply   point clouds for MeshLab & co.
 //   scene.glb              cloud and camera frustums
 //   trajectory_observed.txt, trajectory_predicted.txt           TUM trajectories
 //   colmap/                sparse/0/{cameras,images,points3D}.txt and images/
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,7 +25,10 @@ struct ExportOptions {
   int sh_degree = 3;  // 3 = the exact INRIA layout; 0 writes no f_rest (smaller, for tolerant viewers)
   bool splat_ply = true, splat_binary = true, sequence = true, point_clouds = true, glb = true, tum = true,
        colmap = true;
-  bool sequence_with_static = true;  // SuperSplat replaces the whole scene per frame, so keep the world in
+  // Each sequence frame also holds every static splat, for players that show one file at a time. Off by
+  // default: the static world is splats_static.ply once, instead of once per frame (51 frames of KITTI
+  // made a 6.75 GB sequence that way).
+  bool sequence_with_static = false;
   GlbOptions glb_options;
   ColmapOptions colmap_options;
 };
@@ -35,6 +40,10 @@ struct ExportedFile {
 
 // Writes the chosen exports into DIR (created when missing). Throws lfg::Error naming the file that
 // failed; files finished before stay complete, none is left half-written.
+// Bytes the splat sequence of `options` would take (0 when export_all writes none), so a caller can
+// say how large a full-frame sequence is before writing it.
+uint64_t sequence_bytes(const Scene4D& scene, const GaussianScene& splats, const ExportOptions& options);
+
 std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& splats, const std::filesystem::path& dir,
                                      const ExportOptions& options = {});
 

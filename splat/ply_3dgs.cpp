@@ -44,6 +44,11 @@ std::string inria_ply_header(size_t count, int sh_degree) {
   return h + "end_header\n";
 }
 
+uint64_t ply_3dgs_bytes(size_t count, int sh_degree) {
+  const uint64_t floats = 17 + static_cast<uint64_t>(sh_rest_per_gaussian(sh_degree));
+  return inria_ply_header(count, sh_degree).size() + count * floats * sizeof(float);
+}
+
 void write_3dgs_ply(const fs::path& path, const std::vector<Gaussian>& gaussians, int sh_degree,
                     const std::vector<float>* sh_rest) {
   check_degree(sh_degree);

@@ -3,6 +3,7 @@
 // float properties x y z nx ny nz f_dc_0..2 f_rest_* opacity scale_0..2 rot_0..3, written with the
 // exact header SIBR expects (no comments, no extra properties). Stored values are activations'
 // inputs: opacity as a logit, scales as logs, rotation (w, x, y, z), colour as the SH DC coefficient.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct Ply3dgs {
 // omits f_rest (68 bytes per splat) and is read by viewers that parse the header (SIBR only when
 // told the degree).
 std::string inria_ply_header(size_t count, int sh_degree = 3);
+// Size of the file write_3dgs_ply writes for `count` splats: the header plus 4 bytes per float.
+uint64_t ply_3dgs_bytes(size_t count, int sh_degree = 3);
 
 // Writes atomically. sh_rest, when given, must hold sh_rest_per_gaussian(sh_degree) values per Gaussian.
 // Opacity is clamped to [1e-6, 1 - 1e-6] and scales to >= 1e-30 so every stored value is finite.

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "recon/npz.h"
@@ -72,6 +74,38 @@ TEST(PredictionIo, RoundTripKeepsEveryField) {
     EXPECT_EQ(a.image, b.image);
     EXPECT_FLOAT_EQ(b.intrinsics.fx, 3);
     EXPECT_FLOAT_EQ(b.intrinsics.cy, 1.5f);
+  }
+}
+
+// --half: the maps are '<f2' in the file, each value within half a float16 step (relative 2^-11) of
+// the original after loading; poses, intrinsics and images are exact; the file is smaller.
+TEST(PredictionIo, HalfMapsRoundTripWithinFloat16Precision) {
+  const auto dir = test::scratch_dir("prediction_half");
+  const Prediction p = small_prediction();
+  save_prediction(p, dir / "full.npz");
+  save_prediction(p, dir / "half.npz", true);
+  const NpzArchive npz = read_npz(dir / "half.npz");
+  for (const char* name : {"local_points", "depth", "points", "conf", "motion", "semantics"})
+    EXPECT_EQ(npz.at(name).dtype, "<f2") << name;
+  EXPECT_EQ(npz.at("camera_poses").dtype, "<f4");
+  EXPECT_LT(std::filesystem::file_size(dir / "half.npz"), std::filesystem::file_size(dir / "full.npz"));
+  const Prediction q = load_prediction(dir / "half.npz");
+  ASSERT_EQ(q.frames.size(), p.frames.size());
+  auto near = [](const std::vector<float>& a, const std::vector<float>& b, const char* what) {
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (size_t i = 0; i < a.size(); ++i)
+      ASSERT_NEAR(b[i], a[i], std::abs(a[i]) / 2048 + 1e-7f) << what << " value " << i;
+  };
+  for (size_t i = 0; i < p.frames.size(); ++i) {
+    const auto &a = p.frames[i], &b = q.frames[i];
+    near(a.local_points, b.local_points, "local_points");
+    near(a.world_points, b.world_points, "world_points");
+    near(a.confidence, b.confidence, "confidence");
+    near(a.motion, b.motion, "motion");
+    near(a.semantics, b.semantics, "semantics");
+    EXPECT_EQ(a.cam_to_world, b.cam_to_world);
+    EXPECT_EQ(a.image, b.image);
+    EXPECT_EQ(a.frame_index, b.frame_index);
   }
 }
 

@@ -47,6 +47,7 @@ TEST(SplatExportAll, SequenceHasOneFilePerFrameWithTheObjectInPlace) {
   std::ofstream(dir / "splats_sequence" / "notes.txt") << "not a frame: kept";
   ExportOptions options;
   options.sh_degree = 0;
+  options.sequence_with_static = true;
   export_all(scene, splats, dir, options);
   std::vector<std::string> frames;
   for (const auto& entry : fs::directory_iterator(dir / "splats_sequence")) frames.push_back(entry.path().filename());
@@ -62,11 +63,32 @@ TEST(SplatExportAll, SequenceHasOneFilePerFrameWithTheObjectInPlace) {
         scene.instances[0].points.position[i] + Eigen::Vector3f(2, 0, 3), 1e-6f));
 }
 
+// sequence_bytes is what the sequence then takes on disk, by default (moving splats only) and full-frame.
+TEST(SplatExportAll, SequenceBytesAreTheFilesWritten) {
+  const Scene4D scene = test::small_scene();
+  const GaussianScene splats = init_from_scene(scene);
+  for (const bool with_static : {false, true}) {
+    ExportOptions options;
+    options.sequence_with_static = with_static;
+    const fs::path dir = test::scratch_dir(with_static ? "export_bytes_full" : "export_bytes_moving");
+    export_all(scene, splats, dir, options);
+    uint64_t written = 0;
+    for (const auto& entry : fs::directory_iterator(dir / "splats_sequence")) written += fs::file_size(entry.path());
+    EXPECT_EQ(sequence_bytes(scene, splats, options), written) << (with_static ? "full-frame" : "moving only");
+    // 4 frames; each full frame holds 248 bytes more per static splat (headers differ by a few digits).
+    if (with_static)
+      EXPECT_NEAR(static_cast<double>(written),
+                  static_cast<double>(sequence_bytes(scene, splats, {}) + 4 * splats.static_gaussians.size() * 248), 4 * 8);
+  }
+  ExportOptions none;
+  none.sequence = false;
+  EXPECT_EQ(sequence_bytes(scene, splats, none), 0u);
+}
+
 TEST(SplatExportAll, SequenceWithoutCamerasFollowsTheMovingPoints) {
   Scene4D scene = test::small_scene();
   scene.cameras.clear();
-  ExportOptions options;
-  options.sequence_with_static = false;
+  ExportOptions options;  // the default: moving splats only
   const fs::path dir = test::scratch_dir("export_no_cameras");
   export_all(scene, init_from_scene(scene), dir, options);
   size_t files = 0;

@@ -1,0 +1,105 @@
+#include "app/run_pipeline.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "recon/atomic_file.h"
+#include "recon/bundled_model.h"
+#include "recon/clip.h"
+#include "recon/disk_usage.h"
+#include "recon/pose/pose_refine.h"
+#include "recon/prediction_io.h"
+#include "render/figure_grid.h"
+#include "render/image_io.h"
+
+namespace lfg::app {
+namespace fs = std::filesystem;
+
+void add_half_flag(CLI::App& cmd, bool& half) {
+  cmd.add_flag("--half", half,
+               "Store the maps of the prediction .npz as float16 (half the size, about 3 significant digits; every "
+               "command reads them)");
+}
+
+void add_run_options(CLI::App& cmd, RunOptions& o) {
+  cmd.add_option("--model", o.model, "Weights (.safetensors; default: the bundled model)");
+  add_model_clip_flags(cmd, o.clip_flags);
+  cmd.add_option("--observed", o.observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd.add_option("--future", o.future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--stride", o.stride, "Sampled frames between window starts (default N-1: one frame of overlap)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--threads", o.threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd.add_flag("--bf16", o.bf16, "Run the transformer trunk in bfloat16");
+  add_half_flag(cmd, o.half);
+  add_fuse_options(cmd, o.fuse);
+}
+
+Predictor load_run_predictor(const RunOptions& o) {
+  const fs::path model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
+  Predictor predictor = Predictor::load(model);
+  spdlog::info("{}: {}", model.string(), predictor.info().summary());
+  return predictor;
+}
+
+namespace {
+
+// Every entry of OUT with its size, largest first, and the total.
+uint64_t report_sizes(const fs::path& out, std::FILE* log) {
+  std::vector<std::pair<uint64_t, std::string>> entries;
+  uint64_t total = 0;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const uint64_t bytes = disk_bytes(entry.path());
+    entries.emplace_back(bytes, entry.path().filename().string() + (entry.is_directory() ? "/" : ""));
+    total += bytes;
+  }
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::fprintf(log, "output sizes in %s:\n", out.string().c_str());
+  for (const auto& [bytes, name] : entries) std::fprintf(log, "  %-24s %9s\n", name.c_str(), byte_text(bytes).c_str());
+  std::fprintf(log, "  %-24s %9s\n", "total", byte_text(total).c_str());
+  return total;
+}
+
+}  // namespace
+
+RunSummary run_clip(Predictor& predictor, const fs::path& clip_path, const RunOptions& o, const fs::path& out,
+                    std::FILE* log) {
+  const Clip clip = load_clip(clip_path, o.clip_flags.clip_options());
+  PredictOptions options;
+  options.observed = o.observed;
+  options.future = o.future;
+  options.stride = o.stride;
+  options.threads = o.threads;
+  options.bf16 = o.bf16;
+  options.aspect = o.clip_flags.aspect_mode();
+  options.cache_dir = out / "prediction.cache";
+  ensure_writable_dir(out);
+  PredictStats stats;
+  Prediction prediction = predictor.predict(clip, options, {}, nullptr, &stats);
+  std::fprintf(log, "predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
+               stats.computed, stats.seconds, stats.reused, clip.size(), clip.source.c_str());
+  pose::RefineOptions refine;  // before saving, so prediction.npz holds the poses the scene was fused with
+  refine.mode = pose::parse_refine_mode(o.fuse.pose_refine);
+  pose::refine_poses_once(prediction, refine);
+  save_prediction(prediction, out / "prediction.npz", o.half);
+  fuse_and_write(prediction, o.fuse, out, log);
+  // The paper-style grid of the first window (RGB, depth, semantics, motion of its observed and predicted frames).
+  const fs::path figure = out / "figure.png";
+  render::write_png(figure, render::make_figure(prediction, &clip, nullptr, render::FigureOptions{}));
+  std::fprintf(log, "wrote %s (window 0 of %d)\n", figure.string().c_str(), prediction.num_windows());
+  // The cache only serves an interrupted run; once everything is written it would store the prediction twice.
+  fs::remove_all(options.cache_dir);
+
+  RunSummary summary;
+  summary.frames = static_cast<int>(clip.size());
+  summary.windows = stats.windows;
+  summary.computed = stats.computed;
+  summary.reused = stats.reused;
+  summary.predict_seconds = stats.seconds;
+  summary.bytes = report_sizes(out, log);
+  return summary;
+}
+
+}  // namespace lfg::app
