@@ -10,5 +10,6 @@ void add_bench_model(CLI::App& bench);
 void add_bench_fuse(CLI::App& bench);
 void add_bench_render(CLI::App& bench);
 void add_bench_view(CLI::App& bench);
+void add_bench_batch(CLI::App& bench);
 
 }  // namespace lfg::app

@@ -11,6 +11,7 @@ void add_bench(CLI::App& root) {
   add_bench_fuse(*bench);
   add_bench_render(*bench);
   add_bench_view(*bench);
+  add_bench_batch(*bench);
 }
 
 }  // namespace lfg::app

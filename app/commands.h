@@ -12,6 +12,7 @@ void add_synth(CLI::App& root);
 void add_predict(CLI::App& root);
 void add_fuse(CLI::App& root);
 void add_run(CLI::App& root);
+void add_batch(CLI::App& root);
 void add_render(CLI::App& root);
 void add_figure(CLI::App& root);
 void add_view(CLI::App& root);

@@ -39,12 +39,6 @@ std::vector<int> sample_indices(int count, double fps, double hz) {
 
 namespace {
 
-bool is_image(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp";
-}
-
 // Appends source frame `index`, the clip's tick `k`, converted to 8-bit RGB.
 void add_frame(Clip& clip, const cv::Mat& bgr, int k, const std::string& where) {
   const int index = clip.frame_of_tick(k);
@@ -66,6 +60,12 @@ double grid_hz(double hz, double fps) { return hz > 0 && fps > 0 && hz < fps ? h
 
 }  // namespace
 
+bool is_frame_image(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp";
+}
+
 Clip load_clip(const fs::path& path, const ClipOptions& options) {
   Clip clip;
   clip.source = path.string();
@@ -78,7 +78,7 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
   if (fs::is_directory(path)) {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(path))
-      if (e.is_regular_file() && is_image(e.path())) files.push_back(e.path());
+      if (e.is_regular_file() && is_frame_image(e.path())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     if (files.empty()) throw file_error(clip.source, "folder holds no .png or .jpg frames");
     clip.fps = options.fps;

@@ -52,6 +52,9 @@ struct Clip {
 // k = 0, 1, ... while inside the clip (every frame when hz is 0 or not below fps).
 std::vector<int> sample_indices(int count, double fps, double hz);
 
+// A file a folder of frames is read from: .png, .jpg, .jpeg or .bmp (any case).
+bool is_frame_image(const std::filesystem::path& path);
+
 // Reads a video file (anything FFmpeg decodes) or a folder of .png/.jpg frames (sorted by name, at
 // options.fps). Sampled frames lie on the grid of options.hz (clip.hz = 0 when it keeps every frame).
 // Throws lfg::Error naming the path when it cannot be read or holds no frames.

@@ -1,0 +1,38 @@
+#include "app/batch_jobs.h"
+
+#include <memory>
+#include <set>
+
+#include "recon/batch/fingerprint.h"
+
+namespace lfg::app {
+
+batch::RunnerFactory run_clip_factory(const RunOptions& options) {
+  return [options](int) -> batch::ClipRunner {
+    auto predictor = std::make_shared<Predictor>(load_run_predictor(options));
+    return [options, predictor](const batch::ClipEntry& clip, const std::filesystem::path& out, int threads,
+                                std::FILE* log) {
+      RunOptions o = options;
+      o.threads = threads;
+      const RunSummary s = run_clip(*predictor, clip.source, o, out, log);
+      return batch::ClipFigures{s.frames, s.windows};
+    };
+  };
+}
+
+batch::Fingerprinter run_fingerprinter(const RunOptions& options, const CLI::App& cmd) {
+  static const std::set<std::string> ignored = {"--out", "--shard", "--shards", "--jobs", "--threads", "--model", "--help"};
+  std::string values;
+  for (const CLI::Option* opt : cmd.get_options()) {
+    const std::string name = opt->get_name();
+    if (opt->get_positional() || ignored.count(name)) continue;
+    values += name + "=";
+    if (opt->count() == 0) values += "(default)";
+    for (const std::string& v : opt->results()) values += v + ",";
+    values += "\n";
+  }
+  const std::string weights = load_run_predictor(options).info().fingerprint;
+  return [weights, values](const batch::ClipEntry& clip) { return batch::clip_fingerprint(clip, weights, values); };
+}
+
+}  // namespace lfg::app

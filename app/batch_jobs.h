@@ -1,0 +1,19 @@
+#pragma once
+// The app's side of recon/batch: how `lfg4d batch` and `lfg4d bench batch` run one clip (run_clip, the
+// pipeline of `lfg4d run`) and fingerprint it (the weights and the values of the run options).
+#include <CLI/CLI.hpp>
+
+#include "app/run_pipeline.h"
+#include "recon/batch/batch_run.h"
+
+namespace lfg::app {
+
+// Each job loads the weights once and runs its clips with run_clip, logging to the clip's run.log.
+batch::RunnerFactory run_clip_factory(const RunOptions& options);
+
+// Fingerprints clips under the weights `options` name and the values of every option of `cmd` that can
+// change a result: all but the batch's own (--out, --shard, --shards, --jobs), --threads and --model (its
+// weights are fingerprinted by content).
+batch::Fingerprinter run_fingerprinter(const RunOptions& options, const CLI::App& cmd);
+
+}  // namespace lfg::app

@@ -1,0 +1,63 @@
+// `lfg4d batch MANIFEST --out DIR`: `lfg4d run` over many clips (recon/batch), resumable, sharded by
+// --shard or the scheduler's environment (Slurm job arrays, Kubernetes Indexed Jobs), K clips at once.
+#include <iostream>
+#include <memory>
+
+#include "app/batch_jobs.h"
+#include "app/commands.h"
+#include "recon/atomic_file.h"
+#include "recon/batch/batch_summary.h"
+#include "recon/batch/manifest.h"
+#include "recon/batch/shard.h"
+#include "recon/error.h"
+
+namespace lfg::app {
+namespace {
+
+struct BatchCommand {
+  std::string manifest, out, shard;
+  int shards = 0, jobs = 1;
+  RunOptions run;
+};
+
+void run_batch_command(const BatchCommand& c, const CLI::App& cmd) {
+  const std::vector<batch::ClipEntry> clips = batch::read_manifest(c.manifest);
+  const batch::Shard shard = batch::detect_shard(c.shard, c.shards, batch::process_environment());
+  const std::vector<size_t> positions = batch::shard_positions(clips.size(), shard);
+  batch::BatchOptions options;
+  options.out = c.out;
+  options.jobs = c.jobs;
+  options.threads = c.run.threads;
+  const batch::BatchResult result = batch::run_batch(clips, positions, shard, run_fingerprinter(c.run, cmd),
+                                                     run_clip_factory(c.run), options);
+  std::cout << batch::summary_table(result);
+  const std::filesystem::path summary = batch::summary_path(c.out, shard);
+  write_file_atomic(summary, batch::summary_json(result).dump(1) + "\n");
+  std::cout << "wrote " << summary.string() << "\n";
+  if (const int failed = result.count("failed"); failed > 0)
+    throw Error(std::to_string(failed) + " of " + std::to_string(result.clips.size()) +
+                " clips failed (the table above says why; their partial folders are under " + c.out + "/.partial)");
+}
+
+}  // namespace
+
+void add_batch(CLI::App& root) {
+  auto* cmd = root.add_subcommand("batch", "Run many clips (a manifest), resumably, sharded across machines");
+  auto c = std::make_shared<BatchCommand>();
+  cmd->add_option("manifest", c->manifest, "Text file with one clip path per line, or a folder of clips")
+      ->required()->check(CLI::ExistingPath);
+  cmd->add_option("--out", c->out, "Output folder: one folder per clip, named after it")->required();
+  cmd->add_option("--shard", c->shard, "Take clips I, I+N, I+2N, ... of the manifest (I counts from 0; default: "
+                                       "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX with --shards)");
+  cmd->add_option("--shards", c->shards, "Number of shards N for a Kubernetes Indexed Job (its completions)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", c->jobs, "Clips run at once, --threads divided between them")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  add_run_options(*cmd, c->run);
+  cmd->footer("Every run option applies to each clip. A clip whose folder records the same inputs, weights and options\n"
+              "is skipped; a failing clip is reported and the others carry on (exit 1 at the end). Prints a table and\n"
+              "writes OUT/batch_summary.json (OUT/batch_summary.shard-I-of-N.json for a shard). README, \"Batches\".");
+  cmd->callback([c, cmd] { run_batch_command(*c, *cmd); });
+}
+
+}  // namespace lfg::app

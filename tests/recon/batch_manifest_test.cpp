@@ -1,0 +1,87 @@
+// recon/batch/manifest.h: which clips a manifest names, their output folder names and ground truth.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "recon/batch/manifest.h"
+#include "tests/common/test_support.h"
+
+using namespace lfg;
+using namespace lfg::batch;
+namespace fs = std::filesystem;
+
+namespace {
+
+void touch(const fs::path& path) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << "x";
+}
+
+// A synth-style clip (folder with clip.mp4 + gt.npz), a KITTI-style one (image_l/ beside poses.txt), a
+// bare video and a folder of frames.
+fs::path make_clips(const std::string& name) {
+  const fs::path dir = test::scratch_dir(name);
+  touch(dir / "synth" / "clip.mp4");
+  touch(dir / "synth" / "gt.npz");
+  touch(dir / "kitti" / "image_l" / "000000.png");
+  touch(dir / "kitti" / "poses.txt");
+  touch(dir / "bare.mp4");
+  touch(dir / "frames" / "0001.jpg");
+  touch(dir / "README.md");  // neither a video nor a folder: not a clip
+  return dir;
+}
+
+}  // namespace
+
+TEST(BatchManifest, FolderEntriesAreClipsInNameOrder) {
+  const fs::path dir = make_clips("manifest_folder");
+  const std::vector<ClipEntry> clips = read_manifest(dir);
+  ASSERT_EQ(clips.size(), 4u);
+  EXPECT_EQ(clips[0].name, "bare");
+  EXPECT_EQ(clips[0].source, dir / "bare.mp4");
+  EXPECT_TRUE(clips[0].ground_truth.empty());
+  EXPECT_EQ(clips[1].name, "frames");
+  EXPECT_EQ(clips[1].source, dir / "frames");
+  EXPECT_EQ(clips[2].name, "kitti");
+  EXPECT_EQ(clips[2].source, dir / "kitti" / "image_l");
+  EXPECT_EQ(clips[2].ground_truth, dir / "kitti" / "poses.txt");
+  EXPECT_EQ(clips[3].name, "synth");
+  EXPECT_EQ(clips[3].source, dir / "synth" / "clip.mp4");
+  EXPECT_EQ(clips[3].ground_truth, dir / "synth" / "gt.npz");
+}
+
+TEST(BatchManifest, ListFileIsRelativeToItsFolderAndSkipsComments) {
+  const fs::path dir = make_clips("manifest_list");
+  std::ofstream(dir / "clips.txt") << "# my fleet\n\n  synth/clip.mp4  \nkitti/image_l\r\n" << (dir / "bare.mp4").string() << "\n";
+  const std::vector<ClipEntry> clips = read_manifest(dir / "clips.txt");
+  ASSERT_EQ(clips.size(), 3u);
+  EXPECT_EQ(clips[0].name, "synth_clip");
+  EXPECT_EQ(clips[0].source, dir / "synth" / "clip.mp4");
+  EXPECT_EQ(clips[1].name, "kitti_image_l");
+  EXPECT_EQ(clips[1].ground_truth, dir / "kitti" / "poses.txt");
+  EXPECT_EQ(clips[2].source, dir / "bare.mp4");
+  EXPECT_EQ(clips[2].name.substr(clips[2].name.size() - 5), "_bare");
+}
+
+TEST(BatchManifest, BadEntriesAreNamedWithTheirLine) {
+  const fs::path dir = make_clips("manifest_bad");
+  const std::string list = (dir / "list.txt").string();
+  auto message = [&](const std::string& text) {
+    std::ofstream(list) << text;
+    try {
+      read_manifest(list);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("synth\nmissing.mp4\n").find(list + ":2: "), std::string::npos);
+  EXPECT_NE(message("synth\nmissing.mp4\n").find("no such video file or folder"), std::string::npos);
+  EXPECT_NE(message("synth\nsynth/clip.mp4\n").find("listed twice"), std::string::npos);
+  fs::create_directories(dir / "x");  // another spelling of the same file
+  EXPECT_NE(message("synth/clip.mp4\nx/../synth/clip.mp4\n").find("listed twice"), std::string::npos);
+  EXPECT_NE(message("# nothing\n\n").find("lists no clips"), std::string::npos);
+  touch(dir / "two" / "a.mp4");
+  touch(dir / "two" / "b.mp4");
+  EXPECT_NE(message("two\n").find("holds 2 videos"), std::string::npos);
+}
