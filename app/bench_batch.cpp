@@ -1,8 +1,11 @@
 // `lfg4d bench batch MANIFEST --jobs K`: batch throughput, clips per hour with K clips at once against
 // one at a time, both measured in this run on the same clips (each into a fresh scratch folder, removed
-// afterwards), the machine's threads divided between the jobs.
+// afterwards), the machine's threads divided between the jobs. One at a time runs before and after the
+// K-job run and the faster of the two is the baseline, so warm-up and a change of load in the meantime
+// do not flatter the K jobs.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -57,10 +60,13 @@ void add_bench_batch(CLI::App& bench) {
                                           : fs::path(c->work);
     const batch::Fingerprinter fingerprint = run_fingerprinter(c->run, *cmd);
     std::printf("batch: %zu clips of %s, %u cores\n", clips.size(), c->manifest.c_str(), std::thread::hardware_concurrency());
-    const double one = clips_per_hour(clips, 1, *c, fingerprint, work / "jobs-1");
-    std::printf("  (baseline)\n");
+    const double before = clips_per_hour(clips, 1, *c, fingerprint, work / "jobs-1");
+    std::printf("  (baseline, before)\n");
     const double many = clips_per_hour(clips, c->jobs, *c, fingerprint, work / ("jobs-" + std::to_string(c->jobs)));
-    std::printf("  %.2fx the baseline\n", many / one);
+    std::printf("\n");
+    const double after = clips_per_hour(clips, 1, *c, fingerprint, work / "jobs-1");
+    std::printf("  (baseline, after)\n");
+    std::printf("%d jobs: %.2fx the faster baseline\n", c->jobs, many / std::max(before, after));
     std::error_code ec;
     fs::remove(work, ec);
   });

@@ -21,7 +21,7 @@ struct BatchCommand {
 };
 
 void run_batch_command(const BatchCommand& c, const CLI::App& cmd) {
-  const std::vector<batch::ClipEntry> clips = batch::read_manifest(c.manifest);
+  const std::vector<batch::ClipEntry> clips = batch::read_manifest(c.manifest, c.out);  // --out may lie among the clips
   const batch::Shard shard = batch::detect_shard(c.shard, c.shards, batch::process_environment());
   const std::vector<size_t> positions = batch::shard_positions(clips.size(), shard);
   batch::BatchOptions options;

@@ -84,14 +84,16 @@ fs::path find_ground_truth(const fs::path& source) {
   return {};
 }
 
-std::vector<ClipEntry> read_manifest(const fs::path& manifest) {
+std::vector<ClipEntry> read_manifest(const fs::path& manifest, const fs::path& skip) {
   const std::string where = manifest.string();
   std::vector<std::pair<fs::path, std::string>> entries;  // path, name
   std::vector<std::string> labels;                         // how messages name each entry
   if (fs::is_directory(manifest)) {
     std::vector<fs::path> paths;
+    std::error_code ec;
     for (const auto& e : fs::directory_iterator(manifest))
-      if (!is_hidden(e.path()) && (e.is_directory() || (e.is_regular_file() && is_video(e.path()))))
+      if (!is_hidden(e.path()) && (e.is_directory() || (e.is_regular_file() && is_video(e.path()))) &&
+          !(!skip.empty() && fs::equivalent(e.path(), skip, ec)))
         paths.push_back(e.path());
     std::sort(paths.begin(), paths.end());
     for (const fs::path& p : paths) {

@@ -19,7 +19,8 @@ struct ClipEntry {
 // folder: its entries in name order (hidden ones, and files that are neither videos nor folders,
 // skipped), each named after itself. Throws lfg::Error naming the manifest (and line) for an entry
 // that is no clip, a clip listed twice, two clips that would share an output folder, or no clips.
-std::vector<ClipEntry> read_manifest(const std::filesystem::path& manifest);
+// A folder manifest's entry that is `skip` (the batch's own output folder, say) is not a clip.
+std::vector<ClipEntry> read_manifest(const std::filesystem::path& manifest, const std::filesystem::path& skip = {});
 
 // What load_clip should read for a manifest entry (see the header comment); throws lfg::Error naming
 // the path when it is none of those.

@@ -50,6 +50,14 @@ TEST(BatchManifest, FolderEntriesAreClipsInNameOrder) {
   EXPECT_EQ(clips[3].ground_truth, dir / "synth" / "gt.npz");
 }
 
+TEST(BatchManifest, TheBatchOutputAmongTheClipsIsNoClip) {
+  const fs::path dir = make_clips("manifest_skip_out");
+  fs::create_directories(dir / "out" / "bare");
+  EXPECT_THROW(read_manifest(dir), Error);  // "out" holds neither frames nor a video
+  const std::vector<ClipEntry> clips = read_manifest(dir, dir / "out");
+  EXPECT_EQ(clips.size(), 4u);
+}
+
 TEST(BatchManifest, ListFileIsRelativeToItsFolderAndSkipsComments) {
   const fs::path dir = make_clips("manifest_list");
   std::ofstream(dir / "clips.txt") << "# my fleet\n\n  synth/clip.mp4  \nkitti/image_l\r\n" << (dir / "bare.mp4").string() << "\n";
