@@ -114,6 +114,7 @@ TEST(BatchCli, KilledAfterThreeClipsAndRestartedRecomputesNothingDone) {
     EXPECT_EQ(fs::last_write_time(out / name / "prediction.npz"), time) << name << " was recomputed";
   EXPECT_EQ(summary["failed"], 0);
   for (const auto& c : summary["clips"]) {
+    EXPECT_FALSE(fs::exists(out / c["name"].get<std::string>() / "prediction.cache")) << "the prediction is stored once";
     EXPECT_EQ(c["frames"], 3) << c["name"];
     EXPECT_EQ(c["windows"], 1) << c["name"];
     EXPECT_TRUE(c["ate"].is_number()) << c["name"] << ": the gt.npz beside it scores the trajectory";
