@@ -161,12 +161,15 @@ TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
   ASSERT_EQ(n_static, scene.static_cloud.size());
   EXPECT_EQ(splat::read_3dgs_ply(dir / "splats_static.ply").gaussians.size(), n_static);
   EXPECT_EQ(splat::read_splat_file(dir / "splats_static.splat").size(), n_static);
-  size_t sequence_files = 0;
+  size_t sequence_files = 0, moving_splats = 0;
   for (const auto& entry : fs::directory_iterator(dir / "splats_sequence")) {
-    EXPECT_GE(splat::read_3dgs_ply(entry.path()).gaussians.size(), n_static) << entry.path();
+    const size_t splats = splat::read_3dgs_ply(entry.path()).gaussians.size();
+    EXPECT_LT(splats, n_static) << entry.path() << ": the moving splats only, the static world is splats_static.ply";
+    moving_splats += splats;
     ++sequence_files;
   }
   EXPECT_GE(sequence_files, 1u);
+  EXPECT_GT(moving_splats, 0u);
   EXPECT_EQ(ply_vertices(dir / "cloud_static.ply"), scene.static_cloud.size());
   EXPECT_EQ(ply_vertices(dir / "cloud_predicted.ply"), scene.predicted_cloud.size());
   // The GLB: what a glTF loader makes of it.
