@@ -29,13 +29,15 @@ std::vector<ClipEntry> clips(int n) {
 
 std::vector<size_t> all(size_t n) { return shard_positions(n, {}); }
 
-// Counts the clips it computes; writes a result file; throws for the clips named in `fail`.
+// Counts the clips it computes and how many run at once; writes a result file; throws for the clips
+// named in `fail`.
 struct FakeRunner {
   std::mutex mutex;
   std::vector<std::string> computed;
   std::set<std::string> fail;
   std::atomic<int> running{0}, most_running{0};
   std::vector<int> threads_seen;
+  int company = 1;  // clips each run waits (up to 5 s) to see running at once, so overlap does not hang on timing
 
   RunnerFactory factory() {
     return [this](int) -> ClipRunner {
@@ -43,7 +45,9 @@ struct FakeRunner {
         const int now = ++running;
         for (int seen = most_running; now > seen && !most_running.compare_exchange_weak(seen, now);) {
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+        while (most_running < company && std::chrono::steady_clock::now() < give_up)
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
         --running;
         {
           const std::lock_guard<std::mutex> lock(mutex);
@@ -157,6 +161,7 @@ TEST(BatchRun, ACrashedClipResumesInItsPartialFolder) {
 TEST(BatchRun, JobsRunClipsAtOnceWithTheThreadsDivided) {
   const fs::path out = test::scratch_dir("batch_jobs");
   FakeRunner runner;
+  runner.company = 2;
   const BatchResult r = run_batch(clips(6), all(6), {}, fixed("a"), runner.factory(), options(out, 2));
   EXPECT_EQ(r.count("done"), 6);
   EXPECT_EQ(r.jobs, 2);
