@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "app/device_option.h"
 #include "app/fuse_pipeline.h"
+#include "app/run_pipeline.h"
 #include "recon/clip.h"
 #include "recon/model/predictor.h"
 #include "recon/pose/pose_refine.h"
@@ -24,7 +25,7 @@ struct PredictCommand {
   std::string model, input, out, size, cache;
   ClipFlags clip;
   int observed = 3, future = -1, stride = 0, threads = 0;
-  bool bf16 = false, no_cache = false, untrained_size = false;
+  bool bf16 = false, no_cache = false, untrained_size = false, half = false;
   std::string pose_refine = "auto";
   std::string device = "auto";
 };
@@ -86,7 +87,7 @@ void run_predict(const PredictCommand& opt) {
   pose::RefineOptions refine;
   refine.mode = pose::parse_refine_mode(opt.pose_refine);
   pose::refine_poses_once(prediction, refine);
-  save_prediction(prediction, opt.out);
+  save_prediction(prediction, opt.out, opt.half);
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
             << prediction.observed << " observed + " << future << " future) at " << view.width << "x" << view.height
             << " on the " << device_name(device) << " from " << clip.size() << " sampled frames of " << clip.source
@@ -120,6 +121,7 @@ void add_predict(CLI::App& root) {
   cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bf16", opt->bf16, "Run the transformer trunk in bfloat16 (heads stay float32)");
   add_device_option(*cmd, opt->device);
+  add_half_flag(*cmd, opt->half);
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");
   cmd->add_flag("--no-cache", opt->no_cache, "Do not read or write the per-window cache");
   add_pose_refine_option(*cmd, opt->pose_refine);
