@@ -41,6 +41,7 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
 }
 
 Predictor load_run_predictor(const RunOptions& o) {
+  resolve_device(o.device);  // a CUDA request on a CPU build fails here, before any clip is read
   const fs::path model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
   Predictor predictor = Predictor::load(model);
   spdlog::info("{}: {}", model.string(), predictor.info().summary());

@@ -27,7 +27,8 @@ void add_half_flag(CLI::App& cmd, bool& half);
 // Every option of `run` except the clip and --out (--threads is declared here too).
 void add_run_options(CLI::App& cmd, RunOptions& options);
 
-// The weights `options` name (the bundled model by default), loaded.
+// The weights `options` name (the bundled model by default), loaded; throws first when its --device
+// cannot be had (CUDA on a CPU build).
 Predictor load_run_predictor(const RunOptions& options);
 
 struct RunSummary {
