@@ -70,7 +70,7 @@ void LossLog::save_plot(const std::filesystem::path& path) const {
   const int W = 960, H = 540, left = 70, right = 170, top = 30, bottom = 50;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const std::vector<cv::Scalar> colors = {{40, 40, 40},   {180, 119, 31}, {14, 127, 255}, {44, 160, 44},
-                                          {40, 39, 214},  {189, 103, 148}};  // BGR: total then the terms
+                                          {40, 39, 214},  {189, 103, 148}, {75, 86, 140}};  // BGR: total then the terms
   int max_step = 1;
   double lo = 1e30, hi = -1e30;
   auto series_value = [&](const LossRow& r, size_t s) { return s == 0 ? r.total : r.terms[s - 1]; };
