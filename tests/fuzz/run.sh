@@ -16,8 +16,11 @@ fuzz=$build/fuzz
 seeds_tool=${SEEDS_TOOL:-$root/build/fuzz/make_fuzz_seeds}
 if [ ! -d "$fuzz/seeds/$target" ]; then
   [ -x "$seeds_tool" ] || { echo "$seeds_tool not built: cmake --build build --target make_fuzz_seeds" >&2; exit 2; }
-  "$seeds_tool" "$fuzz/seeds" >/dev/null
-  cp "$root"/recon/train/configs/*.json "$fuzz/seeds/train_config/"
+  # Written aside and moved into place, so targets started together do not write one folder at once.
+  tmp=$(mktemp -d "$fuzz/seeds.XXXXXX")
+  "$seeds_tool" "$tmp" >/dev/null
+  cp "$root"/recon/train/configs/*.json "$tmp/train_config/"
+  mv -T "$tmp" "$fuzz/seeds" 2>/dev/null || rm -rf "$tmp"  # another run moved its seeds in first
 fi
 mkdir -p "$fuzz/corpus/$target" "$fuzz/crashes/$target"
 # UBSan stops at its first report, ASan reports leaks; either makes libFuzzer save the input.
