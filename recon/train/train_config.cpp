@@ -63,6 +63,8 @@ class ObjectReader {
   std::set<std::string> used_;
 };
 
+constexpr int kMaxWidth = 1 << 20;  // far wider than any transformer; keeps width x MLP ratio in an int
+
 void read_dims(ObjectReader& r, const std::string& prefix, TransformerDims& d, const char* dim_key,
                const char* depth_key, const char* heads_key, const char* mlp_ratio_key, int default_head_dim) {
   r.get(dim_key, d.dim);
@@ -72,9 +74,12 @@ void read_dims(ObjectReader& r, const std::string& prefix, TransformerDims& d, c
   double ratio = 4.0;
   if (mlp_ratio_key) r.get(mlp_ratio_key, ratio);
   if (!(ratio > 0 && ratio <= 64)) r.fail(prefix, "MLP ratio must be in (0, 64]");
+  // Checked before the MLP width is computed: 64 x a width near INT_MAX would overflow it
+  // (fuzz_train_config, UBSan).
+  if (d.dim <= 0 || d.dim > kMaxWidth || d.depth <= 0 || d.heads <= 0 || d.dim % d.heads)
+    r.fail(prefix, "needs a positive width of at most " + std::to_string(kMaxWidth) +
+                       " divisible by its head count and a positive depth");
   d.mlp = static_cast<int>(ratio * d.dim + 0.5);
-  if (d.dim <= 0 || d.depth <= 0 || d.heads <= 0 || d.dim % d.heads)
-    r.fail(prefix, "needs a positive width divisible by its head count and a positive depth");
 }
 
 }  // namespace

@@ -18,7 +18,9 @@ std::string config_with(const std::string& model_extra, const std::string& top_e
 
 TEST(TrainConfigHostile, ZeroPatchAndHeadCountsAreRefused) {
   for (const std::string extra : {R"(, "patch_size": 0)", R"(, "ar_n_heads": 0)", R"(, "enc_num_heads": 0)",
-                                  R"(, "patch_size": -14)", R"(, "enc_mlp_ratio": -1)", R"(, "enc_embed_dim": 100000000)"}) {
+                                  R"(, "patch_size": -14)", R"(, "enc_mlp_ratio": -1)", R"(, "enc_embed_dim": 100000000)",
+                                  // fuzz_train_config: 4 x this overflowed the MLP width (UBSan)
+                                  R"(, "head_dec_embed_dim": 646400000, "head_dec_num_heads": 1)"}) {
     SCOPED_TRACE(extra);
     expect_file_error([&] { parse_train_config(config_with(extra, ""), "hostile.json"); }, "hostile.json");
   }
