@@ -134,6 +134,7 @@ std::string ModelConfig::to_json() const {
     j["ar_layernorm_eps"] = ar_layernorm_eps;
     j["has_modality_decoder"] = modality_decoder;
   }
+  if (frame_order_rows > 0) j["frame_order_embedding"] = frame_order_rows;  // pi3 and LFG have none
   if (input_width > 0 && input_height > 0) {
     j["input_width"] = input_width;
     j["input_height"] = input_height;
@@ -205,6 +206,7 @@ ModelConfig infer_model_config(const SafetensorsFile& f) {
   const int qk_width = size_of(dim(f, "decoder.0.attn.q_norm.weight", 0));
   c.decoder.heads = heads_from(cfg, "dec_num_heads", c.decoder.dim, std::max(1, qk_width));
   c.registers = size_of(dim(f, "register_token", 2));
+  c.frame_order_rows = f.find("frame_order_embed") ? size_of(dim(f, "frame_order_embed", 1)) : 0;
 
   c.head_decoder.dim = size_of(dim(f, "point_decoder.projects.weight", 0));
   c.head_decoder.depth = count_indexed(f, "point_decoder.blocks.", ".norm1.weight");
@@ -255,6 +257,7 @@ std::string model_config_problem(const ModelConfig& c) {
   if (c.decoder.head_dim() % 4 || c.head_decoder.head_dim() % 4) return "RoPE-2D needs head dims divisible by 4";
   if (!in_range(c.encoder_registers, 0, kMaxSize) || !in_range(c.registers, 0, kMaxSize))
     return "register token counts must be in 0.." + std::to_string(kMaxSize);
+  if (!in_range(c.frame_order_rows, 0, 4096)) return "the frame-order table must have 0..4096 rows";
   if (!in_range(c.point_out, 1, kMaxSize) || !in_range(c.camera_out, 1, kMaxSize))
     return "point and camera decoder output widths must be in 1.." + std::to_string(kMaxSize);
   if (!positive_finite(c.rope_freq) || !positive_finite(c.layernorm_eps) || !positive_finite(c.qk_norm_eps) ||
@@ -312,6 +315,7 @@ std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& c
   Tensors t;
   const int64_t e = c.encoder.dim, d = c.decoder.dim, p2 = static_cast<int64_t>(c.patch) * c.patch;
   t.push_back({"register_token", {1, 1, c.registers, d}});
+  if (c.frame_order_rows > 0) t.push_back({"frame_order_embed", {1, c.frame_order_rows, 1, d}});
   t.push_back({"image_mean", {1, 3, 1, 1}});
   t.push_back({"image_std", {1, 3, 1, 1}});
   t.push_back({"encoder.cls_token", {1, 1, e}});

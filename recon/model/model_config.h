@@ -23,6 +23,12 @@ struct ModelConfig {
   int encoder_registers = 4;        // DINO register tokens
   TransformerDims decoder;          // main decoder (QK-norm, LayerScale, RoPE), even = frame, odd = global
   int registers = 5;                // pi3 register tokens per frame
+  // Rows of the optional "frame_order_embed" table [1, rows, 1, decoder.dim], added to every token
+  // of observed frame i before the decoder; 0 = none. pi3 and LFG leave it out: their trunk is
+  // permutation-equivariant, so which way the camera went can only come from correspondences. A
+  // small model cannot learn those in hours of CPU training and settles for standing still; told
+  // the frames' order, it learns the drive's forward motion (see the README, "the bundled model").
+  int frame_order_rows = 0;
   TransformerDims head_decoder;     // point / conf / camera / segmentation / motion decoders
   int point_out = 0, camera_out = 0;  // linear_out widths (the camera head works at camera_out)
   double rope_freq = 100, layernorm_eps = 1e-6, qk_norm_eps = 1e-5;

@@ -196,7 +196,7 @@ class Pi3NetImpl : public torch::nn::Module {
   void set_compute_dtype(torch::ScalarType dtype);
   const ModelConfig& config() const { return config_; }
 
-  Tensor register_token, image_mean, image_std;
+  Tensor register_token, frame_order_embed, image_mean, image_std;  // frame_order_embed: see ModelConfig
   DinoEncoder encoder{nullptr};
   torch::nn::ModuleList decoder;
   ARTransformer autoregressive_transformer{nullptr};

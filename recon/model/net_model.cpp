@@ -14,6 +14,8 @@ using torch::indexing::Slice;
 
 Pi3NetImpl::Pi3NetImpl(const ModelConfig& c) : config_(c) {
   register_token = register_parameter("register_token", torch::zeros({1, 1, c.registers, c.decoder.dim}));
+  if (c.frame_order_rows > 0)
+    frame_order_embed = register_parameter("frame_order_embed", torch::zeros({1, c.frame_order_rows, 1, c.decoder.dim}));
   image_mean = register_buffer("image_mean", torch::tensor({0.485f, 0.456f, 0.406f}).view({1, 3, 1, 1}));
   image_std = register_buffer("image_std", torch::tensor({0.229f, 0.224f, 0.225f}).view({1, 3, 1, 1}));
   encoder = register_module("encoder", DinoEncoder(c));
@@ -43,6 +45,7 @@ Pi3NetImpl::Pi3NetImpl(const ModelConfig& c) : config_(c) {
 void Pi3NetImpl::set_compute_dtype(torch::ScalarType dtype) {
   dtype_ = dtype;
   register_token.set_data(register_token.to(dtype));
+  if (frame_order_embed.defined()) frame_order_embed.set_data(frame_order_embed.to(dtype));
   encoder->to(dtype);
   decoder->to(dtype);
   for (auto* m : {&point_decoder, &conf_decoder, &camera_decoder, &segmentation_decoder, &motion_decoder})
@@ -62,6 +65,12 @@ Tensor Pi3NetImpl::decode(const Tensor& patch_tokens, int64_t b, int64_t n, int6
   const int64_t c = config_.decoder.dim, regs = config_.registers;
   Tensor hidden = torch::cat({register_token.expand({b, n, regs, c}).reshape({b * n, regs, c}), patch_tokens}, 1);
   const int64_t t = hidden.size(1);
+  if (frame_order_embed.defined()) {
+    if (n > frame_order_embed.size(1))
+      throw Error("this checkpoint knows the order of at most " + std::to_string(frame_order_embed.size(1)) +
+                  " observed frames, not " + std::to_string(n));
+    hidden = (hidden.view({b, n, t, c}) + frame_order_embed.narrow(1, 0, n)).view({b * n, t, c});
+  }
   const Rope frame_rope = make_rope(config_.registers, rows, cols, config_.decoder.head_dim(), config_.rope_freq,
                                     register_token.options());  // the trunk's dtype, on its device
   const Rope global_rope = frame_rope.repeat(n);

@@ -98,6 +98,7 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
   r.get("enc_num_register_tokens", c.encoder_registers);
   read_dims(r, "dec", c.decoder, "dec_embed_dim", "dec_depth", "dec_num_heads", "dec_mlp_ratio", 64);
   r.get("num_register_tokens", c.registers);
+  r.get("frame_order_embedding", c.frame_order_rows);
   read_dims(r, "head_dec", c.head_decoder, "head_dec_embed_dim", "head_dec_depth", "head_dec_num_heads",
             "head_dec_mlp_ratio", 64);
   c.point_out = c.head_decoder.dim;

@@ -71,6 +71,9 @@ void copy_weights(net::Pi3Net& from, net::Pi3Net& to, const std::string& source)
                   torch::OrderedDict<std::string, torch::Tensor> dst) {
     for (auto& item : dst) {
       const torch::Tensor* s = src.find(item.key());
+      // A student may add the frame-order table to an init without one: it starts at zero, so the
+      // student starts as exactly the init's function.
+      if (!s && item.key() == "frame_order_embed") continue;
       if (!s) throw file_error(source, "has no tensor '" + item.key() + "' that the student needs");
       if (s->sizes() != item.value().sizes())
         throw file_error(source, "tensor '" + item.key() + "' has another shape than the configured student");
