@@ -9,11 +9,11 @@ namespace lfg::app {
 
 batch::RunnerFactory run_clip_factory(const RunOptions& options) {
   return [options](int) -> batch::ClipRunner {
-    auto predictor = std::make_shared<Predictor>(load_run_predictor(options));
+    auto predictor = std::make_shared<Predictor>(load_predictor(options.model));
     return [options, predictor](const batch::ClipEntry& clip, const std::filesystem::path& out, int threads,
                                 std::FILE* log) {
       RunOptions o = options;
-      o.threads = threads;
+      o.model.threads = threads;
       const RunSummary s = run_clip(*predictor, clip.source, o, out, log);
       return batch::ClipFigures{s.frames, s.windows};
     };
@@ -31,7 +31,7 @@ batch::Fingerprinter run_fingerprinter(const RunOptions& options, const CLI::App
     for (const std::string& v : opt->results()) values += v + ",";
     values += "\n";
   }
-  const std::string weights = load_run_predictor(options).info().fingerprint;
+  const std::string weights = load_predictor(options.model).info().fingerprint;
   return [weights, values](const batch::ClipEntry& clip) { return batch::clip_fingerprint(clip, weights, values); };
 }
 

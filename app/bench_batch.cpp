@@ -33,7 +33,7 @@ double clips_per_hour(const std::vector<batch::ClipEntry>& clips, int jobs, cons
   batch::BatchOptions options;
   options.out = dir;
   options.jobs = jobs;
-  options.threads = c.run.threads;
+  options.threads = c.run.model.threads;
   const batch::BatchResult r = batch::run_batch(clips, batch::shard_positions(clips.size(), {}), {}, fingerprint,
                                                 run_clip_factory(c.run), options);
   if (r.count("done") != static_cast<int>(clips.size()))

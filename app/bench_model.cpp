@@ -13,7 +13,8 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
-#include "app/device_option.h"
+#include "app/model_flags.h"
+#include "recon/model/device.h"
 #include "recon/model/predictor.h"
 #include "recon/model/random_weights.h"
 #include "recon/model/runtime_info.h"
@@ -25,12 +26,9 @@ namespace fs = std::filesystem;
 
 struct BenchModelCommand {
   bool full = false;
-  std::string model;  // an existing checkpoint instead of random weights
-  int observed = 3, future = -1, threads = 0, repeats = 3;
-  std::string size = "518x294";
-  bool bf16 = false;
-  std::string device = "auto";
-  Device resolved = Device::Cpu;  // --device, resolved when the command runs
+  int repeats = 3;
+  ModelFlags model;  // --model: an existing checkpoint instead of random weights
+  BenchModelCommand() { model.size = "518x294"; }
 };
 
 double peak_rss_gb() {
@@ -74,17 +72,11 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   Predictor predictor = Predictor::load(path);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
   const ModelConfig& c = predictor.info().config;
-  const Size size = parse_size(opt.size);
-  PredictOptions options;
-  options.observed = opt.observed;
-  options.future = opt.future;
-  options.size = {size.width, size.height};
+  PredictOptions options = to_predict_options(opt.model);
   options.untrained_size = true;  // speed does not depend on what the weights learned
-  options.threads = opt.threads;
-  options.bf16 = opt.bf16;
-  options.device = opt.resolved;
-  const int m = predictor.future_frames(options);
-  const auto frames = random_frames(opt.observed, size);
+  const Size size{options.size.width, options.size.height};
+  const int observed = options.observed, m = predictor.future_frames(options);
+  const auto frames = random_frames(observed, size);
   if (repeats > 1) predictor.predict_window(frames, options);  // warm-up (first touch of weights, allocator)
   double best = 1e30;
   for (int r = 0; r < repeats; ++r) {
@@ -92,24 +84,24 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
     predictor.predict_window(frames, options);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  const double gflop = 2 * estimate_forward_macs(c, opt.observed, m, size.width, size.height, options.kv_cache) / 1e9;
+  const double gflop = 2 * estimate_forward_macs(c, observed, m, size.width, size.height, options.kv_cache) / 1e9;
   std::printf("%s: %s\n", label.c_str(), c.summary().c_str());
   std::printf("  window %d observed + %d future at %dx%d%s: %.3f s per window (best of %d), %.3f observed frames/s, load %.1f s\n",
-              opt.observed, m, size.width, size.height, options.bf16_trunk() ? " (bf16 trunk)" : "", best, repeats,
-              opt.observed / best, load_s);
+              observed, m, size.width, size.height, options.bf16_trunk() ? " (bf16 trunk)" : "", best, repeats,
+              observed / best, load_s);
   std::printf("  %.1f GFLOP per window (%.1f per observed frame): %.1f GFLOP/s = %.0f%% of sgemm\n", gflop,
-              gflop / opt.observed, gflop / best, 100 * gflop / best / sgemm);
+              gflop / observed, gflop / best, 100 * gflop / best / sgemm);
   std::printf("  peak resident memory so far: %.2f GB\n", peak_rss_gb());
 }
 
-void run_bench_model(BenchModelCommand opt) {
-  opt.resolved = resolve_device(opt.device);
-  configure_torch_cpu(opt.threads);
+void run_bench_model(const BenchModelCommand& opt) {
+  const Device device = resolve_device(opt.model.device);
+  configure_torch_cpu(opt.model.threads);
   const TorchRuntimeInfo rt = torch_runtime_info();
   std::printf("LibTorch %s, %d threads, BLAS %s, device %s\n", rt.torch_version.c_str(), rt.intra_op_threads,
-              loaded_blas().c_str(), device_name(opt.resolved));
-  const double sgemm = measure_sgemm_gflops(1024, opt.resolved);
-  std::printf("baseline: sgemm 1024^3 %.1f GFLOP/s on the %s\n", sgemm, device_name(opt.resolved));
+              loaded_blas().c_str(), device_name(device));
+  const double sgemm = measure_sgemm_gflops(1024, device);
+  std::printf("baseline: sgemm 1024^3 %.1f GFLOP/s on the %s\n", sgemm, device_name(device));
 
   const fs::path dir = fs::temp_directory_path() / ("lfg4d-bench-model-" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -121,8 +113,8 @@ void run_bench_model(BenchModelCommand opt) {
     }
   } cleanup{dir};
 
-  if (!opt.model.empty()) {
-    bench_checkpoint(opt.model, opt.model, opt, sgemm, opt.repeats);
+  if (!opt.model.model.empty()) {
+    bench_checkpoint(opt.model.model, opt.model.model, opt, sgemm, opt.repeats);
     return;
   }
   write_random_weights(dir / "small.safetensors", small_lfg());
@@ -142,14 +134,12 @@ void add_bench_model(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("model", "Network speed vs a same-run sgemm (small model; --full: full-size pi3)");
   auto opt = std::make_shared<BenchModelCommand>();
   cmd->add_flag("--full", opt->full, "Also run the full-size pi3 (writes ~3.8 GB of random weights to the temp folder; minutes)");
-  cmd->add_option("--model", opt->model, "Benchmark this checkpoint instead of random weights");
-  cmd->add_option("--observed", opt->observed, "Observed frames per window")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--future", opt->future, "Future frames (default: the checkpoint's)");
-  cmd->add_option("--size", opt->size, "Input size WxH (multiples of 14)")->capture_default_str();
-  cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)");
+  ModelFlagSet model_flags;
+  model_flags.stride = false;          // one window
+  model_flags.untrained_size = false;  // any size: speed does not depend on what the weights learned
+  model_flags.model_help = "Benchmark this checkpoint instead of random weights";
+  add_model_flags(*cmd, opt->model, model_flags);
   cmd->add_option("--repeats", opt->repeats, "Timed runs of the small model (best is reported)")->capture_default_str();
-  cmd->add_flag("--bf16", opt->bf16, "Transformer trunk in bfloat16");
-  add_device_option(*cmd, opt->device);
   cmd->callback([opt] { run_bench_model(*opt); });
 }
 

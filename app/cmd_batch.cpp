@@ -27,7 +27,7 @@ void run_batch_command(const BatchCommand& c, const CLI::App& cmd) {
   batch::BatchOptions options;
   options.out = c.out;
   options.jobs = c.jobs;
-  options.threads = c.run.threads;
+  options.threads = c.run.model.threads;
   const batch::BatchResult result = batch::run_batch(clips, positions, shard, run_fingerprinter(c.run, cmd),
                                                      run_clip_factory(c.run), options);
   std::cout << batch::summary_table(result);

@@ -11,6 +11,7 @@
 #include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/device_option.h"
+#include "app/model_flags.h"
 #include "app/fuse_pipeline.h"
 #include "app/run_pipeline.h"
 #include "recon/clip.h"
@@ -22,12 +23,11 @@ namespace lfg::app {
 namespace {
 
 struct PredictCommand {
-  std::string model, input, out, size, cache;
+  ModelFlags model;
+  std::string input, out, cache;
   ClipFlags clip;
-  int observed = 3, future = -1, stride = 0, threads = 0;
-  bool bf16 = false, no_cache = false, untrained_size = false, half = false;
+  bool no_cache = false, half = false;
   std::string pose_refine = "auto";
-  std::string device = "auto";
 };
 
 // "[#####.....] 3/10 windows  1.2 frames/s  ETA 0:42" on a terminal; nothing otherwise.
@@ -53,25 +53,12 @@ class ProgressBar {
 };
 
 void run_predict(const PredictCommand& opt) {
-  const Device device = resolve_device(opt.device);
-  refuse_output_over_input("--out", opt.out, {{"--input", opt.input}, {"--model", opt.model}});
+  PredictOptions options = to_predict_options(opt.model);
+  const std::string model = model_path(opt.model).string();
+  refuse_output_over_input("--out", opt.out, {{"--input", opt.input}, {"--model", model}});
   const Clip clip = load_clip(opt.input, opt.clip.clip_options());
-  Predictor predictor = Predictor::load(opt.model);
-  spdlog::info("{}: {}", opt.model, predictor.info().summary());
-
-  PredictOptions options;
-  options.observed = opt.observed;
-  options.future = opt.future;
-  options.stride = opt.stride;
-  options.threads = opt.threads;
-  options.bf16 = opt.bf16;
-  options.device = device;
+  Predictor predictor = load_predictor(opt.model);
   options.aspect = opt.clip.aspect_mode();
-  options.untrained_size = opt.untrained_size;
-  if (!opt.size.empty()) {
-    const Size s = parse_size(opt.size);
-    options.size = {s.width, s.height};
-  }
   if (!opt.no_cache) options.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
   const NetworkView view = predictor.network_view(clip.width(), clip.height(), options);
   if (view.kind != NetworkView::Kind::Whole)
@@ -80,7 +67,7 @@ void run_predict(const PredictCommand& opt) {
                  view.region.x, view.region.y, view.width, view.height);
   const int future = predictor.future_frames(options);
 
-  ProgressBar bar(std::min<int>(opt.observed, static_cast<int>(clip.size())));
+  ProgressBar bar(std::min<int>(opt.model.observed, static_cast<int>(clip.size())));
   PredictStats stats;
   Prediction prediction = predictor.predict(clip, options, [&](int done, int total) { bar.update(done, total); },
                                             nullptr, &stats);
@@ -90,7 +77,7 @@ void run_predict(const PredictCommand& opt) {
   save_prediction(prediction, opt.out, opt.half);
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
             << prediction.observed << " observed + " << future << " future) at " << view.width << "x" << view.height
-            << " on the " << device_name(device) << " from " << clip.size() << " sampled frames of " << clip.source
+            << " on the " << device_name(options.device) << " from " << clip.size() << " sampled frames of " << clip.source
             << "\n"
             << stats.computed << " windows computed";
   if (stats.computed > 0)
@@ -105,22 +92,10 @@ void run_predict(const PredictCommand& opt) {
 void add_predict(CLI::App& root) {
   auto* cmd = root.add_subcommand("predict", "Run the LFG / pi3 model over a clip in windows and write predictions (.npz)");
   auto opt = std::make_shared<PredictCommand>();
-  cmd->add_option("--model", opt->model, "Weights (.safetensors: pi3, LFG, or trained by lfg4d train)")->required();
   cmd->add_option("--input", opt->input, "Video file or folder of frames")->required();
   cmd->add_option("--out", opt->out, "Output prediction .npz")->required();
+  add_model_flags(*cmd, opt->model);
   add_model_clip_flags(*cmd, opt->clip);
-  cmd->add_option("--observed", opt->observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--future", opt->future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--stride", opt->stride, "Sampled frames between window starts (default N-1: one frame of overlap)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--size", opt->size,
-                  "Network input size WxH, multiples of 14 (default: the checkpoint's training size, else pi3 rule / LFG "
-                  "518x294)");
-  add_untrained_size_flag(*cmd, opt->untrained_size);
-  cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--bf16", opt->bf16, "Run the transformer trunk in bfloat16 (heads stay float32)");
-  add_device_option(*cmd, opt->device);
   add_half_flag(*cmd, opt->half);
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");
   cmd->add_flag("--no-cache", opt->no_cache, "Do not read or write the per-window cache");

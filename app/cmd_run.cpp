@@ -25,7 +25,7 @@ void add_run(CLI::App& root) {
   add_run_options(*cmd, c->options);
   cmd->footer("Writes OUT/prediction.npz, then the same scene folder and exports as lfg4d fuse (README, \"Output folder\").");
   cmd->callback([c] {
-    Predictor predictor = load_run_predictor(c->options);
+    Predictor predictor = load_predictor(c->options.model);
     run_clip(predictor, c->clip, c->options, c->out);
   });
 }

@@ -10,11 +10,10 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/device_option.h"
+#include "app/model_flags.h"
 #include "app/fuse_pipeline.h"
 #include "recon/atomic_file.h"
 #include "recon/error.h"
-#include "recon/bundled_model.h"
 #include "recon/datasets/camvid.h"
 #include "recon/metrics/camvid_scores.h"
 #include "recon/metrics/evaluate.h"
@@ -25,11 +24,11 @@ namespace lfg::app {
 namespace {
 
 struct ValidateCommand {
-  std::string model, size, out, camvid;
-  int clips = 12, observed = 3, future = -1, threads = 0;
+  ModelFlags model;
+  std::string out, camvid;
+  int clips = 12;
   uint64_t seed = 2000000;
-  bool json = false, untrained_size = false;
-  std::string device = "auto";
+  bool json = false;
 };
 
 // Clip i is rendered at 2, 5 or 10 Hz in turn, the frame rates the trainer samples.
@@ -97,26 +96,17 @@ std::string camvid_table(const nlohmann::json& c) {
 }
 
 void run_validate(const ValidateCommand& opt) {
-  const std::string model_path = opt.model.empty() ? bundled_model_path().string() : opt.model;
-  const Device device = resolve_device(opt.device);
+  PredictOptions po = to_predict_options(opt.model);
+  const std::string model_path = app::model_path(opt.model).string();
   Predictor predictor = Predictor::load(model_path);
-  PredictOptions po;
-  po.device = device;
-  po.observed = opt.observed;
-  po.future = opt.future;
-  po.threads = opt.threads;
-  po.untrained_size = opt.untrained_size;
   const int future = predictor.future_frames(po);
   if (future == 0) throw file_error(model_path, "predicts no future frames (a pi3 checkpoint?): nothing to validate");
   po.future = future;
-  // Clips are rendered at the size the network takes (the checkpoint's, e.g. 224x126 for the bundled
-  // model; the paper's 518x294 rule otherwise), so nothing is resized between synth and predict.
-  InputSize size = predictor.input_size(518, 294, po);
-  if (!opt.size.empty()) {
-    const Size s = parse_size(opt.size);
-    size = {s.width, s.height};
-  }
+  // Clips are rendered at the size the network takes (--size, else the checkpoint's, e.g. 224x126 for
+  // the bundled model, else the paper's 518x294 rule), so nothing is resized between synth and predict.
+  const InputSize size = predictor.input_size(518, 294, po);
   po.size = size;
+  const int observed = po.observed;
 
   nlohmann::json camvid;
   if (!opt.camvid.empty()) {
@@ -129,12 +119,12 @@ void run_validate(const ValidateCommand& opt) {
   for (int i = 0; i < opt.clips; ++i) {
     SynthOptions so;
     so.seed = opt.seed + static_cast<uint64_t>(i);
-    so.frames = opt.observed + future;
+    so.frames = observed + future;
     so.hz = kRates[i % 3];
     so.width = size.width;
     so.height = size.height;
     const SynthClip synth = render_synthetic_clip(so);
-    const Prediction pred = predictor.predict(observed_frames(synth, so.hz, opt.observed), po);
+    const Prediction pred = predictor.predict(observed_frames(synth, so.hz, observed), po);
     const std::string name = "seed " + std::to_string(so.seed) + " at " + std::to_string(static_cast<int>(so.hz)) + " Hz";
     reports.push_back(metrics::report_json(metrics::evaluate(pred, synth.gt, model_path, name)));
     spdlog::info("validate: clip {}/{} ({}) scored", i + 1, opt.clips, name);
@@ -143,7 +133,7 @@ void run_validate(const ValidateCommand& opt) {
   mean["prediction"] = model_path;
   mean["ground_truth"] = "synthetic seeds " + std::to_string(opt.seed) + ".." + std::to_string(opt.seed + opt.clips - 1);
   mean["clips"] = {{"count", opt.clips},     {"first_seed", opt.seed}, {"hz", kRates},
-                   {"observed", opt.observed}, {"future", future},     {"width", size.width},
+                   {"observed", observed}, {"future", future},     {"width", size.width},
                    {"height", size.height}};
   if (!camvid.is_null()) mean["camvid"] = camvid;
   if (!opt.out.empty()) write_file_atomic(opt.out, mean.dump(1) + "\n");
@@ -153,14 +143,14 @@ void run_validate(const ValidateCommand& opt) {
   }
   std::cout << "lfg4d validate: " << model_path << "\n"
             << opt.clips << " held-out synthetic clips (seeds " << opt.seed << ".." << opt.seed + opt.clips - 1
-            << ", 2/5/10 Hz in turn), " << size.width << "x" << size.height << ", " << opt.observed << " observed + "
+            << ", 2/5/10 Hz in turn), " << size.width << "x" << size.height << ", " << observed << " observed + "
             << future << " future frames; means over clips\n"
             << "alignment: one fit per clip over all its frames (observed + future); depth on non-sky pixels\n\n"
             << metrics::report_table(mean);
   if (!camvid.is_null())
     std::cout << "\nCamVid val: " << camvid["frames"].get<int>() << " real labelled frames (" << opt.camvid
               << "), " << camvid["view"]["size"][0].get<int>() << "x" << camvid["view"]["size"][1].get<int>()
-              << " centre crop; " << camvid["windows"].get<int>() << " windows of " << opt.observed
+              << " centre crop; " << camvid["windows"].get<int>() << " windows of " << observed
               << "; light and sign as one class; unlabelled pixels skipped\n"
               << camvid_table(camvid);
 }
@@ -171,15 +161,11 @@ void add_validate(CLI::App& root) {
   auto* cmd = root.add_subcommand(
       "validate", "Score a model on held-out synthetic clips (means over clips: observed, future, static baseline)");
   auto opt = std::make_shared<ValidateCommand>();
-  cmd->add_option("--model", opt->model, "Weights .safetensors (default: the bundled model)")->check(CLI::ExistingFile);
+  ModelFlagSet model_flags;
+  model_flags.stride = false;  // one window per clip
+  add_model_flags(*cmd, opt->model, model_flags);
   cmd->add_option("--clips", opt->clips, "Held-out clips to render and score")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opt->seed, "Seed of the first clip (the trainer never uses seeds >= 1000000 for training)");
-  cmd->add_option("--observed", opt->observed, "N observed frames per clip")->check(CLI::PositiveNumber);
-  cmd->add_option("--future", opt->future, "M future frames (default: the checkpoint's)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--size", opt->size, "Clip and network size WxH (default: the checkpoint's input size)");
-  add_untrained_size_flag(*cmd, opt->untrained_size);
-  cmd->add_option("--threads", opt->threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  add_device_option(*cmd, opt->device);
   cmd->add_option("--out", opt->out, "Also write the mean report as JSON to this file");
   cmd->add_option("--camvid", opt->camvid,
                   "Also score semantics on CamVid's val split in this folder (e.g. ../shared/data/camvid)")

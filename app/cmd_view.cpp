@@ -4,24 +4,22 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
-#include "app/device_option.h"
+#include "app/model_flags.h"
 #include "app/fuse_pipeline.h"
 #include "app/view_predictor.h"
-#include "recon/bundled_model.h"
 #include "recon/error.h"
 #include "ui/viewer_app.h"
 
 namespace lfg::app {
 namespace {
-namespace fs = std::filesystem;
 
 struct ViewOptions {
-  std::string input, screenshot, size = "1280x800", gl = "auto", model;
+  std::string input, screenshot, size = "1280x800", gl = "auto";
   int frames = 3;
   double time = -1;
+  ModelFlags model;
   ClipFlags clip{10};
   std::string pose_refine = "auto";
-  std::string device = "auto";
 };
 
 void run_view(const ViewOptions& o) {
@@ -35,11 +33,11 @@ void run_view(const ViewOptions& o) {
   run.time = o.time;
   run.context = render::parse_context_kind(o.gl);
   app::ViewPredictorOptions predictor;
-  predictor.model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
+  predictor.model = model_path(o.model);
+  predictor.predict = to_predict_options(o.model);
   predictor.clip = o.clip.clip_options();
-  predictor.aspect = o.clip.aspect_mode();
+  predictor.clip_aspect = o.clip.aspect_mode();
   predictor.pose_refine = o.pose_refine;
-  predictor.device = resolve_device(o.device);
   predictor.cache_root = default_predict_cache_root();
   run.predict = make_view_predictor(predictor);
   const ui::ViewerRunReport report = ui::run_viewer(run);
@@ -62,10 +60,12 @@ void add_view(CLI::App& root) {
   cmd->add_option("--time", o->time, "Start with the cursor at this time (seconds)");
   cmd->add_option("--gl", o->gl, "GL context: auto (a window when there is a display), window, osmesa, egl")
       ->capture_default_str();
-  cmd->add_option("--model", o->model, "Weights for clips (.safetensors; default: the bundled model)");
+  ModelFlagSet model_flags;
+  model_flags.size = false;  // --size is the window's here; the network runs at the checkpoint's size
+  model_flags.model_help = "Weights for clips (.safetensors; default: the bundled model)";
+  add_model_flags(*cmd, o->model, model_flags);
   add_model_clip_flags(*cmd, o->clip);
   add_pose_refine_option(*cmd, o->pose_refine);
-  add_device_option(*cmd, o->device);
   cmd->callback([o] { run_view(*o); });
 }
 

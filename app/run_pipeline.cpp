@@ -1,16 +1,12 @@
 #include "app/run_pipeline.h"
 
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <vector>
 
-#include "app/device_option.h"
 #include "recon/atomic_file.h"
-#include "recon/bundled_model.h"
 #include "recon/clip.h"
 #include "recon/disk_usage.h"
-#include "recon/model/device.h"
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
 #include "render/figure_grid.h"
@@ -26,26 +22,10 @@ void add_half_flag(CLI::App& cmd, bool& half) {
 }
 
 void add_run_options(CLI::App& cmd, RunOptions& o) {
-  cmd.add_option("--model", o.model, "Weights (.safetensors; default: the bundled model)");
+  add_model_flags(cmd, o.model);
   add_model_clip_flags(cmd, o.clip_flags);
-  cmd.add_option("--observed", o.observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd.add_option("--future", o.future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
-      ->check(CLI::NonNegativeNumber);
-  cmd.add_option("--stride", o.stride, "Sampled frames between window starts (default N-1: one frame of overlap)")
-      ->check(CLI::NonNegativeNumber);
-  cmd.add_option("--threads", o.threads, "CPU threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  cmd.add_flag("--bf16", o.bf16, "Run the transformer trunk in bfloat16");
-  add_device_option(cmd, o.device);
   add_half_flag(cmd, o.half);
   add_fuse_options(cmd, o.fuse);
-}
-
-Predictor load_run_predictor(const RunOptions& o) {
-  resolve_device(o.device);  // a CUDA request on a CPU build fails here, before any clip is read
-  const fs::path model = o.model.empty() ? bundled_model_path() : fs::path(o.model);
-  Predictor predictor = Predictor::load(model);
-  spdlog::info("{}: {}", model.string(), predictor.info().summary());
-  return predictor;
 }
 
 namespace {
@@ -71,13 +51,7 @@ uint64_t report_sizes(const fs::path& out, std::FILE* log) {
 RunSummary run_clip(Predictor& predictor, const fs::path& clip_path, const RunOptions& o, const fs::path& out,
                     std::FILE* log) {
   const Clip clip = load_clip(clip_path, o.clip_flags.clip_options());
-  PredictOptions options;
-  options.observed = o.observed;
-  options.future = o.future;
-  options.stride = o.stride;
-  options.threads = o.threads;
-  options.bf16 = o.bf16;
-  options.device = resolve_device(o.device);
+  PredictOptions options = to_predict_options(o.model);
   options.aspect = o.clip_flags.aspect_mode();
   options.cache_dir = out / "prediction.cache";
   ensure_writable_dir(out);

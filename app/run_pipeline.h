@@ -9,16 +9,15 @@
 
 #include "app/clip_flags.h"
 #include "app/fuse_pipeline.h"
+#include "app/model_flags.h"
 #include "recon/model/predictor.h"
 
 namespace lfg::app {
 
 struct RunOptions {
-  std::string model;  // empty: the bundled model
+  ModelFlags model;
   ClipFlags clip_flags{10};
-  int observed = 3, future = -1, stride = 0, threads = 0;
-  bool bf16 = false, half = false;
-  std::string device = "auto";  // app/device_option.h
+  bool half = false;
   FuseCommandOptions fuse;
 };
 
@@ -26,10 +25,6 @@ struct RunOptions {
 void add_half_flag(CLI::App& cmd, bool& half);
 // Every option of `run` except the clip and --out (--threads is declared here too).
 void add_run_options(CLI::App& cmd, RunOptions& options);
-
-// The weights `options` name (the bundled model by default), loaded; throws first when its --device
-// cannot be had (CUDA on a CPU build).
-Predictor load_run_predictor(const RunOptions& options);
 
 struct RunSummary {
   int frames = 0, windows = 0, computed = 0, reused = 0;
@@ -39,7 +34,7 @@ struct RunSummary {
 
 // Predicts (resuming from OUT/prediction.cache), refines the poses, writes OUT/prediction.npz, fuses
 // and exports, draws OUT/figure.png, then removes the per-window cache (prediction.npz holds the same
-// frames) and reports each output's size and the total to `log`. `threads` overrides options.threads.
+// frames) and reports each output's size and the total to `log`.
 RunSummary run_clip(Predictor& predictor, const std::filesystem::path& clip, const RunOptions& options,
                     const std::filesystem::path& out, std::FILE* log = stdout);
 

@@ -37,11 +37,9 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
     if (progress.cancelled()) throw ui::Cancelled();
     progress.set(0.03, "reading the clip");
     const Clip clip = load_clip(path, o.clip);
-    PredictOptions options;
+    PredictOptions options = o.predict;
     options.cache_dir = predict_cache_dir(path, o.cache_root);
-    options.threads = o.threads;
-    options.device = o.device;
-    options.aspect = o.aspect;
+    options.aspect = o.clip_aspect;
     PredictStats stats;
     std::atomic<bool> cancel{false};
     Prediction prediction = predictor.predict(

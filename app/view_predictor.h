@@ -19,10 +19,11 @@ std::filesystem::path default_predict_cache_root();
 struct ViewPredictorOptions {
   std::filesystem::path model;       // .safetensors weights
   ClipOptions clip{10};              // how the clip is read: sampling rate (10 Hz), frame rate of a folder
-  AspectMode aspect = AspectMode::Crop;  // frames of another aspect than the network's
+  // The model's options (app/model_flags.h: window, threads, bf16, device); the aspect and the cache
+  // folder are set here from `clip_aspect` and `cache_root`.
+  PredictOptions predict;
+  AspectMode clip_aspect = AspectMode::Crop;  // frames of another aspect than the network's
   std::filesystem::path cache_root;  // where per-clip caches go
-  int threads = 0;                   // LibTorch threads; 0 = all cores
-  Device device = Device::Cpu;       // --device, resolved
   std::string pose_refine = "auto";  // --pose-refine (recon/pose/pose_refine.h)
   // Called after each run with what was computed and what came from the cache (tests, logging).
   std::function<void(const PredictStats&)> on_finished;

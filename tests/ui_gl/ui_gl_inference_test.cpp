@@ -43,7 +43,7 @@ struct InferenceFixture {
     p.clip.hz = 10;
     p.clip.fps = 10;  // the folder's frame rate (not assumed)
     p.cache_root = cache_root;
-    p.threads = 1;  // the tests share the machine
+    p.predict.threads = 1;  // the tests share the machine
     p.on_finished = [log = log](const PredictStats& s) {
       std::lock_guard<std::mutex> lock(log->mutex);
       log->runs.push_back(s);
