@@ -6,14 +6,17 @@
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
-#include "render/scene_layers.h"
+#include "recon/scene_at_time.h"
 
 namespace lfg::render {
 namespace {
 
-// The ego camera at T (the orbit's default target), else the static cloud's centroid.
+// The ego camera at T (the orbit's default target; before the first frame, the first camera), else
+// the static cloud's centroid.
 Eigen::Vector3f orbit_target(const Scene4D& scene, double time) {
-  if (const int i = camera_at_time(scene, time); i >= 0) return scene.cameras[i].cam_to_world.topRightCorner<3, 1>();
+  int i = visible_at(scene, time, FramePreference::Observed, 0).camera;
+  if (i < 0 && !scene.cameras.empty()) i = 0;
+  if (i >= 0) return scene.cameras[i].cam_to_world.topRightCorner<3, 1>();
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
   for (const auto& p : scene.static_cloud.position) sum += p;
   return scene.static_cloud.empty() ? sum : Eigen::Vector3f(sum / static_cast<float>(scene.static_cloud.size()));

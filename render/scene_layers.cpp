@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "recon/error.h"
+#include "recon/scene_at_time.h"
 #include "render/color_maps.h"
 #include "splat/gaussian.h"
 
@@ -41,17 +42,6 @@ std::vector<Rgb> cloud_colors(const PointCloud& cloud, PointColoring coloring, b
       return out;
   }
   return out;
-}
-
-const DynamicFrame* dynamic_frame_at(const Scene4D& scene, double t) {
-  const DynamicFrame* best = nullptr;
-  for (const auto& f : scene.dynamic_frames) {
-    if (f.time > t + 1e-6) continue;
-    // The latest frame at or before t; at equal times an observed frame wins over a predicted one.
-    if (!best || f.time > best->time + 1e-6 || (std::abs(f.time - best->time) <= 1e-6 && best->is_future && !f.is_future))
-      best = &f;
-  }
-  return best;
 }
 
 FrustumShape frustum_of(const SceneCamera& cam, float depth) {
@@ -132,18 +122,6 @@ PointColoring parse_point_coloring(const std::string& text) {
   for (PointColoring c : kColorings)
     if (text == point_coloring_name(c)) return c;
   throw Error("unknown point colouring '" + text + "' (rgb, semantic, depth, confidence, motion, observed-predicted)");
-}
-
-int camera_at_time(const Scene4D& scene, double t) {
-  int best = -1;
-  for (size_t i = 0; i < scene.cameras.size(); ++i) {
-    const auto& c = scene.cameras[i];
-    if (c.time > t + 1e-6) continue;
-    if (best < 0 || c.time > scene.cameras[best].time + 1e-6 ||
-        (std::abs(c.time - scene.cameras[best].time) <= 1e-6 && scene.cameras[best].is_future && !c.is_future))
-      best = static_cast<int>(i);
-  }
-  return best < 0 && !scene.cameras.empty() ? 0 : best;
 }
 
 std::vector<std::array<uint8_t, 3>> colors_by_depth(const std::vector<Eigen::Vector3f>& positions, const Camera& camera) {
@@ -229,15 +207,17 @@ SceneLayers scene_layers(const Scene4D& scene, const SceneLayerOptions& options,
     p.point_size_px = options.point_size_px;
     layers.points.push_back(std::move(p));
   }
-  if (options.dynamic_points)
-    if (const DynamicFrame* f = dynamic_frame_at(scene, options.time); f && !f->points.empty()) {
+  // What is current at the time: the viewer's rule (recon/scene_at_time.h), observed frames first.
+  const VisibleAt visible = visible_at(scene, options.time, FramePreference::Observed, 0);
+  if (options.dynamic_points && visible.dynamic_frame >= 0)
+    if (const DynamicFrame* f = &scene.dynamic_frames[visible.dynamic_frame]; !f->points.empty()) {
       PointLayer p;
       p.positions = f->points.position;
       p.colors = cloud_colors(f->points, options.coloring, true, f->is_future, depth_camera);
       p.point_size_px = options.point_size_px;
       layers.points.push_back(std::move(p));
     }
-  const int current = camera_at_time(scene, options.time);
+  const int current = visible.camera;
   if (options.grid) {
     const Eigen::Vector3f at = current >= 0 ? centre(scene.cameras[current]) : Eigen::Vector3f::Zero();
     add_ground_grid(layers.lines, at, ground_height(scene), options.grid_spacing, options.grid_cells, {120, 120, 130, 110});

@@ -35,9 +35,6 @@ inline constexpr Rgba8 kPredictedColor = {235, 40, 40, 255};
 SceneLayers scene_layers(const Scene4D& scene, const SceneLayerOptions& options,
                          const Camera* depth_camera = nullptr);
 
-// The time step of the scene shown at T: the last camera (or dynamic frame) at or before T.
-int camera_at_time(const Scene4D& scene, double t);
-
 // Colours of POSITIONS by their depth in CAMERA (turbo, near blue to far red, over the 2nd..98th
 // percentile of the visible depths).
 std::vector<std::array<uint8_t, 3>> colors_by_depth(const std::vector<Eigen::Vector3f>& positions,

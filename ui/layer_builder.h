@@ -11,7 +11,7 @@
 #include "render/scene_layers.h"
 #include "splat/gaussian.h"
 #include "ui/view_settings.h"
-#include "ui/visibility.h"
+#include "recon/scene_at_time.h"
 
 namespace lfg::ui {
 

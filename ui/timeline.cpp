@@ -48,25 +48,6 @@ Timeline Timeline::from_scene(const Scene4D& scene) {
   return Timeline(std::move(ticks));
 }
 
-int latest_index(const std::vector<double>& times, const std::vector<bool>& is_future, double t,
-                 FramePreference prefer) {
-  auto after = std::upper_bound(times.begin(), times.end(), t + kTimeEpsilon);
-  if (after == times.begin()) return -1;
-  int last = static_cast<int>(after - times.begin()) - 1;
-  int first = last;
-  while (first > 0 && times[last] - times[first - 1] <= kTimeEpsilon) --first;
-  // Among items at the latest time: the first observed one, or the most recent prediction.
-  const bool want_future = prefer == FramePreference::Predicted;
-  if (want_future) {
-    for (int i = last; i >= first; --i)
-      if (is_future[i]) return i;
-    return last;
-  }
-  for (int i = first; i <= last; ++i)
-    if (!is_future[i]) return i;
-  return last;
-}
-
 int Timeline::latest_at(double t, FramePreference prefer) const {
   return latest_index(tick_times_, tick_future_, t, prefer);
 }

@@ -4,11 +4,9 @@
 #include <vector>
 
 #include "recon/scene.h"
+#include "recon/scene_at_time.h"  // kTimeEpsilon, FramePreference, latest_index
 
 namespace lfg::ui {
-
-// Times within this of each other are the same instant (clip times come from frame rates).
-inline constexpr double kTimeEpsilon = 1e-6;
 
 struct TimelineTick {
   double time = 0;
@@ -23,15 +21,6 @@ struct WindowSpan {
   int window = 0;
   double start = 0, observed_end = 0, end = 0;
 };
-
-// Which frame wins when an observed and a predicted frame share the latest time at the cursor.
-enum class FramePreference { Observed, Predicted };
-
-// Latest item at or before T among TIMES / IS_FUTURE (sorted by time; observed before predicted at
-// equal times), ties broken by PREFER: the first observed item, or the most recent prediction.
-// -1 before the first item. Shared by ticks, cameras, dynamic frames and instance poses.
-int latest_index(const std::vector<double>& times, const std::vector<bool>& is_future, double t,
-                 FramePreference prefer);
 
 class Timeline {
  public:

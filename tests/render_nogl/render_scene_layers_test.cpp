@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "recon/error.h"
+#include "recon/scene_at_time.h"
 #include "render/color_maps.h"
 #include "render/scene_layers.h"
 
@@ -98,14 +99,17 @@ TEST(RenderSceneLayers, TrajectoryBoxAndGrid) {
   EXPECT_FLOAT_EQ(g.lines.positions[0].y(), ground_height(s));
 }
 
-TEST(RenderSceneLayers, CameraAtTimePrefersObserved) {
+// render draws with the viewer's rule (recon/scene_at_time.h): at a time an observed and a predicted
+// camera share, the observed one is current; before the first frame none is.
+TEST(RenderSceneLayers, CurrentCameraIsTheViewersRule) {
   Scene4D s = small_scene();
   SceneCamera dup = s.cameras[1];
   dup.is_future = true;
-  s.cameras.insert(s.cameras.begin() + 1, dup);
-  EXPECT_EQ(camera_at_time(s, 0.6), 2);
-  EXPECT_FALSE(s.cameras[camera_at_time(s, 0.6)].is_future);
-  EXPECT_EQ(camera_at_time(s, -1), 0);
+  s.cameras.insert(s.cameras.begin() + 2, dup);  // sorted by (time, is_future)
+  const VisibleAt at = visible_at(s, 0.6, FramePreference::Observed, 0);
+  EXPECT_EQ(at.camera, 1);
+  EXPECT_FALSE(s.cameras[at.camera].is_future);
+  EXPECT_EQ(visible_at(s, -1, FramePreference::Observed, 0).camera, -1);
 }
 
 }  // namespace

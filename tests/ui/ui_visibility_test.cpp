@@ -4,7 +4,7 @@
 
 #include "tests/ui/ui_synthetic_scene.h"
 #include "ui/view_settings.h"
-#include "ui/visibility.h"
+#include "recon/scene_at_time.h"
 
 namespace lfg::ui {
 namespace {

@@ -1,8 +1,27 @@
-#include "ui/visibility.h"
+#include "recon/scene_at_time.h"
 
 #include <algorithm>
 
-namespace lfg::ui {
+namespace lfg {
+
+int latest_index(const std::vector<double>& times, const std::vector<bool>& is_future, double t,
+                 FramePreference prefer) {
+  auto after = std::upper_bound(times.begin(), times.end(), t + kTimeEpsilon);
+  if (after == times.begin()) return -1;
+  int last = static_cast<int>(after - times.begin()) - 1;
+  int first = last;
+  while (first > 0 && times[last] - times[first - 1] <= kTimeEpsilon) --first;
+  // Among items at the latest time: the first observed one, or the most recent prediction.
+  const bool want_future = prefer == FramePreference::Predicted;
+  if (want_future) {
+    for (int i = last; i >= first; --i)
+      if (is_future[i]) return i;
+    return last;
+  }
+  for (int i = first; i <= last; ++i)
+    if (!is_future[i]) return i;
+  return last;
+}
 
 namespace {
 
@@ -42,4 +61,4 @@ VisibleAt visible_at(const Scene4D& scene, double t, FramePreference prefer, dou
   return v;
 }
 
-}  // namespace lfg::ui
+}  // namespace lfg
