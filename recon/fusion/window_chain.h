@@ -3,7 +3,9 @@
 // similarity, so window w is fitted to window w-1 (already in the world frame) on the frames both
 // contain: the same pixel of the same source frame is one correspondence, weighted by confidence,
 // with moving pixels (motion > max_motion), sky, low-confidence and depth-edge pixels left out, and
-// a robust Sim(3) fit (RANSAC + Cauchy IRLS). The world frame is the first observed camera of the first
+// a robust Sim(3) fit (RANSAC + Cauchy IRLS). On a shared observed frame the rotation is then taken
+// from that frame's two cameras and the translation re-fitted (window_chain.cpp says why); the fit
+// keeps the scale. The world frame is the first observed camera of the first
 // window: its pose is the identity in every result (the scale stays the model's).
 //
 // Overlap rules, in order: observed frames of both windows; failing that, window w-1's predicted
