@@ -184,9 +184,10 @@ std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>
 }
 
 std::map<std::string, NpyArray> Predictor::run_arrays(const NpyArray& images, int future, bool kv_cache,
-                                                      bool intermediates, Device device) {
+                                                      bool intermediates, Device device, bool bf16_trunk) {
   if (images.shape.size() != 5 || images.shape[2] != 3) throw Error("run_arrays: images must be [B, N, 3, H, W]");
-  impl_->configure(device, false);
+  if (bf16_trunk && intermediates) throw Error("run_arrays: a bfloat16 trunk records no intermediates");
+  impl_->configure(device, bf16_trunk);
   if (device == Device::Cuda) {  // TF32 matmuls and convolutions would be 1e-3 off the reference
     at::globalContext().setAllowTF32CuBLAS(false);
     at::globalContext().setAllowTF32CuDNN(false);

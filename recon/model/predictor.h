@@ -93,9 +93,11 @@ class Predictor {
   // Raw network outputs for images [B, N, 3, H, W] float32 RGB in [0,1], as the reference returns
   // them (local_points, conf, camera_poses, points, segmentation, motion: [B, N+M, ...], logits
   // unsquashed); with `intermediates`, also the parity fixtures' intermediate tensors by name.
-  // Always float32, on `device` (CUDA without TF32, so the fixtures' tolerance can hold there too).
+  // Float32 on `device` (CUDA without TF32, so the fixtures' tolerance can hold there too), or with
+  // `bf16_trunk` the trunk in bfloat16 as `--bf16` runs it (to measure its error; no intermediates then).
   std::map<std::string, NpyArray> run_arrays(const NpyArray& images, int future, bool kv_cache = true,
-                                             bool intermediates = false, Device device = Device::Cpu);
+                                             bool intermediates = false, Device device = Device::Cpu,
+                                             bool bf16_trunk = false);
 
  private:
   struct Impl;

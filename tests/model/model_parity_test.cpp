@@ -73,5 +73,31 @@ TEST(ModelParity, LfgTinyMatchesReference) { check_fixture("lfg-tiny", false); }
 // The rollout with a key/value cache equals the reference's recompute-everything rollout.
 TEST(ModelParity, LfgTinyWithKvCacheMatchesReference) { check_fixture("lfg-tiny", true); }
 
+// `--bf16` (the trunk in bfloat16, the heads in float32) on the same fixtures: its error is stated
+// (printed) and bounded. bfloat16 keeps 8 significant bits (0.4 %), and the error grows through the
+// blocks of these random weights; measured on this CPU (AVX512-BF16): at most 2.3e-2 (points), so
+// the bound is 5e-2.
+void check_bf16(const std::string& name) {
+  const fs::path dir = test::shared_dir() / "fixtures" / name;
+  LFG_REQUIRE_FILE(dir / "model.safetensors");
+  std::ifstream manifest_file(dir / "manifest.json");
+  const auto manifest = nlohmann::json::parse(manifest_file);
+  Predictor predictor = Predictor::load(dir / "model.safetensors");
+  const int future = manifest["config"].value("n_future_frames", 0);
+  const auto ours = predictor.run_arrays(read_npy(dir / "input.npy"), future, true, false, Device::Cpu, true);
+  for (const char* key : {"local_points", "points", "camera_poses", "conf"}) {
+    SCOPED_TRACE(name + " " + key);
+    ASSERT_TRUE(manifest["outputs"].contains(key));
+    const Comparison c = compare(ours.at(key), read_npy(dir / manifest["outputs"][key]["file"].get<std::string>()));
+    std::printf("  %-10s %-14s bf16 trunk: max|err| %.3g  max|ref| %.3g  ratio %.2e\n", name.c_str(), key, c.max_error,
+                c.max_ref, c.max_error / c.max_ref);
+    EXPECT_GT(c.max_error, 0) << "it ran in float32";
+    EXPECT_LE(c.max_error, 5e-2 * c.max_ref);
+  }
+}
+
+TEST(ModelParity, Pi3TinyBf16TrunkErrorIsBounded) { check_bf16("pi3-tiny"); }
+TEST(ModelParity, LfgTinyBf16TrunkErrorIsBounded) { check_bf16("lfg-tiny"); }
+
 }  // namespace
 }  // namespace lfg
