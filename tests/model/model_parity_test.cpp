@@ -42,24 +42,40 @@ Device test_device() {
   return resolve_device(name ? name : "cpu");  // a cuda request where there is none fails the test
 }
 
+// A fixture's folder, manifest and model (../shared/fixtures/NAME).
+struct Fixture {
+  fs::path dir;
+  nlohmann::json manifest;
+  Predictor predictor;
+  int future = 0;
+  NpyArray reference(const std::string& group, const std::string& key) const {
+    return read_npy(dir / manifest[group][key]["file"].get<std::string>());
+  }
+};
+
+Fixture load_fixture(const std::string& name) {
+  const fs::path dir = test::shared_dir() / "fixtures" / name;
+  std::ifstream manifest_file(dir / "manifest.json");
+  nlohmann::json manifest = nlohmann::json::parse(manifest_file);
+  const int future = manifest["config"].value("n_future_frames", 0);
+  return {dir, std::move(manifest), Predictor::load(dir / "model.safetensors"), future};
+}
+
 // Runs the fixture through our network and checks every output and intermediate of the manifest.
 void check_fixture(const std::string& name, bool kv_cache) {
-  const fs::path dir = test::shared_dir() / "fixtures" / name;
-  LFG_REQUIRE_FILE(dir / "model.safetensors");
-  std::ifstream manifest_file(dir / "manifest.json");
-  const auto manifest = nlohmann::json::parse(manifest_file);
-  Predictor predictor = Predictor::load(dir / "model.safetensors");
-  const int future = manifest["config"].value("n_future_frames", 0);
+  LFG_REQUIRE_FILE(test::shared_dir() / "fixtures" / name / "model.safetensors");
+  Fixture f = load_fixture(name);
   const Device device = test_device();
   const double tolerance = device == Device::Cuda ? 1e-4 : 1e-5;
-  const auto ours = predictor.run_arrays(read_npy(dir / "input.npy"), future, kv_cache, true, device);
+  const auto ours = f.predictor.run_arrays(read_npy(f.dir / "input.npy"), f.future, kv_cache, true, device);
   int checked = 0;
   for (const char* group : {"outputs", "intermediates"})
-    for (const auto& [key, entry] : manifest[group].items()) {
+    for (const auto& item : f.manifest[group].items()) {
+      const std::string& key = item.key();
       SCOPED_TRACE(name + " " + key);
       const auto it = ours.find(key);
       ASSERT_NE(it, ours.end()) << "no output named " << key;
-      const Comparison c = compare(it->second, read_npy(dir / entry["file"].get<std::string>()));
+      const Comparison c = compare(it->second, f.reference(group, key));
       std::printf("  %-10s %-26s max|err| %.3g  max|ref| %.3g  ratio %.2e (%s)\n", name.c_str(), key.c_str(),
                   c.max_error, c.max_ref, c.max_error / c.max_ref, device_name(device));
       EXPECT_LE(c.max_error, tolerance * c.max_ref);
@@ -78,17 +94,13 @@ TEST(ModelParity, LfgTinyWithKvCacheMatchesReference) { check_fixture("lfg-tiny"
 // blocks of these random weights; measured on this CPU (AVX512-BF16): at most 2.3e-2 (points), so
 // the bound is 5e-2.
 void check_bf16(const std::string& name) {
-  const fs::path dir = test::shared_dir() / "fixtures" / name;
-  LFG_REQUIRE_FILE(dir / "model.safetensors");
-  std::ifstream manifest_file(dir / "manifest.json");
-  const auto manifest = nlohmann::json::parse(manifest_file);
-  Predictor predictor = Predictor::load(dir / "model.safetensors");
-  const int future = manifest["config"].value("n_future_frames", 0);
-  const auto ours = predictor.run_arrays(read_npy(dir / "input.npy"), future, true, false, Device::Cpu, true);
+  LFG_REQUIRE_FILE(test::shared_dir() / "fixtures" / name / "model.safetensors");
+  Fixture f = load_fixture(name);
+  const auto ours = f.predictor.run_arrays(read_npy(f.dir / "input.npy"), f.future, true, false, Device::Cpu, true);
   for (const char* key : {"local_points", "points", "camera_poses", "conf"}) {
     SCOPED_TRACE(name + " " + key);
-    ASSERT_TRUE(manifest["outputs"].contains(key));
-    const Comparison c = compare(ours.at(key), read_npy(dir / manifest["outputs"][key]["file"].get<std::string>()));
+    ASSERT_TRUE(f.manifest["outputs"].contains(key));
+    const Comparison c = compare(ours.at(key), f.reference("outputs", key));
     std::printf("  %-10s %-14s bf16 trunk: max|err| %.3g  max|ref| %.3g  ratio %.2e\n", name.c_str(), key, c.max_error,
                 c.max_ref, c.max_error / c.max_ref);
     EXPECT_GT(c.max_error, 0) << "it ran in float32";
