@@ -19,7 +19,7 @@ namespace lfg::app {
 namespace {
 
 struct RenderCommand {
-  std::string scene, camera = "orbit:20,25,25", size = "1280x720", out;
+  std::string scene, camera = "orbit:20,25,1.5x", size = "1280x720", out;
   double time = NAN;
   std::string draw = "points", color = "rgb", splats, gl = "auto", overlays = "auto";
   float point_size = 2;
@@ -74,7 +74,7 @@ void add_render(CLI::App& root) {
   auto opt = std::make_shared<RenderCommand>();
   cmd->add_option("--scene", opt->scene, "Scene folder (from fuse or run)")->required();
   cmd->add_option("--time", opt->time, "Time in seconds (default: the frame's time for frame:K, else 0)");
-  cmd->add_option("--camera", opt->camera, "frame:K | orbit:AZ,EL,DIST | FILE.json")->capture_default_str();
+  cmd->add_option("--camera", opt->camera, "frame:K | orbit:AZ,EL,DIST (DIST: scene units, or Kx of the scene's size) | FILE.json")->capture_default_str();
   cmd->add_option("--size", opt->size, "Image size WxH")->capture_default_str();
   cmd->add_option("--out", opt->out, "Output PNG")->required();
   cmd->add_option("--draw", opt->draw, "points | splats | both")->capture_default_str();
@@ -87,8 +87,10 @@ void add_render(CLI::App& root) {
   cmd->add_option("--gl", opt->gl, "GL context: auto (LFG_GL, else EGL then OSMesa) | egl | osmesa")->capture_default_str();
   cmd->footer(
       "orbit:AZ,EL,DIST circles the ego camera at --time: azimuth 0 looks along the first camera's forward axis,\n"
-      "elevation is above the horizon. A camera JSON holds cam_to_world (4x4, OpenCV axes) with fx, fy, cx, cy,\n"
-      "width, height, or an \"orbit\" object (target, azimuth_deg, elevation_deg, distance, fov_y_deg).");
+      "elevation is above the horizon; DIST is in scene units, or Kx for K times the scene's size (its robust\n"
+      "radius; the default 1.5x frames a scene whatever the model's scale). A camera JSON holds cam_to_world\n"
+      "(4x4, OpenCV axes) with fx, fy, cx, cy, width, height, or an \"orbit\" object (target, azimuth_deg,\n"
+      "elevation_deg, distance, fov_y_deg).");
   cmd->callback([opt] { run(*opt); });
 }
 

@@ -7,6 +7,7 @@
 #include "recon/atomic_file.h"
 #include "recon/error.h"
 #include "recon/scene_at_time.h"
+#include "render/scene_scale.h"
 
 namespace lfg::render {
 namespace {
@@ -54,10 +55,14 @@ CameraChoice parse_camera_spec(const std::string& spec, const Scene4D& scene, do
   if (spec.rfind("orbit:", 0) == 0) {
     OrbitView v;
     char comma1 = 0, comma2 = 0;
-    std::istringstream in(spec.substr(6));
-    if (!(in >> v.azimuth_deg >> comma1 >> v.elevation_deg >> comma2 >> v.distance) || comma1 != ',' || comma2 != ',' ||
-        !(in >> std::ws).eof() || v.distance <= 0)
-      throw Error("--camera " + spec + ": expected orbit:AZ,EL,DIST (degrees, degrees, metres > 0)");
+    // DIST in scene units, or "Kx": K times the scene's size (its robust radius, render/scene_scale.h),
+    // which is right for a scene 3 units across and for one 300 units across alike.
+    const bool relative = !spec.empty() && spec.back() == 'x';
+    std::istringstream numbers(relative ? spec.substr(6, spec.size() - 7) : spec.substr(6));
+    if (!(numbers >> v.azimuth_deg >> comma1 >> v.elevation_deg >> comma2 >> v.distance) || comma1 != ',' ||
+        comma2 != ',' || !(numbers >> std::ws).eof() || !(v.distance > 0))
+      throw Error("--camera " + spec + ": expected orbit:AZ,EL,DIST (degrees, degrees, scene units > 0, or Kx: K times the scene's size)");
+    if (relative) v.distance *= measure_scene(scene).extent;
     v.target = orbit_target(scene, time);
     out.camera = orbit_camera(v, width, height);
     return out;

@@ -31,7 +31,7 @@ float fit_orbit_distance(const render::OrbitView& view, const Eigen::Vector3f& l
   return distance;
 }
 
-void CameraController::frame_scene(const Scene4D& scene, const SceneScale& scale, float aspect) {
+void CameraController::frame_scene(const Scene4D& scene, const render::SceneScale& scale, float aspect) {
   orbit_ = render::OrbitView{};
   orbit_.target = scale.center;
   orbit_.elevation_deg = 30;

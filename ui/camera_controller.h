@@ -15,7 +15,7 @@ class CameraController {
  public:
   // Orbit around the scene's centre from behind and above the first camera, at the distance where the
   // scene's robust bounding box just fits a view of ASPECT (width / height) both across and up.
-  void frame_scene(const Scene4D& scene, const SceneScale& scale, float aspect);
+  void frame_scene(const Scene4D& scene, const render::SceneScale& scale, float aspect);
 
   // Mouse input in the 3D view (pixels): left drag turns (orbit, or looks around when flying), right or
   // middle drag pans, the wheel zooms (orbit) or moves forward (fly).

@@ -9,23 +9,13 @@
 #include "render/color_maps.h"
 #include "render/layers.h"
 #include "render/scene_layers.h"
+#include "render/scene_scale.h"
 #include "splat/gaussian.h"
 #include "ui/view_settings.h"
 #include "recon/scene_at_time.h"
 
 namespace lfg::ui {
 
-// Sizes derived from the scene, so grids and frustums look right whatever the model's scale.
-struct SceneScale {
-  Eigen::Vector3f center = Eigen::Vector3f::Zero();
-  float extent = 10;        // robust radius of the static cloud and trajectory
-  // The robust bounding box centre and extent come from (what the orbit view is fitted to).
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(-5), hi = Eigen::Vector3f::Constant(5);
-  float ground_y = 1.5f;    // world y of the ground plane (y points down in the first camera's axes)
-  float frustum_depth = 0.5f;
-  float grid_step = 1;
-};
-SceneScale measure_scene(const Scene4D& scene);
 
 // Colour of one point under MODE. DEPTH01 is its normalised distance from the ego camera; MOVING and
 // FUTURE say whether it belongs to a moving thing and to a predicted frame.
@@ -47,7 +37,7 @@ struct StaticLayers {
 };
 StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScene* gaussians,
                                  const LayerSettings& layers, const Eigen::Vector3f& depth_origin,
-                                 const SceneScale& scale);
+                                 const render::SceneScale& scale);
 
 // What changes with the cursor: moving points and splats, cameras, trajectory, instances, grid, the
 // current frame's image in its frustum. SELECTED is a camera to highlight (-1 for none).
@@ -58,7 +48,7 @@ struct TimeLayers {
   std::vector<render::ImageQuad> images;
 };
 TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* gaussians, const LayerSettings& layers,
-                             const VisibleAt& visible, double t, int selected, const SceneScale& scale);
+                             const VisibleAt& visible, double t, int selected, const render::SceneScale& scale);
 
 // Observed frames blue, predicted ones red, as in the paper's figures (and `lfg4d render`); the frame
 // at the cursor yellow.

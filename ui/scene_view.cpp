@@ -58,7 +58,7 @@ SceneView::~SceneView() { static_job_.stop(); }
 void SceneView::set_scene(std::shared_ptr<const LoadedScene> scene) {
   static_job_.stop();
   scene_ = std::move(scene);
-  scale_ = scene_ ? measure_scene(scene_->scene) : SceneScale{};
+  scale_ = scene_ ? render::measure_scene(scene_->scene) : render::SceneScale{};
   static_built_.reset();
   static_pending_.reset();
   time_built_.reset();

@@ -23,7 +23,7 @@ class SceneView {
   SceneView();  // a GL context must be current
   ~SceneView();
   void set_scene(std::shared_ptr<const LoadedScene> scene);
-  const SceneScale& scale() const { return scale_; }
+  const render::SceneScale& scale() const { return scale_; }
 
   // Brings the layers up to date with STATE at time T (VISIBLE) and draws with CAMERA into the view's
   // framebuffer (resized to the camera's size). WAIT_FOR_WORK: wait for the static layers and the splat
@@ -42,7 +42,7 @@ class SceneView {
   void refresh_time(const ViewerState& state, const VisibleAt& visible, double t);
 
   std::shared_ptr<const LoadedScene> scene_;
-  SceneScale scale_;
+  render::SceneScale scale_;
   std::unique_ptr<render::Renderer> static_renderer_, time_renderer_;
   std::unique_ptr<render::Framebuffer> target_, static_target_;
   struct StaticImageKey;

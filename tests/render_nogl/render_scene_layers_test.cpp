@@ -4,7 +4,9 @@
 #include "recon/error.h"
 #include "recon/scene_at_time.h"
 #include "render/color_maps.h"
+#include "render/camera_spec.h"
 #include "render/scene_layers.h"
+#include "render/scene_scale.h"
 
 namespace lfg::render {
 namespace {
@@ -110,6 +112,25 @@ TEST(RenderSceneLayers, CurrentCameraIsTheViewersRule) {
   EXPECT_EQ(at.camera, 1);
   EXPECT_FALSE(s.cameras[at.camera].is_future);
   EXPECT_EQ(visible_at(s, -1, FramePreference::Observed, 0).camera, -1);
+}
+
+// orbit:AZ,EL,Kx orbits at K times the scene's size: the same view of a scene 100x larger is 100x
+// farther from its target, where a distance in units would be a sliver of one and fill the other.
+TEST(RenderSceneLayers, RelativeOrbitDistanceFollowsTheSceneSize) {
+  Scene4D small = small_scene(), large = small_scene();
+  for (auto& p : large.static_cloud.position) p *= 100;
+  for (auto& c : large.cameras) c.cam_to_world.topRightCorner<3, 1>() *= 100;
+  auto eye_to_target = [](const Scene4D& s, const std::string& spec) {
+    const CameraChoice c = parse_camera_spec(spec, s, 0.5, 64, 48);
+    const Eigen::Vector3f target = s.cameras[1].cam_to_world.topRightCorner<3, 1>();
+    return (c.camera.cam_to_world.topRightCorner<3, 1>() - target).norm();
+  };
+  const float a = eye_to_target(small, "orbit:20,25,1.5x"), b = eye_to_target(large, "orbit:20,25,1.5x");
+  EXPECT_NEAR(a, 1.5f * measure_scene(small).extent, 1e-3f * a);
+  EXPECT_NEAR(b / a, 100.0f, 0.01f);
+  EXPECT_NEAR(eye_to_target(large, "orbit:20,25,7"), 7.0f, 1e-3f);  // units as before
+  EXPECT_THROW(parse_camera_spec("orbit:20,25,x", small, 0.5, 64, 48), Error);
+  EXPECT_THROW(parse_camera_spec("orbit:20,25,-2x", small, 0.5, 64, 48), Error);
 }
 
 }  // namespace

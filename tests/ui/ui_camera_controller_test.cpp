@@ -14,7 +14,7 @@ namespace {
 
 // How far the box's corners reach towards the image edges (1 = on the edge) in CAM, or a negative
 // value when a corner is behind the camera.
-float corner_fill(const render::Camera& cam, const SceneScale& s) {
+float corner_fill(const render::Camera& cam, const render::SceneScale& s) {
   float fill = 0;
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3f p(corner & 1 ? s.hi.x() : s.lo.x(), corner & 2 ? s.hi.y() : s.lo.y(),
@@ -27,7 +27,7 @@ float corner_fill(const render::Camera& cam, const SceneScale& s) {
   return fill;
 }
 
-render::Camera framed(const Scene4D& scene, const SceneScale& scale, int width, int height) {
+render::Camera framed(const Scene4D& scene, const render::SceneScale& scale, int width, int height) {
   CameraController c;
   c.frame_scene(scene, scale, static_cast<float>(width) / height);
   return c.camera(CameraMode::Orbit, scene, -1, width, height, 0);
@@ -35,7 +35,7 @@ render::Camera framed(const Scene4D& scene, const SceneScale& scale, int width, 
 
 TEST(UiCameraController, OrbitFitsTheSceneInAWideAndATallViewport) {
   const Scene4D scene = test::make_two_window_scene();  // 14 m of drive along x, a 4 m wall at z = 5
-  const SceneScale scale = measure_scene(scene);
+  const render::SceneScale scale = render::measure_scene(scene);
   ASSERT_GT(scale.hi.x() - scale.lo.x(), 10);
   const render::Camera wide = framed(scene, scale, 1600, 400), tall = framed(scene, scale, 400, 1600);
   // Every corner of the scene's box is in view, and the box fills the view (the margin is 0.92).
@@ -64,7 +64,7 @@ TEST(UiCameraController, FitDistanceGrowsWithTheBoxAndShrinksWithAWiderView) {
 TEST(UiCameraController, ThroughFrameGlidesToTheFramesCamera) {
   const Scene4D scene = test::make_two_window_scene();
   CameraController c;
-  c.frame_scene(scene, measure_scene(scene), 2.0f);
+  c.frame_scene(scene, render::measure_scene(scene), 2.0f);
   const render::Camera orbit = c.camera(CameraMode::Orbit, scene, -1, 320, 160, 0);
   const render::Camera start = c.camera(CameraMode::ThroughFrame, scene, 3, 320, 160, 0);
   EXPECT_TRUE(c.gliding());
@@ -83,7 +83,7 @@ TEST(UiCameraController, ThroughFrameGlidesToTheFramesCamera) {
 TEST(UiCameraController, FollowEgoStaysBehindAndAboveTheCarAtTheCursor) {
   const Scene4D scene = test::make_two_window_scene();
   CameraController c;
-  c.frame_scene(scene, measure_scene(scene), 2.0f);
+  c.frame_scene(scene, render::measure_scene(scene), 2.0f);
   c.camera(CameraMode::FollowEgo, scene, 5, 320, 160, 0);
   const render::Camera cam = c.camera(CameraMode::FollowEgo, scene, 5, 320, 160, 1.0);
   const Eigen::Matrix4f& ego = scene.cameras[5].cam_to_world;
@@ -99,7 +99,7 @@ TEST(UiCameraController, FollowEgoStaysBehindAndAboveTheCarAtTheCursor) {
 TEST(UiCameraController, FlyStartsFromTheLastViewAndMovesAlongItsAxes) {
   const Scene4D scene = test::make_two_window_scene();
   CameraController c;
-  c.frame_scene(scene, measure_scene(scene), 2.0f);
+  c.frame_scene(scene, render::measure_scene(scene), 2.0f);
   const render::Camera orbit = c.camera(CameraMode::Orbit, scene, -1, 320, 160, 0);
   const render::Camera fly = c.camera(CameraMode::Fly, scene, -1, 320, 160, 1.0);
   EXPECT_TRUE(fly.cam_to_world.isApprox(orbit.cam_to_world, 1e-4f));
