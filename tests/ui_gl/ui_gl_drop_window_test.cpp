@@ -52,7 +52,9 @@ TEST(UiGlDropWindow, AFileDroppedOnTheWindowOpens) {
   const std::string path = scene_dir.string();
   const char* paths[] = {path.c_str()};
   callback(window->window(), 1, paths);
-  EXPECT_TRUE(viewer.loading());
+  // The drop starts opening it at once. Not `loading()`: the load runs on a worker, which may already
+  // have finished a scene this small (a 2-core machine running tests in parallel did: CI, 370 tests).
+  EXPECT_EQ(viewer.status(), "opening " + path);
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   for (bool last = false; !last && std::chrono::steady_clock::now() < end;) {
     last = !viewer.loading();  // one more frame after the load finished takes its result
