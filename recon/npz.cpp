@@ -49,12 +49,16 @@ NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) 
   // The element count, checked against the bytes present before anything is allocated.
   const size_t data_at = offset + header_len, available = size - data_at, item = a.item_size();
   const bool empty = std::find(a.shape.begin(), a.shape.end(), 0) != a.shape.end();
+  // A scalar (shape ()) is one element, and it too must be present.
+  const auto truncated = [&] {
+    return file_error(where, "array data is truncated: shape " + shape_text(a.shape) + " of " + a.dtype +
+                                 " needs more than the " + std::to_string(available) + " bytes present");
+  };
   uint64_t count = empty ? 0 : 1;
+  if (!empty && available < item) throw truncated();
   for (size_t i = 0; i < a.shape.size() && !empty; ++i) {
     const uint64_t d = static_cast<uint64_t>(a.shape[i]);
-    if (count > available / item / d)
-      throw file_error(where, "array data is truncated: shape " + shape_text(a.shape) + " of " + a.dtype +
-                                  " needs more than the " + std::to_string(available) + " bytes present");
+    if (count > available / item / d) throw truncated();
     count *= d;
   }
   a.data.assign(bytes + data_at, bytes + data_at + count * item);

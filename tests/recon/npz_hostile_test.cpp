@@ -82,6 +82,17 @@ TEST(NpzHostile, ShapeLargerThanTheDataIsRefusedBeforeAllocating) {
   EXPECT_NE(m.find("truncated"), std::string::npos) << m;
 }
 
+
+TEST(NpzHostile, AScalarWithoutItsBytesIsRefused) {
+  // Found by fuzz_npy: shape () skipped the size check, so an 8-byte scalar was copied from 6 bytes.
+  const auto dir = test::scratch_dir("npz_hostile_scalar");
+  const auto path = dir / "scalar.npy";
+  write_bytes(path, npy_v2("{'descr': '<f8', 'fortran_order': False, 'shape': (), }") + std::string(6, '\0'));
+  const std::string m = expect_file_error([&] { read_npy(path); }, path.string());
+  EXPECT_NE(m.find("truncated"), std::string::npos) << m;
+  write_bytes(path, npy_v2("{'descr': '<f8', 'fortran_order': False, 'shape': (), }") + std::string(8, '\0'));
+  EXPECT_EQ(read_npy(path).data.size(), 8u) << "a whole scalar still reads";
+}
 TEST(NpzHostile, Float16ArraysAreReadAsFloat) {
   const auto dir = test::scratch_dir("npz_hostile_f2");
   std::string npy = npy_v2("{'descr': '<f2', 'fortran_order': False, 'shape': (4,), }");
