@@ -1,8 +1,11 @@
 #include "recon/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <system_error>
 
 #include "recon/error.h"
@@ -11,9 +14,32 @@ namespace lfg {
 namespace fs = std::filesystem;
 
 namespace {
+constexpr const char* kTempMark = ".tmp-";
+
+// PATH.tmp-PID-N: the writer's process id lets a later writer tell a killed writer's leftovers from
+// a live one's file.
 fs::path unique_temp_for(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
-  return path.string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  return path.string() + kTempMark + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+}
+
+// Removes PATH's temporaries whose writer no longer runs (killed mid-write), so a rerun after a
+// crash leaves the folder as a clean run does. A live writer's temporary is left alone.
+void remove_orphaned_temps(const fs::path& path) {
+  const std::string prefix = path.filename().string() + kTempMark;
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    char* rest = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &rest, 10);
+    if (pid <= 0 || *rest != '-' || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      fs::remove(it->path(), ignored);
+    }
+  }
 }
 }  // namespace
 
@@ -40,6 +66,7 @@ void AtomicFile::commit() {
   fs::rename(temp_, path_, ec);
   if (ec) throw file_error(path_.string(), "cannot move the finished file into place: " + ec.message());
   committed_ = true;
+  remove_orphaned_temps(path_);
 }
 
 void write_file_atomic(const fs::path& path, const std::string& bytes) {

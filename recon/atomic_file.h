@@ -17,7 +17,8 @@ class AtomicFile {
 
   std::ofstream& stream() { return out_; }
   const std::filesystem::path& temp_path() const { return temp_; }
-  // Flushes, checks for write errors and renames over the target.
+  // Flushes, checks for write errors and renames over the target; then removes the target's
+  // temporaries left by writers that were killed (their process is gone).
   void commit();
 
  private:

@@ -106,10 +106,13 @@ std::string step_name(const char* prefix, int step, const char* ext) {
   return buf;
 }
 
-void rename_into_place(const fs::path& tmp, const fs::path& path) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw file_error(path.string(), "cannot move the written file into place: " + ec.message());
+// torch::save writes its archive straight to a named file and throws from a destructor when the disk
+// is full (std::terminate and a backtrace); into memory it cannot fail, and the bytes then go to the
+// disk the way every other output does.
+void save_optimizer_atomic(const torch::optim::Optimizer& optimizer, const fs::path& path) {
+  std::ostringstream bytes;
+  torch::save(optimizer, bytes);
+  write_file_atomic(path, bytes.str());
 }
 
 }  // namespace
@@ -248,10 +251,8 @@ struct Trainer::Impl {
     }
     const std::string weights = step_name("weights", step, ".safetensors"),
                       optimizer = step_name("optimizer", step, ".pt");
-    net::save_net(net, dir / (weights + ".tmp"));
-    rename_into_place(dir / (weights + ".tmp"), dir / weights);
-    torch::save(*opt, (dir / (optimizer + ".tmp")).string());
-    rename_into_place(dir / (optimizer + ".tmp"), dir / optimizer);
+    net::save_net(net, dir / weights);  // every file here is written aside and renamed into place
+    save_optimizer_atomic(*opt, dir / optimizer);
     log.save_csv(dir / "losses.csv");
     log.save_plot(dir / "losses.png");
     const json state = {{"step", step}, {"weights", weights}, {"optimizer", optimizer},
@@ -262,9 +263,7 @@ struct Trainer::Impl {
       if ((name.rfind("weights-", 0) == 0 || name.rfind("optimizer-", 0) == 0) && name != weights && name != optimizer)
         fs::remove(e.path());
     }
-    const fs::path out_tmp = o.out.string() + ".tmp";
-    fs::copy_file(dir / weights, out_tmp, fs::copy_options::overwrite_existing);
-    rename_into_place(out_tmp, o.out);
+    net::save_net(net, o.out);
     last_checkpoint = step;
   }
 

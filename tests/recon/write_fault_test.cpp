@@ -1,7 +1,7 @@
 // Faults while writing (issue 17, item 4): a full disk, a process killed mid-write and a read-only
-// folder. Every output of predict (its cache windows), fuse, train and the exports goes through
-// AtomicFile, so these cases are tested on it and on the two-file scene folder: nothing
-// half-written is ever found under the final name, and a rerun recovers.
+// folder, on AtomicFile (every output goes through it) and on the two-file scene folder: nothing
+// half-written is ever found under the final name, and a rerun recovers. The same faults on whole
+// commands are in tests/app/write_fault_cli_test.cpp.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
@@ -87,6 +87,21 @@ TEST(WriteFault, AKilledWriteIsNeverTakenForAWholeFile) {
   EXPECT_EQ(temp_files(dir), 1u);
   write_array(path, 3.0f);
   EXPECT_EQ(first_value(path), 3.0f);
+}
+
+TEST(WriteFault, AWriteRemovesOnlyTheTemporariesOfWritersThatAreGone) {
+  const fs::path dir = test::scratch_dir("fault_orphans"), path = dir / "p.npz";
+  const pid_t gone = fork();
+  if (gone == 0) _exit(0);
+  waitpid(gone, nullptr, 0);  // a process id that no process has any more
+  const fs::path orphan = path.string() + ".tmp-" + std::to_string(gone) + "-0",
+                 live = path.string() + ".tmp-1-0",  // init runs as long as the machine does
+      other = dir / ("q.npz.tmp-" + std::to_string(gone) + "-0");  // another target's: not ours to judge
+  for (const fs::path& p : {orphan, live, other}) std::ofstream(p) << "half";
+  write_array(path, 1.0f, 4);
+  EXPECT_FALSE(fs::exists(orphan)) << "a killed writer's temporary is cleared by the next write";
+  EXPECT_TRUE(fs::exists(live)) << "a running writer's temporary is kept";
+  EXPECT_TRUE(fs::exists(other));
 }
 
 TEST(WriteFault, AKilledSceneWriteLeavesNoDescriptionBesideNewArrays) {
