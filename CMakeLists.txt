@@ -135,6 +135,6 @@ add_subdirectory(app)
 
 enable_testing()
 add_subdirectory(tests)
-if(LFG_FUZZ)
-  add_subdirectory(tests/fuzz)
+if(LFG_FUZZ OR LFG_SANITIZE)
+  add_subdirectory(tests/fuzz)  # the fuzz targets, and the sanitized reader tests (test_parsers)
 endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The two set-up commands of the README:
 #   ./setup.sh demo   install what is missing, build, run the main job on the bundled default clip
-#   ./setup.sh test   install what is missing, build, run the whole test suite
+#   ./setup.sh test   install what is missing, build, run the whole test suite (the readers' tests also
+#                     under ASan + UBSan)
 # Both are idempotent: a second run does no apt work and rebuilds nothing unchanged.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -32,6 +33,18 @@ build() {
   cmake --build build --parallel "$(nproc)"
 }
 
+# The readers' tests (npz, predictions, scenes, PLY, .splat, training configs: where hostile input
+# arrives first) once more under AddressSanitizer + UndefinedBehaviorSanitizer. Only the readers are
+# built with the sanitizers, in a few minutes; the whole suite under them is the README's longer
+# command ("Sanitizer and fuzzing builds").
+sanitized_reader_tests() {
+  if [ ! -f build-asan/Makefile ]; then
+    cmake -S . -B build-asan -DLFG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  fi
+  cmake --build build-asan --parallel "$(nproc)" --target test_parsers
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 build-asan/fuzz/test_parsers --gtest_brief=1
+}
+
 case "${1:-}" in
   demo)
     install_missing
@@ -43,7 +56,7 @@ case "${1:-}" in
     ./build/lfg4d synth --seed 7 --frames 24 --hz 10 --size 224x126 --out "$demo/clip"
     ./build/lfg4d run "$demo/clip/clip.mp4" --hz 10 --out "$demo/run"
     ./build/lfg4d figure --pred "$demo/run/prediction.npz" --ref "$demo/clip/gt.npz" --out "$demo/figure.png"
-    ./build/lfg4d render --scene "$demo/run" --camera orbit:30,25,25 --size 1280x720 --out "$demo/orbit.png"
+    ./build/lfg4d render --scene "$demo/run" --camera orbit:30,25,1.5x --size 1280x720 --out "$demo/orbit.png"
     ./build/lfg4d eval --pred "$demo/run/prediction.npz" --gt "$demo/clip/gt.npz"
     ./build/lfg4d eval --scene "$demo/run" --gt "$demo/clip/gt.npz"   # the whole clip's trajectory and cloud
     echo "demo: results in $demo/ (run/ holds the scene, splats and exports)"
@@ -51,8 +64,8 @@ case "${1:-}" in
   test)
     install_missing
     build
-    cd build
-    exec ctest --output-on-failure --parallel "$(nproc)" --timeout 900
+    (cd build && ctest --output-on-failure --parallel "$(nproc)" --timeout 900)
+    sanitized_reader_tests
     ;;
   *)
     echo "usage: ./setup.sh demo | test" >&2

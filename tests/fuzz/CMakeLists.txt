@@ -1,8 +1,10 @@
-# libFuzzer targets (LFG_FUZZ=ON, clang): one per input format, linked with -fsanitize=fuzzer over the
-# parsers built with ASan + UBSan + coverage. tests/fuzz/run.sh TARGET SECONDS runs one.
-# The targets compile just the reading code they exercise (listed here) rather than the whole
-# lfg_recon / lfg_splat / lfg_model libraries: the fuzz build then takes minutes, not an hour, and
-# needs no LibTorch. make_fuzz_seeds, which uses the full writers, is built by the normal build.
+# The readers built with ASan + UBSan on their own, for two uses: libFuzzer targets (LFG_FUZZ=ON, clang),
+# one per input format, linked with -fsanitize=fuzzer; and test_parsers, the reader tests over the same
+# instrumented code, which `./setup.sh test` runs in a gcc LFG_SANITIZE build (README, "Sanitizer and
+# fuzzing builds"). tests/fuzz/run.sh TARGET SECONDS runs one fuzz target.
+# Both compile just the reading code they exercise (listed here) rather than the whole lfg_recon /
+# lfg_splat / lfg_model libraries: the build then takes minutes, not an hour, and needs no LibTorch.
+# make_fuzz_seeds, which uses the full writers, is built by the normal build.
 set(src ${CMAKE_SOURCE_DIR})
 add_library(lfg_fuzz_parsers STATIC
   ${src}/recon/atomic_file.cpp ${src}/recon/file_read.cpp ${src}/recon/half_float.cpp ${src}/recon/npy_header.cpp
@@ -15,15 +17,17 @@ target_include_directories(lfg_fuzz_parsers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS}
 target_link_libraries(lfg_fuzz_parsers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog ${OpenCV_LIBS}
                       ZLIB::ZLIB)
 
-set(targets npz npy prediction scene ply splat safetensors train_config trajectory)
-foreach(name ${targets})
-  add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE lfg_fuzz_parsers)
-  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
-  list(APPEND fuzz_executables fuzz_${name})
-endforeach()
-add_custom_target(fuzz_all DEPENDS ${fuzz_executables})
+if(LFG_FUZZ)
+  set(targets npz npy prediction scene ply splat safetensors train_config trajectory)
+  foreach(name ${targets})
+    add_executable(fuzz_${name} fuzz_${name}.cpp)
+    target_link_libraries(fuzz_${name} PRIVATE lfg_fuzz_parsers)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+    list(APPEND fuzz_executables fuzz_${name})
+  endforeach()
+  add_custom_target(fuzz_all DEPENDS ${fuzz_executables})
+endif()
 
 # The reader tests over the same instrumented code: the ASan + UBSan run of the npz, prediction,
 # scene, PLY, .splat and training-config tests without building the whole project (README).
