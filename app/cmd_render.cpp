@@ -10,7 +10,9 @@
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "recon/scene_at_time.h"
 #include "render/scene_layers.h"
+#include "render/scene_scale.h"
 #include "splat/init_from_scene.h"
 #include "splat/ply_3dgs.h"
 #include "splat/splat_file.h"
@@ -23,14 +25,17 @@ struct RenderCommand {
   double time = NAN;
   std::string draw = "points", color = "rgb", splats, gl = "auto", overlays = "auto";
   float point_size = 2;
+  bool predicted_cloud = false;
 };
 
-std::vector<splat::Gaussian> load_splats(const RenderCommand& opt, const Scene4D& scene, double time) {
-  if (opt.splats.empty()) return splat::init_from_scene(scene).at_time(time);
+splat::GaussianScene load_splats(const RenderCommand& opt, const Scene4D& scene) {
+  if (opt.splats.empty()) return splat::init_from_scene(scene);  // as the viewer does
   const std::filesystem::path path(opt.splats);
-  if (path.extension() == ".splat") return splat::read_splat_file(path);
-  if (path.extension() == ".ply") return splat::read_3dgs_ply(path).gaussians;
-  throw file_error(opt.splats, "splats must be a 3DGS .ply or a .splat file");
+  splat::GaussianScene file;
+  if (path.extension() == ".splat") file.static_gaussians = splat::read_splat_file(path);
+  else if (path.extension() == ".ply") file.static_gaussians = splat::read_3dgs_ply(path).gaussians;
+  else throw file_error(opt.splats, "splats must be a 3DGS .ply or a .splat file");
+  return file;
 }
 
 void run(const RenderCommand& opt) {
@@ -40,26 +45,26 @@ void run(const RenderCommand& opt) {
       render::parse_camera_spec(opt.camera, scene, std::isnan(opt.time) ? 0.0 : opt.time, size.width, size.height);
   const double time = std::isnan(opt.time) ? view.time : opt.time;
 
-  render::SceneLayerOptions layer_options;
-  layer_options.time = time;
-  layer_options.coloring = render::parse_point_coloring(opt.color);
-  layer_options.point_size_px = opt.point_size;
+  // The viewer's layer options and rules (render/scene_layers.h), so this image is its 3D view.
+  render::LayerOptions layers;
+  layers.color = render::parse_point_coloring(opt.color);
+  layers.point_size = opt.point_size;
   // Through a frame's own camera the overlays would frame the image; elsewhere they explain the scene.
-  const bool overlays = opt.overlays == "on" || (opt.overlays == "auto" && view.frame_camera < 0);
   if (opt.overlays != "on" && opt.overlays != "off" && opt.overlays != "auto")
     throw Error("--overlays must be on, off or auto");
-  layer_options.frustums = layer_options.trajectory = layer_options.grid = layer_options.boxes =
-      layer_options.trails = overlays;
-  if (opt.draw != "points" && opt.draw != "splats" && opt.draw != "both")
-    throw Error("--draw must be points, splats or both");
-  const bool draw_points = opt.draw != "splats", draw_splats = opt.draw != "points";
-  layer_options.static_points = layer_options.predicted_points = layer_options.dynamic_points = draw_points;
-  render::SceneLayers layers = render::scene_layers(scene, layer_options, &view.camera);
-  if (draw_splats) layers.splats = load_splats(opt, scene, time);
+  const bool overlays = opt.overlays == "on" || (opt.overlays == "auto" && view.frame_camera < 0);
+  layers.cameras = layers.trajectory = layers.grid = layers.instances = overlays;
+  if (opt.draw != "points" && opt.draw != "splats") throw Error("--draw must be points or splats");
+  layers.as_splats = opt.draw == "splats";
+  layers.predicted_cloud = opt.predicted_cloud;
+  const splat::GaussianScene gaussians = layers.as_splats ? load_splats(opt, scene) : splat::GaussianScene{};
+  const VisibleAt visible = visible_at(scene, time, FramePreference::Observed, frame_period(scene));
+  const render::SceneLayers drawn =
+      render::scene_layers(scene, &gaussians, layers, visible, time, render::measure_scene(scene));
 
   auto context = render::create_offscreen_context(render::parse_context_kind(opt.gl));
   render::Renderer renderer;
-  renderer.set_layers(layers);
+  renderer.set_layers(drawn);
   const cv::Mat image = renderer.render_image(view.camera);
   render::write_png(opt.out, image);
   std::cout << "wrote " << opt.out << " (" << size.width << "x" << size.height << ", t = " << time << " s, "
@@ -77,7 +82,9 @@ void add_render(CLI::App& root) {
   cmd->add_option("--camera", opt->camera, "frame:K | orbit:AZ,EL,DIST (DIST: scene units, or Kx of the scene's size) | FILE.json")->capture_default_str();
   cmd->add_option("--size", opt->size, "Image size WxH")->capture_default_str();
   cmd->add_option("--out", opt->out, "Output PNG")->required();
-  cmd->add_option("--draw", opt->draw, "points | splats | both")->capture_default_str();
+  cmd->add_option("--draw", opt->draw, "points | splats (the static cloud and moving things as Gaussian splats)")
+      ->capture_default_str();
+  cmd->add_flag("--predicted-cloud", opt->predicted_cloud, "Also draw the static points fused from predicted frames");
   cmd->add_option("--color", opt->color, "Point colouring: rgb | semantic | depth | confidence | motion | observed-predicted")
       ->capture_default_str();
   cmd->add_option("--splats", opt->splats, "Splats to draw (.ply or .splat; default: initialised from the scene)");

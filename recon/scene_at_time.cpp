@@ -61,4 +61,28 @@ VisibleAt visible_at(const Scene4D& scene, double t, FramePreference prefer, dou
   return v;
 }
 
+double median_spacing(const std::vector<double>& times) {
+  std::vector<double> gaps;
+  double last = 0;
+  bool first = true;
+  for (double t : times) {
+    if (!first && t - last <= kTimeEpsilon) continue;
+    if (!first) gaps.push_back(t - last);
+    last = t;
+    first = false;
+  }
+  if (gaps.empty()) return 0;
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
+double frame_period(const Scene4D& scene) {
+  std::vector<double> times;
+  for (const auto& c : scene.cameras) times.push_back(c.time);
+  if (times.empty())
+    for (const auto& f : scene.dynamic_frames) times.push_back(f.time);
+  std::sort(times.begin(), times.end());
+  return median_spacing(times);
+}
+
 }  // namespace lfg

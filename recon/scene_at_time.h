@@ -39,4 +39,10 @@ struct VisibleAt {
 // screen during its last frame); before its first pose and after that it is hidden.
 VisibleAt visible_at(const Scene4D& scene, double t, FramePreference prefer, double instance_hold);
 
+// Median spacing of TIMES (increasing; times within kTimeEpsilon count once); 0 for fewer than two.
+double median_spacing(const std::vector<double>& times);
+// The scene's frame period: the median spacing of its camera times (of its dynamic frames when it has
+// no cameras). The viewer's timeline and `lfg4d render` hold instances this long after their last pose.
+double frame_period(const Scene4D& scene);
+
 }  // namespace lfg

@@ -1,106 +1,118 @@
 #include "render/scene_layers.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
 #include "recon/error.h"
-#include "recon/scene_at_time.h"
-#include "render/color_maps.h"
-#include "splat/gaussian.h"
 
 namespace lfg::render {
 namespace {
 
-using Rgb = std::array<uint8_t, 3>;
-
 constexpr PointColoring kColorings[] = {PointColoring::Rgb,        PointColoring::Semantic, PointColoring::Depth,
                                         PointColoring::Confidence, PointColoring::Motion,   PointColoring::ObservedPredicted};
 
-Rgb rgb(const Rgba8& c) { return {c[0], c[1], c[2]}; }
-
-// Colours of one cloud; MOVING and FUTURE say what the whole cloud is (static clouds are neither).
-std::vector<Rgb> cloud_colors(const PointCloud& cloud, PointColoring coloring, bool moving, bool future,
-                              const Camera* depth_camera) {
-  std::vector<Rgb> out(cloud.size());
-  switch (coloring) {
-    case PointColoring::Rgb:
-      return cloud.color;
-    case PointColoring::Semantic:
-      for (size_t i = 0; i < cloud.size(); ++i) out[i] = class_color(i < cloud.label.size() ? cloud.label[i] : -1);
-      return out;
-    case PointColoring::Depth:
-      if (!depth_camera) throw Error("depth colouring needs a camera");
-      return colors_by_depth(cloud.position, *depth_camera);
-    case PointColoring::Confidence:
-      for (size_t i = 0; i < cloud.size(); ++i) out[i] = magma(i < cloud.confidence.size() ? cloud.confidence[i] : 0);
-      return out;
-    case PointColoring::Motion:
-      std::fill(out.begin(), out.end(), magma(moving ? 0.9f : 0.15f));
-      return out;
-    case PointColoring::ObservedPredicted:
-      std::fill(out.begin(), out.end(), rgb(future ? kPredictedColor : kObservedColor));
-      return out;
-  }
-  return out;
-}
-
-FrustumShape frustum_of(const SceneCamera& cam, float depth) {
-  FrustumShape f;
-  f.cam_to_world = cam.cam_to_world;
-  f.intrinsics = cam.intrinsics;
-  f.width = cam.width;
-  f.height = cam.height;
-  f.depth = depth;
-  return f;
-}
-
+Rgba8 rgba(const Rgb8& c, uint8_t a = 255) { return {c[0], c[1], c[2], a}; }
 Eigen::Vector3f centre(const SceneCamera& cam) { return cam.cam_to_world.topRightCorner<3, 1>(); }
 
-void add_trajectory(LineLayer& lines, const Scene4D& scene) {
-  std::vector<Eigen::Vector3f> observed;
-  for (const auto& c : scene.cameras)
-    if (!c.is_future) observed.push_back(centre(c));
-  lines.add_polyline(observed, kObservedColor);
-  // Each window's future branches off its last observed frame.
-  std::vector<int> windows;
-  for (const auto& c : scene.cameras)
-    if (c.is_future && std::find(windows.begin(), windows.end(), c.window) == windows.end()) windows.push_back(c.window);
-  for (int w : windows) {
-    std::vector<Eigen::Vector3f> branch;
-    for (const auto& c : scene.cameras) {
-      if (!c.is_future || c.window != w) continue;
-      if (branch.empty())
-        for (const auto& o : scene.cameras)
-          if (!o.is_future && o.frame_index == c.predicted_from) {
-            branch.push_back(centre(o));
-            break;
-          }
-      branch.push_back(centre(c));
+// Points of CLOUD that pass the filters, coloured.
+void append_points(const PointCloud& cloud, const LayerOptions& options, const Eigen::Vector3f& depth_origin,
+                   float depth_range, bool moving, bool future, PointLayer& out) {
+  out.positions.reserve(out.positions.size() + cloud.size());
+  out.colors.reserve(out.colors.size() + cloud.size());
+  const float inv_range = 1.0f / std::max(depth_range, 1e-6f);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (!options.shows(cloud.label[i], cloud.confidence[i])) continue;
+    const float d = options.color == PointColoring::Depth ? (cloud.position[i] - depth_origin).norm() * inv_range : 0;
+    out.positions.push_back(cloud.position[i]);
+    out.colors.push_back(point_color(options.color, cloud.color[i], cloud.label[i], cloud.confidence[i], d, moving, future));
+  }
+  out.point_size_px = options.point_size;
+}
+
+// Gaussians that pass the filters, scaled by the splat scale and recoloured unless the colouring is RGB.
+void append_splats(const std::vector<splat::Gaussian>& gaussians, const LayerOptions& options,
+                   const Eigen::Vector3f& depth_origin, float depth_range, bool moving,
+                   std::vector<splat::Gaussian>& out) {
+  out.reserve(out.size() + gaussians.size());
+  const float inv_range = 1.0f / std::max(depth_range, 1e-6f);
+  for (const auto& g : gaussians) {
+    if (!options.shows(g.label, g.confidence)) continue;
+    splat::Gaussian s = g;
+    s.scale *= options.splat_scale;
+    if (options.color != PointColoring::Rgb) {
+      const float d = (g.position - depth_origin).norm() * inv_range;
+      const Rgb8 c = point_color(options.color, {0, 0, 0}, g.label, g.confidence, d, moving, false);
+      s.color = Eigen::Vector3f(c[0], c[1], c[2]) / 255.0f;
     }
-    lines.add_polyline(branch, kPredictedColor);
+    out.push_back(s);
   }
 }
 
-void add_instances(LineLayer& lines, const Scene4D& scene, const SceneLayerOptions& options) {
-  for (const auto& inst : scene.instances) {
-    if (inst.times.empty()) continue;
+// Observed path in blue; each window's predicted future in red from the frame it was predicted from.
+void add_trajectory(LineLayer& lines, const Scene4D& scene) {
+  std::vector<Eigen::Vector3f> observed;
+  for (const auto& cam : scene.cameras)
+    if (!cam.is_future) observed.push_back(centre(cam));
+  lines.add_polyline(observed, kObservedColor);
+  std::vector<const SceneCamera*> predicted;
+  for (const auto& cam : scene.cameras)
+    if (cam.is_future) predicted.push_back(&cam);
+  std::stable_sort(predicted.begin(), predicted.end(),
+                   [](const SceneCamera* a, const SceneCamera* b) { return a->window < b->window; });
+  std::vector<Eigen::Vector3f> future;
+  int window = -1;
+  auto flush = [&] {
+    if (future.size() > 1) lines.add_polyline(future, kPredictedColor);
+    future.clear();
+  };
+  for (const SceneCamera* cam : predicted) {
+    if (cam->window != window) {
+      flush();
+      window = cam->window;
+      for (const auto& src : scene.cameras)
+        if (!src.is_future && src.frame_index == cam->predicted_from) {
+          future.push_back(centre(src));
+          break;
+        }
+    }
+    future.push_back(centre(*cam));
+  }
+  flush();
+}
+
+// Every camera's frustum; the one at t (and the selected one) larger and yellow, with the frame's image.
+void add_cameras(TimeLayers& out, const Scene4D& scene, const VisibleAt& visible, int selected, const SceneScale& scale) {
+  for (size_t i = 0; i < scene.cameras.size(); ++i) {
+    const SceneCamera& cam = scene.cameras[i];
+    if (!cam.intrinsics.valid() || cam.width <= 0) continue;
+    const bool current = static_cast<int>(i) == visible.camera || static_cast<int>(i) == selected;
+    Rgba8 color = current ? kCurrentColor : cam.is_future ? kPredictedColor : kObservedColor;
+    if (!current) color[3] = 150;
+    const FrustumShape shape{cam.cam_to_world, cam.intrinsics, cam.width, cam.height,
+                             current ? 1.5f * scale.frustum_depth : scale.frustum_depth};
+    add_frustum(out.lines, shape, color);
+    const auto corners = shape.corners();
+    if (static_cast<int>(i) == visible.camera && !cam.image.empty())
+      out.images.push_back({{corners[0], corners[1], corners[2], corners[3]}, cam.image, 0.9f});
+  }
+}
+
+// Each instance visible at t: its box at its pose interpolated to t (as its splats are placed), and its
+// trail up to its current pose, red where the poses come from predicted frames.
+void add_instances(LineLayer& lines, const Scene4D& scene, const VisibleAt& visible, double t) {
+  for (const auto& vis : visible.instances) {
+    const DynamicInstance& inst = scene.instances[vis.instance];
+    const Rgba8 color = rgba(class_color(inst.label));
     splat::DynamicObject track;  // for its pose interpolation
     track.times = inst.times;
     track.object_to_world = inst.object_to_world;
-    const Rgb8 cls = class_color(inst.label);
-    const Rgba8 color = {cls[0], cls[1], cls[2], 255};
-    if (options.boxes && track.visible_at(options.time) && !inst.points.empty()) {
-      Eigen::Vector3f lo = inst.points.position[0], hi = lo;
-      for (const auto& p : inst.points.position) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-      add_box(lines, track.pose_at(options.time), lo, hi, color);
-    }
-    if (options.trails)
-      for (size_t k = 1; k < inst.times.size() && inst.times[k] <= options.time + 1e-6; ++k)
-        lines.add_segment(inst.object_to_world[k - 1].topRightCorner<3, 1>(), inst.object_to_world[k].topRightCorner<3, 1>(),
-                          inst.is_future.size() > k && inst.is_future[k] ? kPredictedColor : color);
+    Eigen::AlignedBox3f box;
+    for (const auto& p : inst.points.position) box.extend(p);
+    if (!box.isEmpty()) add_box(lines, track.pose_at(t), box.min(), box.max(), color);
+    for (int k = 1; k <= vis.pose; ++k)
+      lines.add_segment(inst.object_to_world[k - 1].topRightCorner<3, 1>(), inst.object_to_world[k].topRightCorner<3, 1>(),
+                        inst.is_future.size() > static_cast<size_t>(k) && inst.is_future[k] ? kPredictedColor : color);
   }
 }
 
@@ -124,27 +136,79 @@ PointColoring parse_point_coloring(const std::string& text) {
   throw Error("unknown point colouring '" + text + "' (rgb, semantic, depth, confidence, motion, observed-predicted)");
 }
 
-std::vector<std::array<uint8_t, 3>> colors_by_depth(const std::vector<Eigen::Vector3f>& positions, const Camera& camera) {
-  const Eigen::Vector4f row = camera.world_to_camera().row(2).transpose();
-  std::vector<float> depth(positions.size());
-  std::vector<float> visible;
-  for (size_t i = 0; i < positions.size(); ++i) {
-    depth[i] = row.head<3>().dot(positions[i]) + row.w();
-    if (depth[i] > camera.near_plane) visible.push_back(depth[i]);
+Rgb8 point_color(PointColoring coloring, const std::array<uint8_t, 3>& rgb, uint8_t label, float confidence,
+                 float depth01, bool moving, bool future) {
+  switch (coloring) {
+    case PointColoring::Rgb: return rgb;
+    case PointColoring::Semantic: return class_color(label);
+    case PointColoring::Depth: return turbo(depth01);
+    case PointColoring::Confidence: return magma(confidence);
+    case PointColoring::Motion: return moving ? kMovingColor : kStillColor;
+    case PointColoring::ObservedPredicted: {
+      const auto& c = future ? kPredictedColor : kObservedColor;
+      return {c[0], c[1], c[2]};
+    }
   }
-  float lo = 0, hi = 1;
-  if (!visible.empty()) {
-    auto at = [&](double q) {
-      auto it = visible.begin() + static_cast<ptrdiff_t>(q * (visible.size() - 1));
-      std::nth_element(visible.begin(), it, visible.end());
-      return *it;
-    };
-    lo = at(0.02);
-    hi = at(0.98);
-  }
-  std::vector<std::array<uint8_t, 3>> out(positions.size());
-  for (size_t i = 0; i < positions.size(); ++i) out[i] = turbo(hi > lo ? (depth[i] - lo) / (hi - lo) : 0);
+  return rgb;
+}
+
+Eigen::Vector3f depth_origin(const Scene4D& scene, const VisibleAt& visible, const SceneScale& scale) {
+  return visible.camera >= 0 ? centre(scene.cameras[visible.camera]) : scale.center;
+}
+
+StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScene* gaussians,
+                                 const LayerOptions& options, const Eigen::Vector3f& depth_origin,
+                                 const SceneScale& scale) {
+  StaticLayers out;
+  const float range = 2 * scale.extent;
+  // Splat mode draws the static splats; a scene without any keeps its static points.
+  const bool static_splats = options.as_splats && gaussians && !gaussians->static_gaussians.empty();
+  if (options.static_cloud && !static_splats)
+    append_points(scene.static_cloud, options, depth_origin, range, false, false, out.points);
+  if (options.predicted_cloud) append_points(scene.predicted_cloud, options, depth_origin, range, false, true, out.points);
+  out.points.point_size_px = options.point_size;
+  if (options.static_cloud && static_splats)
+    append_splats(gaussians->static_gaussians, options, depth_origin, range, false, out.splats);
   return out;
+}
+
+TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* gaussians, const LayerOptions& options,
+                             const VisibleAt& visible, double t, int selected, const SceneScale& scale) {
+  TimeLayers out;
+  out.points.point_size_px = options.point_size;
+  out.lines.width_px = 1.5f;
+  const Eigen::Vector3f ego = depth_origin(scene, visible, scale);
+  const float range = 2 * scale.extent;
+
+  const bool splat_objects = options.as_splats && gaussians && !gaussians->objects.empty();
+  if (options.dynamic && visible.dynamic_frame >= 0 && !splat_objects) {
+    const DynamicFrame& frame = scene.dynamic_frames[visible.dynamic_frame];
+    append_points(frame.points, options, ego, range, true, frame.is_future, out.points);
+  }
+  if (options.dynamic && splat_objects)
+    append_splats(gaussians->dynamic_at_time(t), options, ego, range, true, out.splats);
+  if (options.grid) {
+    const int cells = 2 * static_cast<int>(std::ceil(1.2f * scale.extent / scale.grid_step));
+    add_ground_grid(out.lines, scale.center, scale.ground_y, scale.grid_step, cells, {90, 90, 100, 160});
+  }
+  if (options.trajectory) add_trajectory(out.lines, scene);
+  if (options.cameras) add_cameras(out, scene, visible, selected, scale);
+  if (options.instances) add_instances(out.lines, scene, visible, t);
+  return out;
+}
+
+SceneLayers scene_layers(const Scene4D& scene, const splat::GaussianScene* gaussians, const LayerOptions& options,
+                         const VisibleAt& visible, double t, const SceneScale& scale) {
+  StaticLayers fixed = build_static_layers(scene, gaussians, options, depth_origin(scene, visible, scale), scale);
+  TimeLayers moving = build_time_layers(scene, gaussians, options, visible, t, -1, scale);
+  SceneLayers layers;
+  layers.points.push_back(std::move(fixed.points));
+  layers.points.push_back(std::move(moving.points));
+  layers.splats = std::move(fixed.splats);
+  layers.splats.insert(layers.splats.end(), moving.splats.begin(), moving.splats.end());
+  layers.lines = std::move(moving.lines);
+  layers.images = std::move(moving.images);
+  return layers;
 }
 
 float ground_height(const Scene4D& scene) {
@@ -189,56 +253,6 @@ void add_ground_grid(LineLayer& lines, const Eigen::Vector3f& centre, float heig
     lines.add_segment({x0 + o, height, z0 - half}, {x0 + o, height, z0 + half}, color);
     lines.add_segment({x0 - half, height, z0 + o}, {x0 + half, height, z0 + o}, color);
   }
-}
-
-SceneLayers scene_layers(const Scene4D& scene, const SceneLayerOptions& options, const Camera* depth_camera) {
-  SceneLayers layers;
-  if (options.static_points && !scene.static_cloud.empty()) {
-    PointLayer p;
-    p.positions = scene.static_cloud.position;
-    p.colors = cloud_colors(scene.static_cloud, options.coloring, false, false, depth_camera);
-    p.point_size_px = options.point_size_px;
-    layers.points.push_back(std::move(p));
-  }
-  if (options.predicted_points && !scene.predicted_cloud.empty()) {
-    PointLayer p;
-    p.positions = scene.predicted_cloud.position;
-    p.colors = cloud_colors(scene.predicted_cloud, options.coloring, false, true, depth_camera);
-    p.point_size_px = options.point_size_px;
-    layers.points.push_back(std::move(p));
-  }
-  // What is current at the time: the viewer's rule (recon/scene_at_time.h), observed frames first.
-  const VisibleAt visible = visible_at(scene, options.time, FramePreference::Observed, 0);
-  if (options.dynamic_points && visible.dynamic_frame >= 0)
-    if (const DynamicFrame* f = &scene.dynamic_frames[visible.dynamic_frame]; !f->points.empty()) {
-      PointLayer p;
-      p.positions = f->points.position;
-      p.colors = cloud_colors(f->points, options.coloring, true, f->is_future, depth_camera);
-      p.point_size_px = options.point_size_px;
-      layers.points.push_back(std::move(p));
-    }
-  const int current = visible.camera;
-  if (options.grid) {
-    const Eigen::Vector3f at = current >= 0 ? centre(scene.cameras[current]) : Eigen::Vector3f::Zero();
-    add_ground_grid(layers.lines, at, ground_height(scene), options.grid_spacing, options.grid_cells, {120, 120, 130, 110});
-  }
-  if (options.trajectory) add_trajectory(layers.lines, scene);
-  if (options.frustums)
-    for (size_t i = 0; i < scene.cameras.size(); ++i) {
-      const SceneCamera& cam = scene.cameras[i];
-      if (!cam.intrinsics.valid() || cam.width <= 0) continue;
-      const bool is_current = static_cast<int>(i) == current;
-      const FrustumShape shape = frustum_of(cam, options.frustum_depth * (is_current ? 1.5f : 1.0f));
-      Rgba8 color = cam.is_future ? kPredictedColor : kObservedColor;
-      if (!is_current) color[3] = 150;
-      add_frustum(layers.lines, shape, color);
-      if (is_current && options.frustum_images && !cam.image.empty()) {
-        const auto k = shape.corners();
-        layers.images.push_back({{k[0], k[1], k[2], k[3]}, cam.image});
-      }
-    }
-  add_instances(layers.lines, scene, options);
-  return layers;
 }
 
 }  // namespace lfg::render

@@ -1,44 +1,64 @@
 #pragma once
-// Turns a fused Scene4D (and optionally its Gaussian splats) at a time t into draw layers: the point
-// cloud in one of the colourings, camera frustums with their frame images, the ego trajectory (observed
-// blue, predicted red, as in the LFG paper's figures), a ground grid, and boxes and trails of moving
-// instances. Plain CPU code, shared by `lfg4d render` and the viewer.
-#include <optional>
+// The one builder of a scene's 3D picture at a time t, used by `lfg4d render` and the viewer: the point
+// cloud (or splats) in one of the colourings, camera frustums with the current frame's image, the ego
+// trajectory (observed blue, predicted red, as in the LFG paper's figures), a ground grid, and boxes and
+// trails of moving instances. What is current at t is recon/scene_at_time.h's rule; sizes come from
+// the scene's measured scale (render/scene_scale.h). The viewer keeps the two halves apart (the static
+// half is rebuilt only when settings change); `scene_layers` is both at once. Plain CPU code, no GL.
+#include <Eigen/Core>
+#include <vector>
 
 #include "recon/scene.h"
+#include "recon/scene_at_time.h"
 #include "render/camera.h"
+#include "render/color_maps.h"
+#include "render/layer_options.h"
 #include "render/layers.h"
+#include "render/scene_scale.h"
 #include "splat/gaussian.h"
 
 namespace lfg::render {
 
-enum class PointColoring { Rgb, Semantic, Depth, Confidence, Motion, ObservedPredicted };
-const char* point_coloring_name(PointColoring c);
-PointColoring parse_point_coloring(const std::string& text);  // throws lfg::Error on unknown names
-
-struct SceneLayerOptions {
-  double time = 0;
-  PointColoring coloring = PointColoring::Rgb;
-  float point_size_px = 2;
-  bool static_points = true, predicted_points = true, dynamic_points = true;
-  bool frustums = true, frustum_images = true, trajectory = true, grid = true, boxes = true, trails = true;
-  float frustum_depth = 0.6f;  // metres from a camera centre to its drawn image plane
-  float grid_spacing = 2;      // metres
-  int grid_cells = 40;         // per side
-};
-
-// The observed / predicted colours of the paper's figures.
+// Observed frames blue, predicted ones red (the paper's figures); the frame at the cursor yellow.
 inline constexpr Rgba8 kObservedColor = {40, 110, 255, 255};
 inline constexpr Rgba8 kPredictedColor = {235, 40, 40, 255};
+inline constexpr Rgba8 kCurrentColor = {255, 230, 80, 255};
+// Motion colouring: moving things orange, the rest grey.
+inline constexpr Rgb8 kMovingColor = {255, 120, 30}, kStillColor = {70, 70, 80};
 
-// DEPTH_CAMERA is needed for PointColoring::Depth (colours by that camera's depth); ignored otherwise.
-SceneLayers scene_layers(const Scene4D& scene, const SceneLayerOptions& options,
-                         const Camera* depth_camera = nullptr);
+// Colour of one point under COLORING. DEPTH01 is its distance from the ego camera at t over twice the
+// scene's extent; MOVING and FUTURE say whether it belongs to a moving thing and to a predicted frame.
+Rgb8 point_color(PointColoring coloring, const std::array<uint8_t, 3>& rgb, uint8_t label, float confidence,
+                 float depth01, bool moving, bool future);
 
-// Colours of POSITIONS by their depth in CAMERA (turbo, near blue to far red, over the 2nd..98th
-// percentile of the visible depths).
-std::vector<std::array<uint8_t, 3>> colors_by_depth(const std::vector<Eigen::Vector3f>& positions,
-                                                    const Camera& camera);
+// What changes only with the options (and, in depth colouring, with the ego camera DEPTH_ORIGIN): the
+// static cloud (and the predicted one) as points, or the static splats.
+struct StaticLayers {
+  PointLayer points;
+  std::vector<splat::Gaussian> splats;
+};
+StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScene* gaussians,
+                                 const LayerOptions& options, const Eigen::Vector3f& depth_origin,
+                                 const SceneScale& scale);
+
+// What changes with t: moving points and splats, cameras, trajectory, instances, grid, the current
+// frame's image in its frustum. SELECTED is a camera to highlight (-1 for none).
+struct TimeLayers {
+  PointLayer points;
+  std::vector<splat::Gaussian> splats;  // the moving objects' splats at t (without the static ones)
+  LineLayer lines;
+  std::vector<ImageQuad> images;
+};
+TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* gaussians, const LayerOptions& options,
+                             const VisibleAt& visible, double t, int selected, const SceneScale& scale);
+
+// The ego camera's centre at VISIBLE (the scene's centre before the first frame): where depth
+// colouring measures from.
+Eigen::Vector3f depth_origin(const Scene4D& scene, const VisibleAt& visible, const SceneScale& scale);
+
+// Both halves at t, as the viewer draws them (static layers under the time layers).
+SceneLayers scene_layers(const Scene4D& scene, const splat::GaussianScene* gaussians, const LayerOptions& options,
+                         const VisibleAt& visible, double t, const SceneScale& scale);
 
 // Height (world y, OpenCV axes: down is +y) of the ground: the median y of road points when there are
 // enough, else 1.5 m below the first camera.

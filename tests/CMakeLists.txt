@@ -41,7 +41,8 @@ lfg_test_area(ui LIBS lfg_ui)
 lfg_test_area(ui_gl LIBS lfg_ui lfg_model LABEL gl)
 if(TARGET test_ui_gl)
   target_link_libraries(test_ui_gl PRIVATE glfw)
-  target_sources(test_ui_gl PRIVATE ${CMAKE_SOURCE_DIR}/app/view_predictor.cpp)  # the viewer's background inference
+  target_sources(test_ui_gl PRIVATE ${CMAKE_SOURCE_DIR}/app/view_predictor.cpp  # the viewer's background inference
+                 ${CMAKE_SOURCE_DIR}/tests/render/render_test_support.cpp)  # the golden images' comparison
   add_dependencies(test_ui_gl lfg4d)  # the window tests run `lfg4d view`
 endif()
 lfg_test_area(app LIBS lfg_recon)

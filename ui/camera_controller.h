@@ -6,7 +6,7 @@
 
 #include "recon/scene.h"
 #include "render/camera.h"
-#include "ui/layer_builder.h"
+#include "render/scene_layers.h"
 #include "ui/view_settings.h"
 
 namespace lfg::ui {

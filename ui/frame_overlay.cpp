@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
+#include "recon/semantics.h"
 #include "render/color_maps.h"
 
 namespace lfg::ui {

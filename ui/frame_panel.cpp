@@ -56,12 +56,12 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
     remember_item("frame image");
     if (cam.is_future)
       dashed_rect(ImGui::GetWindowDrawList(), ImVec2(p0.x + 1, p0.y + 1), ImVec2(p0.x + size.x - 1, p0.y + size.y - 1),
-                  IM_COL32(kPredictedColor[0], kPredictedColor[1], kPredictedColor[2], 255), 8, 3);
+                  IM_COL32(render::kPredictedColor[0], render::kPredictedColor[1], render::kPredictedColor[2], 255), 8, 3);
   } else {
     ImGui::TextDisabled("no image for this frame");
   }
   if (cam.is_future) {
-    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(kPredictedColor[0], kPredictedColor[1], kPredictedColor[2], 255));
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(render::kPredictedColor[0], render::kPredictedColor[1], render::kPredictedColor[2], 255));
     ImGui::TextWrapped("frame %d, PREDICTED by window %d from frame %d", cam.frame_index, cam.window, cam.predicted_from);
     ImGui::PopStyleColor();
   } else {

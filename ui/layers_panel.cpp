@@ -45,7 +45,7 @@ void Viewer::draw_layers_panel(float x, float y, float w, float h) {
   if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
   ImGui::Separator();
 
-  LayerSettings& l = state_.layers;
+  render::LayerOptions& l = state_.layers;
   ImGui::Checkbox("static cloud", &l.static_cloud);
   ImGui::Checkbox("predicted cloud", &l.predicted_cloud);
   ImGui::Checkbox("moving things", &l.dynamic);
@@ -61,7 +61,7 @@ void Viewer::draw_layers_panel(float x, float y, float w, float h) {
   ImGui::RadioButton("splats", &style, 1);
   l.as_splats = style == 1;
   int mode = static_cast<int>(l.color);
-  if (combo("colour", &mode, kColorModeNames)) l.color = static_cast<ColorMode>(mode);
+  if (combo("colour", &mode, render::kPointColoringLabels)) l.color = static_cast<render::PointColoring>(mode);
   ImGui::SliderFloat("min confidence", &l.confidence_threshold, 0, 1, "%.2f");
   ImGui::SliderFloat("point size", &l.point_size, 1, 10, "%.1f px");
   ImGui::SliderFloat("splat scale", &l.splat_scale, 0.1f, 4, "%.2fx", ImGuiSliderFlags_Logarithmic);

@@ -8,7 +8,7 @@ namespace lfg::ui {
 
 // Everything the static layers depend on.
 struct SceneView::StaticKey {
-  LayerSettings layers;
+  render::LayerOptions layers;
   int depth_camera = -1;  // only in depth mode: depth is measured from the ego camera
   bool operator==(const StaticKey& o) const {
     const auto& a = layers;
@@ -22,10 +22,10 @@ struct SceneView::StaticKey {
 
 // Everything the time layers depend on.
 struct SceneView::TimeKey {
-  LayerSettings layers;
+  render::LayerOptions layers;
   int camera = -1, dynamic_frame = -1, selected = -1;
   std::vector<int> poses;
-  double t = 0;  // only when moving splats are interpolated between poses
+  double t = 0;  // only when moving splats or boxes are interpolated between poses
   uint64_t static_generation = 0;
   bool operator==(const TimeKey& o) const {
     const auto& a = layers;
@@ -69,7 +69,7 @@ void SceneView::set_scene(std::shared_ptr<const LoadedScene> scene) {
 }
 
 void SceneView::refresh_static(const ViewerState& state, const VisibleAt& visible, bool wait) {
-  StaticKey key{state.layers, state.layers.color == ColorMode::Depth ? visible.camera : -1};
+  StaticKey key{state.layers, state.layers.color == render::PointColoring::Depth ? visible.camera : -1};
   if (static_job_.done()) {
     std::exception_ptr error;
     auto built = static_job_.take(&error);
@@ -85,12 +85,10 @@ void SceneView::refresh_static(const ViewerState& state, const VisibleAt& visibl
   const bool current = (static_built_ && *static_built_ == key) || (static_pending_ && *static_pending_ == key);
   if (!current && !static_job_.running()) {
     static_pending_ = std::make_unique<StaticKey>(key);
-    const Eigen::Vector3f origin = visible.camera >= 0
-                                       ? Eigen::Vector3f(scene_->scene.cameras[visible.camera].cam_to_world.topRightCorner<3, 1>())
-                                       : scale_.center;
+    const Eigen::Vector3f origin = render::depth_origin(scene_->scene, visible, scale_);
     static_job_.start(
         [scene = scene_, layers = state.layers, origin, scale = scale_](Progress&) {
-          StaticLayers built = build_static_layers(scene->scene, &scene->splats, layers, origin, scale);
+          render::StaticLayers built = render::build_static_layers(scene->scene, &scene->splats, layers, origin, scale);
           render::order_for_locality(built.points);  // here, not in the upload on the UI thread
           return built;
         },
@@ -109,7 +107,9 @@ void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible,
   key.dynamic_frame = visible.dynamic_frame;
   key.selected = state.selection.camera;
   for (const auto& v : visible.instances) key.poses.push_back(v.pose);
-  if (state.layers.as_splats && !scene_->splats.objects.empty()) key.t = t;
+  // Moving splats and instance boxes are placed at poses interpolated to t.
+  if ((state.layers.as_splats && !scene_->splats.objects.empty()) || (state.layers.instances && !visible.instances.empty()))
+    key.t = t;
   key.static_generation = static_generation_;
   if (time_built_ && *time_built_ == key) return;
   // The static splats go to the GPU once per static build and stay there; only the moving ones change
@@ -121,7 +121,7 @@ void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible,
     time_renderer_->set_layers(static_splats);
     time_static_generation_ = static_generation_;
   }
-  TimeLayers built = build_time_layers(scene_->scene, &scene_->splats, state.layers, visible, t,
+  render::TimeLayers built = render::build_time_layers(scene_->scene, &scene_->splats, state.layers, visible, t,
                                        state.selection.camera, scale_);
   render::SceneLayers layers;
   layers.points.push_back(std::move(built.points));

@@ -12,7 +12,7 @@
 #include "render/framebuffer.h"
 #include "render/renderer.h"
 #include "ui/background_job.h"
-#include "ui/layer_builder.h"
+#include "render/scene_layers.h"
 #include "ui/scene_source.h"
 #include "ui/viewer_state.h"
 
@@ -47,7 +47,7 @@ class SceneView {
   std::unique_ptr<render::Framebuffer> target_, static_target_;
   struct StaticImageKey;
   std::unique_ptr<StaticImageKey> static_drawn_;  // what static_target_ shows
-  BackgroundJob<StaticLayers> static_job_;
+  BackgroundJob<render::StaticLayers> static_job_;
   std::vector<splat::Gaussian> static_splats_;  // built, not yet uploaded to time_renderer_
   // What the uploaded layers were built from, to rebuild only on change.
   struct StaticKey;

@@ -17,13 +17,7 @@ Timeline::Timeline(std::vector<TimelineTick> ticks) : ticks_(std::move(ticks)) {
   }
   for (const auto& tick : ticks_)
     if (times_.empty() || tick.time - times_.back() > kTimeEpsilon) times_.push_back(tick.time);
-
-  std::vector<double> gaps;
-  for (size_t i = 1; i < times_.size(); ++i) gaps.push_back(times_[i] - times_[i - 1]);
-  if (!gaps.empty()) {
-    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-    period_ = gaps[gaps.size() / 2];
-  }
+  period_ = median_spacing(times_);
 
   std::map<int, WindowSpan> spans;
   for (const auto& tick : ticks_) {

@@ -65,7 +65,7 @@ void Viewer::draw_timeline(float x, float y, float w, float h) {
   ImGui::SameLine();
   const int tick = tl.current_tick();
   const bool future = tick >= 0 && tl.timeline().ticks()[tick].is_future;
-  ImGui::PushStyleColor(ImGuiCol_Text, future ? color(kPredictedColor) : IM_COL32(220, 220, 220, 255));
+  ImGui::PushStyleColor(ImGuiCol_Text, future ? color(render::kPredictedColor) : IM_COL32(220, 220, 220, 255));
   ImGui::TextUnformatted(cursor_caption(tl.timeline(), tick, tl.time()).c_str());
   ImGui::PopStyleColor();
 
@@ -91,21 +91,21 @@ void Viewer::draw_timeline(float x, float y, float w, float h) {
   for (const auto& span : tl.timeline().windows()) {
     const float x0 = axis.x_at(span.start), xo = axis.x_at(span.observed_end), x1 = axis.x_at(span.end);
     const float band_top = top + 3 + (span.window % 2) * 4;
-    draw->AddRectFilled(ImVec2(x0, band_top), ImVec2(xo, band_top + 3), color(kObservedColor, 140));
-    draw->AddRectFilled(ImVec2(xo, band_top), ImVec2(x1, band_top + 3), color(kPredictedColor, 140));
+    draw->AddRectFilled(ImVec2(x0, band_top), ImVec2(xo, band_top + 3), color(render::kObservedColor, 140));
+    draw->AddRectFilled(ImVec2(xo, band_top), ImVec2(x1, band_top + 3), color(render::kPredictedColor, 140));
     draw->AddLine(ImVec2(x0, top + 2), ImVec2(x0, bottom - 2), IM_COL32(150, 150, 160, 160), 1);
   }
   draw->AddLine(ImVec2(axis.x0, mid), ImVec2(axis.x1, mid), IM_COL32(80, 80, 90, 255));
   for (const auto& k : tl.timeline().ticks()) {
     const float tx = axis.x_at(k.time);
     if (k.is_future)
-      draw->AddLine(ImVec2(tx, mid + 2), ImVec2(tx, bottom - 4), color(kPredictedColor), 2);
+      draw->AddLine(ImVec2(tx, mid + 2), ImVec2(tx, bottom - 4), color(render::kPredictedColor), 2);
     else
-      draw->AddLine(ImVec2(tx, top + 12), ImVec2(tx, mid - 2), color(kObservedColor), 2);
+      draw->AddLine(ImVec2(tx, top + 12), ImVec2(tx, mid - 2), color(render::kObservedColor), 2);
   }
   const float cx = axis.x_at(tl.time());
-  draw->AddLine(ImVec2(cx, top), ImVec2(cx, bottom), color(kCurrentColor), 2);
-  draw->AddTriangleFilled(ImVec2(cx - 5, top), ImVec2(cx + 5, top), ImVec2(cx, top + 7), color(kCurrentColor));
+  draw->AddLine(ImVec2(cx, top), ImVec2(cx, bottom), color(render::kCurrentColor), 2);
+  draw->AddTriangleFilled(ImVec2(cx - 5, top), ImVec2(cx + 5, top), ImVec2(cx, top + 7), color(render::kCurrentColor));
   ImGui::End();
 }
 

@@ -49,7 +49,7 @@ void apply(Action action, ViewerState& state) {
     case Action::Slower: state.timeline.slower(); break;
     case Action::ToggleSplats: state.layers.as_splats = !state.layers.as_splats; break;
     case Action::CycleColor:
-      state.layers.color = static_cast<ColorMode>((static_cast<int>(state.layers.color) + 1) % kColorModeNames.size());
+      state.layers.color = static_cast<render::PointColoring>((static_cast<int>(state.layers.color) + 1) % render::kPointColoringLabels.size());
       break;
     case Action::ResetView: state.reset_view_requested = true; break;
     case Action::Screenshot: state.screenshot_requested = true; break;

@@ -4,6 +4,7 @@
 // help overlay, so the overlay cannot drift from what the keys do.
 #include <vector>
 
+#include "render/layer_options.h"
 #include "ui/timeline_state.h"
 #include "ui/view_settings.h"
 
@@ -43,7 +44,7 @@ struct Selection {
 
 struct ViewerState {
   TimelineState timeline;
-  LayerSettings layers;
+  render::LayerOptions layers;
   CameraMode camera_mode = CameraMode::Orbit;
   CameraMode mode_before_follow = CameraMode::Orbit;
   FrameOverlay overlay = FrameOverlay::None;

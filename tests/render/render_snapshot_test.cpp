@@ -84,13 +84,15 @@ TEST(RenderSnapshot, TrajectoryObservedBlueFutureRedOverGrid) {
   };
   for (int i = 0; i < 4; ++i) scene.cameras.push_back(camera_at(1.5f * i, 0.1f * i * i, false, i, 0, -1));
   for (int i = 4; i < 7; ++i) scene.cameras.push_back(camera_at(1.5f * i, 0.1f * i * i, true, i, 0, 3));
-  SceneLayerOptions opt;
-  opt.time = 1.5;
-  opt.grid_spacing = 1;
-  opt.grid_cells = 16;
-  opt.frustum_depth = 0.4f;
-  const SceneLayers layers = scene_layers(scene, opt);
-  test::expect_matches_golden(render(layers, test::test_camera({0.5f, 0, 4.5f}, -70, 35, 9)), "trajectory");
+  // The viewer's rules (render/scene_layers.h): grid and frustum sizes from the scene's measured scale,
+  // the frame at t (camera 3) larger and yellow. The golden "trajectory" of the earlier render-only
+  // builder (1 m grid, 0.4 m frustums, the current frustum blue) was replaced by this one when render
+  // and the viewer came to share one builder (issue 14); inspected by eye.
+  const double t = 1.5;
+  const SceneLayers layers = scene_layers(scene, nullptr, LayerOptions{},
+                                          visible_at(scene, t, FramePreference::Observed, frame_period(scene)), t,
+                                          measure_scene(scene));
+  test::expect_matches_golden(render(layers, test::test_camera({0.5f, 0, 4.5f}, -70, 35, 9)), "trajectory_viewer_rules");
 }
 
 }  // namespace

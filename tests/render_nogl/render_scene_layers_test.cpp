@@ -1,4 +1,5 @@
-// Scene4D -> draw layers: colourings, trajectory colours, boxes, grid.
+// Scene4D -> draw layers, the one builder of `lfg4d render` and the viewer: colourings and filters,
+// trajectory colours, boxes and trails, grid, the current frustum.
 #include <gtest/gtest.h>
 
 #include "recon/error.h"
@@ -48,57 +49,95 @@ size_t count_color(const LineLayer& lines, const Rgba8& c) {
   return static_cast<size_t>(std::count(lines.colors.begin(), lines.colors.end(), c));
 }
 
+// The picture at t, as `lfg4d render` and the viewer both build it.
+SceneLayers at(const Scene4D& s, const LayerOptions& o, double t) {
+  return scene_layers(s, nullptr, o, visible_at(s, t, FramePreference::Observed, frame_period(s)), t, measure_scene(s));
+}
+
 TEST(RenderSceneLayers, PointColourings) {
-  const Scene4D s = small_scene();
-  SceneLayerOptions o;
-  o.coloring = PointColoring::Rgb;
-  EXPECT_EQ(scene_layers(s, o).points[0].colors[0], (std::array<uint8_t, 3>{10, 20, 30}));
-  o.coloring = PointColoring::Semantic;
-  EXPECT_EQ(scene_layers(s, o).points[0].colors[1], class_color(1));
-  o.coloring = PointColoring::ObservedPredicted;
-  const SceneLayers op = scene_layers(s, o);
-  ASSERT_EQ(op.points.size(), 2u);  // observed static cloud, then the predicted one
-  EXPECT_EQ(op.points[0].colors[0][2], kObservedColor[2]);
-  EXPECT_EQ(op.points[1].colors[0][0], kPredictedColor[0]);
-  o.coloring = PointColoring::Depth;
-  EXPECT_THROW(scene_layers(s, o), Error);  // depth needs a camera
-  Camera cam;
-  cam.intrinsics = {50, 50, 31.5f, 23.5f};
-  cam.width = 64;
-  cam.height = 48;
-  const auto depth = scene_layers(s, o, &cam).points[0].colors;
-  EXPECT_EQ(depth.front(), turbo(0));  // nearest point
-  EXPECT_EQ(depth.back(), turbo(1));   // farthest
+  Scene4D s = small_scene();
+  DynamicFrame moving;
+  moving.time = 0.5;
+  moving.points.push_back({0, 0, 3}, {1, 2, 3}, 1, 0.9f);
+  s.dynamic_frames.push_back(moving);
+  LayerOptions o;
+  EXPECT_EQ(at(s, o, 0.5).points[0].colors[0], (std::array<uint8_t, 3>{10, 20, 30}));
+  o.color = PointColoring::Semantic;
+  EXPECT_EQ(at(s, o, 0.5).points[0].colors[1], class_color(1));
+  o.color = PointColoring::ObservedPredicted;
+  o.predicted_cloud = true;
+  const SceneLayers op = at(s, o, 0.5);
+  ASSERT_EQ(op.points[0].colors.size(), 10u);  // the observed static cloud, then the predicted one
+  EXPECT_EQ(op.points[0].colors[0], (Rgb8{kObservedColor[0], kObservedColor[1], kObservedColor[2]}));
+  EXPECT_EQ(op.points[0].colors[5], (Rgb8{kPredictedColor[0], kPredictedColor[1], kPredictedColor[2]}));
+  o.color = PointColoring::Motion;
+  const SceneLayers m = at(s, o, 0.5);
+  EXPECT_EQ(m.points[0].colors[0], kStillColor);
+  ASSERT_EQ(m.points[1].colors.size(), 1u);  // the moving points at t
+  EXPECT_EQ(m.points[1].colors[0], kMovingColor);
+  // Depth: distance from the ego camera at t (camera 1 at z = 1) over twice the scene's extent.
+  o.color = PointColoring::Depth;
+  o.predicted_cloud = false;
+  const auto depth = at(s, o, 0.5).points[0].colors;
+  const float range = 2 * measure_scene(s).extent;
+  for (size_t i = 0; i < depth.size(); ++i)
+    EXPECT_EQ(depth[i], turbo((s.static_cloud.position[i] - Eigen::Vector3f(0, 0, 1)).norm() / range)) << i;
+  // Filters: class 1 hidden, then a confidence above every static point's.
+  o.hidden_classes.set(1);
+  EXPECT_EQ(at(s, o, 0.5).points[0].positions.size(), 4u);
+  o.confidence_threshold = 0.6f;
+  EXPECT_TRUE(at(s, o, 0.5).points[0].positions.empty());
   EXPECT_EQ(parse_point_coloring("observed-predicted"), PointColoring::ObservedPredicted);
   EXPECT_THROW(parse_point_coloring("nope"), Error);
 }
 
-TEST(RenderSceneLayers, TrajectoryBoxAndGrid) {
+TEST(RenderSceneLayers, TrajectoryBoxTrailAndGrid) {
   const Scene4D s = small_scene();
-  SceneLayerOptions o;
-  o.frustums = o.grid = o.trails = false;
-  o.time = 0.5;
-  const SceneLayers l = scene_layers(s, o);
-  // Observed polyline 0-1 (one blue segment), predicted branch 1-2-3 (two red), box: 12 edges.
+  LayerOptions o;
+  o.cameras = o.grid = false;
+  const Rgb8 car = class_color(1);
+  const Rgba8 car_color = {car[0], car[1], car[2], 255};
+  auto box_x_range = [&](const SceneLayers& l) {  // over the box's 24 vertices, drawn before the trail
+    float lo = 1e9f, hi = -1e9f;
+    for (size_t i = 0, seen = 0; i < l.lines.positions.size() && seen < 24; ++i)
+      if (l.lines.colors[i] == car_color) {
+        ++seen;
+        lo = std::min(lo, l.lines.positions[i].x());
+        hi = std::max(hi, l.lines.positions[i].x());
+      }
+    return std::make_pair(lo, hi);
+  };
+  const SceneLayers l = at(s, o, 0.5);
+  // Observed polyline 0-1 (one blue segment), predicted branch 1-2-3 (two red), the box (12 edges) and
+  // the trail to the current pose (one segment, the car's colour: pose 1 is observed).
   EXPECT_EQ(count_color(l.lines, kObservedColor), 2u);
   EXPECT_EQ(count_color(l.lines, kPredictedColor), 4u);
-  const Rgb8 car = class_color(1);
-  EXPECT_EQ(count_color(l.lines, {car[0], car[1], car[2], 255}), 24u);
-  // The box is placed with the pose at t = 0.5 (x shifted by 1): its corners span x in [0, 2].
-  float lo = 1e9f, hi = -1e9f;
-  for (size_t i = 0; i < l.lines.positions.size(); ++i)
-    if (l.lines.colors[i] == Rgba8{car[0], car[1], car[2], 255}) {
-      lo = std::min(lo, l.lines.positions[i].x());
-      hi = std::max(hi, l.lines.positions[i].x());
-    }
-  EXPECT_FLOAT_EQ(lo, 0);
-  EXPECT_FLOAT_EQ(hi, 2);
-  o.trajectory = o.boxes = false;
+  EXPECT_EQ(count_color(l.lines, car_color), 24u + 2u);
+  // The box is placed with the pose at t = 0.5 (x shifted by 1): its corners span x in [0, 2] ...
+  EXPECT_EQ(box_x_range(l), std::make_pair(0.0f, 2.0f));
+  // ... and between poses at the pose interpolated to t, as the car's splats are.
+  EXPECT_EQ(box_x_range(at(s, o, 0.75)), std::make_pair(0.5f, 2.5f));
+  // At t = 1 the trail's last segment comes from a predicted pose: red.
+  EXPECT_EQ(count_color(at(s, o, 1.0).lines, kPredictedColor), 4u + 2u);
+  o.trajectory = o.instances = false;
   o.grid = true;
-  o.grid_cells = 4;
-  const SceneLayers g = scene_layers(s, o);
-  EXPECT_EQ(g.lines.positions.size(), 2u * 2 * 5);  // 5 lines each way
-  EXPECT_FLOAT_EQ(g.lines.positions[0].y(), ground_height(s));
+  const SceneScale scale = measure_scene(s);
+  const SceneLayers g = at(s, o, 0.5);
+  const int cells = 2 * static_cast<int>(std::ceil(1.2f * scale.extent / scale.grid_step));
+  EXPECT_EQ(g.lines.positions.size(), 2u * 2 * (cells + 1));  // cells + 1 lines each way, 2 ends each
+  EXPECT_FLOAT_EQ(g.lines.positions[0].y(), scale.ground_y);
+}
+
+TEST(RenderSceneLayers, TheCurrentFrustumIsLargerYellowAndHoldsItsImage) {
+  Scene4D s = small_scene();
+  for (auto& c : s.cameras) c.image = cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3));
+  LayerOptions o;
+  o.trajectory = o.grid = o.instances = false;
+  const SceneLayers l = at(s, o, 0.5);
+  EXPECT_EQ(count_color(l.lines, kCurrentColor), 16u);  // 8 edges of camera 1's frustum
+  ASSERT_EQ(l.images.size(), 1u);
+  EXPECT_EQ(l.images[0].image.data, s.cameras[1].image.data);
+  EXPECT_TRUE(at(s, o, -1).images.empty()) << "before the first frame no camera is current";
 }
 
 // render draws with the viewer's rule (recon/scene_at_time.h): at a time an observed and a predicted

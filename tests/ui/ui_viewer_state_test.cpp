@@ -46,10 +46,10 @@ TEST(UiShortcuts, SpaceArrowsAndFollow) {
 
 TEST(UiShortcuts, OtherKeysAndTheTable) {
   ViewerState state = state_on_scene();
-  for (size_t i = 0; i < kColorModeNames.size(); ++i) press(Key::C, state);
-  EXPECT_EQ(state.layers.color, ColorMode::Rgb);  // cycles round
+  for (size_t i = 0; i < render::kPointColoringLabels.size(); ++i) press(Key::C, state);
+  EXPECT_EQ(state.layers.color, render::PointColoring::Rgb);  // cycles round
   press(Key::C, state);
-  EXPECT_EQ(state.layers.color, ColorMode::Semantic);
+  EXPECT_EQ(state.layers.color, render::PointColoring::Semantic);
   press(Key::P, state);
   EXPECT_TRUE(state.layers.as_splats);
   press(Key::L, state);

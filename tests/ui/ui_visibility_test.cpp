@@ -2,9 +2,9 @@
 // within their lifetime; and the layer filters.
 #include <gtest/gtest.h>
 
-#include "tests/ui/ui_synthetic_scene.h"
-#include "ui/view_settings.h"
 #include "recon/scene_at_time.h"
+#include "render/layer_options.h"
+#include "tests/ui/ui_synthetic_scene.h"
 
 namespace lfg::ui {
 namespace {
@@ -53,8 +53,8 @@ TEST(UiVisibility, InstancesShowWithinTheirLifetime) {
   EXPECT_TRUE(visible_at(scene, 0.41, FramePreference::Observed, 0.1).instances.empty());
 }
 
-TEST(UiLayerSettings, ConfidenceThresholdAndHiddenClasses) {
-  LayerSettings layers;
+TEST(UiLayerOptions, ConfidenceThresholdAndHiddenClasses) {
+  render::LayerOptions layers;
   EXPECT_TRUE(layers.shows(5, 0.0f));
   layers.confidence_threshold = 0.5f;
   EXPECT_FALSE(layers.shows(0, 0.49f));
@@ -70,7 +70,7 @@ TEST(UiLayerSettings, ConfidenceThresholdAndHiddenClasses) {
   // Confidence i*0.04 >= 0.5 for i >= 13 (12 points); of those, i % 7 == 5 for i = 19 only.
   EXPECT_EQ(shown, 11u);
 
-  LayerSettings other = layers;
+  render::LayerOptions other = layers;
   other.point_size = 9;
   EXPECT_TRUE(layers.same_filter(other));
   other.hidden_classes.reset();

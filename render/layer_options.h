@@ -1,0 +1,46 @@
+#pragma once
+// What the 3D picture of a scene shows and how: the one set of layer options of `lfg4d render` and the
+// viewer's layers panel, with the point colourings and the filter rule (confidence threshold, hidden
+// classes). Plain data.
+#include <array>
+#include <bitset>
+#include <cstdint>
+#include <string>
+
+#include "recon/semantics.h"
+
+namespace lfg::render {
+
+enum class PointColoring { Rgb, Semantic, Depth, Confidence, Motion, ObservedPredicted };
+// How the viewer's panel labels each colouring, in enum order.
+inline constexpr std::array<const char*, 6> kPointColoringLabels = {
+    "RGB", "semantic class", "depth", "confidence", "motion", "observed / predicted"};
+const char* point_coloring_name(PointColoring c);  // the command line's name: rgb, semantic, ...
+PointColoring parse_point_coloring(const std::string& text);  // throws lfg::Error on unknown names
+
+struct LayerOptions {
+  bool static_cloud = true;
+  bool predicted_cloud = false;  // the static points fused from predicted frames (Scene4D::predicted_cloud)
+  bool dynamic = true;
+  bool as_splats = false;  // draw the static cloud and dynamic parts as Gaussian splats, not points
+  bool cameras = true;     // frustums, the current one larger with its frame image
+  bool trajectory = true;  // observed path blue, each window's predicted future red
+  bool instances = true;   // boxes and trails of moving things
+  bool grid = true;
+  PointColoring color = PointColoring::Rgb;
+  float confidence_threshold = 0;  // probability in [0,1]; points below it are hidden
+  float point_size = 2;            // pixels
+  float splat_scale = 1;           // multiplies every Gaussian's scale
+  std::bitset<kNumClasses> hidden_classes;
+
+  // Whether a point of class LABEL and confidence CONF passes the filters.
+  bool shows(uint8_t label, float confidence) const {
+    return confidence >= confidence_threshold && !(label < kNumClasses && hidden_classes[label]);
+  }
+  // The filters changed since OTHER (the viewer rebuilds its filtered buffers only then).
+  bool same_filter(const LayerOptions& other) const {
+    return confidence_threshold == other.confidence_threshold && hidden_classes == other.hidden_classes;
+  }
+};
+
+}  // namespace lfg::render
