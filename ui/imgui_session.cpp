@@ -11,6 +11,47 @@
 #include "recon/error.h"
 
 namespace lfg::ui {
+namespace {
+
+// The session whose window the GLFW callbacks serve: ImGui's context is one per process, and so is
+// this session (the window's user pointer belongs to the drop target).
+ImGuiSession* g_session = nullptr;
+
+}  // namespace
+
+void ImGuiSession::install_callbacks(GLFWwindow* window) {
+  auto queue = [](const InputEvent& e) {
+    if (!g_session) return;
+    g_session->queue_.push(e);
+    ++g_session->events_seen_;
+  };
+  static decltype(queue) push = queue;
+  glfwSetKeyCallback(window, [](GLFWwindow*, int key, int scancode, int action, int mods) {
+    push({InputEvent::Kind::Key, key, scancode, action, mods, 0, 0});
+  });
+  glfwSetCharCallback(window, [](GLFWwindow*, unsigned int c) {
+    push({InputEvent::Kind::Char, static_cast<int>(c), 0, 0, 0, 0, 0});
+  });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow*, int button, int action, int mods) {
+    push({InputEvent::Kind::MouseButton, button, 0, action, mods, 0, 0});
+  });
+  glfwSetScrollCallback(window, [](GLFWwindow*, double dx, double dy) {
+    push({InputEvent::Kind::Scroll, 0, 0, 0, 0, dx, dy});
+  });
+  // Not state changes ImGui could miss: passed on at once, only counted.
+  glfwSetCursorPosCallback(window, [](GLFWwindow*, double, double) {
+    if (g_session) ++g_session->events_seen_;
+  });
+  glfwSetWindowFocusCallback(window, [](GLFWwindow* w, int focused) {
+    if (g_session) ++g_session->events_seen_;
+    ImGui_ImplGlfw_WindowFocusCallback(w, focused);
+  });
+  glfwSetCursorEnterCallback(window, [](GLFWwindow* w, int entered) {
+    if (g_session) ++g_session->events_seen_;
+    ImGui_ImplGlfw_CursorEnterCallback(w, entered);
+  });
+  glfwSetMonitorCallback(ImGui_ImplGlfw_MonitorCallback);
+}
 
 ImGuiSession::ImGuiSession(GLFWwindow* window, int width, int height) : window_(window) {
   IMGUI_CHECKVERSION();
@@ -19,7 +60,10 @@ ImGuiSession::ImGuiSession(GLFWwindow* window, int width, int height) : window_(
   io.IniFilename = nullptr;  // the layout is fixed; nothing to remember between runs
   ImGui::StyleColorsDark();
   if (window_) {
-    if (!ImGui_ImplGlfw_InitForOpenGL(window_, true)) throw Error("ImGui: the GLFW backend failed to start");
+    // The backend's own callbacks would apply each event as it comes, several per frame; ours queue them.
+    if (!ImGui_ImplGlfw_InitForOpenGL(window_, false)) throw Error("ImGui: the GLFW backend failed to start");
+    g_session = this;
+    install_callbacks(window_);
   } else {
     io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
     // The same key indices as the GLFW backend, so shortcuts read one set of codes.
@@ -37,6 +81,7 @@ ImGuiSession::ImGuiSession(GLFWwindow* window, int width, int height) : window_(
 }
 
 ImGuiSession::~ImGuiSession() {
+  if (g_session == this) g_session = nullptr;
   ImGui_ImplOpenGL3_Shutdown();
   if (window_) ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
@@ -45,11 +90,29 @@ ImGuiSession::~ImGuiSession() {
 void ImGuiSession::new_frame(double dt) {
   ImGui_ImplOpenGL3_NewFrame();
   if (window_) {
+    for (const InputEvent& e : queue_.take_frame()) {
+      switch (e.kind) {
+        case InputEvent::Kind::Key: ImGui_ImplGlfw_KeyCallback(window_, e.code, e.scancode, e.action, e.mods); break;
+        case InputEvent::Kind::Char: ImGui_ImplGlfw_CharCallback(window_, static_cast<unsigned>(e.code)); break;
+        case InputEvent::Kind::MouseButton: ImGui_ImplGlfw_MouseButtonCallback(window_, e.code, e.action, e.mods); break;
+        case InputEvent::Kind::Scroll: ImGui_ImplGlfw_ScrollCallback(window_, e.dx, e.dy); break;
+      }
+    }
     ImGui_ImplGlfw_NewFrame();
   } else {
     ImGui::GetIO().DeltaTime = static_cast<float>(dt > 0 ? dt : 1.0 / 60);
   }
   ImGui::NewFrame();
+}
+
+bool ImGuiSession::input_pending() const {
+  if (!queue_.empty()) return true;
+  const ImGuiIO& io = ImGui::GetIO();
+  for (bool down : io.KeysDown)
+    if (down) return true;
+  for (bool down : io.MouseDown)
+    if (down) return true;
+  return false;
 }
 
 void ImGuiSession::render(int width, int height) {

@@ -106,6 +106,10 @@ void Viewer::remember_item(const std::string& name) {
 
 bool Viewer::busy() const { return load_job_.running() || view_->busy(); }
 
+bool Viewer::animating() const {
+  return busy() || state_.timeline.clock().playing() || export_job_.running() || screenshot_job_.running();
+}
+
 void Viewer::poll_jobs() {
   std::exception_ptr error;
   if (load_job_.done()) {

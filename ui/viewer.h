@@ -63,6 +63,9 @@ class Viewer {
   const Progress* load_progress() const { return load_job_.progress(); }
   bool has_scene() const { return scene_ != nullptr; }
   bool busy() const;  // loading, or layers being rebuilt
+  // Frames change on their own (playing, loading, rebuilding, exporting, saving a screenshot): the
+  // window loop keeps drawing; otherwise it may wait for input.
+  bool animating() const;
   const std::string& last_error() const { return error_; }
   const std::string& status() const { return status_; }
   const std::vector<splat::ExportedFile>& exported() const { return exported_; }

@@ -126,14 +126,24 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
     report.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     write_screenshot(rgba, run.screenshot);
   } else {
+    // Idle (nothing animating, no input queued or held, and a few frames drawn since the last event so
+    // hover states settle), the loop sleeps until an event instead of drawing thousands of frames a
+    // second; the timeout bounds how stale anything else (a status line) can get.
+    constexpr int kSettleFrames = 3;
+    constexpr double kIdleWaitSeconds = 0.5;
+    uint64_t seen = session->events_seen();
+    int settle = kSettleFrames;
     auto last = Clock::now();
     while (!window->should_close()) {
+      if (settle <= 0 && !viewer.animating() && !session->input_pending()) glfwWaitEventsTimeout(kIdleWaitSeconds);
       const auto now = Clock::now();
       const double dt = std::chrono::duration<double>(now - last).count();
       last = now;
       draw_frame(dt);
       window->swap_buffers();
       ++report.frames;
+      settle = session->events_seen() != seen ? kSettleFrames : settle - 1;
+      seen = session->events_seen();
     }
   }
   report.points = viewer.scene_view().points_drawn();

@@ -2,6 +2,10 @@
 // and in a real GLFW window under Xvfb (skipped when xvfb-run is absent).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -83,6 +87,28 @@ TEST(UiGlWindow, NoDisplayWithoutScreenshotIsAClearError) {
   const int rc = run_command("env -u DISPLAY -u WAYLAND_DISPLAY " + lfg4d_binary().string() + " view", &out);
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find("no display"), std::string::npos) << out;
+}
+
+// An idle window waits for input instead of drawing as fast as it can (issue 14, item 6). Measured
+// under Xvfb with llvmpipe on the 2-core machine: 5.1 s of CPU in 3 s idle when it drew every frame
+// (thousands a second), 0.04 s now. Bound: 0.3 s of CPU in 3 s (10 % of a core), after 3 s to load.
+TEST(UiGlWindow, AnIdleWindowWaitsForInput) {
+  if (run_command("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian package xvfb)";
+  const auto scene = saved_scene("ui_gl_idle");
+  const auto script = scene.parent_path() / "idle.sh";
+  std::ofstream(script) << "\"$1\" view \"$2\" --gl window --size 800x450 >/dev/null 2>&1 &\n"
+                           "pid=$!\nsleep 3\na=$(cut -d' ' -f14,15 /proc/$pid/stat)\nsleep 3\n"
+                           "b=$(cut -d' ' -f14,15 /proc/$pid/stat)\nkill $pid\necho \"cpu $a $b\"\n";
+  std::string out;
+  ASSERT_EQ(run_command("xvfb-run -a -s '-screen 0 1024x768x24' sh " + script.string() + " " + lfg4d_binary().string() +
+                            " " + scene.string(),
+                        &out),
+            0)
+      << out;
+  long u0 = 0, s0 = 0, u1 = 0, s1 = 0;
+  ASSERT_EQ(std::sscanf(out.c_str() + out.find("cpu "), "cpu %ld %ld %ld %ld", &u0, &s0, &u1, &s1), 4) << out;
+  const double cpu_seconds = static_cast<double>((u1 + s1) - (u0 + s0)) / sysconf(_SC_CLK_TCK);
+  EXPECT_LT(cpu_seconds, 0.3) << "an idle viewer used " << cpu_seconds << " s of CPU in 3 s";
 }
 
 }  // namespace
