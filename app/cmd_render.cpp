@@ -25,7 +25,8 @@ struct RenderCommand {
   double time = NAN;
   std::string draw = "points", color = "rgb", splats, gl = "auto", overlays = "auto";
   float point_size = 2;
-  bool predicted_cloud = false;
+  bool predicted_cloud = false, all_frustums = false;
+  std::string frames = "all";
 };
 
 splat::GaussianScene load_splats(const RenderCommand& opt, const Scene4D& scene) {
@@ -57,6 +58,8 @@ void run(const RenderCommand& opt) {
   if (opt.draw != "points" && opt.draw != "splats") throw Error("--draw must be points or splats");
   layers.as_splats = opt.draw == "splats";
   layers.predicted_cloud = opt.predicted_cloud;
+  layers.all_frustums = opt.all_frustums;
+  layers.frames = render::parse_frame_filter(opt.frames);
   const splat::GaussianScene gaussians = layers.as_splats ? load_splats(opt, scene) : splat::GaussianScene{};
   const VisibleAt visible = visible_at(scene, time, FramePreference::Observed, frame_period(scene));
   const render::SceneLayers drawn =
@@ -85,6 +88,9 @@ void add_render(CLI::App& root) {
   cmd->add_option("--draw", opt->draw, "points | splats (the static cloud and moving things as Gaussian splats)")
       ->capture_default_str();
   cmd->add_flag("--predicted-cloud", opt->predicted_cloud, "Also draw the static points fused from predicted frames");
+  cmd->add_option("--frames", opt->frames, "Content of which frames: all | observed | predicted")->capture_default_str();
+  cmd->add_flag("--all-frustums", opt->all_frustums,
+                "Every frame's frustum (default: those within 5 frames of --time, as the viewer draws them)");
   cmd->add_option("--color", opt->color, "Point colouring: rgb | semantic | depth | confidence | motion | observed-predicted")
       ->capture_default_str();
   cmd->add_option("--splats", opt->splats, "Splats to draw (.ply or .splat; default: initialised from the scene)");

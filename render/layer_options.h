@@ -18,16 +18,25 @@ inline constexpr std::array<const char*, 6> kPointColoringLabels = {
 const char* point_coloring_name(PointColoring c);  // the command line's name: rgb, semantic, ...
 PointColoring parse_point_coloring(const std::string& text);  // throws lfg::Error on unknown names
 
+// Which frames' content is drawn: both, only what the model observed, or only what it predicted (the
+// predicted cloud, predicted frames' moving things, frustums and paths).
+enum class FrameFilter { All, Observed, Predicted };
+inline constexpr std::array<const char*, 3> kFrameFilterLabels = {"all frames", "observed only", "predicted only"};
+const char* frame_filter_name(FrameFilter f);              // all, observed, predicted
+FrameFilter parse_frame_filter(const std::string& text);  // throws lfg::Error on unknown names
+
 struct LayerOptions {
   bool static_cloud = true;
   bool predicted_cloud = false;  // the static points fused from predicted frames (Scene4D::predicted_cloud)
   bool dynamic = true;
   bool as_splats = false;  // draw the static cloud and dynamic parts as Gaussian splats, not points
   bool cameras = true;     // frustums, the current one larger with its frame image
+  bool all_frustums = false;  // every frame's frustum, not only those within a few frames of t
   bool trajectory = true;  // observed path blue, each window's predicted future red
   bool instances = true;   // boxes and trails of moving things
   bool grid = true;
   PointColoring color = PointColoring::Rgb;
+  FrameFilter frames = FrameFilter::All;
   float confidence_threshold = 0;  // probability in [0,1]; points below it are hidden
   float point_size = 2;            // pixels
   float splat_scale = 1;           // multiplies every Gaussian's scale

@@ -13,6 +13,10 @@ constexpr PointColoring kColorings[] = {PointColoring::Rgb,        PointColoring
                                         PointColoring::Confidence, PointColoring::Motion,   PointColoring::ObservedPredicted};
 
 Rgba8 rgba(const Rgb8& c, uint8_t a = 255) { return {c[0], c[1], c[2], a}; }
+
+bool shows_frame(const LayerOptions& options, bool is_future) {
+  return options.frames == FrameFilter::All || (options.frames == FrameFilter::Predicted) == is_future;
+}
 Eigen::Vector3f centre(const SceneCamera& cam) { return cam.cam_to_world.topRightCorner<3, 1>(); }
 
 // Points of CLOUD that pass the filters, coloured.
@@ -49,27 +53,34 @@ void append_splats(const std::vector<splat::Gaussian>& gaussians, const LayerOpt
   }
 }
 
-// Observed path in blue; each window's predicted future in red from the frame it was predicted from.
-void add_trajectory(LineLayer& lines, const Scene4D& scene) {
-  std::vector<Eigen::Vector3f> observed;
-  for (const auto& cam : scene.cameras)
-    if (!cam.is_future) observed.push_back(centre(cam));
-  lines.add_polyline(observed, kObservedColor);
+// Observed path in blue; each window's predicted future in red from the frame it was predicted from,
+// the current prediction's bright and the others faint.
+void add_trajectory(LineLayer& lines, const Scene4D& scene, const LayerOptions& options, int current_source) {
+  if (shows_frame(options, false)) {
+    std::vector<Eigen::Vector3f> observed;
+    for (const auto& cam : scene.cameras)
+      if (!cam.is_future) observed.push_back(centre(cam));
+    lines.add_polyline(observed, kObservedColor);
+  }
+  if (!shows_frame(options, true)) return;
+  Rgba8 faint = kPredictedColor;
+  faint[3] = 70;
   std::vector<const SceneCamera*> predicted;
   for (const auto& cam : scene.cameras)
     if (cam.is_future) predicted.push_back(&cam);
   std::stable_sort(predicted.begin(), predicted.end(),
                    [](const SceneCamera* a, const SceneCamera* b) { return a->window < b->window; });
   std::vector<Eigen::Vector3f> future;
-  int window = -1;
+  int window = -1, source = -1;
   auto flush = [&] {
-    if (future.size() > 1) lines.add_polyline(future, kPredictedColor);
+    if (future.size() > 1) lines.add_polyline(future, source == current_source ? kPredictedColor : faint);
     future.clear();
   };
   for (const SceneCamera* cam : predicted) {
     if (cam->window != window) {
       flush();
       window = cam->window;
+      source = cam->predicted_from;
       for (const auto& src : scene.cameras)
         if (!src.is_future && src.frame_index == cam->predicted_from) {
           future.push_back(centre(src));
@@ -81,19 +92,20 @@ void add_trajectory(LineLayer& lines, const Scene4D& scene) {
   flush();
 }
 
-// Every camera's frustum; the one at t (and the selected one) larger and yellow, with the frame's image.
-void add_cameras(TimeLayers& out, const Scene4D& scene, const VisibleAt& visible, int selected, const SceneScale& scale) {
-  for (size_t i = 0; i < scene.cameras.size(); ++i) {
+// The drawn cameras' frustums; the one at t (and the selected one) larger and yellow, with the frame's
+// image.
+void add_cameras(TimeLayers& out, const Scene4D& scene, const LayerOptions& options, const VisibleAt& visible, double t,
+                 int selected, const SceneScale& scale) {
+  for (const int i : drawn_cameras(scene, options, t)) {
     const SceneCamera& cam = scene.cameras[i];
-    if (!cam.intrinsics.valid() || cam.width <= 0) continue;
-    const bool current = static_cast<int>(i) == visible.camera || static_cast<int>(i) == selected;
+    const bool current = i == visible.camera || i == selected;
     Rgba8 color = current ? kCurrentColor : cam.is_future ? kPredictedColor : kObservedColor;
     if (!current) color[3] = 150;
     const FrustumShape shape{cam.cam_to_world, cam.intrinsics, cam.width, cam.height,
                              current ? 1.5f * scale.frustum_depth : scale.frustum_depth};
     add_frustum(out.lines, shape, color);
     const auto corners = shape.corners();
-    if (static_cast<int>(i) == visible.camera && !cam.image.empty())
+    if (i == visible.camera && !cam.image.empty())
       out.images.push_back({{corners[0], corners[1], corners[2], corners[3]}, cam.image, 0.9f});
   }
 }
@@ -139,7 +151,13 @@ PointColoring parse_point_coloring(const std::string& text) {
 Rgb8 point_color(PointColoring coloring, const std::array<uint8_t, 3>& rgb, uint8_t label, float confidence,
                  float depth01, bool moving, bool future) {
   switch (coloring) {
-    case PointColoring::Rgb: return rgb;
+    case PointColoring::Rgb: {
+      if (!future) return rgb;
+      Rgb8 tinted;
+      for (int c = 0; c < 3; ++c)
+        tinted[c] = static_cast<uint8_t>(std::lround((1 - kPredictedTint) * rgb[c] + kPredictedTint * kPredictedColor[c]));
+      return tinted;
+    }
     case PointColoring::Semantic: return class_color(label);
     case PointColoring::Depth: return turbo(depth01);
     case PointColoring::Confidence: return magma(confidence);
@@ -150,6 +168,47 @@ Rgb8 point_color(PointColoring coloring, const std::array<uint8_t, 3>& rgb, uint
     }
   }
   return rgb;
+}
+
+const char* frame_filter_name(FrameFilter f) {
+  switch (f) {
+    case FrameFilter::All: return "all";
+    case FrameFilter::Observed: return "observed";
+    case FrameFilter::Predicted: return "predicted";
+  }
+  return "all";
+}
+
+FrameFilter parse_frame_filter(const std::string& text) {
+  for (FrameFilter f : {FrameFilter::All, FrameFilter::Observed, FrameFilter::Predicted})
+    if (text == frame_filter_name(f)) return f;
+  throw Error("unknown frame filter '" + text + "' (all, observed, predicted)");
+}
+
+std::vector<int> drawn_cameras(const Scene4D& scene, const LayerOptions& options, double t) {
+  const double reach = kFrustumTrailFrames * frame_period(scene) + kTimeEpsilon;
+  std::vector<int> out;
+  for (size_t i = 0; i < scene.cameras.size(); ++i) {
+    const SceneCamera& cam = scene.cameras[i];
+    if (!cam.intrinsics.valid() || cam.width <= 0 || !shows_frame(options, cam.is_future)) continue;
+    if (options.all_frustums || std::abs(cam.time - t) <= reach) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+int current_prediction_source(const Scene4D& scene, const VisibleAt& visible, double t) {
+  if (visible.camera >= 0 && scene.cameras[visible.camera].is_future) return scene.cameras[visible.camera].predicted_from;
+  int source = -1;
+  double source_time = -1e300;
+  for (const auto& cam : scene.cameras)
+    if (cam.is_future && cam.predicted_from >= 0)
+      for (const auto& from : scene.cameras)
+        if (!from.is_future && from.frame_index == cam.predicted_from && from.time <= t + kTimeEpsilon &&
+            from.time > source_time) {
+          source = cam.predicted_from;
+          source_time = from.time;
+        }
+  return source;
 }
 
 Eigen::Vector3f depth_origin(const Scene4D& scene, const VisibleAt& visible, const SceneScale& scale) {
@@ -163,11 +222,14 @@ StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScen
   const float range = 2 * scale.extent;
   // Splat mode draws the static splats; a scene without any keeps its static points.
   const bool static_splats = options.as_splats && gaussians && !gaussians->static_gaussians.empty();
-  if (options.static_cloud && !static_splats)
+  // The static cloud is fused from observed frames, the predicted cloud from predicted ones.
+  const bool observed_cloud = options.static_cloud && shows_frame(options, false);
+  const bool predicted_cloud = (options.predicted_cloud || options.frames == FrameFilter::Predicted) && shows_frame(options, true);
+  if (observed_cloud && !static_splats)
     append_points(scene.static_cloud, options, depth_origin, range, false, false, out.points);
-  if (options.predicted_cloud) append_points(scene.predicted_cloud, options, depth_origin, range, false, true, out.points);
+  if (predicted_cloud) append_points(scene.predicted_cloud, options, depth_origin, range, false, true, out.points);
   out.points.point_size_px = options.point_size;
-  if (options.static_cloud && static_splats)
+  if (observed_cloud && static_splats)
     append_splats(gaussians->static_gaussians, options, depth_origin, range, false, out.splats);
   return out;
 }
@@ -183,16 +245,16 @@ TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* g
   const bool splat_objects = options.as_splats && gaussians && !gaussians->objects.empty();
   if (options.dynamic && visible.dynamic_frame >= 0 && !splat_objects) {
     const DynamicFrame& frame = scene.dynamic_frames[visible.dynamic_frame];
-    append_points(frame.points, options, ego, range, true, frame.is_future, out.points);
+    if (shows_frame(options, frame.is_future)) append_points(frame.points, options, ego, range, true, frame.is_future, out.points);
   }
-  if (options.dynamic && splat_objects)
+  if (options.dynamic && splat_objects && shows_frame(options, false))  // splats follow the observed poses
     append_splats(gaussians->dynamic_at_time(t), options, ego, range, true, out.splats);
   if (options.grid) {
     const int cells = 2 * static_cast<int>(std::ceil(1.2f * scale.extent / scale.grid_step));
     add_ground_grid(out.lines, scale.center, scale.ground_y, scale.grid_step, cells, {90, 90, 100, 160});
   }
-  if (options.trajectory) add_trajectory(out.lines, scene);
-  if (options.cameras) add_cameras(out, scene, visible, selected, scale);
+  if (options.trajectory) add_trajectory(out.lines, scene, options, current_prediction_source(scene, visible, t));
+  if (options.cameras) add_cameras(out, scene, options, visible, t, selected, scale);
   if (options.instances) add_instances(out.lines, scene, visible, t);
   return out;
 }

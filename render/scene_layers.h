@@ -26,6 +26,11 @@ inline constexpr Rgba8 kCurrentColor = {255, 230, 80, 255};
 // Motion colouring: moving things orange, the rest grey.
 inline constexpr Rgb8 kMovingColor = {255, 120, 30}, kStillColor = {70, 70, 80};
 
+// Without all_frustums, frustums are drawn for the frames within this many frame periods of t.
+inline constexpr int kFrustumTrailFrames = 5;
+// Predicted content in RGB colouring is blended this far toward kPredictedColor, so it stands out in 3D.
+inline constexpr float kPredictedTint = 0.35f;
+
 // Colour of one point under COLORING. DEPTH01 is its distance from the ego camera at t over twice the
 // scene's extent; MOVING and FUTURE say whether it belongs to a moving thing and to a predicted frame.
 Rgb8 point_color(PointColoring coloring, const std::array<uint8_t, 3>& rgb, uint8_t label, float confidence,
@@ -55,6 +60,14 @@ TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* g
 // The ego camera's centre at VISIBLE (the scene's centre before the first frame): where depth
 // colouring measures from.
 Eigen::Vector3f depth_origin(const Scene4D& scene, const VisibleAt& visible, const SceneScale& scale);
+
+// Indices of the cameras whose frustums are drawn at t (what a click can pick): those that pass the
+// frame filter, and without all_frustums only those within kFrustumTrailFrames frame periods of t.
+std::vector<int> drawn_cameras(const Scene4D& scene, const LayerOptions& options, double t);
+// The frame index the current prediction was made from at VISIBLE: the frame at t's own source when
+// it is predicted, else the latest observed frame at or before t that has predictions; -1 for none.
+// Its future path is drawn bright, the other windows' faint.
+int current_prediction_source(const Scene4D& scene, const VisibleAt& visible, double t);
 
 // Both halves at t, as the viewer draws them (static layers under the time layers).
 SceneLayers scene_layers(const Scene4D& scene, const splat::GaussianScene* gaussians, const LayerOptions& options,

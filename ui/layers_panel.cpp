@@ -51,10 +51,13 @@ void Viewer::draw_layers_panel(float x, float y, float w, float h) {
   ImGui::Checkbox("moving things", &l.dynamic);
   ImGui::Checkbox("cameras", &l.cameras);
   ImGui::SameLine();
+  ImGui::Checkbox("all frustums", &l.all_frustums);
   ImGui::Checkbox("trajectory", &l.trajectory);
-  ImGui::Checkbox("instances", &l.instances);
   ImGui::SameLine();
+  ImGui::Checkbox("instances", &l.instances);
   ImGui::Checkbox("grid", &l.grid);
+  int frames = static_cast<int>(l.frames);
+  if (combo("frames", &frames, render::kFrameFilterLabels)) l.frames = static_cast<render::FrameFilter>(frames);
   int style = l.as_splats ? 1 : 0;
   ImGui::RadioButton("points", &style, 0);
   ImGui::SameLine();

@@ -218,12 +218,17 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
   const bool clicked = ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
                        io.MouseDragMaxDistanceSqr[0] < io.MouseDragThreshold * io.MouseDragThreshold;
   if (scene_ && clicked && state_.layers.cameras) {
+    // Only the frustums on screen can be picked.
+    const std::vector<int> drawn = render::drawn_cameras(scene_->scene, state_.layers, state_.timeline.time());
     std::vector<render::FrustumShape> frustums;
-    for (const auto& cam : scene_->scene.cameras)
+    for (const int i : drawn) {
+      const SceneCamera& cam = scene_->scene.cameras[i];
       frustums.push_back({cam.cam_to_world, cam.intrinsics, cam.width, cam.height, view_->scale().frustum_depth});
+    }
     const ImVec2 m = ImGui::GetMousePos();
-    const int hit = render::pick_frustum(render::pixel_ray(camera_, m.x - x, m.y - y), frustums);
-    if (hit >= 0) {
+    const int picked = render::pick_frustum(render::pixel_ray(camera_, m.x - x, m.y - y), frustums);
+    if (picked >= 0) {
+      const int hit = drawn[picked];
       const SceneCamera& cam = scene_->scene.cameras[hit];
       state_.selection.camera = hit;
       state_.timeline.clock().pause();

@@ -128,6 +128,68 @@ TEST(RenderSceneLayers, TrajectoryBoxTrailAndGrid) {
   EXPECT_FLOAT_EQ(g.lines.positions[0].y(), scale.ground_y);
 }
 
+TEST(RenderSceneLayers, PredictedContentIsTintedAndFramesFilter) {
+  const Scene4D s = small_scene();
+  LayerOptions o;
+  o.predicted_cloud = true;
+  o.cameras = o.grid = o.instances = false;
+  const SceneLayers l = at(s, o, 0.5);
+  ASSERT_EQ(l.points[0].colors.size(), 10u);
+  EXPECT_EQ(l.points[0].colors[0], (Rgb8{10, 20, 30})) << "observed points keep their colour";
+  const auto tint = [](uint8_t c, uint8_t red) { return static_cast<uint8_t>(std::lround(0.65 * c + 0.35 * red)); };
+  EXPECT_EQ(l.points[0].colors[5], (Rgb8{tint(40, kPredictedColor[0]), tint(50, kPredictedColor[1]), tint(60, kPredictedColor[2])}))
+      << "predicted points are marked in RGB colouring too";
+  o.frames = FrameFilter::Observed;
+  const SceneLayers observed = at(s, o, 0.5);
+  EXPECT_EQ(observed.points[0].colors.size(), 5u) << "no predicted cloud";
+  EXPECT_EQ(count_color(observed.lines, kPredictedColor), 0u);
+  EXPECT_EQ(count_color(observed.lines, kObservedColor), 2u);
+  o.frames = FrameFilter::Predicted;
+  o.predicted_cloud = false;
+  const SceneLayers predicted = at(s, o, 0.5);
+  EXPECT_EQ(predicted.points[0].colors.size(), 5u) << "only the predicted cloud, shown without asking";
+  EXPECT_EQ(predicted.points[0].positions[0].z(), 12.0f);
+  EXPECT_EQ(count_color(predicted.lines, kObservedColor), 0u);
+  EXPECT_EQ(count_color(predicted.lines, kPredictedColor), 4u);
+  EXPECT_EQ(parse_frame_filter("predicted"), FrameFilter::Predicted);
+  EXPECT_THROW(parse_frame_filter("future"), Error);
+}
+
+TEST(RenderSceneLayers, FrustumsNearTheCursorAndTheCurrentPredictionBright) {
+  Scene4D s;
+  for (int i = 0; i < 20; ++i) {  // 20 observed frames at 10 Hz
+    SceneCamera c;
+    c.cam_to_world(2, 3) = static_cast<float>(i);
+    c.intrinsics = {50, 50, 31.5f, 23.5f};
+    c.width = 64;
+    c.height = 48;
+    c.time = 0.1 * i;
+    c.frame_index = i;
+    s.cameras.push_back(c);
+  }
+  LayerOptions o;
+  const std::vector<int> near = drawn_cameras(s, o, 1.0);
+  ASSERT_EQ(near.size(), 2u * kFrustumTrailFrames + 1);  // frames 5..15
+  EXPECT_EQ(near.front(), 5);
+  EXPECT_EQ(near.back(), 15);
+  o.all_frustums = true;
+  EXPECT_EQ(drawn_cameras(s, o, 1.0).size(), 20u);
+  o.frames = FrameFilter::Predicted;
+  EXPECT_TRUE(drawn_cameras(s, o, 1.0).empty());
+
+  // The small scene's prediction comes from frame 1: bright from t = 0.5 on, faint before.
+  const Scene4D small = small_scene();
+  LayerOptions lines;
+  lines.cameras = lines.grid = lines.instances = false;
+  Rgba8 faint = kPredictedColor;
+  faint[3] = 70;
+  EXPECT_EQ(current_prediction_source(small, visible_at(small, 0.5, FramePreference::Observed, 0), 0.5), 1);
+  EXPECT_EQ(current_prediction_source(small, visible_at(small, 0.0, FramePreference::Observed, 0), 0.0), -1);
+  EXPECT_EQ(count_color(at(small, lines, 0.5).lines, kPredictedColor), 4u);
+  EXPECT_EQ(count_color(at(small, lines, 0.0).lines, faint), 4u);
+  EXPECT_EQ(count_color(at(small, lines, 0.0).lines, kPredictedColor), 0u);
+}
+
 TEST(RenderSceneLayers, TheCurrentFrustumIsLargerYellowAndHoldsItsImage) {
   Scene4D s = small_scene();
   for (auto& c : s.cameras) c.image = cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3));

@@ -49,6 +49,9 @@ TEST(UiGlViewer, DragTheTimelineToAFrame) {
   h->step(0, 0, false);
   const cv::Mat picture = h->picture();
   ASSERT_EQ(picture.cols, kWidth);
+  // The golden was last regenerated for issue 14's time-aware view, on purpose: the layers panel gained
+  // "all frustums" and "frames", frame 0's frustum is gone (more than 5 frames from t = 0.6), and window
+  // 0's predicted path is faint (frame 6 was predicted by window 1). Inspected by eye.
   const std::filesystem::path golden_file = std::filesystem::path(LFG_SOURCE_DIR) / "tests/ui_gl/golden/viewer_frame6.png";
   cv::Mat bgr;
   cv::cvtColor(picture, bgr, cv::COLOR_RGBA2BGR);
