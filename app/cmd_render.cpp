@@ -23,7 +23,7 @@ namespace {
 struct RenderCommand {
   std::string scene, camera = "orbit:20,25,1.5x", size = "1280x720", out;
   double time = NAN;
-  std::string draw = "points", color = "rgb", splats, gl = "auto", overlays = "auto";
+  std::string draw = "auto", color = "rgb", splats, gl = "auto", overlays = "auto";
   float point_size = 2;
   bool predicted_cloud = false, all_frustums = false;
   std::string frames = "all";
@@ -55,8 +55,10 @@ void run(const RenderCommand& opt) {
     throw Error("--overlays must be on, off or auto");
   const bool overlays = opt.overlays == "on" || (opt.overlays == "auto" && view.frame_camera < 0);
   layers.cameras = layers.trajectory = layers.grid = layers.instances = overlays;
-  if (opt.draw != "points" && opt.draw != "splats") throw Error("--draw must be points or splats");
-  layers.as_splats = opt.draw == "splats";
+  if (opt.draw != "points" && opt.draw != "splats" && opt.draw != "auto")
+    throw Error("--draw must be points, splats or auto");
+  // Through a frame's camera points leave black gaps between them; splats cover the image.
+  layers.as_splats = opt.draw == "splats" || (opt.draw == "auto" && view.frame_camera >= 0);
   layers.predicted_cloud = opt.predicted_cloud;
   layers.all_frustums = opt.all_frustums;
   layers.frames = render::parse_frame_filter(opt.frames);
@@ -85,7 +87,9 @@ void add_render(CLI::App& root) {
   cmd->add_option("--camera", opt->camera, "frame:K | orbit:AZ,EL,DIST (DIST: scene units, or Kx of the scene's size) | FILE.json")->capture_default_str();
   cmd->add_option("--size", opt->size, "Image size WxH")->capture_default_str();
   cmd->add_option("--out", opt->out, "Output PNG")->required();
-  cmd->add_option("--draw", opt->draw, "points | splats (the static cloud and moving things as Gaussian splats)")
+  cmd->add_option("--draw", opt->draw,
+                  "points | splats (the static cloud and moving things as Gaussian splats) | auto (splats through a "
+                  "frame's camera, where points leave gaps; points elsewhere)")
       ->capture_default_str();
   cmd->add_flag("--predicted-cloud", opt->predicted_cloud, "Also draw the static points fused from predicted frames");
   cmd->add_option("--frames", opt->frames, "Content of which frames: all | observed | predicted")->capture_default_str();

@@ -40,15 +40,21 @@ struct LayerOptions {
   float confidence_threshold = 0;  // probability in [0,1]; points below it are hidden
   float point_size = 2;            // pixels
   float splat_scale = 1;           // multiplies every Gaussian's scale
-  std::bitset<kNumClasses> hidden_classes;
+  // Floaters: points farther from the scene's centre than this many times its robust radius
+  // (render/scene_scale.h: half the diagonal of the static cloud's 5th..95th percentile box, grown to
+  // hold every camera) are hidden; 0 shows them. Points at a model's sky depth land there.
+  float max_distance = 3;
+  // Sky is hidden by default: a first picture should be the street, not a wall of sky points.
+  std::bitset<kNumClasses> hidden_classes{1u << static_cast<int>(SemanticClass::Sky)};
 
-  // Whether a point of class LABEL and confidence CONF passes the filters.
+  // Whether a point of class LABEL and confidence CONF passes the class and confidence filters.
   bool shows(uint8_t label, float confidence) const {
     return confidence >= confidence_threshold && !(label < kNumClasses && hidden_classes[label]);
   }
   // The filters changed since OTHER (the viewer rebuilds its filtered buffers only then).
   bool same_filter(const LayerOptions& other) const {
-    return confidence_threshold == other.confidence_threshold && hidden_classes == other.hidden_classes;
+    return confidence_threshold == other.confidence_threshold && hidden_classes == other.hidden_classes &&
+           max_distance == other.max_distance;
   }
 };
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "recon/error.h"
 
@@ -19,14 +20,27 @@ bool shows_frame(const LayerOptions& options, bool is_future) {
 }
 Eigen::Vector3f centre(const SceneCamera& cam) { return cam.cam_to_world.topRightCorner<3, 1>(); }
 
-// Points of CLOUD that pass the filters, coloured.
+// Whether a point at P is near enough the scene to draw (LayerOptions::max_distance).
+struct NearScene {
+  Eigen::Vector3f centre;
+  float max_squared;  // infinite when the rule is off
+  NearScene(const LayerOptions& options, const SceneScale& scale)
+      : centre(scale.center),
+        max_squared(options.max_distance > 0 ? std::pow(options.max_distance * scale.extent, 2.0f)
+                                             : std::numeric_limits<float>::infinity()) {}
+  bool operator()(const Eigen::Vector3f& p) const { return (p - centre).squaredNorm() <= max_squared; }
+};
+
+// Points of CLOUD that pass the filters, coloured by their distance from DEPTH_ORIGIN over twice the
+// scene's extent in depth colouring.
 void append_points(const PointCloud& cloud, const LayerOptions& options, const Eigen::Vector3f& depth_origin,
-                   float depth_range, bool moving, bool future, PointLayer& out) {
+                   const SceneScale& scale, bool moving, bool future, PointLayer& out) {
   out.positions.reserve(out.positions.size() + cloud.size());
   out.colors.reserve(out.colors.size() + cloud.size());
-  const float inv_range = 1.0f / std::max(depth_range, 1e-6f);
+  const float inv_range = 1.0f / std::max(2 * scale.extent, 1e-6f);
+  const NearScene near(options, scale);
   for (size_t i = 0; i < cloud.size(); ++i) {
-    if (!options.shows(cloud.label[i], cloud.confidence[i])) continue;
+    if (!options.shows(cloud.label[i], cloud.confidence[i]) || !near(cloud.position[i])) continue;
     const float d = options.color == PointColoring::Depth ? (cloud.position[i] - depth_origin).norm() * inv_range : 0;
     out.positions.push_back(cloud.position[i]);
     out.colors.push_back(point_color(options.color, cloud.color[i], cloud.label[i], cloud.confidence[i], d, moving, future));
@@ -36,12 +50,13 @@ void append_points(const PointCloud& cloud, const LayerOptions& options, const E
 
 // Gaussians that pass the filters, scaled by the splat scale and recoloured unless the colouring is RGB.
 void append_splats(const std::vector<splat::Gaussian>& gaussians, const LayerOptions& options,
-                   const Eigen::Vector3f& depth_origin, float depth_range, bool moving,
+                   const Eigen::Vector3f& depth_origin, const SceneScale& scale, bool moving,
                    std::vector<splat::Gaussian>& out) {
   out.reserve(out.size() + gaussians.size());
-  const float inv_range = 1.0f / std::max(depth_range, 1e-6f);
+  const float inv_range = 1.0f / std::max(2 * scale.extent, 1e-6f);
+  const NearScene near(options, scale);
   for (const auto& g : gaussians) {
-    if (!options.shows(g.label, g.confidence)) continue;
+    if (!options.shows(g.label, g.confidence) || !near(g.position)) continue;
     splat::Gaussian s = g;
     s.scale *= options.splat_scale;
     if (options.color != PointColoring::Rgb) {
@@ -219,18 +234,17 @@ StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScen
                                  const LayerOptions& options, const Eigen::Vector3f& depth_origin,
                                  const SceneScale& scale) {
   StaticLayers out;
-  const float range = 2 * scale.extent;
   // Splat mode draws the static splats; a scene without any keeps its static points.
   const bool static_splats = options.as_splats && gaussians && !gaussians->static_gaussians.empty();
   // The static cloud is fused from observed frames, the predicted cloud from predicted ones.
   const bool observed_cloud = options.static_cloud && shows_frame(options, false);
   const bool predicted_cloud = (options.predicted_cloud || options.frames == FrameFilter::Predicted) && shows_frame(options, true);
   if (observed_cloud && !static_splats)
-    append_points(scene.static_cloud, options, depth_origin, range, false, false, out.points);
-  if (predicted_cloud) append_points(scene.predicted_cloud, options, depth_origin, range, false, true, out.points);
+    append_points(scene.static_cloud, options, depth_origin, scale, false, false, out.points);
+  if (predicted_cloud) append_points(scene.predicted_cloud, options, depth_origin, scale, false, true, out.points);
   out.points.point_size_px = options.point_size;
   if (observed_cloud && static_splats)
-    append_splats(gaussians->static_gaussians, options, depth_origin, range, false, out.splats);
+    append_splats(gaussians->static_gaussians, options, depth_origin, scale, false, out.splats);
   return out;
 }
 
@@ -240,15 +254,14 @@ TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* g
   out.points.point_size_px = options.point_size;
   out.lines.width_px = 1.5f;
   const Eigen::Vector3f ego = depth_origin(scene, visible, scale);
-  const float range = 2 * scale.extent;
 
   const bool splat_objects = options.as_splats && gaussians && !gaussians->objects.empty();
   if (options.dynamic && visible.dynamic_frame >= 0 && !splat_objects) {
     const DynamicFrame& frame = scene.dynamic_frames[visible.dynamic_frame];
-    if (shows_frame(options, frame.is_future)) append_points(frame.points, options, ego, range, true, frame.is_future, out.points);
+    if (shows_frame(options, frame.is_future)) append_points(frame.points, options, ego, scale, true, frame.is_future, out.points);
   }
   if (options.dynamic && splat_objects && shows_frame(options, false))  // splats follow the observed poses
-    append_splats(gaussians->dynamic_at_time(t), options, ego, range, true, out.splats);
+    append_splats(gaussians->dynamic_at_time(t), options, ego, scale, true, out.splats);
   if (options.grid) {
     const int cells = 2 * static_cast<int>(std::ceil(1.2f * scale.extent / scale.grid_step));
     add_ground_grid(out.lines, scale.center, scale.ground_y, scale.grid_step, cells, {90, 90, 100, 160});

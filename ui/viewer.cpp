@@ -257,7 +257,10 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
   char info[160];
   std::snprintf(info, sizeof info, "%s  |  %.0f fps  |  %zu points, %zu splats%s", kCameraModeNames[static_cast<int>(state_.camera_mode)],
                 fps_, view_->points_drawn(), view_->splats_drawn(), view_->busy() ? "  |  updating layers" : "");
-  draw->AddText(ImVec2(x + 8, y + 6), IM_COL32(230, 230, 230, 220), info);
+  // On a dark band of its own, so it reads over white points and bright sky.
+  const ImVec2 at(x + 8, y + 6), size = ImGui::CalcTextSize(info);
+  draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2), IM_COL32(0, 0, 0, 160), 3);
+  draw->AddText(at, IM_COL32(230, 230, 230, 230), info);
   ImGui::End();
 }
 

@@ -45,7 +45,7 @@ struct Selection {
 struct ViewerState {
   TimelineState timeline;
   render::LayerOptions layers;
-  CameraMode camera_mode = CameraMode::Orbit;
+  CameraMode camera_mode = CameraMode::FollowEgo;  // a first picture from behind the ego car, as it drove
   CameraMode mode_before_follow = CameraMode::Orbit;
   FrameOverlay overlay = FrameOverlay::None;
   Selection selection;

@@ -4,6 +4,7 @@
 
 #include "recon/error.h"
 #include "recon/scene_at_time.h"
+#include "recon/semantics.h"
 #include "render/color_maps.h"
 #include "render/camera_spec.h"
 #include "render/scene_layers.h"
@@ -153,6 +154,21 @@ TEST(RenderSceneLayers, PredictedContentIsTintedAndFramesFilter) {
   EXPECT_EQ(count_color(predicted.lines, kPredictedColor), 4u);
   EXPECT_EQ(parse_frame_filter("predicted"), FrameFilter::Predicted);
   EXPECT_THROW(parse_frame_filter("future"), Error);
+}
+
+// The first picture is the street: sky and far floaters (a model's sky depth) are hidden by default.
+TEST(RenderSceneLayers, SkyAndFarFloatersAreHiddenByDefault) {
+  Scene4D s = small_scene();
+  s.static_cloud.push_back({0, 1.5f, 1000}, {200, 200, 255}, 6, 0.9f);  // background at a sky depth
+  s.static_cloud.push_back({1, -3, 8}, {200, 200, 255}, static_cast<uint8_t>(SemanticClass::Sky), 0.9f);
+  LayerOptions o;
+  EXPECT_EQ(at(s, o, 0.5).points[0].positions.size(), 5u) << "only the five street points";
+  const SceneScale scale = measure_scene(s);
+  EXPECT_GT((Eigen::Vector3f(0, 1.5f, 1000) - scale.center).norm(), 3 * scale.extent);
+  o.max_distance = 0;
+  EXPECT_EQ(at(s, o, 0.5).points[0].positions.size(), 6u) << "the floater, with the rule off";
+  o.hidden_classes.reset();
+  EXPECT_EQ(at(s, o, 0.5).points[0].positions.size(), 7u) << "and the sky point";
 }
 
 TEST(RenderSceneLayers, FrustumsNearTheCursorAndTheCurrentPredictionBright) {

@@ -55,6 +55,9 @@ TEST(UiVisibility, InstancesShowWithinTheirLifetime) {
 
 TEST(UiLayerOptions, ConfidenceThresholdAndHiddenClasses) {
   render::LayerOptions layers;
+  EXPECT_FALSE(layers.shows(5, 0.9f)) << "sky is hidden by default";
+  EXPECT_TRUE(layers.shows(6, 0.0f));
+  layers.hidden_classes.reset();
   EXPECT_TRUE(layers.shows(5, 0.0f));
   layers.confidence_threshold = 0.5f;
   EXPECT_FALSE(layers.shows(0, 0.49f));

@@ -56,10 +56,12 @@ TEST(UiGlRenderMatchesView, RenderDrawsTheViewersPicture) {
   const double hold = ui::Timeline::from_scene(scene->scene).period();
   EXPECT_DOUBLE_EQ(hold, frame_period(scene->scene)) << "render holds instances as long as the timeline does";
 
+  // Through a frame's camera render draws splats by default (--draw auto: points would leave gaps).
   render::LayerOptions motion, splats, through_frame;
   motion.color = render::PointColoring::Motion;
   splats.as_splats = true;
   through_frame.cameras = through_frame.trajectory = through_frame.grid = through_frame.instances = false;
+  through_frame.as_splats = true;
   const std::vector<Case> cases = {{"points", "", "orbit:30,30,1.2x", 0.35, {}},
                                    {"motion", "--color motion", "orbit:-40,20,1x", 0.5, motion},
                                    {"splats", "--draw splats", "orbit:30,30,1.2x", 0.35, splats},

@@ -49,9 +49,10 @@ TEST(UiGlViewer, DragTheTimelineToAFrame) {
   h->step(0, 0, false);
   const cv::Mat picture = h->picture();
   ASSERT_EQ(picture.cols, kWidth);
-  // The golden was last regenerated for issue 14's time-aware view, on purpose: the layers panel gained
-  // "all frustums" and "frames", frame 0's frustum is gone (more than 5 frames from t = 0.6), and window
-  // 0's predicted path is faint (frame 6 was predicted by window 1). Inspected by eye.
+  // The golden was last regenerated for issue 14's first picture and time-aware view, on purpose: a
+  // scene now opens in the chase camera behind the ego car (here right behind frame 6's frustum), sky
+  // points are hidden, the status line has a dark band, and the layers panel gained "all frustums" and
+  // "frames". Inspected by eye.
   const std::filesystem::path golden_file = std::filesystem::path(LFG_SOURCE_DIR) / "tests/ui_gl/golden/viewer_frame6.png";
   cv::Mat bgr;
   cv::cvtColor(picture, bgr, cv::COLOR_RGBA2BGR);
@@ -82,6 +83,10 @@ TEST(UiGlViewer, KeysPlayStepAndFollow) {
   h->step(0, 0, false);
   h->step(0, 0, false, GLFW_KEY_RIGHT);
   EXPECT_NEAR(v.state().timeline.time(), 0.2, 1e-9);
+  EXPECT_EQ(v.state().camera_mode, CameraMode::FollowEgo) << "a scene opens behind the ego car";
+  h->step(0, 0, false, GLFW_KEY_F);
+  EXPECT_EQ(v.state().camera_mode, CameraMode::Orbit);
+  h->step(0, 0, false);
   h->step(0, 0, false, GLFW_KEY_F);
   EXPECT_EQ(v.state().camera_mode, CameraMode::FollowEgo);
   h->step(0, 0, false, GLFW_KEY_SPACE);
@@ -98,6 +103,7 @@ TEST(UiGlViewer, ClickingAFrustumLooksThroughItsFrame) {
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();
   v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  v.state().camera_mode = CameraMode::Orbit;  // the whole scene in view
   h->step(0, 0, false);
   // Where camera 2 (frame 2, observed) appears on screen: a point inside its frustum near the image plane.
   const render::Camera cam = v.last_camera();
