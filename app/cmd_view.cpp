@@ -4,10 +4,11 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
-#include "app/model_flags.h"
 #include "app/fuse_pipeline.h"
+#include "app/model_flags.h"
 #include "app/view_predictor.h"
 #include "recon/error.h"
+#include "recon/pose/pose_refine.h"
 #include "ui/viewer_app.h"
 
 namespace lfg::app {
@@ -19,7 +20,7 @@ struct ViewOptions {
   double time = -1;
   ModelFlags model;
   ClipFlags clip{10};
-  std::string pose_refine = "auto";
+  FuseCommandOptions fuse;
 };
 
 void run_view(const ViewOptions& o) {
@@ -37,9 +38,11 @@ void run_view(const ViewOptions& o) {
   predictor.predict = to_predict_options(o.model);
   predictor.clip = o.clip.clip_options();
   predictor.clip_aspect = o.clip.aspect_mode();
-  predictor.pose_refine = o.pose_refine;
+  predictor.pose_refine = o.fuse.pose_refine;
   predictor.cache_root = default_predict_cache_root();
   run.predict = make_view_predictor(predictor);
+  run.load.fuse = to_fuse_options(o.fuse);
+  run.load.refine.mode = pose::parse_refine_mode(o.fuse.pose_refine);
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())
     std::printf("view: %d frames at %dx%d in %.3f s (%.3f s CPU) = %.1f fps on %s (%zu points, %zu splats drawn); "
@@ -65,7 +68,7 @@ void add_view(CLI::App& root) {
   model_flags.model_help = "Weights for clips (.safetensors; default: the bundled model)";
   add_model_flags(*cmd, o->model, model_flags);
   add_model_clip_flags(*cmd, o->clip);
-  add_pose_refine_option(*cmd, o->pose_refine);
+  add_fusion_options(*cmd, o->fuse);  // the same fusion as `lfg4d fuse` and `lfg4d run`
   cmd->callback([o] { run_view(*o); });
 }
 

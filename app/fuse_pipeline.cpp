@@ -29,7 +29,7 @@ void add_untrained_size_flag(CLI::App& cmd, bool& allow) {
                "Run a checkpoint trained at one input size at another --size anyway (its output is not to be trusted)");
 }
 
-void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
+void add_fusion_options(CLI::App& cmd, FuseCommandOptions& o) {
   add_pose_refine_option(cmd, o.pose_refine);
   const char* group = "Fusion";
   cmd.add_option("--voxel", o.voxel, "Voxel size in world units (0 = --voxel-fraction x median depth)")
@@ -51,6 +51,11 @@ void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
       ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(group);
   cmd.add_flag("--allow-gaps", o.allow_gaps, "A window without overlap starts a new segment instead of failing")->group(group);
   cmd.add_flag("--no-future", o.no_future, "Do not fuse the predicted (future) frames")->group(group);
+}
+
+void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
+  add_fusion_options(cmd, o);
+  const char* group = "Exports";
   cmd.add_flag("--no-export", o.no_export, "Write only the scene folder (no splats, PLY, GLB, TUM, COLMAP)")->group(group);
   cmd.add_flag("--full-sequence", o.full_sequence,
                "Write every static splat into each splats_sequence frame too (self-contained frames, about the size "

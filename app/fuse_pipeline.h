@@ -24,7 +24,10 @@ struct FuseCommandOptions {
 void add_pose_refine_option(CLI::App& cmd, std::string& mode);
 // `--untrained-size` (PredictOptions::untrained_size), declared once for predict and validate.
 void add_untrained_size_flag(CLI::App& cmd, bool& allow);
-void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);  // includes --pose-refine
+// The fusion options (with --pose-refine), declared once for fuse, run and view.
+void add_fusion_options(CLI::App& cmd, FuseCommandOptions& options);
+// The fusion options and what is exported (--no-export, --full-sequence, --sh-degree): fuse and run.
+void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);
 fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
 
 // Refines the poses (unless the prediction records an earlier refinement; recon/pose/pose_refine.h),

@@ -36,11 +36,12 @@ void attach_neighbouring_clip(Prediction& prediction, const fs::path& npz) {
   if (fs::exists(clip)) fusion::attach_clip_images(prediction, load_clip(clip));
 }
 
-LoadedScene fuse_and_splat(Prediction prediction, std::string source, Progress& progress) {
+LoadedScene fuse_and_splat(Prediction prediction, std::string source, const SceneLoadOptions& options,
+                           Progress& progress) {
   progress.set(0.8, "fusing windows");
   LoadedScene out;
-  pose::refine_poses_once(prediction, pose::RefineOptions{});  // a prediction that records no refinement: auto
-  out.scene = fusion::fuse_prediction(prediction, fusion::FuseOptions{});
+  pose::refine_poses_once(prediction, options.refine);
+  out.scene = fusion::fuse_prediction(prediction, options.fuse);
   out.prediction = std::move(prediction);
   check_cancel(progress);
   progress.set(0.9, "initialising splats");
@@ -59,7 +60,8 @@ InputKind classify_input(const fs::path& path) {
   return InputKind::Clip;  // anything else is handed to the video decoder, which names what is wrong
 }
 
-LoadedScene load_input(const fs::path& path, const PredictClip& predict, Progress& progress) {
+LoadedScene load_input(const fs::path& path, const PredictClip& predict, const SceneLoadOptions& options,
+                       Progress& progress) {
   switch (classify_input(path)) {
     case InputKind::SceneFolder: {
       progress.set(0.05, "reading the scene folder");
@@ -84,13 +86,13 @@ LoadedScene load_input(const fs::path& path, const PredictClip& predict, Progres
       Prediction prediction = load_prediction(path);
       attach_neighbouring_clip(prediction, path);
       check_cancel(progress);
-      return fuse_and_splat(std::move(prediction), path.string(), progress);
+      return fuse_and_splat(std::move(prediction), path.string(), options, progress);
     }
     case InputKind::Clip: {
       if (!predict) throw file_error(path.string(), "a clip needs a model to run, and none is available");
       Prediction prediction = predict(path, progress);
       check_cancel(progress);
-      return fuse_and_splat(std::move(prediction), path.string(), progress);
+      return fuse_and_splat(std::move(prediction), path.string(), options, progress);
     }
   }
   throw file_error(path.string(), "cannot open");

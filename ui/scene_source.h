@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "recon/fusion/fuse.h"
+#include "recon/pose/pose_refine.h"
 #include "recon/prediction.h"
 #include "recon/scene.h"
 #include "splat/gaussian.h"
@@ -29,9 +31,17 @@ struct LoadedScene {
 // honours cancellation through PROGRESS. Expected to reuse its cache of finished windows.
 using PredictClip = std::function<Prediction(const std::filesystem::path& clip, Progress& progress)>;
 
+// How a prediction or clip is turned into a scene: `lfg4d fuse`'s options, which `lfg4d view` takes on its
+// command line too (app/fuse_pipeline.h declares them once).
+struct SceneLoadOptions {
+  fusion::FuseOptions fuse;
+  pose::RefineOptions refine;  // for a prediction that records no refinement yet
+};
+
 // Loads PATH into a scene with splats. A clip needs PREDICT (throws lfg::Error when it is empty).
 // Throws Cancelled when PROGRESS is cancelled between stages.
-LoadedScene load_input(const std::filesystem::path& path, const PredictClip& predict, Progress& progress);
+LoadedScene load_input(const std::filesystem::path& path, const PredictClip& predict, const SceneLoadOptions& options,
+                       Progress& progress);
 
 // A scene that was already fused (tests, synthetic scenes): only the splats are initialised.
 LoadedScene from_scene(Scene4D scene, std::string source);

@@ -71,7 +71,8 @@ Viewer::~Viewer() {
 void Viewer::open(const std::filesystem::path& path) {
   error_.clear();
   const PredictClip predict = options_.predict;
-  load_job_.start([path, predict](Progress& p) { return load_input(path, predict, p); }, path.filename().string());
+  load_job_.start([path, predict, load = options_.load](Progress& p) { return load_input(path, predict, load, p); },
+                  path.filename().string());
 }
 
 void Viewer::show(LoadedScene scene) { show(std::make_shared<const LoadedScene>(std::move(scene))); }

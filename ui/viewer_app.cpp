@@ -71,6 +71,7 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
 
   ViewerOptions options;
   options.predict = run.predict;
+  options.load = run.load;
   options.wait_for_work = automation && run.wait_for_work;
   std::unique_ptr<render::Framebuffer> target;
   std::unique_ptr<ImGuiSession> session;

@@ -21,6 +21,7 @@ struct ViewerRun {
   // display, else offscreen.
   render::ContextKind context = render::ContextKind::Auto;
   PredictClip predict;
+  SceneLoadOptions load;                          // how predictions and clips are fused
   std::shared_ptr<const LoadedScene> scene;       // shown instead of opening INPUT (benchmarks)
   std::function<void(ViewerState&)> setup;        // adjusts the state before the first timed frame
   bool wait_for_work = true;                      // screenshot mode: draw only finished layers and sorts

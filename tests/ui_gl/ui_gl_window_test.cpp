@@ -111,5 +111,30 @@ TEST(UiGlWindow, AnIdleWindowWaitsForInput) {
   EXPECT_LT(cpu_seconds, 0.3) << "an idle viewer used " << cpu_seconds << " s of CPU in 3 s";
 }
 
+// `lfg4d view` takes `lfg4d fuse`'s fusion options (declared once, app/fuse_pipeline.h): a coarser
+// voxel fuses a prediction into fewer points (measured on this clip: 29,864 at the default 0.005,
+// 4,489 at 0.05).
+TEST(UiGlWindow, FusionFlagsReachTheViewer) {
+  const auto dir = scratch_dir("ui_gl_view_fusion");
+  std::string out;
+  ASSERT_EQ(run_command(lfg4d_binary().string() + " synth --seed 5 --frames 8 --size 112x56 --out " + dir.string(), &out), 0)
+      << out;
+  auto points_drawn = [&](const std::string& flags) {
+    std::string log;
+    EXPECT_EQ(run_command("env -u DISPLAY -u WAYLAND_DISPLAY LFG_GL=osmesa " + lfg4d_binary().string() + " view " +
+                              (dir / "gt.npz").string() + " --screenshot " + (dir / "v.png").string() +
+                              " --frames 2 --size 800x450 " + flags,
+                          &log),
+              0)
+        << log;
+    const size_t at = log.find(" points,");
+    EXPECT_NE(at, std::string::npos) << log;
+    return at == std::string::npos ? 0L : std::stol(log.substr(log.rfind('(', at) + 1));
+  };
+  const long fine = points_drawn(""), coarse = points_drawn("--voxel-fraction 0.05");
+  EXPECT_GT(fine, 4 * coarse) << fine << " points at the default voxel, " << coarse << " at 0.05";
+  EXPECT_GT(coarse, 100);
+}
+
 }  // namespace
 }  // namespace lfg::test
