@@ -103,6 +103,10 @@ void Viewer::draw_export_dialog() {
   std::snprintf(buffer, sizeof buffer, "%s", export_dir_.c_str());
   ImGui::SetNextItemWidth(320);
   if (ImGui::InputText("folder", buffer, sizeof buffer)) export_dir_ = buffer;
+  std::error_code ec;  // where that is, so a relative folder is no surprise
+  const std::filesystem::path where = std::filesystem::absolute(export_dir_, ec).lexically_normal();
+  ImGui::TextDisabled("= %s", ec ? export_dir_.c_str() : where.c_str());
+  remember_item("export folder");
   auto& o = export_options_;
   const std::pair<const char*, bool*> formats[] = {{"3DGS PLY (splats_static.ply)", &o.splat_ply},
                                                    {".splat (splats_static.splat)", &o.splat_binary},

@@ -9,6 +9,7 @@
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
+#include "ui/color_legend.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -31,6 +32,8 @@ int glfw_key(Key key) {
     case Key::F12: return GLFW_KEY_F12;
     case Key::H: return GLFW_KEY_H;
     case Key::F1: return GLFW_KEY_F1;
+    case Key::Escape: return GLFW_KEY_ESCAPE;
+    case Key::Q: return GLFW_KEY_Q;
   }
   return GLFW_KEY_UNKNOWN;
 }
@@ -136,9 +139,16 @@ void Viewer::poll_jobs() {
 void Viewer::handle_keys() {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;  // typing in a field is not a shortcut
-  for (const auto& s : shortcuts())
-    if (ImGui::IsKeyPressed(glfw_key(s.key), s.action == Action::StepBack || s.action == Action::StepForward))
-      apply(s.action, state_);
+  for (const auto& s : shortcuts()) {
+    if (s.ctrl != io.KeyCtrl) continue;
+    if (!ImGui::IsKeyPressed(glfw_key(s.key), s.action == Action::StepBack || s.action == Action::StepForward)) continue;
+    if (s.key == Key::Escape && (show_export_ || show_open_ || !error_.empty())) {  // Esc closes a dialog first
+      show_export_ = show_open_ = false;
+      error_.clear();
+      continue;
+    }
+    apply(s.action, state_);
+  }
 }
 
 void Viewer::take_screenshot() {
@@ -262,6 +272,7 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
   const ImVec2 at(x + 8, y + 6), size = ImGui::CalcTextSize(info);
   draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2), IM_COL32(0, 0, 0, 160), 3);
   draw->AddText(at, IM_COL32(230, 230, 230, 230), info);
+  if (scene_) draw_color_legend(draw, ImVec2(x, y + h), state_.layers.color, 2 * view_->scale().extent);
   ImGui::End();
 }
 
@@ -269,7 +280,9 @@ void Viewer::draw_progress() {
   if (!load_job_.running() && error_.empty()) return;
   ImGui::SetNextWindowPos(ImVec2(layout_.left + 20, 40), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(420, 0));
-  ImGui::Begin("Working", nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);
+  // Titled for what it holds: a failure alone is an error, not work in progress.
+  ImGui::Begin(load_job_.running() ? "Working" : "Error", nullptr,
+               ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);
   if (load_job_.running()) {
     Progress* p = load_job_.progress();
     ImGui::Text("Opening %s", load_job_.name().c_str());
@@ -298,11 +311,21 @@ void Viewer::draw_help() {
   ImGui::SetNextWindowBgAlpha(0.92f);
   ImGui::Begin("Help", &state_.show_help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
   if (ImGui::BeginTable("keys", 2)) {
-    for (const auto& s : shortcuts()) {
+    // One row per action, its keys joined ("H or F1"), so the overlay fits a small window.
+    const auto& table = shortcuts();
+    for (size_t i = 0; i < table.size(); ++i) {
+      bool first = true;
+      std::string keys;
+      for (size_t j = 0; j < table.size(); ++j)
+        if (table[j].action == table[i].action) {
+          if (j < i) first = false;
+          keys += (keys.empty() ? "" : " or ") + std::string(table[j].label);
+        }
+      if (!first) continue;
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(s.label);
+      ImGui::TextUnformatted(keys.c_str());
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(s.what);
+      ImGui::TextUnformatted(table[i].what);
     }
     const char* mouse[][2] = {{"left drag", "orbit (fly: look around)"},
                               {"right / middle drag", "pan"},

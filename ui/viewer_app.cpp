@@ -135,7 +135,7 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
     uint64_t seen = session->events_seen();
     int settle = kSettleFrames;
     auto last = Clock::now();
-    while (!window->should_close()) {
+    while (!window->should_close() && !viewer.state().quit_requested) {
       if (settle <= 0 && !viewer.animating() && !session->input_pending()) glfwWaitEventsTimeout(kIdleWaitSeconds);
       const auto now = Clock::now();
       const double dt = std::chrono::duration<double>(now - last).count();

@@ -17,13 +17,15 @@ const std::vector<Shortcut>& shortcuts() {
       {Key::F12, "F12", Action::Screenshot, "screenshot of the 3D view (PNG in the current folder)"},
       {Key::H, "H", Action::ToggleHelp, "this help"},
       {Key::F1, "F1", Action::ToggleHelp, "this help"},
+      {Key::Escape, "Esc", Action::Quit, "close the open dialog, else quit"},
+      {Key::Q, "Ctrl+Q", Action::Quit, "quit", true},
   };
   return table;
 }
 
 bool action_for(Key key, Action* action) {
   for (const auto& s : shortcuts())
-    if (s.key == key) {
+    if (s.key == key && !s.ctrl) {
       *action = s.action;
       return true;
     }
@@ -33,6 +35,10 @@ bool action_for(Key key, Action* action) {
 void apply(Action action, ViewerState& state) {
   auto& clock = state.timeline.clock();
   switch (action) {
+    case Action::Quit:
+      if (state.show_help) state.show_help = false;
+      else state.quit_requested = true;
+      break;
     case Action::TogglePlay: clock.toggle(); break;
     case Action::StepBack: state.timeline.step(-1); break;
     case Action::StepForward: state.timeline.step(+1); break;

@@ -23,16 +23,18 @@ enum class Action {
   ResetView,
   Screenshot,
   ToggleHelp,
+  Quit,  // closes the help overlay first when it is open
 };
 
 // Keys the viewer binds, independent of the windowing library.
-enum class Key { Space, Left, Right, F, L, Equal, Minus, P, C, R, F12, H, F1 };
+enum class Key { Space, Left, Right, F, L, Equal, Minus, P, C, R, F12, H, F1, Escape, Q };
 
 struct Shortcut {
   Key key;
   const char* label;  // as the help overlay prints it
   Action action;
   const char* what;
+  bool ctrl = false;  // only with Ctrl held
 };
 const std::vector<Shortcut>& shortcuts();
 
@@ -53,6 +55,7 @@ struct ViewerState {
   // One-shot requests the window loop carries out (they need GL or the camera).
   bool reset_view_requested = false;
   bool screenshot_requested = false;
+  bool quit_requested = false;  // the window loop closes the window
 };
 
 void apply(Action action, ViewerState& state);

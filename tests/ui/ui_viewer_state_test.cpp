@@ -1,6 +1,8 @@
 // Shortcuts and the background job that keeps inference off the UI thread.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <chrono>
 #include <set>
 #include <thread>
@@ -67,7 +69,25 @@ TEST(UiShortcuts, OtherKeysAndTheTable) {
     EXPECT_TRUE(keys.insert(s.key).second) << s.label;
     actions.insert(s.action);
   }
-  EXPECT_EQ(actions.size(), static_cast<size_t>(Action::ToggleHelp) + 1);
+  EXPECT_EQ(actions.size(), static_cast<size_t>(Action::Quit) + 1);
+}
+
+TEST(UiShortcuts, EscClosesTheHelpFirstThenQuitsAndCtrlQQuits) {
+  ViewerState state = state_on_scene();
+  press(Key::H, state);
+  ASSERT_TRUE(state.show_help);
+  press(Key::Escape, state);
+  EXPECT_FALSE(state.show_help);
+  EXPECT_FALSE(state.quit_requested);
+  press(Key::Escape, state);
+  EXPECT_TRUE(state.quit_requested);
+  Action action;
+  EXPECT_FALSE(action_for(Key::Q, &action)) << "Q alone is no shortcut: Ctrl+Q is";
+  const auto& table = shortcuts();
+  const auto ctrl_q = std::find_if(table.begin(), table.end(), [](const Shortcut& s) { return s.key == Key::Q; });
+  ASSERT_NE(ctrl_q, table.end());
+  EXPECT_TRUE(ctrl_q->ctrl);
+  EXPECT_EQ(ctrl_q->action, Action::Quit);
 }
 
 TEST(UiBackgroundJob, RunsOffTheCallingThreadAndReportsProgress) {

@@ -260,8 +260,10 @@ TEST(UiGlHelpOverlay, TheQuestionMarkOpensItAndHOrItsCloseButtonCloseIt) {
   EXPECT_TRUE(v.state().show_help);
   EXPECT_TRUE(window_shown("Help"));
   const ImGuiWindow* help = ImGui::FindWindowByName("Help");
-  // Every shortcut and mouse gesture has a row of about 17 pixels.
-  EXPECT_GT(help->Size.y, 17.0f * (shortcuts().size() + 7)) << "the table of keys is missing";
+  // Every action's keys and every mouse gesture have a row of about 17 pixels.
+  std::set<Action> actions;
+  for (const auto& s : shortcuts()) actions.insert(s.action);
+  EXPECT_GT(help->Size.y, 17.0f * (actions.size() + 7)) << "the table of keys is missing";
   h->step(0, 0, false, GLFW_KEY_H);
   h->idle();
   EXPECT_FALSE(v.state().show_help);
@@ -275,6 +277,49 @@ TEST(UiGlHelpOverlay, TheQuestionMarkOpensItAndHOrItsCloseButtonCloseIt) {
   h->idle();
   EXPECT_FALSE(v.state().show_help);
   EXPECT_FALSE(window_shown("Help"));
+}
+
+// Esc closes what is open, one thing a press, and quits when nothing is.
+TEST(UiGlKeys, EscClosesTheOpenDialogThenQuits) {
+  auto h = test::make_headless_viewer();
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  h->idle();
+  h->click("Export...");
+  h->idle();
+  ASSERT_TRUE(window_shown("Export"));
+  h->step(0, 0, false, GLFW_KEY_ESCAPE);
+  h->idle();
+  EXPECT_FALSE(window_shown("Export"));
+  EXPECT_FALSE(v.state().quit_requested);
+  h->step(0, 0, false, GLFW_KEY_ESCAPE);
+  EXPECT_TRUE(v.state().quit_requested);
+}
+
+// Motion colouring explains itself: the legend's orange "moving" swatch is in the view's bottom-left
+// corner, and RGB colouring has no legend there.
+TEST(UiGlLegend, MotionColouringShowsItsLegend) {
+  auto h = test::make_headless_viewer();
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  auto swatch_pixels = [&] {
+    h->idle();
+    h->idle();
+    const cv::Mat rgba = h->picture();
+    const cv::Rect corner(static_cast<int>(v.layout().left), rgba.rows - static_cast<int>(v.layout().bottom) - 40, 200, 40);
+    int n = 0;
+    for (int y = corner.y; y < corner.y + corner.height; ++y)
+      for (int x = corner.x; x < corner.x + corner.width; ++x) {
+        const cv::Vec4b p = rgba.at<cv::Vec4b>(y, x);
+        n += p[0] == render::kMovingColor[0] && p[1] == render::kMovingColor[1] && p[2] == render::kMovingColor[2];
+      }
+    return n;
+  };
+  EXPECT_EQ(swatch_pixels(), 0);
+  v.state().layers.color = render::PointColoring::Motion;
+  EXPECT_GT(swatch_pixels(), 50) << "a 12x12 swatch is about 100 pixels";
 }
 
 TEST(UiGlDrop, DroppedFilesOpenTheFirstAndABadOneIsAnErrorNamingIt) {
