@@ -91,11 +91,11 @@ const PredictedFrame* first_observed(const std::vector<const PredictedFrame*>& f
 
 // The shared frame is one camera: its rotation in both windows must agree, whatever the two windows'
 // depths of it. A fit on its points alone turns a depth disagreement (a ground plane a little steeper
-// in one window) into a rotation, which accumulates over a clip (kitti-seq1's 25 windows, refined poses
-// of a model whose depth varies between windows: 7.8 degrees end to end against the truth's 1.3, and
-// 2.2 with this rule). So the rotation comes
-// from the shared camera, the scale from the fit, and the translation is the per-axis median of what
-// the points then leave over.
+// in one window) into a rotation, which accumulates over a clip: kitti-seq1's 25 windows, with refined
+// poses of a model whose depth varies between windows, turned 7.8 degrees end to end against the
+// truth's 1.3, and 2.2 with this rule. So the rotation comes from the shared camera, the scale from the
+// fit, and the translation is the per-axis median of what the points then leave over (tested by
+// FusionChain.TheSharedCameraSetsTheRotationWhenDepthsDisagree).
 Sim3 lock_to_shared_camera(const Sim3& fit, const PredictedFrame& in_prev, const PredictedFrame& in_next,
                            const Sim3& prev_to_world, const Correspondences& c) {
   Sim3 prev = Sim3::from_matrix(prev_to_world.apply_to_pose(in_prev.cam_to_world));

@@ -1,6 +1,8 @@
 // Window chaining and static fusion against the analytic street's ground truth.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <Eigen/Geometry>
 #include <random>
 
@@ -160,6 +162,41 @@ TEST(FusionChain, NoisyWindowsWithOutliersStayAligned) {
   EXPECT_LT(err.accuracy_mean, 0.12);
   std::printf("[ noisy ] 1%% depth noise + 10%% outliers: scale error %.2e, ATE %.4f m, accuracy %.4f m (%.2f voxel), completeness %.4f m\n",
               worst_scale, ate, err.accuracy_mean, err.accuracy_mean / voxel, err.completeness_mean);
+}
+
+// Two windows whose depths of the shared frames disagree (the next window sees the scene tilted by 2
+// degrees about the shared camera, as a model's steeper ground plane does) while both windows agree on
+// the shared camera: the chain takes its rotation from that camera, so the tilt does not become a
+// rotation between windows (a fit on the points alone turns it into one, and kitti-seq1's 25 windows
+// accumulated 7.8 degrees that way against the truth's 1.3).
+TEST(FusionChain, TheSharedCameraSetsTheRotationWhenDepthsDisagree) {
+  const FixtureScene world;
+  const Prediction gt = world.render();
+  std::vector<Eigen::Matrix4f> truth;
+  Prediction windows = test::cut_into_windows(gt, {6, 4, 0, 0, 0, 11}, &truth);
+  ASSERT_EQ(windows.num_windows(), 3);
+  std::set<int> in_window0;
+  for (const auto* f : windows.window_frames(0)) in_window0.insert(f->frame_index);
+  const double tilt = 2.0 * M_PI / 180;
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf(static_cast<float>(tilt), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  const PredictedFrame* pivot = nullptr;
+  for (auto& f : windows.frames) {
+    if (f.window != 1 || f.is_future || !in_window0.count(f.frame_index)) continue;
+    if (!pivot) pivot = &f;
+    const Eigen::Vector3f c = pivot->cam_to_world.topRightCorner<3, 1>();
+    for (size_t i = 0; i < f.world_points.size(); i += 3) {
+      Eigen::Map<Eigen::Vector3f> p(&f.world_points[i]);
+      p = c + turn * (p - c);
+    }
+  }
+  ASSERT_NE(pivot, nullptr) << "windows 0 and 1 share observed frames";
+  const Scene4D scene = fuse_prediction(windows, {});
+  const Sim3 s0 = test::scene_to_truth(scene, truth);
+  const Sim3 expected = s0.inverse() * Sim3::from_matrix(truth[1]);
+  const Sim3 got = Sim3::from_matrix(scene.windows[1].window_to_world);
+  const double angle = Eigen::AngleAxisd(got.rotation * expected.rotation.transpose()).angle();
+  EXPECT_LT(angle, 0.05 * tilt) << "window 1 is turned by " << angle * 180 / M_PI << " degrees";
+  EXPECT_NEAR(got.scale / expected.scale, 1, 1e-3);
 }
 
 }  // namespace
