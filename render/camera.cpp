@@ -113,6 +113,19 @@ OrbitView zoom(OrbitView view, float factor, float min_distance, float max_dista
   return view;
 }
 
+OrbitView zoom_toward(OrbitView view, float factor, const Ray& ray) {
+  OrbitView zoomed = zoom(view, factor);
+  const Eigen::Vector3f eye = orbit_pose(view).topRightCorner<3, 1>();
+  const Eigen::Vector3f forward = (view.target - eye).normalized();
+  const float facing = ray.direction.dot(forward);
+  if (facing <= 1e-6f) return zoomed;
+  const Eigen::Vector3f p = ray.origin + ((view.target - ray.origin).dot(forward) / facing) * ray.direction;
+  // The eye moves toward p by the distance's ratio along the same view direction, so p keeps its pixel.
+  const float kept = zoomed.distance / view.distance;
+  zoomed.target = p + kept * (view.target - p);
+  return zoomed;
+}
+
 Eigen::Matrix4f fly(const Eigen::Matrix4f& cam_to_world, const Eigen::Vector3f& move_right_down_forward,
                     float yaw_deg, float pitch_deg) {
   const Eigen::Matrix3f r = cam_to_world.topLeftCorner<3, 3>();

@@ -55,6 +55,11 @@ OrbitView pan(OrbitView view, float dx_pixels, float dy_pixels, int height);
 // Distance divided by FACTOR (> 1 zooms in), kept within [min_distance, max_distance].
 OrbitView zoom(OrbitView view, float factor, float min_distance = 0.05f, float max_distance = 1e5f);
 
+struct Ray;
+// zoom toward the cursor: the point where RAY (through the cursor pixel) meets the plane through the
+// target facing the camera stays under the cursor, as in map and CAD viewers.
+OrbitView zoom_toward(OrbitView view, float factor, const Ray& ray);
+
 // A free-flying camera: move along its own axes (metres) and turn by yaw/pitch (degrees), keeping the
 // horizon level (no roll).
 Eigen::Matrix4f fly(const Eigen::Matrix4f& cam_to_world, const Eigen::Vector3f& move_right_down_forward,

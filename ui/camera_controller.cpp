@@ -61,11 +61,12 @@ void CameraController::drag_pan(float dx, float dy, int view_height) {
   }
 }
 
-void CameraController::wheel(float steps) {
+void CameraController::wheel(float steps, const render::Ray* cursor) {
   if (last_mode_ == CameraMode::Fly) {
     fly_move(Eigen::Vector3f(0, 0, steps * move_speed_ * 0.1f));
   } else {
-    orbit_ = render::zoom(orbit_, std::pow(1.15f, steps));
+    const float factor = std::pow(1.15f, steps);
+    orbit_ = cursor ? render::zoom_toward(orbit_, factor, *cursor) : render::zoom(orbit_, factor);
   }
 }
 

@@ -21,7 +21,8 @@ class CameraController {
   // middle drag pans, the wheel zooms (orbit) or moves forward (fly).
   void drag_rotate(float dx, float dy);
   void drag_pan(float dx, float dy, int view_height);
-  void wheel(float steps);
+  // CURSOR: the ray through the cursor, which orbit zoom moves toward (null: toward the target).
+  void wheel(float steps, const render::Ray* cursor = nullptr);
   // Fly mode: move along the camera's right, down and forward axes by MOVE (scene units).
   void fly_move(const Eigen::Vector3f& move);
   float move_speed() const { return move_speed_; }  // scene units per second for the fly keys

@@ -212,7 +212,11 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
       controller_.drag_pan(io.MouseDelta.x, io.MouseDelta.y, height);
   }
-  if (ImGui::IsItemHovered() && io.MouseWheel != 0) controller_.wheel(io.MouseWheel);
+  if (ImGui::IsItemHovered() && io.MouseWheel != 0) {
+    const ImVec2 m = ImGui::GetMousePos();
+    const render::Ray cursor = render::pixel_ray(camera_, m.x - x, m.y - y);  // the last frame's camera
+    controller_.wheel(io.MouseWheel, &cursor);
+  }
   if (state_.camera_mode == CameraMode::Fly && !io.WantTextInput) {
     const float step = controller_.move_speed() * static_cast<float>(dt);
     Eigen::Vector3f move = Eigen::Vector3f::Zero();
@@ -329,7 +333,7 @@ void Viewer::draw_help() {
     }
     const char* mouse[][2] = {{"left drag", "orbit (fly: look around)"},
                               {"right / middle drag", "pan"},
-                              {"wheel", "zoom (fly: move forward)"},
+                              {"wheel", "zoom toward the cursor (fly: move forward)"},
                               {"click a frustum", "fly through that frame's camera"},
                               {"W A S D Q E", "move (fly mode)"},
                               {"drag the timeline", "scrub"},

@@ -102,6 +102,31 @@ TEST(RenderCamera, FlyMovesAlongItsAxesAndTurnsWithoutRoll) {
   EXPECT_TRUE((p.block<3, 1>(0, 2).isApprox(Eigen::Vector3f::UnitZ(), 1e-5f)));
 }
 
+// Zooming toward the cursor keeps what is under it at its pixel, and divides the distance as zoom does.
+TEST(RenderCamera, ZoomTowardTheCursorKeepsItsPointUnderIt) {
+  OrbitView view;
+  view.target = {1, 0, 8};
+  view.azimuth_deg = 30;
+  view.elevation_deg = 25;
+  view.distance = 12;
+  const Camera before = orbit_camera(view, 320, 200);
+  const Ray ray = pixel_ray(before, 40, 170);  // near the bottom-left corner
+  const OrbitView zoomed = zoom_toward(view, 2, ray);
+  EXPECT_FLOAT_EQ(zoomed.distance, 6);
+  // The point the ray meets on the target's plane facing the camera.
+  const Eigen::Vector3f eye = before.cam_to_world.topRightCorner<3, 1>();
+  const Eigen::Vector3f forward = (view.target - eye).normalized();
+  const Eigen::Vector3f p = ray.origin + ((view.target - ray.origin).dot(forward) / ray.direction.dot(forward)) * ray.direction;
+  const auto at = orbit_camera(zoomed, 320, 200).project(p);
+  ASSERT_TRUE(at.has_value());
+  EXPECT_NEAR(at->x(), 40, 1e-2);
+  EXPECT_NEAR(at->y(), 170, 1e-2);
+  EXPECT_GT((zoomed.target - view.target).norm(), 1) << "the target moved toward the cursor";
+  // Through the centre it is the plain zoom.
+  const OrbitView centred = zoom_toward(view, 2, pixel_ray(before, 159.5f, 99.5f));
+  EXPECT_LT((centred.target - view.target).norm(), 1e-3);
+}
+
 TEST(RenderCamera, FollowEgoSitsBehindAndAbove) {
   Eigen::Matrix4f ego = Eigen::Matrix4f::Identity();
   ego.topRightCorner<3, 1>() = Eigen::Vector3f(2, 0, 5);
