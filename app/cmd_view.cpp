@@ -10,6 +10,7 @@
 #include "recon/error.h"
 #include "recon/pose/pose_refine.h"
 #include "ui/viewer_app.h"
+#include "ui/viewer_settings.h"
 
 namespace lfg::app {
 namespace {
@@ -43,6 +44,7 @@ void run_view(const ViewOptions& o) {
   run.predict = make_view_predictor(predictor);
   run.load.fuse = to_fuse_options(o.fuse);
   run.load.refine.mode = pose::parse_refine_mode(o.fuse.pose_refine);
+  if (o.screenshot.empty()) run.settings_file = ui::default_settings_file();  // automation reads none
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())
     std::printf("view: %d frames at %dx%d in %.3f s (%.3f s CPU) = %.1f fps on %s (%zu points, %zu splats drawn); "

@@ -34,13 +34,26 @@ void Viewer::draw_layers_panel(float x, float y, float w, float h) {
     char buffer[1024];
     std::snprintf(buffer, sizeof buffer, "%s", open_path_.c_str());
     ImGui::SetNextItemWidth(-60);
-    if (ImGui::InputText("##path", buffer, sizeof buffer)) open_path_ = buffer;
+    const bool enter = ImGui::InputText("##path", buffer, sizeof buffer, ImGuiInputTextFlags_EnterReturnsTrue);
+    open_path_ = buffer;
     ImGui::SameLine();
-    if (ImGui::Button("Open") && !open_path_.empty()) {
+    if ((ImGui::Button("Open") || enter) && !open_path_.empty()) {
       open(open_path_);
       show_open_ = false;
     }
     ImGui::TextDisabled("(or drop a file on the window)");
+    if (!recent_.empty()) ImGui::TextUnformatted("recent:");
+    std::string chosen;
+    for (const std::string& r : recent_) {
+      if (ImGui::Selectable(std::filesystem::path(r).filename().string().append("##").append(r).c_str())) chosen = r;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", r.c_str());
+      remember_item("recent " + r);
+    }
+    if (!chosen.empty()) {
+      open_path_ = chosen;
+      open(chosen);
+      show_open_ = false;
+    }
   }
   if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
   ImGui::Separator();

@@ -10,6 +10,7 @@
 #include "recon/atomic_file.h"
 #include "recon/error.h"
 #include "ui/color_legend.h"
+#include "ui/viewer_settings.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -61,7 +62,8 @@ std::string write_png(const cv::Mat& rgba, const std::filesystem::path& path) {
 }  // namespace
 
 Viewer::Viewer(ViewerOptions options)
-    : options_(std::move(options)), view_(std::make_unique<SceneView>()), export_dir_(options_.export_dir.string()) {
+    : options_(std::move(options)), view_(std::make_unique<SceneView>()), export_dir_(options_.export_dir.string()),
+      recent_(options_.recent) {
   export_options_.sequence = false;  // the slowest export; one click away in the dialog
 }
 
@@ -73,6 +75,7 @@ Viewer::~Viewer() {
 
 void Viewer::open(const std::filesystem::path& path) {
   error_.clear();
+  remember_recent(recent_, path);
   const PredictClip predict = options_.predict;
   load_job_.start([path, predict, load = options_.load](Progress& p) { return load_input(path, predict, load, p); },
                   path.filename().string());

@@ -25,6 +25,7 @@ struct ViewerOptions {
   bool wait_for_work = false;   // draw only finished layers and sorts (automation: deterministic frames)
   std::filesystem::path screenshot_dir = ".";  // where the screenshot button writes
   std::filesystem::path export_dir = "lfg4d-export";  // the export dialog's folder to start with
+  std::vector<std::string> recent;  // files opened before, most recent first (the open dialog lists them)
 };
 
 // A widget's box in display pixels, as the last frame laid it out.
@@ -69,6 +70,7 @@ class Viewer {
   bool animating() const;
   const std::string& last_error() const { return error_; }
   const std::string& status() const { return status_; }
+  const std::vector<std::string>& recent() const { return recent_; }  // with this run's opens first
   const std::vector<splat::ExportedFile>& exported() const { return exported_; }
   bool exporting() const { return export_job_.running(); }
   bool saving_screenshot() const { return screenshot_job_.running(); }
@@ -114,6 +116,7 @@ class Viewer {
   FrameOverlay frame_overlay_ = FrameOverlay::None;
   // Dialogs
   bool show_export_ = false, show_open_ = false;
+  std::vector<std::string> recent_;
   std::string export_dir_, open_path_;
   splat::ExportOptions export_options_;
   bool frame_pending_ = false;  // fit the orbit view to the scene once the view's size is known

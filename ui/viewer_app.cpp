@@ -1,5 +1,7 @@
 #include "ui/viewer_app.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <ctime>
 #include <cstdlib>
@@ -14,6 +16,7 @@
 #include "ui/drop_target.h"
 #include "ui/imgui_session.h"
 #include "ui/viewer.h"
+#include "ui/viewer_settings.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -72,6 +75,9 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
   ViewerOptions options;
   options.predict = run.predict;
   options.load = run.load;
+  ViewerSettings settings;
+  if (!run.settings_file.empty()) settings = load_settings(run.settings_file);
+  options.recent = settings.recent;
   options.wait_for_work = automation && run.wait_for_work;
   std::unique_ptr<render::Framebuffer> target;
   std::unique_ptr<ImGuiSession> session;
@@ -82,6 +88,10 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
     target = std::make_unique<render::Framebuffer>(run.width, run.height);
   }
   Viewer viewer(options);
+  if (!run.settings_file.empty()) {
+    viewer.state().layers = settings.layers;
+    viewer.state().camera_mode = settings.camera_mode;
+  }
   if (window) install_drop_target(window->window(), &viewer);
 
   int fb_w = run.width, fb_h = run.height;
@@ -145,6 +155,18 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
       ++report.frames;
       settle = session->events_seen() != seen ? kSettleFrames : settle - 1;
       seen = session->events_seen();
+    }
+  }
+  if (!run.settings_file.empty()) {
+    settings.layers = viewer.state().layers;
+    // Looking through one frame's camera belongs to that scene; the next starts behind the ego car.
+    const CameraMode mode = viewer.state().camera_mode;
+    settings.camera_mode = mode == CameraMode::ThroughFrame ? CameraMode::FollowEgo : mode;
+    settings.recent = viewer.recent();
+    try {
+      save_settings(settings, run.settings_file);
+    } catch (const Error& e) {
+      spdlog::warn("viewer settings not saved: {}", e.what());
     }
   }
   report.points = viewer.scene_view().points_drawn();

@@ -279,6 +279,27 @@ TEST(UiGlHelpOverlay, TheQuestionMarkOpensItAndHOrItsCloseButtonCloseIt) {
   EXPECT_FALSE(window_shown("Help"));
 }
 
+// The open dialog lists the files opened before (kept between runs, ui/viewer_settings.h); clicking
+// one opens it, and it moves to the top of the list.
+TEST(UiGlOpenDialog, ARecentFileOpensWithAClick) {
+  const fs::path dir = test::scratch_dir("ui_gl_recent") / "scene";
+  fusion::save_scene(test::make_two_window_scene(), dir);
+  ViewerOptions options;
+  options.recent = {"/nowhere/older.mp4", fs::absolute(dir).string()};
+  auto h = test::make_headless_viewer(options);
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  h->idle();
+  h->click("Open...");
+  h->idle();
+  h->click("recent " + fs::absolute(dir).string());
+  ASSERT_TRUE(h->wait_for_load()) << v.last_error();
+  EXPECT_TRUE(v.has_scene()) << v.last_error();
+  ASSERT_FALSE(v.recent().empty());
+  EXPECT_EQ(v.recent().front(), fs::absolute(dir).string());
+  EXPECT_EQ(v.recent().size(), 2u);
+}
+
 // Esc closes what is open, one thing a press, and quits when nothing is.
 TEST(UiGlKeys, EscClosesTheOpenDialogThenQuits) {
   auto h = test::make_headless_viewer();

@@ -96,12 +96,13 @@ TEST(UiGlWindow, AnIdleWindowWaitsForInput) {
   if (run_command("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian package xvfb)";
   const auto scene = saved_scene("ui_gl_idle");
   const auto script = scene.parent_path() / "idle.sh";
-  std::ofstream(script) << "\"$1\" view \"$2\" --gl window --size 800x450 >/dev/null 2>&1 &\n"
+  // Its own settings folder: an interactive viewer reads (and on closing writes) the user's settings.
+  std::ofstream(script) << "XDG_CONFIG_HOME=\"$3\" \"$1\" view \"$2\" --gl window --size 800x450 >/dev/null 2>&1 &\n"
                            "pid=$!\nsleep 3\na=$(cut -d' ' -f14,15 /proc/$pid/stat)\nsleep 3\n"
                            "b=$(cut -d' ' -f14,15 /proc/$pid/stat)\nkill $pid\necho \"cpu $a $b\"\n";
   std::string out;
   ASSERT_EQ(run_command("xvfb-run -a -s '-screen 0 1024x768x24' sh " + script.string() + " " + lfg4d_binary().string() +
-                            " " + scene.string(),
+                            " " + scene.string() + " " + (scene.parent_path() / "config").string(),
                         &out),
             0)
       << out;
