@@ -31,7 +31,7 @@ fs::path predict_cache_dir(const fs::path& clip, const fs::path& cache_root) {
 }
 
 ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
-  return [o](const fs::path& path, ui::Progress& progress) {
+  return [o](const fs::path& path, ui::Progress& progress, const ui::PartialPrediction& so_far) {
     progress.set(0.01, "loading the model");
     Predictor predictor = Predictor::load(o.model);
     if (progress.cancelled()) throw ui::Cancelled();
@@ -49,7 +49,7 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
                        "window " + std::to_string(done) + " of " + std::to_string(total));
           if (progress.cancelled()) cancel = true;
         },
-        &cancel, &stats);
+        &cancel, &stats, so_far);
     if (o.on_finished) o.on_finished(stats);
     if (stats.cancelled || progress.cancelled()) throw ui::Cancelled();
     spdlog::info("view: {} windows ({} from the cache at {})", stats.windows, stats.reused, options.cache_dir.string());

@@ -1,7 +1,10 @@
 #include "ui/scene_source.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 
 #include "recon/clip.h"
 #include "recon/error.h"
@@ -51,6 +54,34 @@ LoadedScene fuse_and_splat(Prediction prediction, std::string source, const Scen
   return out;
 }
 
+// Streams the windows predicted so far to options.on_partial (see SceneLoadOptions).
+PartialPrediction streamer(const SceneLoadOptions& options, const std::string& source) {
+  if (!options.on_partial) return {};
+  using Clock = std::chrono::steady_clock;
+  struct Pace {
+    bool first = true;
+    Clock::time_point last;
+    double gap = kStreamSeconds;  // grows with the fusion's cost, so fusing takes at most 1/4 of the time
+  };
+  auto pace = std::make_shared<Pace>();
+  return [&options, source, pace](const Prediction& so_far) {
+    const auto now = Clock::now();
+    if (!pace->first && std::chrono::duration<double>(now - pace->last).count() < pace->gap) return;
+    pace->first = false;
+    try {
+      auto partial = std::make_shared<LoadedScene>();
+      partial->scene = fusion::fuse_prediction(so_far, options.fuse);
+      partial->splats = splat::init_from_scene(partial->scene);
+      partial->source = source;
+      options.on_partial(std::move(partial));
+    } catch (const Error& e) {  // windows that do not chain yet: the next call may
+      spdlog::debug("{}: no partial scene yet: {}", source, e.what());
+    }
+    pace->last = Clock::now();
+    pace->gap = std::max(kStreamSeconds, 4 * std::chrono::duration<double>(pace->last - now).count());
+  };
+}
+
 }  // namespace
 
 InputKind classify_input(const fs::path& path) {
@@ -90,7 +121,7 @@ LoadedScene load_input(const fs::path& path, const PredictClip& predict, const S
     }
     case InputKind::Clip: {
       if (!predict) throw file_error(path.string(), "a clip needs a model to run, and none is available");
-      Prediction prediction = predict(path, progress);
+      Prediction prediction = predict(path, progress, streamer(options, path.string()));
       check_cancel(progress);
       return fuse_and_splat(std::move(prediction), path.string(), options, progress);
     }

@@ -4,6 +4,7 @@
 // (ui/background_job.h): loading, inference, fusion and splat initialisation.
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -27,16 +28,26 @@ struct LoadedScene {
   splat::GaussianScene splats;
 };
 
+// The prediction so far while a clip is predicted: every finished window's frames, after each window.
+using PartialPrediction = std::function<void(const Prediction& so_far)>;
 // Runs the model over a clip (the app provides it, so lfg_ui needs no LibTorch); reports progress and
-// honours cancellation through PROGRESS. Expected to reuse its cache of finished windows.
-using PredictClip = std::function<Prediction(const std::filesystem::path& clip, Progress& progress)>;
+// honours cancellation through PROGRESS, and hands SO_FAR (when set) each window's result. Expected to
+// reuse its cache of finished windows.
+using PredictClip =
+    std::function<Prediction(const std::filesystem::path& clip, Progress& progress, const PartialPrediction& so_far)>;
 
 // How a prediction or clip is turned into a scene: `lfg4d fuse`'s options, which `lfg4d view` takes on its
 // command line too (app/fuse_pipeline.h declares them once).
 struct SceneLoadOptions {
   fusion::FuseOptions fuse;
   pose::RefineOptions refine;  // for a prediction that records no refinement yet
+  // Streaming, as Rerun does: while a clip is predicted, the scene of the windows finished so far
+  // (fused with the model's poses, not refined; no per-pixel maps), after the first window and then
+  // at most every kStreamSeconds, or every 4 fusion times when fusing takes longer (so streaming
+  // costs the prediction at most a fifth of its time). Unset: only the finished scene.
+  std::function<void(std::shared_ptr<const LoadedScene>)> on_partial;
 };
+inline constexpr double kStreamSeconds = 1.0;
 
 // Loads PATH into a scene with splats. A clip needs PREDICT (throws lfg::Error when it is empty).
 // Throws Cancelled when PROGRESS is cancelled between stages.

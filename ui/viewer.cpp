@@ -77,8 +77,32 @@ void Viewer::open(const std::filesystem::path& path) {
   error_.clear();
   remember_recent(recent_, path);
   const PredictClip predict = options_.predict;
-  load_job_.start([path, predict, load = options_.load](Progress& p) { return load_input(path, predict, load, p); },
+  SceneLoadOptions load = options_.load;
+  streamed_ = false;
+  load.on_partial = [slot = partial_](std::shared_ptr<const LoadedScene> scene) {
+    std::lock_guard<std::mutex> lock(slot->mutex);
+    slot->scene = std::move(scene);  // the latest wins: the UI shows what is newest when it looks
+  };
+  {
+    std::lock_guard<std::mutex> lock(partial_->mutex);
+    partial_->scene.reset();
+  }
+  load_job_.start([path, predict, load](Progress& p) { return load_input(path, predict, load, p); },
                   path.filename().string());
+}
+
+void Viewer::show_streamed(std::shared_ptr<const LoadedScene> scene) {
+  if (!streamed_) {  // the first windows of a clip: shown like any scene (camera and cursor at its start)
+    show(std::move(scene));
+    streamed_ = true;
+    return;
+  }
+  // Later windows extend the same drive: the camera, the cursor and the selection stay.
+  const double t = state_.timeline.time();
+  scene_ = std::move(scene);
+  view_->set_scene(scene_);
+  state_.timeline.set_timeline(Timeline::from_scene(scene_->scene));
+  state_.timeline.seek(t);
 }
 
 void Viewer::show(LoadedScene scene) { show(std::make_shared<const LoadedScene>(std::move(scene))); }
@@ -119,9 +143,25 @@ bool Viewer::animating() const {
 
 void Viewer::poll_jobs() {
   std::exception_ptr error;
+  if (load_job_.running()) {
+    std::shared_ptr<const LoadedScene> partial;
+    {
+      std::lock_guard<std::mutex> lock(partial_->mutex);
+      partial = std::move(partial_->scene);
+    }
+    if (partial) {
+      show_streamed(std::move(partial));
+      status_ = "streaming " + scene_->source + ": the windows so far";
+    }
+  }
   if (load_job_.done()) {
     auto loaded = load_job_.take(&error);
-    if (loaded) show(std::move(*loaded));
+    if (loaded) {
+      const bool streamed = streamed_;
+      show_streamed(std::make_shared<const LoadedScene>(std::move(*loaded)));
+      if (streamed) status_ = "opened " + scene_->source;
+    }
+    streamed_ = false;
     if (error) error_ = exception_text(error);
   }
   if (export_job_.done()) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,7 @@ class Viewer {
   // The running (or last finished) load's progress; nullptr before the first open().
   const Progress* load_progress() const { return load_job_.progress(); }
   bool has_scene() const { return scene_ != nullptr; }
+  const LoadedScene* scene() const { return scene_.get(); }  // what is shown (while streaming: so far)
   bool busy() const;  // loading, or layers being rebuilt
   // Frames change on their own (playing, loading, rebuilding, exporting, saving a screenshot): the
   // window loop keeps drawing; otherwise it may wait for input.
@@ -116,6 +118,15 @@ class Viewer {
   FrameOverlay frame_overlay_ = FrameOverlay::None;
   // Dialogs
   bool show_export_ = false, show_open_ = false;
+  // Streaming a clip's scene while it is predicted: the loader thread leaves the newest partial scene
+  // here, the UI takes it; streamed_: this load has shown one (later ones keep camera and cursor).
+  struct PartialSlot {
+    std::mutex mutex;
+    std::shared_ptr<const LoadedScene> scene;
+  };
+  std::shared_ptr<PartialSlot> partial_ = std::make_shared<PartialSlot>();
+  bool streamed_ = false;
+  void show_streamed(std::shared_ptr<const LoadedScene> scene);
   std::vector<std::string> recent_;
   std::string export_dir_, open_path_;
   splat::ExportOptions export_options_;

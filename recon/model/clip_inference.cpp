@@ -40,7 +40,7 @@ std::vector<PredictedFrame> load_cached_window(const fs::path& file, const std::
 }  // namespace
 
 Prediction Predictor::predict(const Clip& clip, const PredictOptions& options, const PredictProgress& progress,
-                              std::atomic<bool>* cancel, PredictStats* stats) {
+                              std::atomic<bool>* cancel, PredictStats* stats, const PredictedSoFar& on_window) {
   if (clip.frames.empty()) throw file_error(clip.source, "clip holds no frames");
   if (options.observed < 1) throw Error("observed frames per window must be at least 1");
   if (clip.frame_index.size() != clip.size() || clip.tick.size() != clip.size() || clip.time.size() != clip.size())
@@ -130,6 +130,7 @@ Prediction Predictor::predict(const Clip& clip, const PredictOptions& options, c
     }
     for (auto& f : frames) result.frames.push_back(std::move(f));
     if (progress) progress(static_cast<int>(w + 1), st.windows);
+    if (on_window) on_window(result);
   }
   return result;
 }

@@ -45,6 +45,9 @@ struct PredictStats {
 
 // Called after each window with (windows done, windows total).
 using PredictProgress = std::function<void(int done, int total)>;
+// The prediction so far (every finished window's frames), after each window: for showing a clip while
+// it is still being predicted.
+using PredictedSoFar = std::function<void(const Prediction& so_far)>;
 
 struct ModelInfo {
   std::string path;
@@ -86,9 +89,10 @@ class Predictor {
   // (fps, hz), the network_view and, when the clip knows its intrinsics, them in network pixels.
   // With options.cache_dir set, finished windows are stored there and reused on a rerun with the
   // same weights and options. `cancel` is checked between windows: the frames of the windows done
-  // so far are returned and stats->cancelled is set.
+  // so far are returned and stats->cancelled is set. ON_WINDOW, when set, sees the result after each window.
   Prediction predict(const Clip& clip, const PredictOptions& options, const PredictProgress& progress = {},
-                     std::atomic<bool>* cancel = nullptr, PredictStats* stats = nullptr);
+                     std::atomic<bool>* cancel = nullptr, PredictStats* stats = nullptr,
+                     const PredictedSoFar& on_window = {});
 
   // Raw network outputs for images [B, N, 3, H, W] float32 RGB in [0,1], as the reference returns
   // them (local_points, conf, camera_poses, points, segmentation, motion: [B, N+M, ...], logits

@@ -142,7 +142,9 @@ TEST(UiGlInference, CancelStopsTheJobAndLeavesOnlyWholeCacheFiles) {
   ASSERT_TRUE(v.loading()) << "finished before the test could cancel";
   h->step(x, y, false);
   ASSERT_TRUE(h->wait_for_load(120));
-  EXPECT_FALSE(v.has_scene());
+  // What was streamed before the cancel stays on screen: the windows finished so far.
+  ASSERT_TRUE(v.has_scene());
+  EXPECT_NE(v.status().find("streaming"), std::string::npos) << v.status();
   EXPECT_EQ(v.last_error(), "") << "a cancel is not an error";
   ASSERT_EQ(f.log->count(), 1u);
   const PredictStats cancelled = f.log->last();
@@ -158,6 +160,29 @@ TEST(UiGlInference, CancelStopsTheJobAndLeavesOnlyWholeCacheFiles) {
   EXPECT_EQ(f.log->last().reused, cancelled.computed);
   EXPECT_EQ(f.log->last().computed, 5 - cancelled.computed);
   EXPECT_EQ(f.cache_files().size(), 5u);
+}
+
+// Streaming (issue 14, item 3): the windows finished so far are fused and shown while the rest are
+// still predicted, so the 3D view is not black for the whole run; the finished scene then replaces it
+// with every frame, keeping the cursor.
+TEST(UiGlInference, AClipIsShownWhileItIsStillPredicted) {
+  InferenceFixture f("ui_gl_streaming", 13);  // windows start at frames 0, 2, ..., 10: 6 windows
+  LFG_REQUIRE_FILE(f.model());
+  auto h = test::make_headless_viewer(f.options);
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  h->idle();
+  v.open(f.clip);
+  ASSERT_TRUE(h->step_until([&] { return v.has_scene() || !v.loading(); }, 300));
+  ASSERT_TRUE(v.loading()) << "the scene appeared only when the whole clip was done: " << v.last_error();
+  const size_t partial_cameras = v.scene()->scene.cameras.size();
+  EXPECT_GT(partial_cameras, 0u);
+  EXPECT_NE(v.status().find("streaming"), std::string::npos) << v.status();
+  EXPECT_GT(v.scene_view().points_drawn() + 0, 0u) << "the partial scene is drawn";
+  ASSERT_TRUE(h->wait_for_load(300)) << v.last_error();
+  ASSERT_TRUE(v.has_scene()) << v.last_error();
+  EXPECT_GT(v.scene()->scene.cameras.size(), partial_cameras) << "the finished scene holds every window";
+  EXPECT_TRUE(v.scene()->prediction.has_value()) << "the frame panel's maps come with the finished scene";
 }
 
 }  // namespace
