@@ -2,7 +2,9 @@
 // lfg4d binary has not been built).
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "recon/fusion/scene_io.h"
 #include "recon/prediction_io.h"
@@ -54,6 +56,44 @@ TEST(RenderCommand, RendersAFrameCameraAndRejectsBadCameras) {
   EXPECT_EQ(test::run_command(base + " --camera orbit:1,2 --out " + (dir / "x.png").string(), &output), 1);
   EXPECT_NE(output.find("orbit:AZ,EL,DIST"), std::string::npos) << output;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+// Through a frame's camera, `render`'s defaults give a full image of a ground-truth scene (issue 14's
+// goal: at least 20 dB PSNR on the lower half, the street): --draw auto draws splats there. Points leave
+// black gaps between them; the issue measured 13.7 dB for them and 23.9 dB for splats.
+TEST(RenderCommand, ThroughAFrameCameraTheDefaultsGiveAFullImage) {
+  LFG_REQUIRE_FILE(test::lfg4d_binary());
+  const auto dir = test::scratch_dir("render_frame_psnr");
+  const std::string bin = test::lfg4d_binary().string();
+  std::string output;
+  ASSERT_EQ(test::run_command(bin + " synth --seed 7 --frames 8 --size 224x126 --out " + (dir / "clip").string(), &output), 0)
+      << output;
+  ASSERT_EQ(test::run_command(bin + " fuse --no-export --pred " + (dir / "clip/gt.npz").string() + " --out " +
+                                  (dir / "scene").string(),
+                              &output),
+            0)
+      << output;
+  const Scene4D scene = fusion::load_scene(dir / "scene");
+  const SceneCamera* frame = nullptr;
+  for (const auto& c : scene.cameras)
+    if (c.frame_index == 6 && !c.is_future) frame = &c;
+  ASSERT_TRUE(frame && !frame->image.empty()) << "the scene keeps frame 6's image";
+  auto lower_half_psnr = [&](const std::string& flags) {
+    const auto png = dir / "f.png";
+    EXPECT_EQ(test::run_command(bin + " render --gl osmesa --scene " + (dir / "scene").string() +
+                                    " --camera frame:6 --size 224x126 " + flags + " --out " + png.string(),
+                                &output),
+              0)
+        << output;
+    cv::Mat bgr = cv::imread(png.string(), cv::IMREAD_COLOR), rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    const cv::Rect lower(0, rgb.rows / 2, rgb.cols, rgb.rows - rgb.rows / 2);
+    return cv::PSNR(rgb(lower), frame->image(lower));
+  };
+  const double defaults = lower_half_psnr(""), points = lower_half_psnr("--draw points");
+  std::printf("through frame 6: %.1f dB with the defaults, %.1f dB with points\n", defaults, points);
+  EXPECT_GE(defaults, 20.0);
+  EXPECT_GT(defaults, points + 3) << "the default must be the full image, not the points' gaps";
 }
 
 }  // namespace
