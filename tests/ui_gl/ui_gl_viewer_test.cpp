@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "recon/fusion/scene_io.h"
 #include "tests/common/test_support.h"
 #include "tests/ui/ui_synthetic_scene.h"
 #include "tests/ui_gl/headless_viewer.h"
@@ -19,6 +20,29 @@ namespace {
 
 using test::HeadlessViewer;
 constexpr int kWidth = HeadlessViewer::kWidth;
+
+// Compares the whole window's picture (RGBA) with tests/ui_gl/golden/NAME.png. Tolerance: mean absolute
+// difference under 1.5 levels, and under 0.5% of pixels off by more than 48 (llvmpipe rasterises
+// deterministically; the margin covers point and line rasterisation differences).
+void expect_matches_viewer_golden(const cv::Mat& picture, const std::string& name) {
+  ASSERT_EQ(picture.cols, kWidth);
+  const std::filesystem::path golden_file = std::filesystem::path(LFG_SOURCE_DIR) / "tests/ui_gl/golden" / (name + ".png");
+  cv::Mat bgr;
+  cv::cvtColor(picture, bgr, cv::COLOR_RGBA2BGR);
+  const auto candidate = std::filesystem::path(LFG_BINARY_DIR) / ("ui_gl_" + name + ".png");
+  cv::imwrite(candidate.string(), bgr);
+  const cv::Mat golden = cv::imread(golden_file.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(golden.empty()) << "no golden image " << golden_file << "; this run's picture is " << candidate;
+  ASSERT_EQ(golden.size(), bgr.size());
+  cv::Mat diff;
+  cv::absdiff(golden, bgr, diff);
+  const cv::Scalar mean = cv::mean(diff);
+  cv::Mat gray;
+  cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
+  const double off = cv::countNonZero(gray > 48) / static_cast<double>(gray.total());
+  EXPECT_LT((mean[0] + mean[1] + mean[2]) / 3, 1.5) << "compare " << candidate << " with " << golden_file;
+  EXPECT_LT(off, 0.005) << "compare " << candidate << " with " << golden_file;
+}
 
 TEST(UiGlViewer, DragTheTimelineToAFrame) {
   auto h = test::make_headless_viewer();
@@ -47,30 +71,11 @@ TEST(UiGlViewer, DragTheTimelineToAFrame) {
   EXPECT_EQ(k.predicted_from, 5);
 
   h->step(0, 0, false);
-  const cv::Mat picture = h->picture();
-  ASSERT_EQ(picture.cols, kWidth);
   // The golden was last regenerated for issue 14's first picture and time-aware view, on purpose: a
   // scene now opens in the chase camera behind the ego car (here right behind frame 6's frustum), sky
   // points are hidden, the status line has a dark band, and the layers panel gained "all frustums" and
   // "frames". Inspected by eye.
-  const std::filesystem::path golden_file = std::filesystem::path(LFG_SOURCE_DIR) / "tests/ui_gl/golden/viewer_frame6.png";
-  cv::Mat bgr;
-  cv::cvtColor(picture, bgr, cv::COLOR_RGBA2BGR);
-  const auto candidate = std::filesystem::path(LFG_BINARY_DIR) / "ui_gl_viewer_frame6.png";
-  cv::imwrite(candidate.string(), bgr);
-  const cv::Mat golden = cv::imread(golden_file.string(), cv::IMREAD_COLOR);
-  ASSERT_FALSE(golden.empty()) << "no golden image " << golden_file << "; this run's picture is " << candidate;
-  ASSERT_EQ(golden.size(), bgr.size());
-  // Tolerance: mean absolute difference under 1.5 levels, and under 0.5% of pixels off by more than 48
-  // (llvmpipe rasterises deterministically; the margin covers point and line rasterisation differences).
-  cv::Mat diff;
-  cv::absdiff(golden, bgr, diff);
-  const cv::Scalar mean = cv::mean(diff);
-  cv::Mat gray;
-  cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
-  const double off = cv::countNonZero(gray > 48) / static_cast<double>(gray.total());
-  EXPECT_LT((mean[0] + mean[1] + mean[2]) / 3, 1.5) << "compare " << candidate << " with " << golden_file;
-  EXPECT_LT(off, 0.005) << "compare " << candidate << " with " << golden_file;
+  expect_matches_viewer_golden(h->picture(), "viewer_frame6");
 }
 
 TEST(UiGlViewer, KeysPlayStepAndFollow) {
@@ -125,6 +130,30 @@ TEST(UiGlViewer, ClickingAFrustumLooksThroughItsFrame) {
   // The view glides (0.6 s) into that frame's camera and stays there.
   for (int i = 0; i < 30; ++i) h->step(0, 0, false);
   EXPECT_TRUE(v.last_camera().cam_to_world.isApprox(target.cam_to_world, 1e-4f));
+}
+
+// The first picture of a scene is the street (issue 14, item 4): a ground-truth synthetic street opened
+// with the defaults shows it from the chase camera behind the ego car at t = 0, without sky points or
+// floaters, with the status line on its band. The golden was made by this test and inspected by eye.
+TEST(UiGlViewer, TheFirstPictureIsTheStreet) {
+  const auto dir = test::scratch_dir("ui_gl_first_picture");
+  const std::string bin = test::lfg4d_binary().string();
+  std::string output;
+  ASSERT_EQ(test::run_command(bin + " synth --seed 7 --frames 8 --size 224x126 --out " + (dir / "clip").string(), &output), 0)
+      << output;
+  ASSERT_EQ(test::run_command(bin + " fuse --no-export --pred " + (dir / "clip/gt.npz").string() + " --out " +
+                                  (dir / "scene").string(),
+                              &output),
+            0)
+      << output;
+  auto h = test::make_headless_viewer();
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  v.show(from_scene(fusion::load_scene(dir / "scene"), "synthetic street"));  // a name that is the same every run
+  EXPECT_EQ(v.state().camera_mode, CameraMode::FollowEgo);
+  EXPECT_NEAR(v.state().timeline.time(), 0.0, 1e-9);
+  for (int i = 0; i < 3; ++i) h->idle();
+  expect_matches_viewer_golden(h->picture(), "viewer_first_picture");
 }
 
 }  // namespace
