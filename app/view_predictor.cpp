@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <future>
 #include <iomanip>
 #include <sstream>
 
@@ -32,11 +33,13 @@ fs::path predict_cache_dir(const fs::path& clip, const fs::path& cache_root) {
 
 ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
   return [o](const fs::path& path, ui::Progress& progress, const ui::PartialPrediction& so_far) {
-    progress.set(0.01, "loading the model");
-    Predictor predictor = Predictor::load(o.model);
-    if (progress.cancelled()) throw ui::Cancelled();
-    progress.set(0.03, "reading the clip");
+    // The weights load while the clip decodes: on a long clip both take a while, and the first
+    // window (the first picture, streamed) waits for both.
+    progress.set(0.01, "loading the model and reading the clip");
+    std::future<Predictor> loading = std::async(std::launch::async, [&o] { return Predictor::load(o.model); });
     const Clip clip = load_clip(path, o.clip);
+    Predictor predictor = loading.get();
+    if (progress.cancelled()) throw ui::Cancelled();
     PredictOptions options = o.predict;
     options.cache_dir = predict_cache_dir(path, o.cache_root);
     options.aspect = o.clip_aspect;

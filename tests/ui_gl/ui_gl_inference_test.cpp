@@ -4,6 +4,7 @@
 // window from the cache (no second inference).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <mutex>
 
@@ -184,6 +185,34 @@ TEST(UiGlInference, AClipIsShownWhileItIsStillPredicted) {
   EXPECT_GT(v.scene()->scene.cameras.size(), partial_cameras) << "the finished scene holds every window";
   EXPECT_TRUE(v.scene()->prediction.has_value()) << "the frame panel's maps come with the finished scene";
 }
+
+// Issue 14's goal on the real 221-frame highway clip: the first picture (the first window, streamed)
+// within 2 s of opening it. Measured on the idle 2-core machine: 2.05 s, then 1.77-1.79 s once the
+// weights load while the clip decodes (the whole clip takes 26-29 s). Asserted at 10 s, as CI shares
+// its cores; the rest of the load is cancelled.
+TEST(UiGlInference, ARealClipShowsItsFirstPictureWithinSeconds) {
+  const fs::path clip = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
+  LFG_REQUIRE_FILE(clip);
+  app::ViewPredictorOptions p;
+  p.model = fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
+  LFG_REQUIRE_FILE(p.model);
+  p.clip.hz = 10;  // lfg4d view's default
+  p.cache_root = test::scratch_dir("ui_gl_first_picture_real") / "cache";
+  ViewerOptions options;
+  options.predict = app::make_view_predictor(p);
+  auto h = test::make_headless_viewer(options);
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  h->idle();
+  const auto start = std::chrono::steady_clock::now();
+  v.open(clip);
+  ASSERT_TRUE(h->step_until([&] { return v.has_scene() || !v.loading(); }, 300)) << v.last_error();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("first picture of %s after %.2f s\n", clip.filename().c_str(), seconds);
+  EXPECT_TRUE(v.has_scene()) << v.last_error();
+  EXPECT_TRUE(v.loading()) << "the first picture came only with the whole clip";
+  EXPECT_LT(seconds, 10.0);
+}  // the viewer's destructor cancels the load between windows
 
 }  // namespace
 }  // namespace lfg::ui
