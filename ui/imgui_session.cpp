@@ -21,9 +21,7 @@ ImGuiSession* g_session = nullptr;
 
 void ImGuiSession::install_callbacks(GLFWwindow* window) {
   auto queue = [](const InputEvent& e) {
-    if (!g_session) return;
-    g_session->queue_.push(e);
-    ++g_session->events_seen_;
+    if (g_session) g_session->push(e);
   };
   static decltype(queue) push = queue;
   glfwSetKeyCallback(window, [](GLFWwindow*, int key, int scancode, int action, int mods) {
@@ -99,10 +97,31 @@ void ImGuiSession::new_frame(double dt) {
       }
     }
     ImGui_ImplGlfw_NewFrame();
-  } else {
-    ImGui::GetIO().DeltaTime = static_cast<float>(dt > 0 ? dt : 1.0 / 60);
+  } else {  // headless: the events go to ImGui's input state as the GLFW backend would put them
+    ImGuiIO& io = ImGui::GetIO();
+    for (const InputEvent& e : queue_.take_frame()) {
+      switch (e.kind) {
+        case InputEvent::Kind::Key:
+          if (e.code >= 0 && e.code < static_cast<int>(IM_ARRAYSIZE(io.KeysDown))) io.KeysDown[e.code] = e.action != GLFW_RELEASE;
+          break;
+        case InputEvent::Kind::Char: io.AddInputCharacter(static_cast<unsigned>(e.code)); break;
+        case InputEvent::Kind::MouseButton:
+          if (e.code >= 0 && e.code < static_cast<int>(IM_ARRAYSIZE(io.MouseDown))) io.MouseDown[e.code] = e.action != GLFW_RELEASE;
+          break;
+        case InputEvent::Kind::Scroll:
+          io.MouseWheelH += static_cast<float>(e.dx);
+          io.MouseWheel += static_cast<float>(e.dy);
+          break;
+      }
+    }
+    io.DeltaTime = static_cast<float>(dt > 0 ? dt : 1.0 / 60);
   }
   ImGui::NewFrame();
+}
+
+void ImGuiSession::push(const InputEvent& event) {
+  queue_.push(event);
+  ++events_seen_;
 }
 
 bool ImGuiSession::input_pending() const {

@@ -21,6 +21,9 @@ class ImGuiSession {
   ImGuiSession& operator=(const ImGuiSession&) = delete;
 
   void new_frame(double dt);
+  // Queues an input event (the window's callbacks do; headless, tests and automation may): it reaches
+  // ImGui in a later new_frame, at most one press or release per key or button per frame.
+  void push(const InputEvent& event);
   // Input still queued for later frames, or a key or mouse button held down: keep drawing frames.
   bool input_pending() const;
   // Window events seen so far (any kind, cursor moves included): the caller draws a few frames after

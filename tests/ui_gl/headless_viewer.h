@@ -38,6 +38,14 @@ class HeadlessViewer {
     if (key >= 0) io.KeysDown[key] = false;
   }
   void idle() { step(0, 0, false); }
+  // One UI frame of DT seconds with whatever input was queued on the session (no mouse or key set).
+  void frame(double dt) {
+    session_.new_frame(dt);
+    viewer_.frame(dt);
+    target_.bind();
+    session_.render(kWidth, kHeight);
+  }
+  ui::ImGuiSession& session() { return session_; }
   // Hovers, presses and releases on the widget NAME (ImGui buttons fire on release).
   void click(const std::string& name) {
     const ui::ItemRect* r = viewer_.item_rect(name);

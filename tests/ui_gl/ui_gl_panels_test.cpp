@@ -300,6 +300,37 @@ TEST(UiGlOpenDialog, ARecentFileOpensWithAClick) {
   EXPECT_EQ(v.recent().size(), 2u);
 }
 
+// Every key tap reaches the viewer at 2 frames a second (issue 14's goal), even when several taps come
+// between two frames: the session's queue hands ImGui one press or release per key per frame. Without
+// it (the key set down and up before the frame, as the GLFW backend did) ImGui never sees the tap.
+TEST(UiGlKeys, EveryTapRegistersAtTwoFramesASecond) {
+  auto h = test::make_headless_viewer();
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  v.show(from_scene(test::make_two_window_scene(), "two windows"));
+  h->frame(0.5);
+  ImGuiIO& io = ImGui::GetIO();
+  io.KeysDown[GLFW_KEY_RIGHT] = true;  // the old way: down and up between two frames
+  io.KeysDown[GLFW_KEY_RIGHT] = false;
+  h->frame(0.5);
+  EXPECT_NEAR(v.state().timeline.time(), 0.0, 1e-9) << "ImGui 1.86 drops a tap shorter than a frame";
+  auto tap = [&](int key) {
+    h->session().push({InputEvent::Kind::Key, key, 0, GLFW_PRESS, 0, 0, 0});
+    h->session().push({InputEvent::Kind::Key, key, 0, GLFW_RELEASE, 0, 0, 0});
+  };
+  for (int i = 0; i < 3; ++i) {  // one tap between each two frames
+    tap(GLFW_KEY_RIGHT);
+    h->frame(0.5);
+    h->frame(0.5);
+  }
+  EXPECT_NEAR(v.state().timeline.time(), 0.3, 1e-9) << "three taps, three frames forward";
+  for (int i = 0; i < 2; ++i) tap(GLFW_KEY_RIGHT);  // two taps between the same two frames
+  tap(GLFW_KEY_LEFT);
+  for (int i = 0; i < 6; ++i) h->frame(0.5);
+  EXPECT_NEAR(v.state().timeline.time(), 0.4, 1e-9) << "two forward and one back, in order";
+  EXPECT_FALSE(h->session().input_pending());
+}
+
 // Esc closes what is open, one thing a press, and quits when nothing is.
 TEST(UiGlKeys, EscClosesTheOpenDialogThenQuits) {
   auto h = test::make_headless_viewer();
