@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The two set-up commands of the README:
 #   ./setup.sh demo   install what is missing, build, run the main job on the bundled default clip
-#   ./setup.sh test   install what is missing, build, run the whole test suite (the readers' tests also
-#                     under ASan + UBSan)
+#   ./setup.sh test   install what is missing, build, run the whole test suite (the readers' and the
+#                     fusion tests also under ASan + UBSan)
 # Both are idempotent: a second run does no apt work and rebuilds nothing unchanged.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -34,15 +34,19 @@ build() {
 }
 
 # The readers' tests (npz, predictions, scenes, PLY, .splat, training configs: where hostile input
-# arrives first) once more under AddressSanitizer + UndefinedBehaviorSanitizer. Only the readers are
-# built with the sanitizers, in a few minutes; the whole suite under them is the README's longer
-# command ("Sanitizer and fuzzing builds").
-sanitized_reader_tests() {
+# arrives first) and the fusion library's tests once more under AddressSanitizer +
+# UndefinedBehaviorSanitizer. Only that code is built with the sanitizers, in minutes; the whole suite
+# under them is the README's longer command ("Sanitizer and fuzzing builds"). The one fusion test that
+# runs the lfg4d binary, which this build does not make, is left out rather than skipped.
+sanitized_tests() {
   if [ ! -f build-asan/Makefile ]; then
     cmake -S . -B build-asan -DLFG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
   fi
-  cmake --build build-asan --parallel "$(nproc)" --target test_parsers
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 build-asan/fuzz/test_parsers --gtest_brief=1
+  cmake --build build-asan --parallel "$(nproc)" --target test_parsers test_fusion_sanitized
+  export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  build-asan/fuzz/test_parsers --gtest_brief=1
+  build-asan/fuzz/test_fusion_sanitized --gtest_brief=1 \
+    --gtest_filter=-FusionBadInput.PredictionOfAnotherVersionIsRefusedByTheCommandLine
 }
 
 case "${1:-}" in
@@ -65,7 +69,7 @@ case "${1:-}" in
     install_missing
     build
     (cd build && ctest --output-on-failure --parallel "$(nproc)" --timeout 900)
-    sanitized_reader_tests
+    sanitized_tests
     ;;
   *)
     echo "usage: ./setup.sh demo | test" >&2

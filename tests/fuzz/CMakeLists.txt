@@ -41,3 +41,16 @@ target_link_libraries(test_parsers PRIVATE lfg_fuzz_parsers GTest::gtest_main)
 target_compile_definitions(test_parsers PRIVATE LFG_SHARED_DIR="${LFG_SHARED_DIR}" LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            LFG_BINARY_DIR="${CMAKE_BINARY_DIR}")
 set_target_properties(test_parsers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+
+# The fusion library's tests over the same instrumented build: fusion, the synthetic world its fixtures
+# render, and the clip reader, compiled here (not the whole lfg_recon, which takes three times longer
+# under the sanitizers) on top of the readers above. `./setup.sh test` runs it after test_parsers.
+file(GLOB fusion_sources CONFIGURE_DEPENDS ${src}/recon/fusion/*.cpp ${src}/recon/synth/*.cpp)
+list(REMOVE_ITEM fusion_sources ${src}/recon/fusion/scene_io.cpp)  # already in lfg_fuzz_parsers
+file(GLOB fusion_tests CONFIGURE_DEPENDS ${src}/tests/recon/fusion_*.cpp)
+add_executable(test_fusion_sanitized ${src}/tests/common/test_support.cpp ${fusion_tests} ${fusion_sources}
+  ${src}/recon/clip.cpp ${src}/recon/camera_calibration.cpp ${src}/recon/network_view.cpp ${src}/recon/thread_count.cpp)
+target_link_libraries(test_fusion_sanitized PRIVATE lfg_fuzz_parsers nanoflann::nanoflann GTest::gtest_main)
+target_compile_definitions(test_fusion_sanitized PRIVATE LFG_SHARED_DIR="${LFG_SHARED_DIR}"
+                           LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LFG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+set_target_properties(test_fusion_sanitized PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
