@@ -42,6 +42,23 @@ int run_command(const std::string& command_line, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, int seed, int frames,
+                                            const std::string& size) {
+  const std::string bin = lfg4d_binary().string();
+  std::string output;
+  EXPECT_EQ(run_command(bin + " synth --seed " + std::to_string(seed) + " --frames " + std::to_string(frames) +
+                            " --size " + size + " --out " + (dir / "clip").string(),
+                        &output),
+            0)
+      << output;
+  EXPECT_EQ(run_command(bin + " fuse --no-export --pred " + (dir / "clip" / "gt.npz").string() + " --out " +
+                            (dir / "scene").string(),
+                        &output),
+            0)
+      << output;
+  return dir / "scene";
+}
+
 ::testing::AssertionResult clean_file_message(const std::string& message, const std::string& path) {
   if (message.compare(0, path.size() + 2, path + ": ") != 0)
     return ::testing::AssertionFailure() << "does not start with '" << path << ": ': " << message;

@@ -17,6 +17,11 @@ std::filesystem::path scratch_dir(const std::string& name);
 std::filesystem::path lfg4d_binary();
 // Runs a shell command line, returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command_line, std::string* output = nullptr);
+// A ground-truth scene of the synthetic street: `lfg4d synth --seed SEED --frames FRAMES --size SIZE`
+// into DIR/clip, then `lfg4d fuse --no-export` of its gt.npz into DIR/scene, which it returns. A failed
+// command fails the test (the folder is then missing).
+std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, int seed, int frames,
+                                            const std::string& size);
 
 // What a hostile input must get: one printable line that starts with "PATH: " and says what is
 // wrong in under 300 characters (no raw bytes, no library internals such as "stoul").

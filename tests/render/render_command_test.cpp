@@ -66,13 +66,7 @@ TEST(RenderCommand, ThroughAFrameCameraTheDefaultsGiveAFullImage) {
   const auto dir = test::scratch_dir("render_frame_psnr");
   const std::string bin = test::lfg4d_binary().string();
   std::string output;
-  ASSERT_EQ(test::run_command(bin + " synth --seed 7 --frames 8 --size 224x126 --out " + (dir / "clip").string(), &output), 0)
-      << output;
-  ASSERT_EQ(test::run_command(bin + " fuse --no-export --pred " + (dir / "clip/gt.npz").string() + " --out " +
-                                  (dir / "scene").string(),
-                              &output),
-            0)
-      << output;
+  ASSERT_TRUE(std::filesystem::exists(test::fused_synthetic_scene(dir, 7, 8, "224x126") / "scene.json"));
   const Scene4D scene = fusion::load_scene(dir / "scene");
   const SceneCamera* frame = nullptr;
   for (const auto& c : scene.cameras)

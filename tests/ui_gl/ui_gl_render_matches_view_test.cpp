@@ -41,13 +41,7 @@ TEST(UiGlRenderMatchesView, RenderDrawsTheViewersPicture) {
   const fs::path dir = test::scratch_dir("render_matches_view");
   const std::string bin = test::lfg4d_binary().string();
   std::string output;
-  ASSERT_EQ(test::run_command(bin + " synth --seed 5 --frames 8 --size 112x56 --out " + (dir / "clip").string(), &output), 0)
-      << output;
-  ASSERT_EQ(test::run_command(bin + " fuse --no-export --pred " + (dir / "clip/gt.npz").string() + " --out " +
-                                  (dir / "scene").string(),
-                              &output),
-            0)
-      << output;
+  ASSERT_TRUE(fs::exists(test::fused_synthetic_scene(dir, 5, 8, "112x56") / "scene.json"));
 
   auto scene = std::make_shared<ui::LoadedScene>();
   scene->scene = fusion::load_scene(dir / "scene");

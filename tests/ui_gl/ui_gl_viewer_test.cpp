@@ -137,15 +137,7 @@ TEST(UiGlViewer, ClickingAFrustumLooksThroughItsFrame) {
 // floaters, with the status line on its band. The golden was made by this test and inspected by eye.
 TEST(UiGlViewer, TheFirstPictureIsTheStreet) {
   const auto dir = test::scratch_dir("ui_gl_first_picture");
-  const std::string bin = test::lfg4d_binary().string();
-  std::string output;
-  ASSERT_EQ(test::run_command(bin + " synth --seed 7 --frames 8 --size 224x126 --out " + (dir / "clip").string(), &output), 0)
-      << output;
-  ASSERT_EQ(test::run_command(bin + " fuse --no-export --pred " + (dir / "clip/gt.npz").string() + " --out " +
-                                  (dir / "scene").string(),
-                              &output),
-            0)
-      << output;
+  ASSERT_TRUE(std::filesystem::exists(test::fused_synthetic_scene(dir, 7, 8, "224x126") / "scene.json"));
   auto h = test::make_headless_viewer();
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();
