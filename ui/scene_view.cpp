@@ -94,7 +94,9 @@ void SceneView::refresh_static(const ViewerState& state, const VisibleAt& visibl
         },
         "static layers");
   }
-  if (wait && static_job_.running()) {
+  // A job may already have finished here (a fast build, or a busy machine that ran the worker first):
+  // done() then, not running(), and its result must still be taken before drawing.
+  if (wait && (static_job_.running() || static_job_.done())) {
     while (!static_job_.done()) std::this_thread::yield();
     refresh_static(state, visible, false);
   }
