@@ -11,6 +11,10 @@ inline constexpr int kNumClasses = 7;
 inline constexpr std::array<const char*, kNumClasses> kClassNames = {
     "road", "vehicle", "person", "traffic light", "traffic sign", "sky", "background"};
 
+// Only vehicles and people move; a road, a sign, the sky or a building never does. This is what lets
+// semantic labels stand in for motion labels where a dataset has none (CamVid).
+inline constexpr bool can_move(SemanticClass c) { return c == SemanticClass::Vehicle || c == SemanticClass::Person; }
+
 // Fixed display palette (RGB), Cityscapes-like so figures read like the paper's.
 inline constexpr std::array<std::array<uint8_t, 3>, kNumClasses> kClassColors = {{
     {128, 64, 128},   // road

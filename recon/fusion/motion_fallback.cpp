@@ -15,9 +15,7 @@ struct Region {
   float radius = 0, depth = 0;
 };
 
-bool movable(uint8_t label) {
-  return label == static_cast<uint8_t>(SemanticClass::Vehicle) || label == static_cast<uint8_t>(SemanticClass::Person);
-}
+bool movable(uint8_t label) { return can_move(static_cast<SemanticClass>(label)); }
 
 // Pixels of `cur` whose point has left: a neighbouring frame sees a surface behind it.
 std::vector<uint8_t> candidates(const AlignedFrame& cur, const std::vector<const AlignedFrame*>& neighbours, float rtol) {

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "recon/semantics.h"
 #include "recon/train/photometric_loss.h"
 
 namespace lfg::train {
@@ -166,6 +167,17 @@ torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& targ
   return F::binary_cross_entropy_with_logits(logits, target, options).mean({2, 3});
 }
 
+torch::Tensor static_motion_loss(const torch::Tensor& logits, const torch::Tensor& allowed, torch::Tensor* labelled_frames) {
+  std::vector<double> movable(kNumClasses, 0.0);
+  for (int c = 0; c < kNumClasses; ++c) movable[c] = can_move(static_cast<SemanticClass>(c)) ? 1.0 : 0.0;
+  const torch::Tensor may_move = (allowed * torch::tensor(movable, allowed.options())).sum(-1) > 0;
+  const torch::Tensor still = ((allowed.sum(-1) > 0) & ~may_move).to(logits.scalar_type());
+  if (labelled_frames) *labelled_frames = (still.sum({2, 3}) > 0).to(logits.scalar_type());
+  const torch::Tensor bce = F::binary_cross_entropy_with_logits(
+      logits, torch::zeros_like(logits), F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone));
+  return (bce * still).sum({2, 3}) / still.sum({2, 3}).clamp_min(1.0);
+}
+
 torch::Tensor pose_pair_loss(const StudentOutputs& student, const TeacherTargets& targets,
                              const ScaleAlignment& align, const LossWeights& weights, int observed,
                              std::vector<bool>* pair_is_future) {
@@ -225,16 +237,22 @@ LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets,
       terms.segmentation = weights.segmentation * combine_flagged_frames(per_frame, labelled, observed, weights.future);
     }
   }
-  const bool mot = active.motion && student.motion.defined() && targets.motion.defined();
-  terms.motion =
-      mot ? weights.motion * combine_frames(motion_loss(student.motion, targets.motion, weights.motion_pos_weight), observed,
-                                                weights.future)
-          : zero;
+  terms.motion = zero;
+  if (active.motion && student.motion.defined()) {
+    if (targets.motion.defined()) {
+      terms.motion = weights.motion * combine_frames(motion_loss(student.motion, targets.motion, weights.motion_pos_weight),
+                                                     observed, weights.future);
+    } else if (targets.allowed.defined()) {
+      torch::Tensor labelled;
+      const torch::Tensor per_frame = static_motion_loss(student.motion, targets.allowed, &labelled);
+      terms.motion = weights.motion * combine_flagged_frames(per_frame, labelled, observed, weights.future);
+    }
+  }
   terms.photometric = zero;
   if (active.photometric && targets.frames.defined())
     terms.photometric =
         weights.photometric * combine_frames(photometric_loss(student.local_points, student.poses, targets.frames,
-                                                              {weights.ssim, weights.smoothness}),
+                                                              {weights.ssim, weights.smoothness, weights.geometry}),
                                              observed, weights.future);
   terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion + terms.photometric;
   return terms;

@@ -57,6 +57,7 @@ struct LossWeights {
   double photometric = 1.0;     // self-supervised reprojection on real video (photometric_loss.h)
   double ssim = 0.85;
   double smoothness = 1e-3;
+  double geometry = 0.0;        // depth consistency between neighbouring real frames (photometric_loss.h)
   // road, vehicle, person, traffic light, traffic sign, sky, background
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };
@@ -99,6 +100,12 @@ torch::Tensor segmentation_loss(const torch::Tensor& logits, const torch::Tensor
 torch::Tensor partial_label_loss(const torch::Tensor& logits, const torch::Tensor& allowed,
                                  const std::array<double, 7>& class_weights, torch::Tensor* labelled_frames);
 torch::Tensor motion_loss(const torch::Tensor& logits, const torch::Tensor& target, double pos_weight = 1.0);
+// Motion from semantic labels alone (CamVid has no motion labels): a pixel whose label allows only
+// classes that cannot move (recon/semantics.h can_move) is static, BCE towards 0; vehicles and
+// people may or may not move and teach nothing. Per-frame mean over those pixels [B,F]; in
+// `labelled_frames`, 1 for frames that have any. lfg_loss uses it when a batch has partial labels
+// and no motion targets.
+torch::Tensor static_motion_loss(const torch::Tensor& logits, const torch::Tensor& allowed, torch::Tensor* labelled_frames);
 
 // Relative pose loss over all frame pairs i < j: geodesic angle (radians) between the relative
 // rotations plus translation * Huber on the normalised relative translations. Returns

@@ -58,8 +58,15 @@ torch::Tensor implied_focal(const torch::Tensor& points) {
   return f.clamp(0.2 * w, 5.0 * w).detach();
 }
 
-torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& target_points,
-                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal) {
+namespace {
+
+// Where each target pixel lands in the source camera: the grid_sample grid [B,H,W,2] and the
+// point's depth in the source frame [B,H,W].
+struct SourceProjection {
+  torch::Tensor grid, depth;
+};
+SourceProjection project_into_source(const torch::Tensor& target_points, const torch::Tensor& target_to_source,
+                                     const torch::Tensor& source_focal) {
   const int64_t b = target_points.size(0), h = target_points.size(1), w = target_points.size(2);
   const torch::Tensor R = target_to_source.index({Slice(), Slice(0, 3), Slice(0, 3)});
   const torch::Tensor t = target_to_source.index({Slice(), Slice(0, 3), 3});
@@ -67,9 +74,30 @@ torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& targ
   const torch::Tensor z = p.select(-1, 2).clamp_min(kMinDepth);
   const torch::Tensor f = source_focal.view({b, 1});
   const torch::Tensor u = f * p.select(-1, 0) / z + (w - 1) * 0.5, v = f * p.select(-1, 1) / z + (h - 1) * 0.5;
-  const torch::Tensor grid = torch::stack({u / (w - 1) * 2 - 1, v / (h - 1) * 2 - 1}, -1).view({b, h, w, 2});
-  return F::grid_sample(source, grid,
-                        F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(true));
+  return {torch::stack({u / (w - 1) * 2 - 1, v / (h - 1) * 2 - 1}, -1).view({b, h, w, 2}), z.view({b, h, w})};
+}
+
+torch::Tensor sample(const torch::Tensor& image, const torch::Tensor& grid) {
+  return F::grid_sample(image,
+                        grid, F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(true));
+}
+
+}  // namespace
+
+torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& target_points,
+                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal) {
+  return sample(source, project_into_source(target_points, target_to_source, source_focal).grid);
+}
+
+torch::Tensor depth_inconsistency(const torch::Tensor& source_points, const torch::Tensor& target_points,
+                                  const torch::Tensor& target_to_source, const torch::Tensor& source_focal) {
+  const SourceProjection proj = project_into_source(target_points, target_to_source, source_focal);
+  const torch::Tensor source_depth =
+      sample(source_points.select(-1, 2).clamp_min(kMinDepth).unsqueeze(1), proj.grid).squeeze(1);
+  // Pixels that leave the source image compare against its border: they teach nothing.
+  const torch::Tensor inside = (proj.grid.abs() <= 1).all(-1).to(proj.depth.scalar_type());
+  const torch::Tensor diff = (proj.depth - source_depth).abs() / (proj.depth + source_depth);
+  return (diff * inside).sum({1, 2}) / inside.sum({1, 2}).clamp_min(1.0);
 }
 
 torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::Tensor& poses,
@@ -80,12 +108,16 @@ torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::T
     const torch::Tensor target = frames.select(1, t), points = local_points.select(1, t);
     std::vector<torch::Tensor> errors;  // warped sources, then the un-warped ones (auto-masking)
     std::vector<torch::Tensor> identity;
+    std::vector<torch::Tensor> consistency;  // per source, [B]
     for (int64_t s : {t - 1, t + 1}) {
       if (s < 0 || s >= nf) continue;
       const torch::Tensor to_source = torch::matmul(torch::inverse(poses.select(1, s)), poses.select(1, t));
       const torch::Tensor warped =
           warp_source(frames.select(1, s), points, to_source, implied_focal(local_points.select(1, s)));
       errors.push_back(photometric_error(warped, target, weights.ssim));
+      if (weights.geometry > 0)
+        consistency.push_back(depth_inconsistency(local_points.select(1, s), points, to_source,
+                                                  implied_focal(local_points.select(1, s))));
       // A hair above the warped error on ties, so a perfectly static pixel counts as "unchanged".
       identity.push_back(photometric_error(frames.select(1, s), target, weights.ssim) + 1e-5);
     }
@@ -95,7 +127,9 @@ torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::T
     }
     errors.insert(errors.end(), identity.begin(), identity.end());
     const torch::Tensor reprojection = std::get<0>(torch::stack(errors, 1).min(1)).mean({1, 2});
-    per_frame.push_back(reprojection + weights.smoothness * smoothness(points.select(-1, 2), target));
+    torch::Tensor loss = reprojection + weights.smoothness * smoothness(points.select(-1, 2), target);
+    if (!consistency.empty()) loss = loss + weights.geometry * torch::stack(consistency, 1).mean(1);
+    per_frame.push_back(loss);
   }
   return torch::stack(per_frame, 1);
 }

@@ -9,6 +9,13 @@
 // ego's speed, a static camera, the bonnet) teaches nothing. Plus edge-aware smoothness of the
 // mean-normalised inverse depth.
 //
+// And the geometry-consistency term of SC-SfMLearner (Bian et al., NeurIPS 2019): the depth of each
+// target point seen from the source camera must match the source's own depth map there, |z_t->s -
+// z_s| / (z_t->s + z_s). Without it, nothing ties the depth scale of one frame to its neighbours':
+// the per-pixel minimum lets each frame agree with one neighbour only, so a window's depths could
+// drift in scale from its first frame to its last, and the whole-clip chaining, which matches the
+// depth of the frame two windows share, compounds that drift window after window.
+//
 // The projection uses the focal length the student's own point map implies (the least-squares f
 // of u - cx = f x / z, principal point at the image centre), so no intrinsics are needed and the
 // loss is consistent with how the network describes its cameras. Future frames are rebuilt the
@@ -20,10 +27,11 @@ namespace lfg::train {
 struct PhotometricWeights {
   double ssim = 0.85;         // alpha of the SSIM term (1 - alpha on L1)
   double smoothness = 1e-3;   // edge-aware smoothness weight
+  double geometry = 0.0;      // depth consistency between neighbours (0: off, SC-SfMLearner uses 0.5)
 };
 
 // local_points [B,F,H,W,3] camera-frame points, poses [B,F,4,4] camera-to-world, frames [B,F,3,H,W]
-// RGB in [0,1]. Returns the per-frame loss [B,F] (reprojection + smoothness).
+// RGB in [0,1]. Returns the per-frame loss [B,F] (reprojection + smoothness + geometry consistency).
 torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::Tensor& poses,
                                const torch::Tensor& frames, const PhotometricWeights& weights);
 
@@ -33,6 +41,11 @@ torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::T
 torch::Tensor photometric_error(const torch::Tensor& a, const torch::Tensor& b, double ssim_weight);
 torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& target_points,
                           const torch::Tensor& target_to_source, const torch::Tensor& source_focal);
+// Mean normalised depth disagreement [B] between the target's points [B,H,W,3] moved into the source
+// frame and the source's point map [B,H,W,3] sampled where they project (pixels projecting outside
+// the source are left out).
+torch::Tensor depth_inconsistency(const torch::Tensor& source_points, const torch::Tensor& target_points,
+                                  const torch::Tensor& target_to_source, const torch::Tensor& source_focal);
 // Focal length in pixels implied by point maps [B,H,W,3] (principal point at the image centre): [B].
 torch::Tensor implied_focal(const torch::Tensor& points);
 

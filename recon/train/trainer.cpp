@@ -51,6 +51,7 @@ LossWeights weights_of(const LossConfig& l) {
   w.photometric = l.photometric;
   w.ssim = l.ssim;
   w.smoothness = l.smoothness;
+  w.geometry = l.geometry_consistency;
   return w;
 }
 

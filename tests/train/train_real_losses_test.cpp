@@ -1,5 +1,6 @@
 // The losses of real data on hand-made cases with known answers: the partial-label cross-entropy
-// (CamVid's sign-or-light) and the photometric reprojection loss (real video).
+// (CamVid's sign-or-light), motion from labels of classes that cannot move, and the photometric
+// reprojection and depth-consistency losses (real video).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -13,7 +14,7 @@ namespace {
 
 using torch::indexing::Slice;
 
-constexpr int kLight = 3, kSign = 4, kRoad = 0;
+constexpr int kLight = 3, kSign = 4, kRoad = 0, kVehicle = 1, kSky = 5;
 
 // One frame of three pixels: [1,1,1,3,7].
 torch::Tensor one_frame(const std::vector<std::vector<float>>& pixels) {
@@ -72,6 +73,27 @@ TEST(PartialLabelLoss, OneAllowedClassIsCrossEntropyAndUnlabelledPixelsCountNoth
   // A frame with no label at all is flagged as such.
   const torch::Tensor none_loss = partial_label_loss(one_frame({logits}), one_frame({none}), weights, &labelled);
   EXPECT_EQ(none_loss.item<double>(), 0.0);
+  EXPECT_EQ(labelled.item<float>(), 0.f);
+}
+
+TEST(StaticMotionLoss, PenalisesMotionOnlyWhereTheLabelCannotMove) {
+  // Four pixels, all with moving logit 2: road, sky, vehicle, unlabelled.
+  auto label = [](std::initializer_list<int> classes) {
+    std::vector<float> a(7, 0.f);
+    for (int c : classes) a[c] = 1.f;
+    return a;
+  };
+  const torch::Tensor allowed = one_frame({label({kRoad}), label({kSky}), label({kVehicle}), label({})});
+  const torch::Tensor logits = torch::full({1, 1, 1, 4}, 2.0);
+  torch::Tensor labelled;
+  const torch::Tensor loss = static_motion_loss(logits, allowed, &labelled);
+  // Known answer: BCE towards 0 of logit 2 is log(1 + e^2), the mean over the two static pixels;
+  // the vehicle (it may be parked or driving) and the unlabelled pixel teach nothing.
+  EXPECT_NEAR(loss.item<double>(), std::log(1 + std::exp(2.0)), 1e-5);
+  EXPECT_EQ(labelled.item<float>(), 1.f);
+  // A frame showing only a vehicle has no static pixel: it is flagged as unlabelled.
+  const torch::Tensor only_vehicle = static_motion_loss(torch::full({1, 1, 1, 1}, 2.0), one_frame({label({kVehicle})}), &labelled);
+  EXPECT_EQ(only_vehicle.item<double>(), 0.0);
   EXPECT_EQ(labelled.item<float>(), 0.f);
 }
 
@@ -137,6 +159,31 @@ TEST(PhotometricLoss, AutoMaskingIgnoresPixelsThatDoNotChange) {
   const torch::Tensor points = torch::stack({wall_points(), wall_points()}).unsqueeze(0);
   const torch::Tensor poses = torch::stack({camera_at(0), camera_at(1.0)}).unsqueeze(0);
   EXPECT_LT(photometric_loss(points, poses, frames, PhotometricWeights{}).max().item<double>(), 1e-4);
+}
+
+TEST(DepthConsistency, IsZeroForAgreeingDepthsAndMeasuresAScaleDrift) {
+  const torch::Tensor to_source = camera_at(-kShift).unsqueeze(0), focal = torch::full({1}, kFocal);
+  const torch::Tensor target = wall_points().unsqueeze(0);
+  EXPECT_LT(depth_inconsistency(target, target, to_source, focal).item<double>(), 1e-6);
+  // The source frame believes the same wall is 1.2 times as far (the same image: the same focal):
+  // |5 - 6| / (5 + 6) at every pixel that lands inside it.
+  EXPECT_NEAR(depth_inconsistency(target * 1.2, target, to_source, focal).item<double>(), 1.0 / 11.0, 1e-5);
+}
+
+TEST(PhotometricLoss, TheConsistencyTermCostsOnlyADepthScaleTheNeighbourDoesNotShare) {
+  const torch::Tensor frames = torch::stack({texture(0), texture(kFocal * kShift / kDepth)}).unsqueeze(0);
+  const torch::Tensor poses = torch::stack({camera_at(0), camera_at(-kShift)}).unsqueeze(0);
+  PhotometricWeights with_geometry;
+  with_geometry.geometry = 0.5;
+  const torch::Tensor agreeing = torch::stack({wall_points(), wall_points()}).unsqueeze(0);
+  EXPECT_LT(photometric_loss(agreeing, poses, frames, with_geometry).max().item<double>(), 1e-5);
+  // Frame 1's depth 1.2 times too far. Without the term only its own reprojection sees it; with it,
+  // both frames pay 0.5 * 1/11 on top.
+  const torch::Tensor drifting = torch::stack({wall_points(), wall_points() * 1.2}).unsqueeze(0);
+  const torch::Tensor without = photometric_loss(drifting, poses, frames, PhotometricWeights{});
+  const torch::Tensor with = photometric_loss(drifting, poses, frames, with_geometry);
+  EXPECT_NEAR((with - without)[0][0].item<double>(), 0.5 / 11.0, 1e-4);
+  EXPECT_NEAR((with - without)[0][1].item<double>(), 0.5 / 11.0, 1e-4);
 }
 
 }  // namespace
