@@ -1,9 +1,9 @@
-# Video, data model, synthetic world, metrics, geometric pose refinement, fusion and batches of clips. No GL, no LibTorch (that is recon/model).
+# Video, data model, synthetic world, metrics, geometric pose refinement, fusion, batches of clips and the teacher files' motion labels. No GL, no LibTorch (that is recon/model).
 lfg_library(lfg_recon)
 file(GLOB subdir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/synth/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fusion/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/pose/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/batch/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/batch/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/teach/*.cpp)
 target_sources(lfg_recon PRIVATE ${subdir_sources})
 target_link_libraries(lfg_recon PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog
                       ${OpenCV_LIBS} nanoflann::nanoflann PRIVATE ZLIB::ZLIB Ceres::ceres)
