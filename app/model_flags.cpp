@@ -12,9 +12,11 @@ namespace lfg::app {
 
 void add_model_flags(CLI::App& cmd, ModelFlags& f, const ModelFlagSet& set) {
   cmd.add_option("--model", f.model, set.model_help);
-  cmd.add_option("--observed", f.observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd.add_option("--future", f.future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
-      ->check(CLI::NonNegativeNumber);
+  if (set.window) {
+    cmd.add_option("--observed", f.observed, "Observed frames per window (N)")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd.add_option("--future", f.future, "Future frames per window (M; default: the checkpoint's, 0 for pi3)")
+        ->check(CLI::NonNegativeNumber);
+  }
   if (set.stride)
     cmd.add_option("--stride", f.stride, "Sampled frames between window starts (default N-1: one frame of overlap)")
         ->check(CLI::NonNegativeNumber);

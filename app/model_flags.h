@@ -20,9 +20,10 @@ struct ModelFlags {
 };
 
 // Which of the flags a command takes: all of them unless it runs one window per clip (no --stride),
-// uses --size for something else (the viewer's window), or runs any size (a benchmark).
+// uses --size for something else (the viewer's window), runs any size (a benchmark), or sets the
+// window itself (teach: the teacher sees the student's N + M frames, no --observed / --future).
 struct ModelFlagSet {
-  bool stride = true, size = true, untrained_size = true;
+  bool window = true, stride = true, size = true, untrained_size = true;
   const char* model_help = "Weights (.safetensors: pi3, LFG, or trained by lfg4d train; default: the bundled model)";
 };
 

@@ -32,7 +32,7 @@ if(TARGET test_train)
   add_executable(train_worker train/worker/train_worker.cpp)
   target_link_libraries(train_worker PRIVATE lfg_train)
   target_compile_definitions(test_train PRIVATE LFG_TRAIN_WORKER="$<TARGET_FILE:train_worker>")
-  add_dependencies(test_train train_worker)
+  add_dependencies(test_train train_worker lfg4d)  # the teach test runs `lfg4d teach` and `lfg4d train`
 endif()
 lfg_test_area(splat LIBS lfg_splat)
 lfg_test_area(render LIBS lfg_render LABEL gl)
