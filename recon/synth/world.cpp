@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <thread>
 
 #include "recon/error.h"
@@ -119,7 +120,16 @@ SynthWorld::SynthWorld(const SynthOptions& options) : impl_(std::make_unique<Imp
   m.options = options;
   const double duration = options.frames / options.hz;
   m.street = synth::build_street(options.seed, duration);
-  const float f = 0.5f * options.width / std::tan(kHorizontalFov / 2);
+  float fov = kHorizontalFov;
+  if (options.vary_camera) {
+    std::mt19937_64 rng(options.seed ^ 0xCA3E7A5EED5ull);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    constexpr float kDegree = 3.14159265f / 180.0f;
+    fov = (60.0f + 35.0f * unit(rng)) * kDegree;
+    m.street.ego.camera_height = 1.2f + 0.8f * unit(rng);
+    m.street.ego.pitch = (-1.0f + 6.0f * unit(rng)) * kDegree;
+  }
+  const float f = 0.5f * options.width / std::tan(fov / 2);
   m.k = Intrinsics{f, f, 0.5f * (options.width - 1), 0.5f * (options.height - 1)};
   m.origin = Vec3(m.street.ego.x(0), m.street.ego.y(0), 0);
   for (const Object& o : m.street.objects) m.objects.push_back(o.info);
@@ -276,9 +286,10 @@ SynthClip render_synthetic_clip(const SynthOptions& options) {
   gt.observed = options.frames;
   gt.future = 0;
   gt.model = "lfg4d synth";
-  gt.options = nlohmann::json{{"seed", options.seed}, {"frames", options.frames}, {"hz", options.hz},
-                              {"width", options.width}, {"height", options.height}}
-                   .dump();
+  nlohmann::json recorded{{"seed", options.seed}, {"frames", options.frames}, {"hz", options.hz},
+                          {"width", options.width}, {"height", options.height}};
+  if (options.vary_camera) recorded["vary_camera"] = true;
+  gt.options = recorded.dump();
   gt.frames.reserve(options.frames);
   for (int i = 0; i < options.frames; ++i) {
     gt.frames.push_back(world.render_frame(i));

@@ -35,6 +35,11 @@ struct SynthOptions {
   double hz = 10;
   int width = 518, height = 294;
   int threads = 2;  // rows are split over threads; the output does not depend on the count
+  // A different camera per seed, drawn from its own stream of the seed (the street stays the same):
+  // horizontal field of view 60-95 degrees, height 1.2-2.0 m above the road, pitch 1 degree up to
+  // 5 degrees down. Off: the 75-degree camera 1.55 m up, pitched 1.15 degrees down, of every clip
+  // so far. For training a model that must meet real cameras (issue 13 item 2).
+  bool vary_camera = false;
 };
 
 // One object of the world, indexed by its instance id.

@@ -1,5 +1,6 @@
 #include "recon/train/augment.h"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace lfg::train {
@@ -15,6 +16,14 @@ PhotometricParams draw_photometric(const AugmentConfig& c, std::mt19937_64& rng)
   p.hue_shift = c.hue * (2.0 * unit(rng) - 1.0);
   p.grayscale = unit(rng) < c.grayscale_p;
   if (unit(rng) < c.blur_p) p.blur_sigma = c.blur_sigma_min + (c.blur_sigma_max - c.blur_sigma_min) * unit(rng);
+  if (c.white_balance > 0)
+    for (double& g : p.channel_gain) g = factor(c.white_balance);
+  if (c.noise_sigma_max > 0) {
+    p.noise_sigma = c.noise_sigma_max * unit(rng);
+    p.noise_seed = rng();
+  }
+  if (c.jpeg_p > 0 && unit(rng) < c.jpeg_p)
+    p.jpeg_quality = c.jpeg_quality_min + static_cast<int>((95 - c.jpeg_quality_min) * unit(rng) + 0.5);
   return p;
 }
 
@@ -45,8 +54,23 @@ cv::Mat apply_photometric(const cv::Mat& rgb, const PhotometricParams& p) {
     cv::cvtColor(gray, f, cv::COLOR_GRAY2RGB);
   }
   if (p.blur_sigma > 0) cv::GaussianBlur(f, f, cv::Size(0, 0), p.blur_sigma);
+  if (p.channel_gain != std::array<double, 3>{1, 1, 1})
+    cv::multiply(f, cv::Scalar(p.channel_gain[0], p.channel_gain[1], p.channel_gain[2]), f);
+  if (p.noise_sigma > 0) {
+    cv::Mat noise(f.size(), f.type());
+    cv::RNG rng(p.noise_seed);  // the same noise for the same draw: a sample is reproducible
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, p.noise_sigma);
+    f += noise;
+  }
   cv::Mat out;
-  f.convertTo(out, CV_8UC3, 255.0);
+  f.convertTo(out, CV_8UC3, 255.0);  // saturates to 0..255
+  if (p.jpeg_quality > 0) {
+    std::vector<uint8_t> bytes;
+    cv::Mat bgr;
+    cv::cvtColor(out, bgr, cv::COLOR_RGB2BGR);
+    cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, p.jpeg_quality});
+    cv::cvtColor(cv::imdecode(bytes, cv::IMREAD_COLOR), out, cv::COLOR_BGR2RGB);
+  }
   return out;
 }
 

@@ -229,6 +229,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     d.get("validation_clips", c.data.validation_clips);
     d.get("max_start_frame", c.data.max_start_frame);
     d.get("render_threads", c.data.render_threads);
+    d.get("vary_camera", c.data.vary_camera);
     d.path("camvid_dir", c.data.camvid_dir);
     std::vector<std::string> videos;
     d.get("videos", videos);
@@ -278,6 +279,13 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     a.get("blur_p", c.augment.blur_p);
     a.get("blur_sigma_min", c.augment.blur_sigma_min);
     a.get("blur_sigma_max", c.augment.blur_sigma_max);
+    a.get("white_balance", c.augment.white_balance);
+    a.get("noise_sigma_max", c.augment.noise_sigma_max);
+    a.get("jpeg_p", c.augment.jpeg_p);
+    a.get("jpeg_quality_min", c.augment.jpeg_quality_min);
+    if (c.augment.white_balance < 0 || c.augment.white_balance >= 1) a.fail("white_balance", "must be in [0, 1)");
+    if (c.augment.noise_sigma_max < 0 || c.augment.noise_sigma_max > 0.5) a.fail("noise_sigma_max", "must be in [0, 0.5]");
+    if (c.augment.jpeg_quality_min < 1 || c.augment.jpeg_quality_min > 95) a.fail("jpeg_quality_min", "must be in 1..95");
   }
   if (c.input_width <= 0 || c.input_height <= 0 || c.input_width % c.model.patch || c.input_height % c.model.patch)
     r.fail("input_width", "and input_height must be positive multiples of the patch size " +
@@ -330,7 +338,7 @@ std::string TrainConfig::to_json() const {
               {"validation_files", data.validation_files}, {"teacher_min_confidence", data.teacher_min_confidence},
               {"hz", data.hz}, {"train_seed", data.train_seed}, {"validation_seed", data.validation_seed},
               {"validation_clips", data.validation_clips}, {"max_start_frame", data.max_start_frame},
-              {"render_threads", data.render_threads}, {"camvid_dir", data.camvid_dir.string()},
+              {"render_threads", data.render_threads}, {"vary_camera", data.vary_camera}, {"camvid_dir", data.camvid_dir.string()},
               {"videos", videos_json},
               {"mix", {{"base", data.mix_base}, {"camvid", data.mix_camvid}, {"video", data.mix_video}}},
               {"camvid_validation_windows", data.camvid_validation_windows},
@@ -341,7 +349,9 @@ std::string TrainConfig::to_json() const {
              {{"enabled", augment.enabled}, {"brightness", augment.brightness}, {"contrast", augment.contrast},
               {"saturation", augment.saturation}, {"hue", augment.hue}, {"grayscale_p", augment.grayscale_p},
               {"blur_p", augment.blur_p}, {"blur_sigma_min", augment.blur_sigma_min},
-              {"blur_sigma_max", augment.blur_sigma_max}}},
+              {"blur_sigma_max", augment.blur_sigma_max}, {"white_balance", augment.white_balance},
+              {"noise_sigma_max", augment.noise_sigma_max}, {"jpeg_p", augment.jpeg_p},
+              {"jpeg_quality_min", augment.jpeg_quality_min}}},
             {"seed", seed},
             {"checkpoint_every", checkpoint_every},
             {"validation_every", validation_every},

@@ -23,6 +23,10 @@ struct StageConfig {
 struct AugmentConfig {  // student-only photometric augmentation (VGGT-style, supplement A)
   double brightness = 0.4, contrast = 0.4, saturation = 0.4, hue = 0.1;
   double grayscale_p = 0.1, blur_p = 0.2, blur_sigma_min = 0.1, blur_sigma_max = 2.0;
+  double white_balance = 0;     // per-channel gains drawn in 1 +- this
+  double noise_sigma_max = 0;   // Gaussian noise sigma drawn in [0, this] (in [0,1] units)
+  double jpeg_p = 0;            // probability of JPEG compression, quality drawn in [jpeg_quality_min, 95]
+  int jpeg_quality_min = 30;
   bool enabled = true;
 };
 
@@ -37,6 +41,7 @@ struct DataConfig {
   int validation_clips = 4;
   int max_start_frame = 20;             // synthetic: the clip starts at a random frame in [0, this]
   int render_threads = 1;
+  bool vary_camera = false;             // synthetic: a camera per clip seed (recon/synth/world.h SynthOptions)
   // Real data mixed into the run. Each step's whole batch comes from one source, drawn with these
   // weights (normalised): "base" is the source above (synthetic or teacher_files).
   std::filesystem::path camvid_dir;          // real semantic labels (recon/datasets/camvid.h); "" = none

@@ -229,3 +229,38 @@ TEST(SynthWorld, EgoDrivesForwardWithSpeedChangesAndALaneChange) {
   EXPECT_GT(max_step / min_step, 1.2);                     // speed changes
   EXPECT_NEAR(std::abs(c[59].x() - c[0].x()), 3.5, 0.05);  // one lane width sideways
 }
+
+TEST(SynthWorld, AVariedCameraKeepsTheGroundTruthExactAndChangesWithTheSeed) {
+  std::set<float> focals, heights;
+  for (uint64_t seed : {7u, 8u, 9u}) {
+    SynthOptions o = small_options(seed);
+    o.frames = 2;
+    o.vary_camera = true;
+    const SynthClip clip = render_synthetic_clip(o);
+    const Intrinsics& k = clip.K;
+    // 60-95 degrees horizontally.
+    const double fov = 2 * std::atan(0.5 * o.width / k.fx) * 180 / M_PI;
+    EXPECT_GE(fov, 60 - 1e-3);
+    EXPECT_LE(fov, 95 + 1e-3);
+    focals.insert(k.fx);
+    const SynthWorld world(o);
+    heights.insert(world.camera_pose(0)(1, 3));
+    // Exact as ever: every pixel's point projects back onto it through the varied intrinsics, and
+    // world points are the pose times the local points.
+    for (const PredictedFrame& f : clip.gt.frames)
+      for (int y = 0; y < o.height; y += 5)
+        for (int x = 0; x < o.width; x += 5) {
+          const size_t px = static_cast<size_t>(y) * o.width + x;
+          const Eigen::Vector3f p = point(f.local_points, px);
+          ASSERT_NEAR(k.fx * p.x() / p.z() + k.cx, x, 1e-3);
+          ASSERT_NEAR(k.fy * p.y() / p.z() + k.cy, y, 1e-3);
+          const Eigen::Vector3f w = f.cam_to_world.topLeftCorner<3, 3>() * p + f.cam_to_world.topRightCorner<3, 1>();
+          ASSERT_LT((w - point(f.world_points, px)).norm(), 1e-3f * (1 + p.norm()));
+        }
+  }
+  EXPECT_EQ(focals.size(), 3u);
+  EXPECT_EQ(heights.size(), 3u);
+  for (float h : heights) EXPECT_TRUE(h <= -1.2f + 1e-4f && h >= -2.0f - 1e-4f) << h;  // y points down
+  // The default camera is the one every clip so far had.
+  EXPECT_NEAR(2 * std::atan(0.5 * 154 / small_clip().K.fx) * 180 / M_PI, 75.0, 1e-3);
+}

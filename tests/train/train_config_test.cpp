@@ -112,5 +112,52 @@ TEST(TrainAugment, GrayscaleGivesEqualChannelsAndDrawsFollowTheConfig) {
   EXPECT_FALSE(off.grayscale);
 }
 
+
+TEST(TrainAugment, SensorEffectsAreOffByDefaultAndDoWhatTheySay) {
+  // Off by default: the default config draws exactly what it drew before they existed (the same
+  // random stream, the same parameters), so older stage configs reproduce.
+  AugmentConfig c;
+  std::mt19937_64 a(11), b(11);
+  const PhotometricParams d = draw_photometric(c, a);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 6; ++i) unit(b);  // brightness, contrast, saturation, hue, grayscale, blur
+  EXPECT_EQ(a(), b());
+  EXPECT_EQ(d.channel_gain, (std::array<double, 3>{1, 1, 1}));
+  EXPECT_EQ(d.noise_sigma, 0.0);
+  EXPECT_EQ(d.jpeg_quality, 0);
+
+  const cv::Mat grey(24, 32, CV_8UC3, cv::Scalar(100, 100, 100));
+  PhotometricParams wb;
+  wb.channel_gain = {1.2, 1.0, 0.8};
+  const cv::Vec3b px = apply_photometric(grey, wb).at<cv::Vec3b>(5, 5);
+  EXPECT_NEAR(px[0], 120, 1);
+  EXPECT_NEAR(px[1], 100, 1);
+  EXPECT_NEAR(px[2], 80, 1);
+  PhotometricParams noisy;
+  noisy.noise_sigma = 0.05;
+  noisy.noise_seed = 5;
+  const cv::Mat n1 = apply_photometric(grey, noisy), n2 = apply_photometric(grey, noisy);
+  EXPECT_EQ(cv::norm(n1, n2, cv::NORM_INF), 0.0);  // reproducible
+  cv::Scalar mean, sd;
+  cv::meanStdDev(n1.reshape(1), mean, sd);
+  EXPECT_NEAR(sd[0], 0.05 * 255, 1.5);
+  PhotometricParams jpeg;
+  jpeg.jpeg_quality = 10;
+  const cv::Mat img = test_image();
+  const cv::Mat compressed = apply_photometric(img, jpeg);
+  EXPECT_EQ(compressed.size(), img.size());
+  EXPECT_GT(cv::norm(img, compressed, cv::NORM_L1) / img.total(), 10.0);  // random pixels do not survive quality 10
+
+  c.white_balance = 0.15;
+  c.noise_sigma_max = 0.02;
+  c.jpeg_p = 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const PhotometricParams r = draw_photometric(c, a);
+    for (double g : r.channel_gain) EXPECT_TRUE(g >= 0.85 && g <= 1.15) << g;
+    EXPECT_LE(r.noise_sigma, 0.02);
+    EXPECT_TRUE(r.jpeg_quality >= 30 && r.jpeg_quality <= 95) << r.jpeg_quality;
+  }
+}
+
 }  // namespace
 }  // namespace lfg::train
