@@ -7,11 +7,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "recon/atomic_file.h"
 #include "recon/disk_usage.h"
-#include "recon/fusion/prediction_error.h"
-#include "recon/fusion/scene_io.h"
-#include "recon/pose/pose_refine.h"
+#include "recon/fuse_to_folder.h"
 #include "splat/export_all.h"
 #include "splat/init_from_scene.h"
 
@@ -84,66 +81,16 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
   return o;
 }
 
-namespace {
-
-nlohmann::json error_json(const fusion::PredictionErrorStats& s) {
-  return {{"pairs", s.pairs}, {"mean_translation", s.mean_translation}, {"max_translation", s.max_translation},
-          {"mean_rotation_deg", s.mean_rotation_deg}};
-}
-
-// Predicted-versus-later-observed poses of the moving objects.
-nlohmann::json prediction_error_json(const fusion::PredictionErrorReport& e) {
-  nlohmann::json j;
-  j["all"] = error_json(e.all);
-  j["by_horizon"] = nlohmann::json::array();
-  for (const auto& h : e.horizons) {
-    nlohmann::json row = error_json(h.stats);
-    row["horizon"] = h.horizon;
-    j["by_horizon"].push_back(row);
-  }
-  j["by_instance"] = nlohmann::json::array();
-  for (const auto& i : e.instances) {
-    nlohmann::json row = error_json(i.stats);
-    row["instance"] = i.instance_id;
-    j["by_instance"].push_back(row);
-  }
-  return j;
-}
-
-nlohmann::json counts_json(const fusion::FilterCounts& c) {
-  return {{"total", c.total}, {"kept", c.kept}, {"non_finite", c.non_finite}, {"behind_camera", c.behind_camera},
-          {"low_confidence", c.low_confidence}, {"sky", c.sky}, {"depth_edge", c.depth_edge}, {"normal_edge", c.normal_edge}};
-}
-
-}  // namespace
-
 void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out,
                     std::FILE* log) {
   pose::RefineOptions refine;
   refine.mode = pose::parse_refine_mode(options.pose_refine);
-  const nlohmann::json refinement = pose::refine_poses_once(prediction, refine);
-  const auto start = std::chrono::steady_clock::now();
-  fusion::FuseReport report;
-  const Scene4D scene = fusion::fuse_prediction(prediction, to_fuse_options(options), &report);
-  const double fuse_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (const auto& w : report.warnings) spdlog::warn("{}", w);
-
-  fusion::save_scene(scene, out);
-  nlohmann::json r;
-  r["motion_source"] = report.motion_source;
-  r["observed_frames"] = report.observed_frames;
-  r["future_frames"] = report.future_frames;
-  r["segments"] = report.segments;
-  r["voxel_size"] = scene.voxel_size;
-  r["observed_pixels"] = counts_json(report.observed);
-  r["future_pixels"] = counts_json(report.future);
-  r["moving_pixels"] = report.moving_pixels;
-  const fusion::PredictionErrorReport prediction_error = fusion::instance_prediction_errors(scene);
-  r["instance_prediction_error"] = prediction_error_json(prediction_error);
-  r["pose_refinement"] = refinement;
-  r["warnings"] = report.warnings;
-  r["seconds"] = fuse_seconds;
-  write_file_atomic(out / "fusion_report.json", r.dump(1) + "\n");
+  const FusedFolder fused = fuse_to_folder(prediction, to_fuse_options(options), refine, out);
+  const Scene4D& scene = fused.scene;
+  const fusion::FuseReport& report = fused.report;
+  const nlohmann::json& refinement = fused.refinement;
+  const fusion::PredictionErrorReport& prediction_error = fused.prediction_error;
+  const double fuse_seconds = fused.seconds;
 
   std::fprintf(log, "fused %d observed + %d predicted frames from %zu windows in %.2f s (moving pixels from the %s)\n",
               report.observed_frames, report.future_frames, scene.windows.size(), fuse_seconds, report.motion_source.c_str());

@@ -30,9 +30,9 @@ void add_fusion_options(CLI::App& cmd, FuseCommandOptions& options);
 void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);
 fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
 
-// Refines the poses (unless the prediction records an earlier refinement; recon/pose/pose_refine.h),
-// fuses, then writes OUT/scene.json + scene.npz, OUT/fusion_report.json and (unless --no-export) the
-// splat exports; prints a summary, with each export's size, to `log`. Nothing is written when fusion fails.
+// recon/fuse_to_folder.h (refine once, fuse, scene folder and fusion_report.json), then, unless
+// --no-export, the splat exports (splat/export_all.h); prints a summary, with each export's size, to
+// `log`. Nothing is written when fusion fails.
 void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out,
                     std::FILE* log = stdout);
 
