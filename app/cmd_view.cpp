@@ -7,6 +7,7 @@
 #include "app/fuse_pipeline.h"
 #include "app/model_flags.h"
 #include "app/view_predictor.h"
+#include "recon/model/cache_location.h"
 #include "recon/error.h"
 #include "recon/pose/pose_refine.h"
 #include "ui/viewer_app.h"

@@ -4,32 +4,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdlib>
 #include <future>
-#include <iomanip>
-#include <sstream>
 
 #include "recon/clip.h"
+#include "recon/model/cache_location.h"
 #include "recon/pose/pose_refine.h"
 
 namespace lfg::app {
 namespace fs = std::filesystem;
-
-fs::path default_predict_cache_root() {
-  const char* xdg = std::getenv("XDG_CACHE_HOME");
-  const char* home = std::getenv("HOME");
-  const fs::path root = xdg && *xdg ? fs::path(xdg) : home && *home ? fs::path(home) / ".cache" : fs::temp_directory_path();
-  return root / "lfg4d" / "predict";
-}
-
-fs::path predict_cache_dir(const fs::path& clip, const fs::path& cache_root) {
-  std::error_code ec;
-  const fs::path absolute = fs::weakly_canonical(clip, ec);
-  std::ostringstream name;
-  name << clip.stem().string() << "-" << std::hex << std::setw(16) << std::setfill('0')
-       << std::hash<std::string>{}(absolute.string());
-  return cache_root / name.str();
-}
 
 ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
   return [o](const fs::path& path, ui::Progress& progress, const ui::PartialPrediction& so_far) {

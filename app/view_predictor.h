@@ -1,8 +1,8 @@
 #pragma once
 // The viewer's background inference: the model run over a clip for `lfg4d view`, reporting progress
-// and honouring cancel through ui::Progress, with a per-clip cache of finished windows so reopening a
-// clip does not run the model again. Torch-free (recon/model/predictor.h); linked into lfg4d and
-// into the viewer's tests.
+// and honouring cancel through ui::Progress, with a per-clip cache of finished windows
+// (recon/model/cache_location.h) so reopening a clip does not run the model again. Torch-free
+// (recon/model/predictor.h); linked into lfg4d and into the viewer's tests.
 #include <filesystem>
 #include <functional>
 
@@ -10,11 +10,6 @@
 #include "ui/scene_source.h"
 
 namespace lfg::app {
-
-// The cache folder of CLIP under CACHE_ROOT: the clip's name and a hash of its absolute path.
-std::filesystem::path predict_cache_dir(const std::filesystem::path& clip, const std::filesystem::path& cache_root);
-// $XDG_CACHE_HOME/lfg4d/predict, else ~/.cache/lfg4d/predict, else the temporary folder's.
-std::filesystem::path default_predict_cache_root();
 
 struct ViewPredictorOptions {
   std::filesystem::path model;       // .safetensors weights

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "app/view_predictor.h"
+#include "recon/model/cache_location.h"
 #include "recon/prediction_io.h"
 #include "tests/common/test_support.h"
 #include "tests/ui_gl/headless_viewer.h"
@@ -52,7 +53,7 @@ struct InferenceFixture {
     options.predict = app::make_view_predictor(p);
   }
   fs::path model() const { return fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors"; }
-  fs::path cache() const { return app::predict_cache_dir(clip, cache_root); }
+  fs::path cache() const { return predict_cache_dir(clip, cache_root); }
   // Window files in the cache; every one must load whole, and no temporary file may be left.
   std::map<fs::path, fs::file_time_type> cache_files() const {
     std::map<fs::path, fs::file_time_type> out;
