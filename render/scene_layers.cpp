@@ -230,21 +230,37 @@ Eigen::Vector3f depth_origin(const Scene4D& scene, const VisibleAt& visible, con
   return visible.camera >= 0 ? centre(scene.cameras[visible.camera]) : scale.center;
 }
 
+std::vector<DrawnPoints> drawn_point_sets(const Scene4D& scene, const LayerOptions& options, const VisibleAt& visible) {
+  std::vector<DrawnPoints> out;
+  // The static cloud is fused from observed frames, the predicted cloud from predicted ones.
+  if (options.static_cloud && shows_frame(options, false)) out.push_back({PointSet::Static, &scene.static_cloud});
+  if ((options.predicted_cloud || options.frames == FrameFilter::Predicted) && shows_frame(options, true))
+    out.push_back({PointSet::Predicted, &scene.predicted_cloud});
+  if (options.dynamic && visible.dynamic_frame >= 0) {
+    const DynamicFrame& frame = scene.dynamic_frames[visible.dynamic_frame];
+    if (shows_frame(options, frame.is_future)) out.push_back({PointSet::Moving, &frame.points, &frame});
+  }
+  return out;
+}
+
+bool draws_point(const LayerOptions& options, const SceneScale& scale, uint8_t label, float confidence,
+                 const Eigen::Vector3f& p) {
+  return options.shows(label, confidence) && NearScene(options, scale)(p);
+}
+
 StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScene* gaussians,
                                  const LayerOptions& options, const Eigen::Vector3f& depth_origin,
                                  const SceneScale& scale) {
   StaticLayers out;
   // Splat mode draws the static splats; a scene without any keeps its static points.
   const bool static_splats = options.as_splats && gaussians && !gaussians->static_gaussians.empty();
-  // The static cloud is fused from observed frames, the predicted cloud from predicted ones.
-  const bool observed_cloud = options.static_cloud && shows_frame(options, false);
-  const bool predicted_cloud = (options.predicted_cloud || options.frames == FrameFilter::Predicted) && shows_frame(options, true);
-  if (observed_cloud && !static_splats)
-    append_points(scene.static_cloud, options, depth_origin, scale, false, false, out.points);
-  if (predicted_cloud) append_points(scene.predicted_cloud, options, depth_origin, scale, false, true, out.points);
+  for (const DrawnPoints& d : drawn_point_sets(scene, options, VisibleAt{})) {
+    if (d.set == PointSet::Static && static_splats)
+      append_splats(gaussians->static_gaussians, options, depth_origin, scale, false, out.splats);
+    else
+      append_points(*d.cloud, options, depth_origin, scale, false, d.set == PointSet::Predicted, out.points);
+  }
   out.points.point_size_px = options.point_size;
-  if (observed_cloud && static_splats)
-    append_splats(gaussians->static_gaussians, options, depth_origin, scale, false, out.splats);
   return out;
 }
 
@@ -256,10 +272,9 @@ TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* g
   const Eigen::Vector3f ego = depth_origin(scene, visible, scale);
 
   const bool splat_objects = options.as_splats && gaussians && !gaussians->objects.empty();
-  if (options.dynamic && visible.dynamic_frame >= 0 && !splat_objects) {
-    const DynamicFrame& frame = scene.dynamic_frames[visible.dynamic_frame];
-    if (shows_frame(options, frame.is_future)) append_points(frame.points, options, ego, scale, true, frame.is_future, out.points);
-  }
+  if (!splat_objects)
+    for (const DrawnPoints& d : drawn_point_sets(scene, options, visible))
+      if (d.set == PointSet::Moving) append_points(*d.cloud, options, ego, scale, true, d.frame->is_future, out.points);
   if (options.dynamic && splat_objects && shows_frame(options, false))  // splats follow the observed poses
     append_splats(gaussians->dynamic_at_time(t), options, ego, scale, true, out.splats);
   if (options.grid) {

@@ -61,6 +61,20 @@ TimeLayers build_time_layers(const Scene4D& scene, const splat::GaussianScene* g
 // colouring measures from.
 Eigen::Vector3f depth_origin(const Scene4D& scene, const VisibleAt& visible, const SceneScale& scale);
 
+// The point clouds drawn at VISIBLE (as points, or as the splats made from them) and what each is:
+// the one rule the builders above and the point picker (render/point_pick.h) share.
+enum class PointSet { Static, Predicted, Moving };
+struct DrawnPoints {
+  PointSet set = PointSet::Static;
+  const PointCloud* cloud = nullptr;
+  const DynamicFrame* frame = nullptr;  // the moving points' frame
+};
+std::vector<DrawnPoints> drawn_point_sets(const Scene4D& scene, const LayerOptions& options, const VisibleAt& visible);
+// Whether a point of class LABEL, confidence CONF at P passes the class, confidence and floater
+// (LayerOptions::max_distance) filters.
+bool draws_point(const LayerOptions& options, const SceneScale& scale, uint8_t label, float confidence,
+                 const Eigen::Vector3f& p);
+
 // Indices of the cameras whose frustums are drawn at t (what a click can pick): those that pass the
 // frame filter, and without all_frustums only those within kFrustumTrailFrames frame periods of t.
 std::vector<int> drawn_cameras(const Scene4D& scene, const LayerOptions& options, double t);

@@ -303,6 +303,12 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
   camera_ = controller_.camera(state_.camera_mode, scene_ ? scene_->scene : empty_scene, cursor_camera, width, height, dt);
   view_->render(state_, visible_, state_.timeline.time(), camera_, options_.wait_for_work);
 
+  // Hovering a point (not while dragging) says what it is.
+  if (scene_ && ImGui::IsItemHovered() && !ImGui::IsItemActive()) {
+    const ImVec2 m = ImGui::GetMousePos();
+    hover_.show(scene_->scene, state_.layers, visible_, view_->scale(), camera_, m.x - x, m.y - y, state_.timeline.time());
+  }
+
   ImDrawList* draw = ImGui::GetWindowDrawList();
   // The framebuffer's rows run bottom to top: flip v.
   draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->texture())), ImVec2(x, y),
@@ -378,6 +384,7 @@ void Viewer::draw_help() {
                               {"right / middle drag", "pan"},
                               {"wheel", "zoom toward the cursor (fly: move forward)"},
                               {"click a frustum", "fly through that frame's camera"},
+                              {"hover a point", "its class, confidence, distance and source frames"},
                               {"W A S D Q E", "move (fly mode)"},
                               {"drag the timeline", "scrub"},
                               {"drop a file", "open it"}};

@@ -14,6 +14,7 @@
 #include "ui/background_job.h"
 #include "ui/camera_controller.h"
 #include "ui/gl_texture.h"
+#include "ui/point_hover.h"
 #include "ui/scene_source.h"
 #include "ui/scene_view.h"
 #include "ui/viewer_state.h"
@@ -107,6 +108,7 @@ class Viewer {
   CameraController controller_;
   render::Camera camera_;
   VisibleAt visible_;
+  PointHover hover_;
   BackgroundJob<LoadedScene> load_job_;
   BackgroundJob<std::vector<splat::ExportedFile>> export_job_;
   BackgroundJob<std::string> screenshot_job_;

@@ -1,6 +1,6 @@
 // The viewer's panels and dialogs driven headless with synthetic clicks: the frame panel's overlays and
 // the dashed red outline of a predicted frame (pixel checks), the export dialog writing every format
-// (read back), the screenshot button, the help overlay, and files dropped on the window.
+// (read back), the screenshot button, the help overlay, files dropped on the window, and the hover read-out.
 #include <gtest/gtest.h>
 #include <imgui.h>
 #include <imgui_internal.h>
@@ -396,6 +396,29 @@ TEST(UiGlDrop, DroppedFilesOpenTheFirstAndABadOneIsAnErrorNamingIt) {
   EXPECT_TRUE(v.has_scene());  // the scene on screen stays
   v.drop({});  // nothing dropped: nothing happens
   EXPECT_FALSE(v.loading());
+}
+
+TEST(UiGlHover, AStillMouseOverAPointShowsWhatItIs) {
+  auto h = test::make_headless_viewer();
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  const LoadedScene loaded = from_scene(test::make_two_window_scene(), "two windows");
+  v.show(loaded);
+  h->idle();
+  h->idle();
+  // A drawn static point on screen, through the camera the view just used.
+  const render::Camera& cam = v.last_camera();
+  std::optional<Eigen::Vector3f> pixel;
+  for (size_t i = 0; i < loaded.scene.static_cloud.size() && !pixel; ++i)
+    if (loaded.scene.static_cloud.label[i] != static_cast<uint8_t>(SemanticClass::Sky)) {
+      pixel = cam.project(loaded.scene.static_cloud.position[i]);
+      if (pixel && (pixel->x() < 10 || pixel->y() < 30 || pixel->x() > cam.width - 10 || pixel->y() > cam.height - 10))
+        pixel.reset();
+    }
+  ASSERT_TRUE(pixel) << "no static point on screen";
+  EXPECT_FALSE(window_shown("##Tooltip_00"));
+  for (int i = 0; i < 3; ++i) h->step(v.layout().left + pixel->x(), pixel->y(), false);
+  EXPECT_TRUE(window_shown("##Tooltip_00")) << "no read-out over the point at " << pixel->transpose();
 }
 
 }  // namespace
