@@ -51,9 +51,11 @@ Intrinsics intrinsics_from_fov(float fov_y_deg, int width, int height) {
   return k;
 }
 
-Intrinsics rescale_intrinsics(const Intrinsics& k, int source_width, int source_height, int width, int height) {
+Intrinsics rescale_intrinsics(const Intrinsics& k, int source_width, int source_height, int width, int height,
+                              bool letterbox) {
   // Continuous image coordinates (pixel edges at 0..W) scale about the image centre: x' = s x + offset.
-  const float s = std::max(static_cast<float>(width) / source_width, static_cast<float>(height) / source_height);
+  const float sx = static_cast<float>(width) / source_width, sy = static_cast<float>(height) / source_height;
+  const float s = letterbox ? std::min(sx, sy) : std::max(sx, sy);
   const float ox = 0.5f * (width - s * source_width), oy = 0.5f * (height - s * source_height);
   Intrinsics out;
   out.fx = k.fx * s;
@@ -147,13 +149,21 @@ Eigen::Matrix4f follow_ego(const Eigen::Matrix4f& ego_cam_to_world, float behind
 }
 
 Camera camera_through_frame(const Eigen::Matrix4f& cam_to_world, const Intrinsics& k, int source_width,
-                            int source_height, int width, int height) {
+                            int source_height, int width, int height, FrameFit fit) {
   Camera cam;
   cam.cam_to_world = cam_to_world;
-  cam.intrinsics = rescale_intrinsics(k, source_width, source_height, width, height);
+  cam.intrinsics = rescale_intrinsics(k, source_width, source_height, width, height, fit == FrameFit::Letterbox);
   cam.width = width;
   cam.height = height;
   return cam;
+}
+
+Eigen::Vector4f frame_rect(int source_width, int source_height, int width, int height, FrameFit fit) {
+  const float sx = static_cast<float>(width) / source_width, sy = static_cast<float>(height) / source_height;
+  const float s = fit == FrameFit::Letterbox ? std::min(sx, sy) : std::max(sx, sy);
+  const float w = s * source_width, h = s * source_height;
+  const float x0 = 0.5f * (width - w), y0 = 0.5f * (height - h);
+  return {x0, y0, x0 + w, y0 + h};
 }
 
 Ray pixel_ray(const Camera& camera, float u, float v) {

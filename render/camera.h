@@ -33,7 +33,8 @@ struct Camera {
 Intrinsics intrinsics_from_fov(float fov_y_deg, int width, int height);
 // Rescales intrinsics of a source_width x source_height image to width x height (zooming to cover
 // the target when the aspect ratios differ, so the image centre stays put).
-Intrinsics rescale_intrinsics(const Intrinsics& k, int source_width, int source_height, int width, int height);
+Intrinsics rescale_intrinsics(const Intrinsics& k, int source_width, int source_height, int width, int height,
+                              bool letterbox = false);
 
 // Camera-to-world looking from EYE towards TARGET, with image "down" as close to DOWN as possible.
 Eigen::Matrix4f look_at(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
@@ -70,10 +71,15 @@ Eigen::Matrix4f fly(const Eigen::Matrix4f& cam_to_world, const Eigen::Vector3f& 
 Eigen::Matrix4f follow_ego(const Eigen::Matrix4f& ego_cam_to_world, float behind = 8, float above = 3,
                            float ahead = 6);
 
+// How a frame of one aspect fills a viewport of another: Cover fills it (the frame's edges cut off),
+// Letterbox shows the whole frame and no more (the rest is bars; frame_rect says where the frame is).
+enum class FrameFit { Cover, Letterbox };
 // Looking through a recorded camera (pose and intrinsics of a source_width x source_height frame) with
 // a width x height viewport.
 Camera camera_through_frame(const Eigen::Matrix4f& cam_to_world, const Intrinsics& k, int source_width,
-                            int source_height, int width, int height);
+                            int source_height, int width, int height, FrameFit fit = FrameFit::Cover);
+// Where the frame's image lies in the viewport, in pixel edges (x0, y0, x1, y1).
+Eigen::Vector4f frame_rect(int source_width, int source_height, int width, int height, FrameFit fit);
 
 struct Ray {
   Eigen::Vector3f origin, direction;  // direction unit length

@@ -104,7 +104,10 @@ render::Camera CameraController::camera(CameraMode mode, const Scene4D& scene, i
       break;
     case CameraMode::ThroughFrame:
       if (!ego || !ego->intrinsics.valid()) return camera(CameraMode::Orbit, scene, cursor_camera, width, height, dt);
-      cam = render::camera_through_frame(ego->cam_to_world, ego->intrinsics, ego->width, ego->height, width, height);
+      // The whole frame and nothing beside it (the viewer draws bars over the rest), so the view and
+      // the frame panel show the same picture.
+      cam = render::camera_through_frame(ego->cam_to_world, ego->intrinsics, ego->width, ego->height, width, height,
+                                         render::FrameFit::Letterbox);
       break;
   }
   cam.near_plane = std::max(1e-3f, move_speed_ * 0.002f);

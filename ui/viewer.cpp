@@ -313,6 +313,17 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
   // The framebuffer's rows run bottom to top: flip v.
   draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->texture())), ImVec2(x, y),
                  ImVec2(x + w, y + h), ImVec2(0, 1), ImVec2(1, 0));
+  if (scene_ && state_.camera_mode == CameraMode::ThroughFrame && cursor_camera >= 0) {
+    const SceneCamera& frame = scene_->scene.cameras[cursor_camera];
+    if (frame.intrinsics.valid()) {  // bars beside the frame's picture (the controller letterboxes it)
+      const Eigen::Vector4f r = render::frame_rect(frame.width, frame.height, width, height, render::FrameFit::Letterbox);
+      const ImU32 bar = IM_COL32(0, 0, 0, 255);
+      draw->AddRectFilled(ImVec2(x, y), ImVec2(x + r[0], y + h), bar);
+      draw->AddRectFilled(ImVec2(x + r[2], y), ImVec2(x + w, y + h), bar);
+      draw->AddRectFilled(ImVec2(x, y), ImVec2(x + w, y + r[1]), bar);
+      draw->AddRectFilled(ImVec2(x, y + r[3]), ImVec2(x + w, y + h), bar);
+    }
+  }
   if (!scene_) {
     const char* hint = loading() ? "loading..." : "drop a clip, a scene folder or a prediction .npz here";
     const ImVec2 size = ImGui::CalcTextSize(hint);

@@ -2,6 +2,8 @@
 // frame cameras and frustum picking.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <Eigen/Geometry>
 
 #include "render/camera.h"
@@ -149,6 +151,29 @@ TEST(RenderCamera, FrameCameraRescalesIntrinsicsAboutTheCentre) {
   const Camera square = camera_through_frame(Eigen::Matrix4f::Identity(), centred, 518, 294, 200, 200);
   EXPECT_NEAR(square.intrinsics.cx, 99.5f, 1e-4);
   EXPECT_NEAR(square.intrinsics.cy, 99.5f, 1e-4);
+}
+
+TEST(RenderCamera, ALetterboxedFrameShowsTheWholeFrameAndNoMore) {
+  const Intrinsics k{300, 300, 258.5f, 146.5f};  // a 518x294 frame, centred
+  // A square viewport: the frame's full width fits, with bars above and below.
+  const Camera cam = camera_through_frame(Eigen::Matrix4f::Identity(), k, 518, 294, 200, 200, FrameFit::Letterbox);
+  const Eigen::Vector4f r = frame_rect(518, 294, 200, 200, FrameFit::Letterbox);
+  EXPECT_NEAR(r[0], 0, 1e-4);
+  EXPECT_NEAR(r[2], 200, 1e-4);
+  EXPECT_NEAR(r[3] - r[1], 200 * 294.0f / 518, 1e-3);
+  EXPECT_NEAR(r[1] + r[3], 200, 1e-3);  // centred
+  // The frame's corner rays land on the rectangle's corners.
+  for (const auto& [u, v, eu, ev] : {std::array<float, 4>{-0.5f, -0.5f, r[0], r[1]}, {517.5f, 293.5f, r[2], r[3]}}) {
+    const Eigen::Vector3f p((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1);
+    const auto pix = cam.project(p);
+    ASSERT_TRUE(pix);
+    EXPECT_NEAR(pix->x() + 0.5f, eu, 1e-3);  // pixel centres vs edges
+    EXPECT_NEAR(pix->y() + 0.5f, ev, 1e-3);
+  }
+  // Cover fills the viewport instead: the frame's rectangle is larger than it.
+  const Eigen::Vector4f c = frame_rect(518, 294, 200, 200, FrameFit::Cover);
+  EXPECT_NEAR(c[1], 0, 1e-4);
+  EXPECT_LT(c[0], 0);
 }
 
 TEST(RenderCamera, PixelRayPassesThroughTheProjectedPoint) {

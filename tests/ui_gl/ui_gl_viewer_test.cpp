@@ -130,6 +130,24 @@ TEST(UiGlViewer, ClickingAFrustumLooksThroughItsFrame) {
   // The view glides (0.6 s) into that frame's camera and stays there.
   for (int i = 0; i < 30; ++i) h->step(0, 0, false);
   EXPECT_TRUE(v.last_camera().cam_to_world.isApprox(target.cam_to_world, 1e-4f));
+  // Letterboxed: the whole frame and nothing beside it; bars where the view's aspect differs.
+  const render::Camera through = v.last_camera();
+  const Eigen::Vector4f r = render::frame_rect(target.width, target.height, through.width, through.height,
+                                               render::FrameFit::Letterbox);
+  EXPECT_NEAR((r[2] - r[0]) / (r[3] - r[1]), float(target.width) / target.height, 1e-3);
+  const Eigen::Vector3f corner((-0.5f - target.intrinsics.cx) / target.intrinsics.fx,
+                               (-0.5f - target.intrinsics.cy) / target.intrinsics.fy, 1);
+  const auto at = through.project((target.cam_to_world * corner.homogeneous()).head<3>());
+  ASSERT_TRUE(at);
+  EXPECT_NEAR(at->x() + 0.5f, r[0], 0.05f);
+  EXPECT_NEAR(at->y() + 0.5f, r[1], 0.05f);
+  ASSERT_TRUE(r[1] > 2 || r[0] > 2) << "the test view has the frame's aspect: no bars to see";
+  const cv::Mat shot = h->picture();
+  // In the bottom (or right) bar, clear of the status line and the colour legend.
+  const int bx = static_cast<int>(v.layout().left + (r[0] > 2 ? (r[2] + through.width) / 2 : through.width * 0.75f));
+  const int by = static_cast<int>(r[0] > 2 ? through.height / 2 : (r[3] + through.height) / 2);
+  const cv::Vec4b bar = shot.at<cv::Vec4b>(by, bx);
+  EXPECT_EQ(bar[0] + bar[1] + bar[2], 0) << "no bar at (" << bx << ", " << by << ")";
 }
 
 // The first picture of a scene is the street (issue 14, item 4): a ground-truth synthetic street opened
