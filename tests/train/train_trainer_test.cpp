@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -97,7 +98,10 @@ TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
   const std::vector<TrainSample> synthetic = batch_of("synthetic");
   ASSERT_FALSE(synthetic.empty());
   for (int i = 0; i < 30; ++i) trainer.train_step(synthetic);
-  for (const std::string kind : {"segmentation", "photometric"}) {
+  // CamVid's labels teach semantics and, where a label cannot move, motion; video teaches photometry.
+  const std::map<std::string, std::set<std::string>> taught{{"segmentation", {"segmentation", "motion"}},
+                                                            {"photometric", {"photometric"}}};
+  for (const auto& [kind, terms] : taught) {
     const std::vector<TrainSample> batch = batch_of(kind);
     ASSERT_FALSE(batch.empty()) << kind;
     const StepLosses before = trainer.evaluate(batch);
@@ -105,7 +109,7 @@ TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
     const StepLosses after = trainer.evaluate(batch);
     for (size_t i = 0; i < before.terms.size(); ++i) {
       const std::string& name = Trainer::term_names()[i];
-      if (name == kind) {
+      if (terms.count(name)) {
         EXPECT_GT(before.terms[i], 0) << name;
         EXPECT_LT(after.terms[i], 0.95 * before.terms[i]) << name;
       } else {

@@ -76,8 +76,9 @@ TEST(UiCameraController, ThroughFrameGlidesToTheFramesCamera) {
   const render::Camera end = c.camera(CameraMode::ThroughFrame, scene, 3, 320, 160, 1.0);
   EXPECT_FALSE(c.gliding());
   EXPECT_TRUE(end.cam_to_world.isApprox(scene.cameras[3].cam_to_world, 1e-5f));
-  // The frame's intrinsics, its 160x96 image scaled to cover the 320x160 view (x2).
-  EXPECT_NEAR(end.intrinsics.fx, 100 * 2, 1e-3f);
+  // The frame's intrinsics, its 160x96 image letterboxed in the 320x160 view: scaled to its height
+  // (x 160/96), with bars left and right.
+  EXPECT_NEAR(end.intrinsics.fx, 100 * 160.0f / 96, 1e-3f);
 }
 
 TEST(UiCameraController, FollowEgoStaysBehindAndAboveTheCarAtTheCursor) {
