@@ -79,7 +79,11 @@ void run_teach(TeachCommand opt) {
     if (static_cast<int>(clip.size()) < opt.model.observed)
       throw file_error(opt.clips[c], "has " + std::to_string(clip.size()) + " sampled frames; a teacher window needs " +
                                          std::to_string(opt.model.observed) + " (N + M)");
-    const Prediction prediction = teacher.predict(clip, options);
+    // Finished windows wait in a per-clip cache, so an interrupted run resumes where it stopped; the
+    // cache goes once the clip's files are written.
+    PredictOptions clip_options = options;
+    clip_options.cache_dir = fs::path(opt.out) / ".cache" / stems[c];
+    const Prediction prediction = teacher.predict(clip, clip_options);
     teach::AddSemantics add_semantics;
     if (segmenter)
       add_semantics = [&](PredictedFrame& f) { f.semantics = segmenter->probabilities(f.image, prediction.width, prediction.height); };
@@ -95,10 +99,14 @@ void run_teach(TeachCommand opt) {
                                       {"dynamic", t.motion.dynamic}});
       ++files;
     }
+    std::error_code ignored;
+    fs::remove_all(clip_options.cache_dir, ignored);
     spdlog::info("{}: {} teacher windows of {} frames at {}x{}", opt.clips[c], prediction.num_windows(),
                  opt.model.observed, prediction.width, prediction.height);
     manifest["clips"].push_back(clip_json);
   }
+  std::error_code ignored;
+  fs::remove(fs::path(opt.out) / ".cache", ignored);  // empty once every clip is done
   write_file_atomic(fs::path(opt.out) / "teach.json", manifest.dump(1));
   std::printf("wrote %d teacher files to %s (list: teach.json); train on them with \"data\": {\"source\": "
               "\"teacher_files\", \"teacher_dir\": \"%s\"}\n",

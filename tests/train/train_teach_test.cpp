@@ -101,6 +101,7 @@ TEST(TeachCli, WritesTeacherFilesThatTrainReads) {
   }
   for (const auto& e : fs::directory_iterator(teachers))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << e.path();
+  EXPECT_FALSE(fs::exists(teachers / ".cache")) << "the resume cache outlived a finished run";
 
   // Two steps of `lfg4d train` on them, one file held out for validation.
   const fs::path config = dir / "teach-train.json";
