@@ -18,7 +18,7 @@ struct SynthCommand {
   double hz = 10;
   std::string size = "518x294";
   std::string out;
-  bool png = false, vary_camera = false;
+  bool png = false, vary_camera = false, vary_light = false;
 };
 
 // The model works on 14-pixel patches, so clips are made in sizes it can take without resizing.
@@ -50,6 +50,9 @@ void add_synth(CLI::App& root) {
   cmd->add_flag("--vary-camera", opt->vary_camera,
                 "A camera drawn from the seed: horizontal field of view 60-95 degrees, 1.2-2.0 m up, pitch 1 up to 5 down "
                 "(default: 75 degrees, 1.55 m, 1.15 down)");
+  cmd->add_flag("--vary-light", opt->vary_light,
+                "A light drawn from the seed: the sun 5-60 degrees up (a low sun warmer and dimmer), one clip in four "
+                "overcast; geometry and labels unchanged");
   cmd->footer(
       "Writes OUT/clip.mp4 (H.264) and OUT/gt.npz (ground truth in the prediction format: depth, local and world\n"
       "points, camera_poses, intrinsics, segmentation, motion, conf, instance, images). Sky pixels have depth 1000 m\n"
@@ -63,6 +66,7 @@ void add_synth(CLI::App& root) {
     options.width = size.width;
     options.height = size.height;
     options.vary_camera = opt->vary_camera;
+    options.vary_light = opt->vary_light;
     ensure_writable_dir(opt->out);  // fail before rendering, not after
     const auto start = std::chrono::steady_clock::now();
     const SynthClip clip = render_synthetic_clip(options);

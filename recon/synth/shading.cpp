@@ -11,9 +11,6 @@ namespace {
 
 using Vec = Eigen::Vector3f;
 
-const Vec kHorizon(0.72f, 0.80f, 0.90f);
-const Vec kZenith(0.22f, 0.42f, 0.78f);
-const Vec kSunColor(1.0f, 0.95f, 0.85f);
 constexpr float kHazeDistance = 250.0f;  // metres for haze to reach 63% (86% at the draw distance)
 
 float positive_mod(float a, float m) {
@@ -129,12 +126,12 @@ Vec tyre(const SurfacePoint& s) {
 
 Vec shade_sky(const Street& street, const Vec& d) {
   const float up = std::max(d.z(), 0.0f);
-  Vec c = mix(kHorizon, kZenith, std::sqrt(up));
+  Vec c = mix(street.light.horizon, street.light.zenith, std::sqrt(up));
   if (d.z() > 0.01f) {  // clouds on a plane 1 km up, fading towards the horizon
     const Vec on_plane = d * (1000.0f / d.z());
     const float n = fractal_noise(Vec(on_plane.x(), on_plane.y(), 0), 600.0f, 5, 1.0f, static_cast<uint32_t>(street.seed));
     const float cover = std::clamp((n - 0.5f) * 4.0f, 0.0f, 1.0f) * std::clamp(d.z() * 8.0f, 0.0f, 1.0f);
-    c = mix(c, Vec(0.93f, 0.93f, 0.95f), cover * 0.85f);
+    c = mix(c, street.light.clouds, cover * 0.85f);
   }
   const float sun = d.dot(street.sun);
   if (sun > 0.9993f) c = Vec::Constant(1.0f);
@@ -200,10 +197,10 @@ Vec shade_surface(const Street& street, const SurfacePoint& s) {
   if (!emissive) {
     const float sun = s.sunlit ? std::max(0.0f, s.normal.dot(street.sun)) : 0.0f;
     const float sky_light = 0.42f + 0.18f * s.normal.z();
-    color = albedo.cwiseProduct(kSunColor * (0.85f * sun) + kHorizon * sky_light);
+    color = albedo.cwiseProduct(street.light.sun_color * (street.light.sun_strength * sun) + street.light.horizon * sky_light);
   }
   const float haze = 1.0f - std::exp(-s.distance / kHazeDistance);
-  return mix(color, kHorizon, haze);
+  return mix(color, street.light.horizon, haze);
 }
 
 unsigned char encode_srgb(float linear) {

@@ -68,8 +68,18 @@ struct EgoPath {
   float heading(double t) const;
 };
 
+// The light of the street: sky gradient, sun colour and strength, and the ambient sky light. The
+// defaults are the one light every clip had before lighting could vary (SynthOptions::vary_light).
+struct Lighting {
+  Vec3 horizon{0.72f, 0.80f, 0.90f}, zenith{0.22f, 0.42f, 0.78f};  // sky colour at the horizon and overhead
+  Vec3 sun_color{1.0f, 0.95f, 0.85f};
+  float sun_strength = 0.85f;  // direct light on a surface facing the sun
+  Vec3 clouds{0.93f, 0.93f, 0.95f};
+};
+
 struct Street {
   uint64_t seed = 0;
+  Lighting light;
   EgoPath ego;
   std::vector<Object> objects;  // objects[i].info.instance == i + 1
   Vec3 sun{0.4f, -0.3f, 0.85f}; // unit vector towards the sun

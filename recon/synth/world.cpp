@@ -98,6 +98,27 @@ std::vector<std::vector<TileEntry>> cull_into_tiles(const std::vector<PosedObjec
   return tiles;
 }
 
+void vary_light(Street& street, uint64_t seed) {
+  std::mt19937_64 rng(seed ^ 0x119B7D5ull);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  constexpr float kDegree = 3.14159265f / 180.0f;
+  const float elevation = (5.0f + 55.0f * unit(rng)) * kDegree;
+  const float azimuth = std::atan2(street.sun.y(), street.sun.x());
+  street.sun = Vec3(std::cos(azimuth) * std::cos(elevation), std::sin(azimuth) * std::cos(elevation), std::sin(elevation));
+  synth::Lighting& l = street.light;
+  const float low = std::clamp(1.0f - elevation / (30.0f * kDegree), 0.0f, 1.0f);  // 1 at the horizon, 0 above 30 deg
+  l.sun_color = Vec3(1.0f, 0.95f - 0.25f * low, 0.85f - 0.45f * low);
+  l.sun_strength = 0.85f * (1.0f - 0.35f * low);
+  l.horizon = Vec3(0.72f + 0.2f * low, 0.80f, 0.90f - 0.15f * low);
+  if (unit(rng) < 0.25f) {  // overcast
+    const float grey = 0.55f + 0.25f * unit(rng);
+    l.horizon = Vec3(grey, grey, grey + 0.03f);
+    l.zenith = Vec3(grey - 0.1f, grey - 0.1f, grey - 0.05f);
+    l.clouds = Vec3(grey + 0.05f, grey + 0.05f, grey + 0.06f);
+    l.sun_strength = 0.15f;
+  }
+}
+
 }  // namespace
 
 struct SynthWorld::Impl {
@@ -129,6 +150,7 @@ SynthWorld::SynthWorld(const SynthOptions& options) : impl_(std::make_unique<Imp
     m.street.ego.camera_height = 1.2f + 0.8f * unit(rng);
     m.street.ego.pitch = (-1.0f + 6.0f * unit(rng)) * kDegree;
   }
+  if (options.vary_light) vary_light(m.street, options.seed);
   const float f = 0.5f * options.width / std::tan(fov / 2);
   m.k = Intrinsics{f, f, 0.5f * (options.width - 1), 0.5f * (options.height - 1)};
   m.origin = Vec3(m.street.ego.x(0), m.street.ego.y(0), 0);
@@ -289,6 +311,7 @@ SynthClip render_synthetic_clip(const SynthOptions& options) {
   nlohmann::json recorded{{"seed", options.seed}, {"frames", options.frames}, {"hz", options.hz},
                           {"width", options.width}, {"height", options.height}};
   if (options.vary_camera) recorded["vary_camera"] = true;
+  if (options.vary_light) recorded["vary_light"] = true;
   gt.options = recorded.dump();
   gt.frames.reserve(options.frames);
   for (int i = 0; i < options.frames; ++i) {

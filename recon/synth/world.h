@@ -40,6 +40,10 @@ struct SynthOptions {
   // 5 degrees down. Off: the 75-degree camera 1.55 m up, pitched 1.15 degrees down, of every clip
   // so far. For training a model that must meet real cameras (issue 13 item 2).
   bool vary_camera = false;
+  // A different light per seed, from another stream of the seed: the time of day (sun 5 to 60 degrees
+  // up; a low sun is warmer and dimmer, its sky paler), and one clip in four overcast (a grey sky and
+  // clouds, a weak sun). Geometry, semantics and motion stay exactly those of the same seed without it.
+  bool vary_light = false;
 };
 
 // One object of the world, indexed by its instance id.

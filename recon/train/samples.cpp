@@ -50,7 +50,8 @@ class SynthSource : public SampleSource {
   TrainSample make(uint64_t seed, double hz, int first, const PhotometricParams* augment) const {
     TrainSample s;
     s.teacher = render_training_frames(seed, hz, first, c_.observed + c_.future, c_.input_width, c_.input_height,
-                                       c_.data.render_threads, c_.data.vary_camera);
+                                       c_.data.render_threads, c_.data.vary_camera,
+                                       c_.data.vary_light);
     s.student = student_frames(s.teacher, c_.observed, c_.input_width, c_.input_height, augment);
     s.min_confidence = 0.5;  // ground truth: 1 on geometry, 0 on sky
     s.description = "synthetic seed " + std::to_string(seed) + " at " + std::to_string(int(hz)) + " Hz from frame " +
@@ -182,7 +183,7 @@ uint64_t stream_seed(uint64_t seed, uint64_t index) {
 }
 
 std::vector<PredictedFrame> render_training_frames(uint64_t seed, double hz, int first_frame, int frames, int width,
-                                                   int height, int threads, bool vary_camera) {
+                                                   int height, int threads, bool vary_camera, bool vary_light) {
   SynthOptions o;
   o.seed = seed;
   o.hz = hz;
@@ -191,6 +192,7 @@ std::vector<PredictedFrame> render_training_frames(uint64_t seed, double hz, int
   o.height = height;
   o.threads = threads;
   o.vary_camera = vary_camera;
+  o.vary_light = vary_light;
   const SynthWorld world(o);
   std::vector<PredictedFrame> out;
   for (int i = 0; i < frames; ++i) out.push_back(world.render_frame(first_frame + i));

@@ -48,8 +48,9 @@ uint64_t stream_seed(uint64_t seed, uint64_t index);
 std::unique_ptr<SampleSource> make_sample_source(const TrainConfig& config);
 
 // The synthetic clip the trainer would use: seed, rate and first frame as given (also what the
-// validation of `lfg4d eval` renders). Frames at width x height; vary_camera as in SynthOptions.
+// validation of `lfg4d eval` renders). Frames at width x height; vary_camera and vary_light as in SynthOptions.
 std::vector<PredictedFrame> render_training_frames(uint64_t seed, double hz, int first_frame, int frames, int width,
-                                                   int height, int threads, bool vary_camera = false);
+                                                   int height, int threads, bool vary_camera = false,
+                                                   bool vary_light = false);
 
 }  // namespace lfg::train

@@ -230,6 +230,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     d.get("max_start_frame", c.data.max_start_frame);
     d.get("render_threads", c.data.render_threads);
     d.get("vary_camera", c.data.vary_camera);
+    d.get("vary_light", c.data.vary_light);
     d.path("camvid_dir", c.data.camvid_dir);
     std::vector<std::string> videos;
     d.get("videos", videos);
@@ -338,7 +339,8 @@ std::string TrainConfig::to_json() const {
               {"validation_files", data.validation_files}, {"teacher_min_confidence", data.teacher_min_confidence},
               {"hz", data.hz}, {"train_seed", data.train_seed}, {"validation_seed", data.validation_seed},
               {"validation_clips", data.validation_clips}, {"max_start_frame", data.max_start_frame},
-              {"render_threads", data.render_threads}, {"vary_camera", data.vary_camera}, {"camvid_dir", data.camvid_dir.string()},
+              {"render_threads", data.render_threads}, {"vary_camera", data.vary_camera},
+              {"vary_light", data.vary_light}, {"camvid_dir", data.camvid_dir.string()},
               {"videos", videos_json},
               {"mix", {{"base", data.mix_base}, {"camvid", data.mix_camvid}, {"video", data.mix_video}}},
               {"camvid_validation_windows", data.camvid_validation_windows},

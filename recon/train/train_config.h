@@ -42,6 +42,7 @@ struct DataConfig {
   int max_start_frame = 20;             // synthetic: the clip starts at a random frame in [0, this]
   int render_threads = 1;
   bool vary_camera = false;             // synthetic: a camera per clip seed (recon/synth/world.h SynthOptions)
+  bool vary_light = false;              // synthetic: a light (time of day, overcast) per clip seed
   // Real data mixed into the run. Each step's whole batch comes from one source, drawn with these
   // weights (normalised): "base" is the source above (synthetic or teacher_files).
   std::filesystem::path camvid_dir;          // real semantic labels (recon/datasets/camvid.h); "" = none

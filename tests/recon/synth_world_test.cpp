@@ -264,3 +264,23 @@ TEST(SynthWorld, AVariedCameraKeepsTheGroundTruthExactAndChangesWithTheSeed) {
   // The default camera is the one every clip so far had.
   EXPECT_NEAR(2 * std::atan(0.5 * 154 / small_clip().K.fx) * 180 / M_PI, 75.0, 1e-3);
 }
+
+TEST(SynthWorld, AVariedLightChangesTheImagesAndNothingElse) {
+  int overcast_or_low = 0;
+  for (uint64_t seed : {7u, 8u, 9u, 10u}) {
+    SynthOptions o = small_options(seed);
+    o.frames = 1;
+    const SynthClip plain = render_synthetic_clip(o);
+    o.vary_light = true;
+    const SynthClip lit = render_synthetic_clip(o);
+    const PredictedFrame &a = plain.gt.frames[0], &b = lit.gt.frames[0];
+    EXPECT_EQ(a.local_points, b.local_points);
+    EXPECT_EQ(a.semantics, b.semantics);
+    EXPECT_EQ(a.motion, b.motion);
+    EXPECT_EQ(a.instance, b.instance);
+    EXPECT_NE(a.image, b.image);
+    const double mean_a = cv::mean(plain.frames[0])[0], mean_b = cv::mean(lit.frames[0])[0];
+    overcast_or_low += mean_b < mean_a - 3 || mean_b > mean_a + 3;
+  }
+  EXPECT_GT(overcast_or_low, 0) << "no seed's light looked different";
+}
