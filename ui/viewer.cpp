@@ -62,8 +62,8 @@ std::string write_png(const cv::Mat& rgba, const std::filesystem::path& path) {
 }  // namespace
 
 Viewer::Viewer(ViewerOptions options)
-    : options_(std::move(options)), view_(std::make_unique<SceneView>()), export_dir_(options_.export_dir.string()),
-      recent_(options_.recent) {
+    : options_(std::move(options)), view_(std::make_unique<SceneView>()), recent_(options_.recent),
+      export_dir_(options_.export_dir.string()) {
   export_options_.sequence = false;  // the slowest export; one click away in the dialog
 }
 
