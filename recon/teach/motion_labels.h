@@ -3,7 +3,8 @@
 // tools this project has in place of its teachers:
 //  - instances in the window's first frame: connected regions of vehicle and person pixels when the
 //    frames have semantics (a segmenter's, in place of Grounded SAM2), else the regions that fusion's
-//    geometric motion check flags (recon/fusion/motion_fallback.h);
+//    geometric motion check flags (recon/fusion/motion_fallback.h); regions are cut where the depth
+//    jumps by more than 5 %, so a parked car touching a driving one in the image is another object;
 //  - 2D tracks: every pixel of an instance is carried frame to frame by dense optical flow (OpenCV's
 //    DIS, in place of CoTracker3), and dropped where the forward and backward flow disagree;
 //  - 3D displacement: tracked pixels are lifted with the teacher's world points; d_t is the median
@@ -14,7 +15,9 @@
 //    `min_moving_steps` steps;
 //  - forward-backward check: a track is dropped where the backward flow misses its start by more
 //    than `max_flow_error` px plus a tenth of the flow (fast objects' flow is less exact);
-//  - masks: the tracked pixels of dynamic instances, closed over small gaps, in every frame.
+//  - masks, in every frame: with semantics, that frame's own object regions that a quarter or more of
+//    a dynamic instance's tracks land in (the segmenter's outline, not the flow's spread); without,
+//    the tracked pixels closed over small gaps.
 // World points are the teacher's own world frame, which already compensates the ego-motion.
 #include <vector>
 
