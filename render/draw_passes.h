@@ -73,9 +73,10 @@ class SplatPass {
   // Replaces only the dynamic splats, stored after the static ones and sorted together with them.
   void upload_dynamic(const std::vector<splat::Gaussian>& splats);
   // Asks the sorter for this view; draws with the newest finished order (waiting for this view's
-  // order first when WAIT is set, as headless renders must).
-  void draw(const FrameContext& frame, bool wait);
+  // order first when WAIT is set, as headless renders must), every STRIDE-th splat of it.
+  void draw(const FrameContext& frame, bool wait, int stride = 1);
   size_t count() const { return static_count_ + dynamic_count_; }
+  size_t drawn() const { return drawn_; }
   double last_sort_ms() const { return last_sort_ms_; }
 
  private:
@@ -89,7 +90,7 @@ class SplatPass {
   size_t static_count_ = 0, dynamic_count_ = 0, capacity_ = 0;
   SplatSorter sorter_;
   uint64_t uploaded_generation_ = 0;
-  size_t uploaded_order_size_ = 0;
+  size_t uploaded_order_size_ = 0, drawn_ = 0;
   double last_sort_ms_ = 0;
 };
 

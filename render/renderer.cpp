@@ -58,7 +58,7 @@ void Renderer::draw(const Camera& camera, const Viewport& viewport, const DrawOp
   lines_->draw(frame);
   images_->draw(frame);
   glDepthMask(GL_FALSE);  // splats are tested against opaque layers but never occlude each other by depth
-  splats_->draw(frame, options.wait_for_sort);
+  splats_->draw(frame, options.wait_for_sort, options.splat_stride);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
@@ -74,6 +74,7 @@ cv::Mat Renderer::render_image(const Camera& camera) {
 }
 
 size_t Renderer::splat_count() const { return splats_->count(); }
+size_t Renderer::splats_drawn() const { return splats_->drawn(); }
 size_t Renderer::point_count() const { return points_->count(); }
 double Renderer::last_sort_ms() const { return splats_->last_sort_ms(); }
 

@@ -18,6 +18,9 @@ struct Viewport {
 struct DrawOptions {
   bool clear = true;
   bool wait_for_sort = true;  // false in the viewer: draw with the last order while a new one is sorted
+  // A level of detail for splats while the view moves: every k-th splat of the depth order, each
+  // sqrt(k) times larger so the picture keeps its coverage. 1 draws them all.
+  int splat_stride = 1;
 };
 
 class PointPass;
@@ -50,6 +53,7 @@ class Renderer {
   cv::Mat render_image(const Camera& camera);
 
   size_t splat_count() const;
+  size_t splats_drawn() const;  // by the last draw (splat_count() / its stride)
   size_t point_count() const;
   double last_sort_ms() const;  // duration of the sort behind the last drawn splat order
 

@@ -1,6 +1,7 @@
 #include "render/draw_passes.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "splat/cpu_rasterizer.h"
 
@@ -115,7 +116,8 @@ void SplatPass::upload_dynamic(const std::vector<splat::Gaussian>& splats) {
   gl::check_error("uploading moving splats");
 }
 
-void SplatPass::draw(const FrameContext& frame, bool wait) {
+void SplatPass::draw(const FrameContext& frame, bool wait, int stride) {
+  drawn_ = 0;
   if (count() == 0) return;
   const Eigen::Matrix4f view = frame.camera.world_to_camera();
   sorter_.request(view);
@@ -143,6 +145,8 @@ void SplatPass::draw(const FrameContext& frame, bool wait) {
   glUniform2f(program_.uniform("u_depth_map"), proj(2, 2), proj(2, 3));
   glUniform1f(program_.uniform("u_near"), cam.near_plane);
   glUniform1i(program_.uniform("u_count"), static_cast<GLint>(count()));
+  stride = std::max(1, stride);
+  glUniform1f(program_.uniform("u_lod_scale"), std::sqrt(static_cast<float>(stride)));
   glUniform1i(program_.uniform("u_geometry"), 0);
   glUniform1i(program_.uniform("u_colors"), 1);
   glActiveTexture(GL_TEXTURE0);
@@ -150,7 +154,13 @@ void SplatPass::draw(const FrameContext& frame, bool wait) {
   glActiveTexture(GL_TEXTURE1);
   glBindTexture(GL_TEXTURE_BUFFER, color_texture_.id());
   glBindVertexArray(vao_.id());
-  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(uploaded_order_size_));
+  // Every stride-th index of the order: the attribute steps over the others.
+  glBindBuffer(GL_ARRAY_BUFFER, order_.id());
+  glVertexAttribIPointer(0, 1, GL_UNSIGNED_INT, static_cast<GLsizei>(stride * sizeof(uint32_t)), nullptr);
+  drawn_ = (uploaded_order_size_ + stride - 1) / stride;
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(drawn_));
+  glVertexAttribIPointer(0, 1, GL_UNSIGNED_INT, sizeof(uint32_t), nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
   glBindVertexArray(0);
   glActiveTexture(GL_TEXTURE0);
 }

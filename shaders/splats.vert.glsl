@@ -9,6 +9,7 @@ uniform vec4 u_intrinsics;         // fx, fy, cx, cy in pixels
 uniform vec2 u_viewport;           // width, height in pixels
 uniform vec2 u_depth_map;          // NDC z = u_depth_map.x + u_depth_map.y / z_camera
 uniform float u_near;
+uniform float u_lod_scale;         // level of detail: every k-th splat drawn, each sqrt(k) times larger
 layout(location = 0) in uint a_index;
 out vec4 v_color;
 out vec4 v_axes;    // semi-axes 1 and 2 in pixels
@@ -34,7 +35,7 @@ void main() {
   // Column-major: J is 2x3 (mat3x2), J * W * Sigma * (J * W)^T is the 2D covariance.
   mat3x2 j = mat3x2(fx / t.z, 0.0, 0.0, fy / t.z, -fx * tc.x / (t.z * t.z), -fy * tc.y / (t.z * t.z));
   mat3x2 jw = j * mat3(u_view);
-  mat3 sigma = mat3(g1.x, g1.y, g1.z, g1.y, g1.w, g2.x, g1.z, g2.x, g2.y);
+  mat3 sigma = mat3(g1.x, g1.y, g1.z, g1.y, g1.w, g2.x, g1.z, g2.x, g2.y) * (u_lod_scale * u_lod_scale);
   mat2 cov = jw * sigma * transpose(jw);
   float a = cov[0][0] + kLowPass, b = cov[0][1], c = cov[1][1] + kLowPass;
   float det = a * c - b * b;

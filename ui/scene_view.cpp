@@ -153,7 +153,14 @@ void SceneView::render(const ViewerState& state, const VisibleAt& visible, doubl
     static_drawn_ = std::make_unique<StaticImageKey>(std::move(key));
   }
   static_target_->copy_to(*target_);
-  time_renderer_->draw(camera, viewport, {false, wait_for_work});
+  // While the view moves, splats draw at a level of detail that keeps the frame interactive; the
+  // first frame after it stops (the app draws a few before it waits) is whole again, and so is every
+  // frame that waits for work (screenshots, tests).
+  const bool moving = !camera.view_projection().isApprox(last_view_projection_) && !wait_for_work;
+  last_view_projection_ = camera.view_projection();
+  const size_t splats = time_renderer_->splat_count();
+  const int stride = moving ? static_cast<int>((splats + kInteractiveSplats - 1) / kInteractiveSplats) : 1;
+  time_renderer_->draw(camera, viewport, {false, wait_for_work, std::max(1, stride)});
 }
 
 unsigned SceneView::texture() const { return target_ ? target_->color_texture() : 0; }
@@ -165,6 +172,6 @@ cv::Mat SceneView::read_rgba() const {
 }
 
 size_t SceneView::points_drawn() const { return static_renderer_->point_count() + time_renderer_->point_count(); }
-size_t SceneView::splats_drawn() const { return time_renderer_->splat_count(); }
+size_t SceneView::splats_drawn() const { return time_renderer_->splats_drawn(); }
 
 }  // namespace lfg::ui

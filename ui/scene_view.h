@@ -18,6 +18,11 @@
 
 namespace lfg::ui {
 
+// Splats drawn per frame while the view moves (a level of detail: every k-th splat, each sqrt(k)
+// times larger; render::DrawOptions::splat_stride). On this project's software-GL machines 1 M
+// splats draw at about 1 fps; a third of them keeps a drag interactive.
+inline constexpr size_t kInteractiveSplats = 300000;
+
 class SceneView {
  public:
   SceneView();  // a GL context must be current
@@ -56,6 +61,7 @@ class SceneView {
   std::unique_ptr<TimeKey> time_built_;
   uint64_t static_generation_ = 0;
   uint64_t time_static_generation_ = ~0ull;  // the static build whose splats time_renderer_ holds
+  Eigen::Matrix4f last_view_projection_ = Eigen::Matrix4f::Zero();  // the camera of the last frame drawn
 };
 
 }  // namespace lfg::ui

@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "render/framebuffer.h"
 #include "tests/render/render_test_support.h"
 
 namespace lfg::render {
@@ -146,6 +148,43 @@ TEST(RenderSplats, SplatsBehindOpaquePointsAreHidden) {
   EXPECT_EQ(centre, cv::Vec4b(0, 255, 0, 255));
   const cv::Vec4b behind = r.render_image(test::test_camera({0, 0, 0}, 180, 0, 5)).at<cv::Vec4b>(kHeight / 2, kWidth / 2);
   EXPECT_GT(behind[2], 240);  // from the other side the splat is in front of the wall
+}
+
+
+TEST(RenderSplats, ALevelOfDetailDrawsEveryKthSplatLargerAndKeepsTheCoverage) {
+  // A wall of small grey splats on a grid, looked at head-on: drawn whole, then every 4th.
+  std::vector<splat::Gaussian> wall;
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 100; ++x)
+      wall.push_back(make_splat({-1.0f + 0.02f * x, -0.6f + 0.02f * y, 0}, {0.008f, 0.008f, 0.002f}, {0.6f, 0.6f, 0.6f}, 1));
+  SceneLayers layers;
+  layers.splats = wall;
+  layers.background = {0, 0, 0, 1};
+  Renderer& r = test::test_renderer();
+  r.set_layers(layers);
+  const Camera cam = test::test_camera({0, 0, 0}, 0, 0, 2.2f);
+  Framebuffer target(cam.width, cam.height);
+  auto draw = [&](int stride) {
+    target.bind();
+    r.draw(cam, {0, 0, cam.width, cam.height}, {true, true, stride});
+    return target.read_rgba();
+  };
+  auto covered = [](const cv::Mat& rgba) {
+    cv::Mat gray;
+    cv::cvtColor(rgba, gray, cv::COLOR_RGBA2GRAY);
+    return cv::countNonZero(gray > 60);
+  };
+  const cv::Mat whole = draw(1);
+  EXPECT_EQ(r.splats_drawn(), wall.size());
+  const cv::Mat lod = draw(4);
+  EXPECT_EQ(r.splats_drawn(), wall.size() / 4);
+  const int whole_px = covered(whole), lod_px = covered(lod);
+  ASSERT_GT(whole_px, 2000);
+  // Each drawn splat is twice as large, so the wall stays covered (measured: 94 % of the pixels); without the
+  // enlargement a quarter of the splats would leave gaps.
+  EXPECT_GT(lod_px, 0.9 * whole_px) << whole_px << " vs " << lod_px;
+  EXPECT_LT(lod_px, 1.25 * whole_px) << whole_px << " vs " << lod_px;
+  std::cout << "[ splat LOD ] covered pixels: whole " << whole_px << ", every 4th " << lod_px << "\n";
 }
 
 }  // namespace
