@@ -18,13 +18,6 @@ Eigen::Isometry3d rigid(const Eigen::Matrix4f& m) {
   return t;
 }
 
-cv::Mat gray_of(const PredictedFrame& f, int width, int height) {
-  const cv::Mat rgb(height, width, CV_8UC3, const_cast<uint8_t*>(f.image.data()));
-  cv::Mat gray;
-  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
-  return gray;
-}
-
 // Where corners may be taken: not on pixels the motion head calls moving, nor on pixels of confidence
 // exactly 0 (the black bars of --aspect pad, whose edges do not move with the scene; ground-truth sky),
 // each grown by a few pixels so corners on their outlines go too.
@@ -77,7 +70,7 @@ WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>
   std::vector<Eigen::Isometry3d> initial;
   const Eigen::Isometry3d ref_to_world = rigid(observed[0]->cam_to_world);
   for (const PredictedFrame* f : observed) {
-    gray.push_back(gray_of(*f, p.width, p.height));
+    gray.push_back(gray_image(*f, p.width, p.height));
     depth.push_back({f->local_points.data() + 2, p.width, p.height, 3});
     initial.push_back(ref_to_world.inverse() * rigid(f->cam_to_world));
   }

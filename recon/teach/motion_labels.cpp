@@ -11,17 +11,11 @@
 #include "recon/error.h"
 #include "recon/fusion/aligned_frame.h"
 #include "recon/fusion/motion_fallback.h"
+#include "recon/pose/feature_tracks.h"
 #include "recon/semantics.h"
 
 namespace lfg::teach {
 namespace {
-
-cv::Mat gray_of(const PredictedFrame& f, int w, int h) {
-  const cv::Mat rgb(h, w, CV_8UC3, const_cast<uint8_t*>(f.image.data()));
-  cv::Mat gray;
-  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
-  return gray;
-}
 
 // Pixels of a frame that may belong to a moving object (CV_8U, 255): its vehicle and person pixels.
 cv::Mat movable_pixels(const PredictedFrame& f, int w, int h) {
@@ -135,7 +129,7 @@ MotionLabelReport label_motion(std::vector<PredictedFrame>& window, int w, int h
   if (n < 2) return report;
 
   std::vector<cv::Mat> gray;
-  for (const PredictedFrame& f : window) gray.push_back(gray_of(f, w, h));
+  for (const PredictedFrame& f : window) gray.push_back(pose::gray_image(f, w, h));
   const cv::Ptr<cv::DISOpticalFlow> flow = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
   std::vector<cv::Mat> forward(n - 1), backward(n - 1);
   for (size_t t = 0; t + 1 < n; ++t) {
