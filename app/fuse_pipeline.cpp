@@ -46,6 +46,10 @@ void add_fusion_options(CLI::App& cmd, FuseCommandOptions& o) {
       ->capture_default_str()->check(CLI::IsMember({"auto", "head", "geometry", "none"}))->group(group);
   cmd.add_option("--max-motion", o.max_motion, "Motion probability above which a pixel is moving")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(group);
+  cmd.add_option("--chain-scale", o.chain_scale,
+                 "Each window's scale from: ground (the camera's height above the road, as in the first window; "
+                 "no drift), overlap (the fit on the shared frame; drifts with the model's depth)")
+      ->capture_default_str()->check(CLI::IsMember({"ground", "overlap"}))->group(group);
   cmd.add_flag("--allow-gaps", o.allow_gaps, "A window without overlap starts a new segment instead of failing")->group(group);
   cmd.add_flag("--no-future", o.no_future, "Do not fuse the predicted (future) frames")->group(group);
 }
@@ -73,6 +77,7 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
   o.filter.normal_edge_degrees = c.normal_edge;
   o.chain.max_motion = c.max_motion;
   o.chain.allow_gaps = c.allow_gaps;
+  o.chain.scale = fusion::parse_chain_scale(c.chain_scale);
   o.fuse_future = !c.no_future;
   o.motion = c.motion == "head" ? fusion::MotionSource::Head
              : c.motion == "geometry" ? fusion::MotionSource::Geometry

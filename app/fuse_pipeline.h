@@ -16,6 +16,7 @@ struct FuseCommandOptions {
   float depth_edge = 0.05f, normal_edge = 0, max_motion = 0.5f;
   bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false, full_sequence = false;
   std::string motion = "auto";
+  std::string chain_scale = "ground";
   std::string pose_refine = "auto";
   int sh_degree = 3;
 };

@@ -47,6 +47,7 @@ nlohmann::json fusion_report_json(const FusedFolder& f) {
   r["observed_frames"] = f.report.observed_frames;
   r["future_frames"] = f.report.future_frames;
   r["segments"] = f.report.segments;
+  r["chain_scale"] = {{"from", f.report.chain_scale}, {"ground_scaled_windows", f.report.ground_scaled_windows}};
   r["voxel_size"] = f.scene.voxel_size;
   r["observed_pixels"] = counts_json(f.report.observed);
   r["future_pixels"] = counts_json(f.report.future);

@@ -151,6 +151,8 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   FuseReport report;
   const ChainResult chain = chain_windows(p, o.filter, o.chain);
   report.warnings = chain.warnings;
+  report.chain_scale = to_string(o.chain.scale);
+  report.ground_scaled_windows = chain.ground_scaled;
   report.segments = chain.segment.empty() ? 1 : *std::max_element(chain.segment.begin(), chain.segment.end()) + 1;
 
   const auto observed = observed_frames(p);

@@ -40,6 +40,8 @@ struct FuseReport {
   size_t moving_pixels = 0, out_of_grid = 0;
   int observed_frames = 0, future_frames = 0, segments = 1;
   std::string motion_source;        // "motion head", "geometry (no motion head)", "none"
+  std::string chain_scale;          // "ground" or "overlap" (window_chain.h)
+  int ground_scaled_windows = 0;    // windows whose scale came from the road plane
   std::vector<std::string> warnings;
 };
 

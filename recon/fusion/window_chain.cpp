@@ -96,13 +96,20 @@ const PredictedFrame* first_observed(const std::vector<const PredictedFrame*>& f
 // truth's 1.3, and 2.2 with this rule. So the rotation comes from the shared camera, the scale from the
 // fit, and the translation is the per-axis median of what the points then leave over (tested by
 // FusionChain.TheSharedCameraSetsTheRotationWhenDepthsDisagree).
+// With the scale from the road, the translation is the shared camera's too: the two windows' depths of
+// the shared frame disagree by what the road scale corrects, so the points' offsets are off by that
+// much (kitti-seq1, the CamVid stage: 1.84 m ATE with the points' median, 0.84 m with the camera).
 Sim3 lock_to_shared_camera(const Sim3& fit, const PredictedFrame& in_prev, const PredictedFrame& in_next,
-                           const Sim3& prev_to_world, const Correspondences& c) {
+                           const Sim3& prev_to_world, const Correspondences& c, bool translation_from_camera) {
   Sim3 prev = Sim3::from_matrix(prev_to_world.apply_to_pose(in_prev.cam_to_world));
   Sim3 next = Sim3::from_matrix(in_next.cam_to_world);
   Sim3 out;
   out.scale = fit.scale;
   out.rotation = prev.rotation * next.rotation.transpose();
+  if (translation_from_camera) {
+    out.translation = prev.translation - out.scale * (out.rotation * next.translation);
+    return out;
+  }
   std::array<std::vector<double>, 3> left;
   for (size_t i = 0; i < c.src.size(); ++i) {
     const Eigen::Vector3d d = c.dst[i] - out.scale * (out.rotation * c.src[i]);
@@ -114,6 +121,26 @@ Sim3 lock_to_shared_camera(const Sim3& fit, const PredictedFrame& in_prev, const
     out.translation[k] = *mid;
   }
   return out;
+}
+
+// The camera's height above the road in a frame, in its window's units; NaN where no plane is found.
+double ground_height(const Prediction& p, const PredictedFrame& f, const FilterOptions& filter, const GroundOptions& o) {
+  std::vector<uint8_t> keep;
+  FilterCounts ignored;
+  filter_frame(f, p.width, p.height, filter, keep, ignored);
+  const GroundFit g = fit_ground(f, p.width, p.height, keep, o);
+  return g.ok ? g.height : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The median road height of the later window's shared frames (NaN when none has a road plane).
+double shared_ground_height(const Prediction& p, const std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>>& pairs,
+                            const FilterOptions& filter, const GroundOptions& o) {
+  std::vector<double> heights;
+  for (const auto& pair : pairs)
+    if (const double h = ground_height(p, *pair.second, filter, o); std::isfinite(h)) heights.push_back(h);
+  if (heights.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(heights.begin(), heights.end());
+  return heights[heights.size() / 2];
 }
 
 // Moves every window by the rigid transform that makes the first observed camera of the first
@@ -136,6 +163,14 @@ void to_first_camera_frame(const Prediction& p, ChainResult& r) {
 
 }  // namespace
 
+ChainScale parse_chain_scale(const std::string& text) {
+  if (text == "overlap") return ChainScale::Overlap;
+  if (text == "ground") return ChainScale::Ground;
+  throw Error("unknown chain scale '" + text + "' (expected overlap or ground)");
+}
+
+std::string to_string(ChainScale scale) { return scale == ChainScale::Overlap ? "overlap" : "ground"; }
+
 ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, const ChainOptions& o) {
   if (p.frames.empty()) throw Error("the prediction holds no frames");
   const int windows = p.num_windows();
@@ -145,6 +180,8 @@ ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, cons
   r.segment.assign(windows, 0);
   std::vector<const PredictedFrame*> prev;
   int prev_window = -1;
+  const bool by_ground = o.scale == ChainScale::Ground;
+  double road_height = std::numeric_limits<double>::quiet_NaN();  // of the clip's camera, in world units
   for (int w = 0; w < windows; ++w) {
     auto frames = p.window_frames(w);
     WindowAlignment& a = r.alignments[w];
@@ -155,6 +192,7 @@ ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, cons
     }
     if (!first_observed(frames, false)) throw Error("window " + std::to_string(w) + " holds no observed frame");
     if (prev_window < 0) {  // the first window defines the world frame
+      if (by_ground) road_height = ground_height(p, *first_observed(frames, false), filter, o.ground);
       prev = frames;
       prev_window = w;
       continue;
@@ -182,8 +220,23 @@ ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, cons
       RobustFitOptions fo = o.fit;
       fo.seed = o.fit.seed + static_cast<uint64_t>(w);
       fit = fit_sim3_robust(c.src, c.dst, c.weight, c.depth, fo);
-      if (fit.ok && on_observed)
-        fit.transform = lock_to_shared_camera(fit.transform, *pairs.front().first, *pairs.front().second, prev_to_world, c);
+      if (fit.ok && on_observed) {
+        bool road_scaled = false;
+        if (by_ground) {
+          const double h = shared_ground_height(p, pairs, filter, o.ground);
+          if (!std::isfinite(h))
+            r.warnings.push_back(who + ": no road plane in its shared frames; its scale comes from the overlap");
+          else if (!std::isfinite(road_height))
+            road_height = fit.transform.scale * h;  // the first window had none: the first that has one sets it
+          else {
+            fit.transform.scale = road_height / h;
+            road_scaled = true;
+            ++r.ground_scaled;
+          }
+        }
+        fit.transform =
+            lock_to_shared_camera(fit.transform, *pairs.front().first, *pairs.front().second, prev_to_world, c, road_scaled);
+      }
     }
     if (fit.ok) {
       r.window_to_world[w] = fit.transform;

@@ -5,8 +5,18 @@
 // with moving pixels (motion > max_motion), sky, low-confidence and depth-edge pixels left out, and
 // a robust Sim(3) fit (RANSAC + Cauchy IRLS). On a shared observed frame the rotation is then taken
 // from that frame's two cameras and the translation re-fitted (window_chain.cpp says why); the fit
-// keeps the scale. The world frame is the first observed camera of the first
-// window: its pose is the identity in every result (the scale stays the model's).
+// keeps the scale, or, by default, the scale comes from the road (below). The world frame is the
+// first observed camera of the first window: its pose is the identity in every result (the scale
+// stays the model's).
+//
+// Scale from the road (ChainScale::Ground): the fit's scale passes each window's depth error on to
+// every later window. A model whose depth of a window's last frame is 3 % short of its depth of the
+// first (the small bundled models on real video) shrinks a 25-window drive to half its length. So each
+// window's scale is instead the one that puts the camera of the shared frame at the height above the
+// road plane (ground_height.h) that the first window's first camera has, and the window is placed on
+// the shared camera, its position as well as its rotation (the points of the shared frame disagree by
+// the depth error the road corrects). A window whose road plane cannot be found keeps the fit's scale
+// and translation, with a warning.
 //
 // Overlap rules, in order: observed frames of both windows; failing that, window w-1's predicted
 // frames that window w observes (a warning says so: predicted geometry is less exact). A window with
@@ -16,24 +26,32 @@
 #include <vector>
 
 #include "recon/fusion/filters.h"
+#include "recon/fusion/ground_height.h"
 #include "recon/fusion/sim3.h"
 #include "recon/prediction.h"
 #include "recon/scene.h"
 
 namespace lfg::fusion {
 
+enum class ChainScale { Overlap, Ground };
+ChainScale parse_chain_scale(const std::string& text);  // "overlap" | "ground"; throws lfg::Error otherwise
+std::string to_string(ChainScale scale);
+
 struct ChainOptions {
+  ChainScale scale = ChainScale::Ground;
   float max_motion = 0.5f;          // pixels with motion probability above this are left out
   int max_correspondences = 200000; // overlap pixels are subsampled evenly to at most this many
   int min_correspondences = 100;    // fewer usable pixels than this count as no overlap
   bool allow_gaps = false;
   RobustFitOptions fit;
+  GroundOptions ground;
 };
 
 struct ChainResult {
   std::vector<Sim3> window_to_world;          // per window index
   std::vector<WindowAlignment> alignments;    // per window index, for Scene4D::windows
   std::vector<int> segment;                   // per window: 0, 1, ... increasing at each gap
+  int ground_scaled = 0;                      // windows whose scale came from the road plane
   std::vector<std::string> warnings;
 };
 

@@ -144,24 +144,31 @@ TEST(FusionChain, NoisyWindowsWithOutliersStayAligned) {
   std::vector<Eigen::Matrix4f> truth;
   // 1 % depth noise on every pixel, 10 % of the pixels with their depth scaled by U(0.3, 3).
   const Prediction windows = test::cut_into_windows(gt, {6, 4, 0, 0.01f, 0.10f, 13}, &truth);
-  const Scene4D scene = fuse_prediction(windows, {});
-  const Sim3 s0 = test::scene_to_truth(scene, truth);
-  double worst_scale = 0;
-  for (int w = 1; w < 3; ++w) {
-    const Sim3 expected = s0.inverse() * Sim3::from_matrix(truth[w]);
-    const Sim3 got = Sim3::from_matrix(scene.windows[w].window_to_world);
-    worst_scale = std::max(worst_scale, std::abs(got.scale / expected.scale - 1));
-    EXPECT_LT((got.rotation - expected.rotation).norm(), 5e-3) << "window " << w;
+  // The overlap fit sees every usable pixel of the shared frames; the road plane only the lower image's
+  // road, so its scale is noisier (about 0.5 % a frame here) but carries no error from window to window.
+  for (const auto& [from, scale_tolerance] : {std::pair{ChainScale::Overlap, 5e-3}, std::pair{ChainScale::Ground, 1e-2}}) {
+    FuseOptions o;
+    o.chain.scale = from;
+    const Scene4D scene = fuse_prediction(windows, o);
+    const Sim3 s0 = test::scene_to_truth(scene, truth);
+    double worst_scale = 0;
+    for (int w = 1; w < 3; ++w) {
+      const Sim3 expected = s0.inverse() * Sim3::from_matrix(truth[w]);
+      const Sim3 got = Sim3::from_matrix(scene.windows[w].window_to_world);
+      worst_scale = std::max(worst_scale, std::abs(got.scale / expected.scale - 1));
+      EXPECT_LT((got.rotation - expected.rotation).norm(), 5e-3) << "window " << w;
+    }
+    EXPECT_LT(worst_scale, scale_tolerance) << to_string(from);
+    const double ate = test::trajectory_ate(test::observed_centres(scene), gt);
+    EXPECT_LT(ate, 0.02) << to_string(from);  // metres
+    const auto err = static_error(scene, gt, world, s0);
+    const double voxel = scene.voxel_size * s0.scale;
+    // The per-pixel 3D noise is about 0.2 m at the clip's depths; averaging in voxels halves it at least.
+    EXPECT_LT(err.accuracy_mean, 0.12) << to_string(from);
+    std::printf("[ noisy, %s scale ] 1%% depth noise + 10%% outliers: scale error %.2e, ATE %.4f m, accuracy %.4f m (%.2f voxel), "
+                "completeness %.4f m\n",
+                to_string(from).c_str(), worst_scale, ate, err.accuracy_mean, err.accuracy_mean / voxel, err.completeness_mean);
   }
-  EXPECT_LT(worst_scale, 5e-3);
-  const double ate = test::trajectory_ate(test::observed_centres(scene), gt);
-  EXPECT_LT(ate, 0.02);  // metres
-  const auto err = static_error(scene, gt, world, s0);
-  const double voxel = scene.voxel_size * s0.scale;
-  // The per-pixel 3D noise is about 0.2 m at the clip's depths; averaging in voxels halves it at least.
-  EXPECT_LT(err.accuracy_mean, 0.12);
-  std::printf("[ noisy ] 1%% depth noise + 10%% outliers: scale error %.2e, ATE %.4f m, accuracy %.4f m (%.2f voxel), completeness %.4f m\n",
-              worst_scale, ate, err.accuracy_mean, err.accuracy_mean / voxel, err.completeness_mean);
 }
 
 // Two windows whose depths of the shared frames disagree (the next window sees the scene tilted by 2
