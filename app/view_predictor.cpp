@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <future>
+#include <opencv2/core/utility.hpp>
 
 #include "recon/clip.h"
 #include "recon/model/cache_location.h"
@@ -13,8 +14,23 @@
 namespace lfg::app {
 namespace fs = std::filesystem;
 
+namespace {
+
+// CLIP's frames as the network sees them (VIEW's crop or pad, resized), the images its prediction will carry.
+Clip network_frames(const Clip& clip, const NetworkView& view) {
+  Clip out = clip;
+  cv::parallel_for_(cv::Range(0, static_cast<int>(out.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) out.frames[i] = view.apply(clip.frames[i]);
+  });
+  if (clip.intrinsics.valid()) out.intrinsics = view.to_network(clip.intrinsics);
+  return out;
+}
+
+}  // namespace
+
 ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
-  return [o](const fs::path& path, ui::Progress& progress, const ui::PartialPrediction& so_far) {
+  return [o](const fs::path& path, ui::Progress& progress, const ui::PartialPrediction& so_far,
+             const ui::DecodedClip& decoded) {
     // The weights load while the clip decodes: on a long clip both take a while, and the first
     // window (the first picture, streamed) waits for both.
     progress.set(0.01, "loading the model and reading the clip");
@@ -25,6 +41,7 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
     PredictOptions options = o.predict;
     options.cache_dir = predict_cache_dir(path, o.cache_root);
     options.aspect = o.clip_aspect;
+    if (decoded) decoded(network_frames(clip, predictor.network_view(clip.width(), clip.height(), options)));
     PredictStats stats;
     std::atomic<bool> cancel{false};
     Prediction prediction = predictor.predict(

@@ -1,7 +1,9 @@
 #pragma once
 // The viewer's background inference: the model run over a clip for `lfg4d view`, reporting progress
 // and honouring cancel through ui::Progress, with a per-clip cache of finished windows
-// (recon/model/cache_location.h) so reopening a clip does not run the model again. Torch-free
+// (recon/model/cache_location.h) so reopening a clip does not run the model again. The decoded frames
+// go to the viewer at the network's size as soon as the clip and the weights are read, before the
+// first window (ui::DecodedClip). Torch-free
 // (recon/model/predictor.h); linked into lfg4d and into the viewer's tests.
 #include <filesystem>
 #include <functional>

@@ -1,6 +1,9 @@
 // The frame panel on the right: the input frame at the cursor with an overlay; a predicted frame gets a
-// dashed red outline and says which observed frame it was predicted from.
+// dashed red outline and says which observed frame it was predicted from; while a clip is predicted, a
+// decoded frame no window holds yet is shown as decoded and marked as waiting for the model.
 #include <imgui.h>
+
+#include <algorithm>
 
 #include "ui/frame_overlay.h"
 #include "ui/viewer.h"
@@ -25,6 +28,18 @@ void dashed_rect(ImDrawList* draw, ImVec2 a, ImVec2 b, ImU32 color, float dash, 
 
 }  // namespace
 
+void Viewer::draw_frame_image(bool predicted) {
+  const float avail = ImGui::GetContentRegionAvail().x;
+  const float scale = avail / frame_texture_.width();
+  const ImVec2 size(avail, frame_texture_.height() * scale);
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(frame_texture_.id())), size);
+  remember_item("frame image");
+  if (predicted)
+    dashed_rect(ImGui::GetWindowDrawList(), ImVec2(p0.x + 1, p0.y + 1), ImVec2(p0.x + size.x - 1, p0.y + size.y - 1),
+                IM_COL32(render::kPredictedColor[0], render::kPredictedColor[1], render::kPredictedColor[2], 255), 8, 3);
+}
+
 void Viewer::draw_frame_panel(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
@@ -32,6 +47,29 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
   int overlay = static_cast<int>(state_.overlay);
   ImGui::Combo("overlay", &overlay, kFrameOverlayNames.data(), static_cast<int>(kFrameOverlayNames.size()));
   state_.overlay = static_cast<FrameOverlay>(overlay);
+  const ImU32 waiting_color = IM_COL32(240, 200, 90, 255);
+  // The frame at the cursor by the scene-at-time rule (the timeline's latest tick): a decoded frame no
+  // window holds yet shows as decoded, marked as waiting for the model.
+  const int tick = state_.timeline.current_tick();
+  if (decoded_ && tick >= 0 && state_.timeline.timeline().ticks()[tick].waiting) {
+    const TimelineTick& k = state_.timeline.timeline().ticks()[tick];
+    const auto& indices = decoded_->frame_index;
+    const int i = static_cast<int>(std::find(indices.begin(), indices.end(), k.frame_index) - indices.begin());
+    if (i != frame_decoded_) {
+      frame_texture_.upload(decoded_->frames[i]);
+      frame_decoded_ = i;
+      frame_camera_ = -2;
+    }
+    draw_frame_image(false);
+    ImGui::PushStyleColor(ImGuiCol_Text, waiting_color);
+    ImGui::TextWrapped("frame %d, decoded: WAITING FOR THE MODEL", k.frame_index);
+    if (state_.overlay != FrameOverlay::None) ImGui::TextWrapped("no %s map until a window holds this frame",
+                                                                 kFrameOverlayNames[overlay]);
+    ImGui::PopStyleColor();
+    ImGui::Text("t = %.2f s", k.time);
+    ImGui::End();
+    return;
+  }
   const int cam_index = scene_ ? visible_.camera : -1;
   if (cam_index < 0) {
     ImGui::TextDisabled("no frame at the cursor");
@@ -45,18 +83,11 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
                                           p ? p->height : 0, state_.overlay);
     if (!picture.empty()) frame_texture_.upload(picture);
     frame_camera_ = picture.empty() ? -1 : cam_index;
+    frame_decoded_ = -1;
     frame_overlay_ = state_.overlay;
   }
   if (frame_camera_ == cam_index && !frame_texture_.empty()) {
-    const float avail = ImGui::GetContentRegionAvail().x;
-    const float scale = avail / frame_texture_.width();
-    const ImVec2 size(avail, frame_texture_.height() * scale);
-    const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(frame_texture_.id())), size);
-    remember_item("frame image");
-    if (cam.is_future)
-      dashed_rect(ImGui::GetWindowDrawList(), ImVec2(p0.x + 1, p0.y + 1), ImVec2(p0.x + size.x - 1, p0.y + size.y - 1),
-                  IM_COL32(render::kPredictedColor[0], render::kPredictedColor[1], render::kPredictedColor[2], 255), 8, 3);
+    draw_frame_image(cam.is_future);
   } else {
     ImGui::TextDisabled("no image for this frame");
   }
@@ -68,8 +99,15 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
     ImGui::Text("frame %d, observed (window %d)", cam.frame_index, cam.window);
   }
   ImGui::Text("t = %.2f s", cam.time);
-  if (state_.overlay != FrameOverlay::None && !scene_->prediction)
-    ImGui::TextDisabled("overlays need the prediction (open a .npz or a clip)");
+  if (state_.overlay != FrameOverlay::None && !scene_->prediction) {
+    if (loading()) {  // a streamed scene: the maps come with the finished one
+      ImGui::PushStyleColor(ImGuiCol_Text, waiting_color);
+      ImGui::TextWrapped("WAITING FOR THE MODEL: the %s map comes with the finished scene", kFrameOverlayNames[overlay]);
+      ImGui::PopStyleColor();
+    } else {
+      ImGui::TextDisabled("overlays need the prediction (open a .npz or a clip)");
+    }
+  }
   ImGui::End();
 }
 

@@ -121,7 +121,7 @@ LoadedScene load_input(const fs::path& path, const PredictClip& predict, const S
     }
     case InputKind::Clip: {
       if (!predict) throw file_error(path.string(), "a clip needs a model to run, and none is available");
-      Prediction prediction = predict(path, progress, streamer(options, path.string()));
+      Prediction prediction = predict(path, progress, streamer(options, path.string()), options.on_decoded);
       check_cancel(progress);
       return fuse_and_splat(std::move(prediction), path.string(), options, progress);
     }

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "recon/clip.h"
 #include "recon/fusion/fuse.h"
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction.h"
@@ -30,11 +31,16 @@ struct LoadedScene {
 
 // The prediction so far while a clip is predicted: every finished window's frames, after each window.
 using PartialPrediction = std::function<void(const Prediction& so_far)>;
+// The clip as the model will see it, once, as soon as it is decoded and before the first window: every
+// sampled frame as RGB at the model's input size (cut as the prediction's images will be), with its
+// frame index and time. The first window takes seconds and a long clip minutes; with these the viewer
+// lays out the whole timeline and shows the frames at once (Rerun shows what it has).
+using DecodedClip = std::function<void(const Clip& frames)>;
 // Runs the model over a clip (the app provides it, so lfg_ui needs no LibTorch); reports progress and
-// honours cancellation through PROGRESS, and hands SO_FAR (when set) each window's result. Expected to
-// reuse its cache of finished windows.
-using PredictClip =
-    std::function<Prediction(const std::filesystem::path& clip, Progress& progress, const PartialPrediction& so_far)>;
+// honours cancellation through PROGRESS, hands DECODED (when set) the decoded frames and SO_FAR (when
+// set) each window's result. Expected to reuse its cache of finished windows.
+using PredictClip = std::function<Prediction(const std::filesystem::path& clip, Progress& progress,
+                                             const PartialPrediction& so_far, const DecodedClip& decoded)>;
 
 // How a prediction or clip is turned into a scene: `lfg4d fuse`'s options, which `lfg4d view` takes on its
 // command line too (app/fuse_pipeline.h declares them once).
@@ -46,6 +52,8 @@ struct SceneLoadOptions {
   // at most every kStreamSeconds, or every 4 fusion times when fusing takes longer (so streaming
   // costs the prediction at most a fifth of its time). Unset: only the finished scene.
   std::function<void(std::shared_ptr<const LoadedScene>)> on_partial;
+  // A clip's decoded frames, before the first window (see DecodedClip). Unset: not reported.
+  DecodedClip on_decoded;
 };
 inline constexpr double kStreamSeconds = 1.0;
 

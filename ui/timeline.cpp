@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace lfg::ui {
 
@@ -21,6 +22,7 @@ Timeline::Timeline(std::vector<TimelineTick> ticks) : ticks_(std::move(ticks)) {
 
   std::map<int, WindowSpan> spans;
   for (const auto& tick : ticks_) {
+    if (tick.waiting) continue;
     auto [it, fresh] = spans.try_emplace(tick.window, WindowSpan{tick.window, tick.time, tick.time, tick.time});
     WindowSpan& span = it->second;
     span.start = std::min(span.start, tick.time);
@@ -30,7 +32,7 @@ Timeline::Timeline(std::vector<TimelineTick> ticks) : ticks_(std::move(ticks)) {
   for (auto& [window, span] : spans) windows_.push_back(span);
 }
 
-Timeline Timeline::from_scene(const Scene4D& scene) {
+Timeline Timeline::from_scene(const Scene4D& scene, const Clip* decoded) {
   std::vector<TimelineTick> ticks;
   if (!scene.cameras.empty()) {
     for (const auto& cam : scene.cameras)
@@ -38,6 +40,14 @@ Timeline Timeline::from_scene(const Scene4D& scene) {
   } else {
     for (const auto& frame : scene.dynamic_frames)
       ticks.push_back({frame.time, frame.frame_index, frame.is_future, frame.predicted_from, 0});
+  }
+  if (decoded) {
+    std::set<int> observed;
+    for (const auto& tick : ticks)
+      if (!tick.is_future) observed.insert(tick.frame_index);
+    for (size_t i = 0; i < decoded->size(); ++i)
+      if (!observed.count(decoded->frame_index[i]))
+        ticks.push_back({decoded->time[i], decoded->frame_index[i], false, -1, -1, true});
   }
   return Timeline(std::move(ticks));
 }

@@ -3,6 +3,7 @@
 // of the model's windows, and "latest value at the cursor" lookups (Rerun's model). Plain C++, no ImGui.
 #include <vector>
 
+#include "recon/clip.h"
 #include "recon/scene.h"
 #include "recon/scene_at_time.h"  // kTimeEpsilon, FramePreference, latest_index
 
@@ -14,6 +15,7 @@ struct TimelineTick {
   bool is_future = false;
   int predicted_from = -1;  // future frames: the last observed frame of their window
   int window = 0;
+  bool waiting = false;  // a decoded frame of a clip still being predicted that no window holds yet
 };
 
 // One model window on the axis: observed frames in [start, observed_end], predicted ones after it.
@@ -27,10 +29,12 @@ class Timeline {
   Timeline() = default;
   explicit Timeline(std::vector<TimelineTick> ticks);
   // Ticks from the scene's cameras (its trajectory); from its dynamic frames when it has no cameras.
-  static Timeline from_scene(const Scene4D& scene);
+  // While a clip is predicted, DECODED (when set) adds a waiting tick for each decoded frame that no
+  // observed camera of the scene holds yet, so the axis spans the whole clip from the start.
+  static Timeline from_scene(const Scene4D& scene, const Clip* decoded = nullptr);
 
   const std::vector<TimelineTick>& ticks() const { return ticks_; }  // sorted by (time, is_future)
-  const std::vector<WindowSpan>& windows() const { return windows_; }
+  const std::vector<WindowSpan>& windows() const { return windows_; }  // waiting ticks belong to none
   bool empty() const { return ticks_.empty(); }
   // The axis runs from the first tick to one frame period after the last, so the last frame is
   // on screen for as long as the others when playing.

@@ -1,5 +1,6 @@
 // The timeline along the bottom: transport buttons, speed, the cursor's frame, and the bar with one tick
-// per frame (observed blue above the centre line, predicted red below), window spans and the cursor.
+// per frame (observed blue above the centre line, predicted red below, decoded frames no window holds
+// yet grey), window spans and the cursor.
 #include <imgui.h>
 
 #include <iterator>
@@ -17,7 +18,9 @@ std::string cursor_caption(const Timeline& timeline, int tick, double t) {
     std::snprintf(text, sizeof text, "t = %.2f s", t);
   } else {
     const TimelineTick& k = timeline.ticks()[tick];
-    if (k.is_future)
+    if (k.waiting)
+      std::snprintf(text, sizeof text, "t = %.2f s  frame %d  decoded, waiting for the model", t, k.frame_index);
+    else if (k.is_future)
       std::snprintf(text, sizeof text, "t = %.2f s  frame %d  PREDICTED from frame %d (window %d)", t, k.frame_index,
                     k.predicted_from, k.window);
     else
@@ -98,7 +101,9 @@ void Viewer::draw_timeline(float x, float y, float w, float h) {
   draw->AddLine(ImVec2(axis.x0, mid), ImVec2(axis.x1, mid), IM_COL32(80, 80, 90, 255));
   for (const auto& k : tl.timeline().ticks()) {
     const float tx = axis.x_at(k.time);
-    if (k.is_future)
+    if (k.waiting)  // decoded, no window yet: grey where its observation will be
+      draw->AddLine(ImVec2(tx, top + 12), ImVec2(tx, mid - 2), IM_COL32(110, 110, 120, 255), 2);
+    else if (k.is_future)
       draw->AddLine(ImVec2(tx, mid + 2), ImVec2(tx, bottom - 4), color(render::kPredictedColor), 2);
     else
       draw->AddLine(ImVec2(tx, top + 12), ImVec2(tx, mid - 2), color(render::kObservedColor), 2);

@@ -78,31 +78,60 @@ void Viewer::open(const std::filesystem::path& path) {
   remember_recent(recent_, path);
   const PredictClip predict = options_.predict;
   SceneLoadOptions load = options_.load;
-  streamed_ = false;
+  stream_ = Stream::None;
+  decoded_.reset();
+  partial_ = std::make_shared<PartialSlot>();  // what an earlier load still hands over goes to its own slot
   load.on_partial = [slot = partial_](std::shared_ptr<const LoadedScene> scene) {
     std::lock_guard<std::mutex> lock(slot->mutex);
     slot->scene = std::move(scene);  // the latest wins: the UI shows what is newest when it looks
   };
-  {
-    std::lock_guard<std::mutex> lock(partial_->mutex);
-    partial_->scene.reset();
-  }
+  load.on_decoded = [slot = partial_](const Clip& frames) {
+    auto decoded = std::make_shared<const Clip>(frames);
+    std::lock_guard<std::mutex> lock(slot->mutex);
+    slot->decoded = std::move(decoded);
+  };
   load_job_.start([path, predict, load](Progress& p) { return load_input(path, predict, load, p); },
                   path.filename().string());
 }
 
-void Viewer::show_streamed(std::shared_ptr<const LoadedScene> scene) {
-  if (!streamed_) {  // the first windows of a clip: shown like any scene (camera and cursor at its start)
-    show(std::move(scene));
-    streamed_ = true;
+Timeline Viewer::current_timeline() const {
+  static const Scene4D no_scene;
+  return Timeline::from_scene(scene_ ? scene_->scene : no_scene, decoded_.get());
+}
+
+void Viewer::show_decoded(std::shared_ptr<const Clip> frames) {
+  decoded_ = std::move(frames);
+  frame_decoded_ = -1;
+  const double t = state_.timeline.time();
+  if (stream_ == Stream::Scene) {  // a window came first: the frames it lacks join the timeline
+    state_.timeline.set_timeline(current_timeline());
+    state_.timeline.seek(t);
     return;
   }
-  // Later windows extend the same drive: the camera, the cursor and the selection stay.
+  // The timeline is this clip's now: a scene opened before leaves the screen.
+  scene_.reset();
+  view_->set_scene(nullptr);
+  state_.timeline.set_timeline(current_timeline());
+  state_.timeline.seek(state_.timeline.timeline().start());
+  state_.selection = {};
+  frame_camera_ = -2;
+  stream_ = Stream::Frames;
+  status_ = "decoded " + std::to_string(decoded_->size()) + " frames of " + load_job_.name() +
+            "; the 3D view comes with the model's first window";
+}
+
+void Viewer::show_streamed(std::shared_ptr<const LoadedScene> scene) {
   const double t = state_.timeline.time();
-  scene_ = std::move(scene);
-  view_->set_scene(scene_);
-  state_.timeline.set_timeline(Timeline::from_scene(scene_->scene));
-  state_.timeline.seek(t);
+  if (stream_ == Stream::Scene) {  // later windows extend the same drive: the camera and the selection stay
+    scene_ = std::move(scene);
+    view_->set_scene(scene_);
+    frame_camera_ = -2;  // camera indices change with the scene
+    state_.timeline.set_timeline(current_timeline());
+  } else {  // the first windows of a clip: shown like any scene (the camera fits it)
+    show(std::move(scene));
+  }
+  if (stream_ != Stream::None) state_.timeline.seek(t);  // this clip was on the timeline already: the cursor stays
+  stream_ = Stream::Scene;
 }
 
 void Viewer::show(LoadedScene scene) { show(std::make_shared<const LoadedScene>(std::move(scene))); }
@@ -110,7 +139,7 @@ void Viewer::show(LoadedScene scene) { show(std::make_shared<const LoadedScene>(
 void Viewer::show(std::shared_ptr<const LoadedScene> scene) {
   scene_ = std::move(scene);
   view_->set_scene(scene_);
-  state_.timeline.set_timeline(Timeline::from_scene(scene_->scene));
+  state_.timeline.set_timeline(current_timeline());
   state_.timeline.seek(state_.timeline.timeline().start());
   state_.selection = {};
   frame_pending_ = true;
@@ -144,11 +173,14 @@ bool Viewer::animating() const {
 void Viewer::poll_jobs() {
   std::exception_ptr error;
   if (load_job_.running()) {
+    std::shared_ptr<const Clip> decoded;
     std::shared_ptr<const LoadedScene> partial;
     {
       std::lock_guard<std::mutex> lock(partial_->mutex);
+      decoded = std::move(partial_->decoded);
       partial = std::move(partial_->scene);
     }
+    if (decoded) show_decoded(std::move(decoded));
     if (partial) {
       show_streamed(std::move(partial));
       status_ = "streaming " + scene_->source + ": the windows so far";
@@ -156,12 +188,17 @@ void Viewer::poll_jobs() {
   }
   if (load_job_.done()) {
     auto loaded = load_job_.take(&error);
+    decoded_.reset();  // the load is over: no frame waits for the model any more
     if (loaded) {
-      const bool streamed = streamed_;
+      const bool streamed = stream_ == Stream::Scene;
       show_streamed(std::make_shared<const LoadedScene>(std::move(*loaded)));
       if (streamed) status_ = "opened " + scene_->source;
+    } else if (stream_ != Stream::None) {  // cancelled or failed: what was shown stays, less the waiting frames
+      const double t = state_.timeline.time();
+      state_.timeline.set_timeline(current_timeline());
+      state_.timeline.seek(t);
     }
-    streamed_ = false;
+    stream_ = Stream::None;
     if (error) error_ = exception_text(error);
   }
   if (export_job_.done()) {
@@ -211,9 +248,9 @@ void Viewer::frame(double dt) {
   poll_jobs();
   handle_keys();
   state_.timeline.update(dt);
-  if (scene_)
-    visible_ = visible_at(scene_->scene, state_.timeline.time(), state_.timeline.preference(),
-                          state_.timeline.timeline().period());
+  visible_ = scene_ ? visible_at(scene_->scene, state_.timeline.time(), state_.timeline.preference(),
+                                 state_.timeline.timeline().period())
+                    : VisibleAt{};
   if (state_.reset_view_requested && scene_) {
     frame_pending_ = true;
     state_.camera_mode = CameraMode::Orbit;
@@ -227,7 +264,7 @@ void Viewer::frame(double dt) {
   draw_layers_panel(0, 0, layout_.left, display.y - layout_.bottom);
   draw_frame_panel(layout_.left + center_w, 0, layout_.right, display.y - layout_.bottom);
   draw_timeline(0, display.y - layout_.bottom, display.x, layout_.bottom);
-  draw_progress();
+  draw_progress(layout_.left, center_w);
   draw_export_dialog();
   draw_help();
   if (state_.screenshot_requested) take_screenshot();
@@ -325,7 +362,9 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
     }
   }
   if (!scene_) {
-    const char* hint = loading() ? "loading..." : "drop a clip, a scene folder or a prediction .npz here";
+    const char* hint = decoded_  ? "waiting for the model's first window"
+                       : loading() ? "loading..."
+                                   : "drop a clip, a scene folder or a prediction .npz here";
     const ImVec2 size = ImGui::CalcTextSize(hint);
     draw->AddText(ImVec2(x + (w - size.x) / 2, y + h / 2), IM_COL32(200, 200, 200, 255), hint);
   }
@@ -340,10 +379,11 @@ void Viewer::draw_view(float x, float y, float w, float h, double dt) {
   ImGui::End();
 }
 
-void Viewer::draw_progress() {
+void Viewer::draw_progress(float x, float w) {
   if (!load_job_.running() && error_.empty()) return;
-  ImGui::SetNextWindowPos(ImVec2(layout_.left + 20, 40), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(420, 0));
+  // Inside the 3D view: the frame panel shows the clip's frames while it loads.
+  ImGui::SetNextWindowPos(ImVec2(x + 20, 40), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(std::min(420.0f, w - 40), 0));
   // Titled for what it holds: a failure alone is an error, not work in progress.
   ImGui::Begin(load_job_.running() ? "Working" : "Error", nullptr,
                ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);

@@ -94,7 +94,8 @@ class Viewer {
   void draw_timeline(float x, float y, float w, float h);
   void draw_layers_panel(float x, float y, float w, float h);
   void draw_frame_panel(float x, float y, float w, float h);
-  void draw_progress();
+  void draw_frame_image(bool predicted);  // frame_texture_ across the panel, outlined when PREDICTED
+  void draw_progress(float x, float w);  // over the 3D view at X, W wide
   void draw_export_dialog();
   void draw_help();
   void take_screenshot();
@@ -116,19 +117,26 @@ class Viewer {
   std::string error_, status_;
   // Frame panel
   ImageTexture frame_texture_;
-  int frame_camera_ = -2;
+  int frame_camera_ = -2;   // the scene camera frame_texture_ holds, or -2
+  int frame_decoded_ = -1;  // the decoded frame it holds (index into decoded_), or -1
   FrameOverlay frame_overlay_ = FrameOverlay::None;
   // Dialogs
   bool show_export_ = false, show_open_ = false;
-  // Streaming a clip's scene while it is predicted: the loader thread leaves the newest partial scene
-  // here, the UI takes it; streamed_: this load has shown one (later ones keep camera and cursor).
+  // Streaming a clip while it is predicted: the loader thread leaves its decoded frames and the newest
+  // partial scene here (one slot per open), the UI takes them. stream_: what this load has shown so
+  // far; once anything is, later arrivals keep the cursor (and, after the first scene, the camera).
   struct PartialSlot {
     std::mutex mutex;
+    std::shared_ptr<const Clip> decoded;
     std::shared_ptr<const LoadedScene> scene;
   };
   std::shared_ptr<PartialSlot> partial_ = std::make_shared<PartialSlot>();
-  bool streamed_ = false;
+  enum class Stream { None, Frames, Scene } stream_ = Stream::None;
+  // The running load's decoded frames: waiting ticks on the timeline, pictures in the frame panel.
+  std::shared_ptr<const Clip> decoded_;
+  void show_decoded(std::shared_ptr<const Clip> frames);
   void show_streamed(std::shared_ptr<const LoadedScene> scene);
+  Timeline current_timeline() const;  // of scene_ and decoded_
   std::vector<std::string> recent_;
   std::string export_dir_, open_path_;
   splat::ExportOptions export_options_;

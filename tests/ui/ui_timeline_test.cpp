@@ -62,6 +62,47 @@ TEST(UiTimeline, StepsOverDistinctTimes) {
   EXPECT_NEAR(tl.step_from(0.0, -1), 0.0, 1e-12);
 }
 
+// A clip of 10 frames at 10 Hz, decoded while the model runs (frames are not needed by the timeline).
+Clip decoded_clip() {
+  Clip clip;
+  clip.fps = clip.hz = 10;
+  for (int k = 0; k < 10; ++k) clip.add(cv::Mat(), k);
+  return clip;
+}
+
+TEST(UiTimeline, DecodedFramesSpanTheClipBeforeAnyWindow) {
+  const Clip clip = decoded_clip();
+  const Timeline tl = Timeline::from_scene(Scene4D{}, &clip);
+  ASSERT_EQ(tl.ticks().size(), 10u);
+  for (const auto& k : tl.ticks()) {
+    EXPECT_TRUE(k.waiting);
+    EXPECT_FALSE(k.is_future);
+  }
+  EXPECT_DOUBLE_EQ(tl.start(), 0.0);
+  EXPECT_NEAR(tl.end(), 1.0, 1e-9);
+  EXPECT_TRUE(tl.windows().empty()) << "no window holds a decoded frame yet";
+  EXPECT_EQ(tl.ticks()[tl.latest_at(0.55)].frame_index, 5);
+}
+
+TEST(UiTimeline, DecodedFramesFillInWhatTheWindowsSoFarLack) {
+  const Clip clip = decoded_clip();
+  const Timeline tl = Timeline::from_scene(test::make_two_window_scene(), &clip);
+  // The scene observes frames 0..5 (and predicts 3, 4, 6, 7): frames 6..9 wait for the model.
+  ASSERT_EQ(tl.ticks().size(), 14u);
+  EXPECT_NEAR(tl.end(), 1.0, 1e-9) << "the axis spans the whole clip";
+  ASSERT_EQ(tl.windows().size(), 2u);
+  EXPECT_DOUBLE_EQ(tl.windows()[1].end, 0.7);
+  EXPECT_FALSE(tl.ticks()[tl.latest_at(0.5)].waiting);
+  // Frame 6 was predicted but not observed yet: the decoded frame is its observation (the same rule).
+  const TimelineTick& observed = tl.ticks()[tl.latest_at(0.6, FramePreference::Observed)];
+  EXPECT_TRUE(observed.waiting);
+  EXPECT_EQ(observed.frame_index, 6);
+  const TimelineTick& predicted = tl.ticks()[tl.latest_at(0.6, FramePreference::Predicted)];
+  EXPECT_TRUE(predicted.is_future);
+  EXPECT_EQ(predicted.frame_index, 6);
+  EXPECT_TRUE(tl.ticks()[tl.latest_at(0.95)].waiting);
+}
+
 TEST(UiTimelineState, StepPausesAndWrapsOnlyWhenLooping) {
   TimelineState state(two_windows());
   state.clock().play();

@@ -4,9 +4,13 @@
 // window from the cache (no second inference).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <mutex>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "app/view_predictor.h"
 #include "recon/model/cache_location.h"
@@ -187,10 +191,127 @@ TEST(UiGlInference, AClipIsShownWhileItIsStillPredicted) {
   EXPECT_TRUE(v.scene()->prediction.has_value()) << "the frame panel's maps come with the finished scene";
 }
 
-// Issue 14's goal on the real 221-frame highway clip: the first picture (the first window, streamed)
-// within 2 s of opening it. Measured on the idle 2-core machine: 2.05 s, then 1.77-1.79 s once the
-// weights load while the clip decodes (the whole clip takes 26-29 s). Asserted at 10 s, as CI shares
-// its cores; the rest of the load is cancelled.
+// Opened by the test: the decoded hand-off below waits on it, so the viewer can be looked at with the
+// decoded frames alone for as long as the test likes (or until the load is cancelled).
+struct Gate {
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool open = false;
+  void release() {
+    std::lock_guard<std::mutex> lock(mutex);
+    open = true;
+    changed.notify_all();
+  }
+  void wait(const Progress& progress) {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!open && !progress.cancelled()) changed.wait_for(lock, std::chrono::milliseconds(10));
+  }
+};
+
+// Mean absolute difference (0..255 per channel) between the frame panel's picture in the last frame
+// and RGB scaled to it; the picture's one-pixel rim is left out.
+double frame_panel_difference(test::HeadlessViewer& h, const cv::Mat& rgb) {
+  const ItemRect* r = h.viewer().item_rect("frame image");
+  if (!r) return 255;
+  const cv::Rect item(cvRound(r->x0), cvRound(r->y0), cvRound(r->x1 - r->x0), cvRound(r->y1 - r->y0));
+  cv::Mat expected;
+  cv::resize(rgb, expected, item.size(), 0, 0, cv::INTER_AREA);
+  const cv::Rect inner(1, 1, item.width - 2, item.height - 2);
+  cv::Mat shown;
+  cv::cvtColor(h.picture()(inner + item.tl()), shown, cv::COLOR_RGBA2RGB);
+  return cv::norm(shown, expected(inner), cv::NORM_L1) / (3.0 * inner.area());
+}
+
+// Streaming (issue 14, item 3), before the first window: the decoded frames are on the timeline (the
+// whole clip) and in the frame panel at once, scrubbing works, and the first streamed window keeps
+// the cursor. The real predictor runs; its decoded hand-off is held until the test lets it go.
+TEST(UiGlInference, DecodedFramesAreOnScreenBeforeTheFirstWindow) {
+  InferenceFixture f("ui_gl_decoded", 13);  // 13 frames at 10 Hz; windows start at frames 0, 2, ..., 10
+  LFG_REQUIRE_FILE(f.model());
+  auto gate = std::make_shared<Gate>();
+  auto handed = std::make_shared<Clip>();  // what the predictor handed over
+  const PredictClip predict = f.options.predict;
+  f.options.predict = [=](const fs::path& clip, Progress& progress, const PartialPrediction& so_far,
+                          const DecodedClip& decoded) {
+    return predict(clip, progress, so_far, [&](const Clip& frames) {
+      {
+        std::lock_guard<std::mutex> lock(gate->mutex);
+        *handed = frames;
+      }
+      decoded(frames);
+      gate->wait(progress);
+    });
+  };
+  auto h = test::make_headless_viewer(f.options);
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  h->idle();
+  v.open(f.clip);
+  ASSERT_TRUE(h->step_until([&] { return !v.state().timeline.timeline().empty() || !v.loading(); }, 120));
+  ASSERT_TRUE(v.loading()) << v.last_error();
+  h->idle();
+  Clip frames;
+  {
+    std::lock_guard<std::mutex> lock(gate->mutex);
+    frames = *handed;
+  }
+  ASSERT_EQ(frames.size(), 13u);
+
+  // The whole clip on the timeline, every frame waiting for the model; no scene yet.
+  EXPECT_FALSE(v.has_scene());
+  const Timeline& waiting = v.state().timeline.timeline();
+  ASSERT_EQ(waiting.ticks().size(), 13u);
+  EXPECT_TRUE(std::all_of(waiting.ticks().begin(), waiting.ticks().end(), [](const TimelineTick& k) { return k.waiting; }));
+  EXPECT_NEAR(waiting.end(), 1.3, 1e-6);
+  EXPECT_NE(v.status().find("decoded 13 frames"), std::string::npos) << v.status();
+  // The frame panel shows the decoded frame at the cursor (frame 0).
+  const double on_0 = frame_panel_difference(*h, frames.frames[0]);
+  EXPECT_LT(on_0, 6.0);
+
+  // Scrubbing: a drag on the bar to frame 9 shows frame 9.
+  const float x = v.timeline_x0() + (v.timeline_x1() - v.timeline_x0()) * static_cast<float>(0.9 / 1.3);
+  h->step(x, v.timeline_y(), false);
+  h->step(x, v.timeline_y(), true);
+  h->step(x, v.timeline_y(), false);
+  h->idle();
+  const double cursor = v.state().timeline.time();
+  EXPECT_NEAR(cursor, 0.9, 1e-6);
+  const double on_9 = frame_panel_difference(*h, frames.frames[9]), against_0 = frame_panel_difference(*h, frames.frames[0]);
+  std::printf("frame panel against the decoded frame (mean abs, 0-255): %.2f at frame 0, %.2f at frame 9 (%.2f against frame 0)\n",
+              on_0, on_9, against_0);
+  EXPECT_LT(on_9, 6.0);
+  EXPECT_LT(on_9, against_0) << "the comparison tells frames apart";
+
+  // The first window arrives: a scene, the cursor where it was, the clip's length kept by the frames
+  // no window holds yet; then the finished scene, with the same cursor and no frame waiting.
+  gate->release();
+  ASSERT_TRUE(h->step_until([&] { return v.has_scene() || !v.loading(); }, 300));
+  EXPECT_TRUE(v.loading()) << "the scene appeared only when the whole clip was done: " << v.last_error();
+  EXPECT_NEAR(v.state().timeline.time(), cursor, 1e-9) << "the first window keeps the cursor";
+  EXPECT_NEAR(v.state().timeline.timeline().end(), 1.3, 1e-6);
+  ASSERT_TRUE(h->wait_for_load(300)) << v.last_error();
+  ASSERT_TRUE(v.has_scene()) << v.last_error();
+  EXPECT_NEAR(v.state().timeline.time(), cursor, 1e-9) << "the finished scene keeps the cursor";
+  const auto& ticks = v.state().timeline.timeline().ticks();
+  EXPECT_TRUE(std::none_of(ticks.begin(), ticks.end(), [](const TimelineTick& k) { return k.waiting; }));
+  // The decoded frames were the model's input: the prediction's images are those pixels.
+  ASSERT_TRUE(v.scene()->prediction.has_value());
+  const Prediction& p = *v.scene()->prediction;
+  EXPECT_EQ(frames.width(), p.width);
+  EXPECT_EQ(frames.height(), p.height);
+  for (const auto& frame : p.frames)
+    if (frame.frame_index == 9 && !frame.is_future) {
+      const cv::Mat image(p.height, p.width, CV_8UC3, const_cast<uint8_t*>(frame.image.data()));
+      EXPECT_EQ(cv::norm(image, frames.frames[9], cv::NORM_INF), 0.0);
+    }
+}
+
+// Issue 14's goal on the real 221-frame highway clip (89 frames at 10 Hz): its decoded frames on
+// screen, and the first picture (the first window, streamed), within 2 s of opening it. First picture,
+// measured on the idle 2-core machine: 2.05 s, then 1.77-1.79 s once the weights load while the clip
+// decodes (the whole clip takes 26-29 s). Decoded frames on screen: 1.35-2.09 s with other jobs keeping
+// the 2 cores at a load of 2-4.7 (the first picture 1.9-6.5 s then). Asserted at 10 s, as CI shares its
+// cores; the rest of the load is cancelled.
 TEST(UiGlInference, ARealClipShowsItsFirstPictureWithinSeconds) {
   const fs::path clip = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
   LFG_REQUIRE_FILE(clip);
@@ -206,12 +327,20 @@ TEST(UiGlInference, ARealClipShowsItsFirstPictureWithinSeconds) {
   Viewer& v = h->viewer();
   h->idle();
   const auto start = std::chrono::steady_clock::now();
+  const auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   v.open(clip);
+  // The decoded frames first: the whole clip on the timeline and the frame at the cursor in the panel.
+  ASSERT_TRUE(h->step_until([&] { return v.item_rect("frame image") || !v.loading(); }, 300)) << v.last_error();
+  const double frames_seconds = since_start();
+  const size_t ticks = v.state().timeline.timeline().ticks().size();
   ASSERT_TRUE(h->step_until([&] { return v.has_scene() || !v.loading(); }, 300)) << v.last_error();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("first picture of %s after %.2f s\n", clip.filename().c_str(), seconds);
+  const double seconds = since_start();
+  std::printf("%s: %zu decoded frames on screen after %.2f s, first picture after %.2f s\n", clip.filename().c_str(),
+              ticks, frames_seconds, seconds);
+  EXPECT_GT(v.state().timeline.timeline().end(), 8.5) << "the whole 8.8 s clip is on the timeline before the first window";
   EXPECT_TRUE(v.has_scene()) << v.last_error();
   EXPECT_TRUE(v.loading()) << "the first picture came only with the whole clip";
+  EXPECT_LT(frames_seconds, 10.0);
   EXPECT_LT(seconds, 10.0);
 }  // the viewer's destructor cancels the load between windows
 
