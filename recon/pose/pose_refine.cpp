@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -47,6 +49,25 @@ Intrinsics recorded_intrinsics(const Prediction& p) {
   for (const char* key : {"fx", "fy", "cx", "cy"})
     if (!j.contains(key) || !j[key].is_number()) return k;
   return {j["fx"].get<float>(), j["fy"].get<float>(), j["cx"].get<float>(), j["cy"].get<float>()};
+}
+
+// A clip has one camera: without a recorded one, the median of the model's estimates over every
+// observed frame, not each window's own. The per-window estimates of the bundled model on the highway
+// clip spread over 139-148 px (fx), and its refined drive turned 22.6 degrees end to end; 14.1 with
+// one camera for the clip (RefinePoses.OneCameraForTheWholeClip).
+Intrinsics clip_camera(const Prediction& p) {
+  std::array<std::vector<float>, 4> values;
+  for (const PredictedFrame& f : p.frames)
+    if (!f.is_future && f.intrinsics.valid())
+      for (int k = 0; k < 4; ++k) values[k].push_back(std::array{f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy}[k]);
+  if (values[0].empty()) return {};
+  std::array<float, 4> median;
+  for (int k = 0; k < 4; ++k) {
+    auto mid = values[k].begin() + static_cast<ptrdiff_t>(values[k].size() / 2);
+    std::nth_element(values[k].begin(), mid, values[k].end());
+    median[k] = *mid;
+  }
+  return {median[0], median[1], median[2], median[3]};
 }
 
 WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>& window, int index,
@@ -147,8 +168,12 @@ RefineReport refine_poses(Prediction& p, const RefineOptions& o) {
   const int windows = p.num_windows();
   std::vector<std::vector<PredictedFrame*>> by_window(windows);
   for (PredictedFrame& f : p.frames) by_window[f.window].push_back(&f);
-  const Intrinsics known = recorded_intrinsics(p);
-  if (known.valid()) spdlog::info("pose refinement uses the clip's camera: fx {:.1f} fy {:.1f} (network pixels)", known.fx, known.fy);
+  const Intrinsics recorded = recorded_intrinsics(p);
+  const Intrinsics known = recorded.valid() ? recorded : clip_camera(p);
+  if (known.valid())
+    spdlog::info("pose refinement uses {}: fx {:.1f} fy {:.1f} (network pixels)",
+                 recorded.valid() ? "the clip's camera" : "one camera for the clip, the median of the model's estimates", known.fx,
+                 known.fy);
   for (int w = 0; w < windows; ++w) {
     const auto tw = std::chrono::steady_clock::now();
     WindowRefinement r = refine_window(p, by_window[w], w, known, o);

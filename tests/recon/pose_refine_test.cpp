@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -183,6 +184,44 @@ TEST(PoseRefine, RefinedWindowsChainIntoTheTrueTrajectory) {
               p.num_windows(), ate_before, ate, report.seconds);
   EXPECT_GT(ate_before, 0.1);
   EXPECT_LT(ate, 0.04);  // metres over an ~11 m drive (measured 0.028; 0.177 unrefined)
+}
+
+// A clip has one camera: where the model's focal length is 25 % off in some windows, refinement uses
+// the clip's median and those windows refine as well as the rest. With the wrong focal length in every
+// window (so the median is wrong too) the drive is measurably worse, so the camera matters here.
+TEST(PoseRefine, OneCameraForTheWholeClip) {
+  auto rotation_error = [](const std::vector<int>& wrong_windows) {
+    Prediction p = perturbed_windows(3.0, 0.5);
+    for (PredictedFrame& f : p.frames)
+      if (std::find(wrong_windows.begin(), wrong_windows.end(), f.window) != wrong_windows.end()) {
+        f.intrinsics.fx *= 1.25f;
+        f.intrinsics.fy *= 1.25f;
+      }
+    RefineOptions o;
+    o.mode = RefineMode::On;
+    refine_poses(p, o);
+    // Mean rotation error of every observed camera relative to the first, against the truth.
+    const Scene4D scene = fusion::fuse_prediction(p, {});
+    double sum = 0;
+    int n = 0;
+    for (const SceneCamera& c : scene.cameras) {
+      if (c.is_future) continue;
+      const Eigen::Isometry3d truth = true_relative(0, c.frame_index), got = rigid(c.cam_to_world);
+      sum += rotation_degrees(got, truth);
+      ++n;
+    }
+    return sum / n;
+  };
+  const int windows = perturbed_windows(0, 0).num_windows();
+  ASSERT_GE(windows, 5);
+  std::vector<int> all(windows);
+  for (int w = 0; w < windows; ++w) all[w] = w;
+  const double exact = rotation_error({}), some = rotation_error({1, 3}), every = rotation_error(all);
+  std::printf("[ one camera ] mean camera rotation error: exact focal %.3f deg, 25 %% off in windows 1 and 3 %.3f deg, in all %d "
+              "windows %.3f deg\n",
+              exact, some, windows, every);
+  EXPECT_NEAR(some, exact, 1e-6);
+  EXPECT_GT(every, exact + 0.05);
 }
 
 TEST(PoseRefine, TheWorldFrameIsTheFirstObservedCamera) {
