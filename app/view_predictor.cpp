@@ -42,6 +42,8 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
     options.cache_dir = predict_cache_dir(path, o.cache_root);
     options.aspect = o.clip_aspect;
     if (decoded) decoded(network_frames(clip, predictor.network_view(clip.width(), clip.height(), options)));
+    progress.set(0.05, "running the model");
+    progress.measure_from();  // the ETA comes from the windows the model finishes
     PredictStats stats;
     std::atomic<bool> cancel{false};
     Prediction prediction = predictor.predict(

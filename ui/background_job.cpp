@@ -23,8 +23,16 @@ double Progress::elapsed_seconds(Clock::time_point now) const {
 
 double Progress::eta_seconds(Clock::time_point now) const {
   const double f = fraction();
-  if (f <= 0) return -1;
-  return elapsed_seconds(now) * (1 - f) / f;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double done = f - measured_from_;
+  if (!(done > 0)) return -1;
+  return std::chrono::duration<double>(now - measured_since_).count() * (1 - f) / done;
+}
+
+void Progress::measure_from(Clock::time_point now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  measured_since_ = now;
+  measured_from_ = fraction();
 }
 
 }  // namespace lfg::ui

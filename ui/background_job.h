@@ -18,18 +18,24 @@ namespace lfg::ui {
 class Progress {
  public:
   using Clock = std::chrono::steady_clock;
-  Progress() : started_(Clock::now()) {}
+  Progress() : started_(Clock::now()), measured_since_(started_) {}
   void set(double fraction, const std::string& stage = {});
   double fraction() const { return fraction_.load(); }
   std::string stage() const;
-  // Seconds left, extrapolated from the time taken so far; negative while nothing is done yet.
+  // Seconds left, extrapolated from the rate since the last measure_from() (else since the start);
+  // negative while nothing is done since then.
   double eta_seconds(Clock::time_point now = Clock::now()) const;
+  // The work from here on sets the pace: a clip's windows, not the decoding and weight loading before
+  // them, whose speed says nothing about the model's (from those the viewer once promised 22 s for a
+  // clip that took 30).
+  void measure_from(Clock::time_point now = Clock::now());
   double elapsed_seconds(Clock::time_point now = Clock::now()) const;
   void cancel() { cancel_ = true; }
   bool cancelled() const { return cancel_.load(); }
 
  private:
-  Clock::time_point started_;
+  Clock::time_point started_, measured_since_;
+  double measured_from_ = 0;  // fraction at measured_since_ (guarded by mutex_)
   std::atomic<double> fraction_{0};
   std::atomic<bool> cancel_{false};
   mutable std::mutex mutex_;

@@ -144,5 +144,18 @@ TEST(UiBackgroundJob, EtaExtrapolatesTheTimeSoFar) {
   EXPECT_DOUBLE_EQ(p.fraction(), 1.0);
 }
 
+// A clip's load: 5 % in 2 s of decoding, then the model's windows at 10 % every 4 s. From the start
+// the ETA would be a guess from the decoding's speed; measured from the first window it is the windows'.
+TEST(UiBackgroundJob, EtaComesFromTheWorkAfterMeasureFrom) {
+  Progress p;
+  const auto start = Progress::Clock::now();
+  p.set(0.05);
+  EXPECT_NEAR(p.eta_seconds(start + std::chrono::seconds(2)), 2 * 0.95 / 0.05, 0.5);  // 38 s: the guess
+  p.measure_from(start + std::chrono::seconds(2));
+  EXPECT_LT(p.eta_seconds(start + std::chrono::seconds(3)), 0);  // no window done yet: no estimate
+  p.set(0.15);
+  EXPECT_NEAR(p.eta_seconds(start + std::chrono::seconds(6)), 4 * 0.85 / 0.10, 1e-6);  // 34 s
+}
+
 }  // namespace
 }  // namespace lfg::ui
