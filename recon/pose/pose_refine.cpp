@@ -54,7 +54,7 @@ Intrinsics recorded_intrinsics(const Prediction& p) {
 // A clip has one camera: without a recorded one, the median of the model's estimates over every
 // observed frame, not each window's own. The per-window estimates of the bundled model on the highway
 // clip spread over 139-148 px (fx), and its refined drive turned 22.6 degrees end to end; 19.4 with
-// one camera for the clip (RefinePoses.OneCameraForTheWholeClip).
+// one camera for the clip (PoseRefine.OneCameraForTheWholeClip).
 Intrinsics clip_camera(const Prediction& p) {
   std::array<std::vector<float>, 4> values;
   for (const PredictedFrame& f : p.frames)
