@@ -2,7 +2,7 @@
 // the default pose refinement on ../shared/clips/kitti-seq1 (51 real KITTI frames at 10 Hz, about 60 m
 // nearly straight, calib.txt beside the frames), then `lfg4d eval --scene` against the KITTI poses.
 // Goals: whole-clip ATE at most 2 % of the path, heading change within 2 degrees of the truth's, path
-// length within 15 %. Skipped, saying so, when the clip is absent.
+// length within 3 %. Skipped, saying so, when the clip is absent.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,7 +40,8 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
               ate, path, 100 * ate / path, p["path_ratio"].get<double>(), p["end_rotation_deg"].get<double>(),
               truth["end_rotation_deg"].get<double>());
   EXPECT_LT(ate, 0.02 * path);
-  EXPECT_NEAR(p["path_ratio"].get<double>(), 1.0, 0.15);
+  // The road's scale keeps the drive's length (1.015; chained with the overlap fit's scale, 1.044).
+  EXPECT_NEAR(p["path_ratio"].get<double>(), 1.0, 0.03);
   EXPECT_NEAR(p["end_rotation_deg"].get<double>(), truth["end_rotation_deg"].get<double>(), 2.0);
   EXPECT_NEAR(p["heading_net_deg"].get<double>(), truth["heading_net_deg"].get<double>(), 2.0);
 

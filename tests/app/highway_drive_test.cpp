@@ -1,0 +1,52 @@
+// The real highway clip end to end (`lfg4d run` with the bundled model and the default fusion): 89
+// frames at 10 Hz of a car at a steady speed on a nearly straight road, no ground truth. What can be
+// asserted without one is what a drive at one height and one speed implies: every window's scale comes
+// from the road and stays level along the clip (chained on the overlap instead, the bundled model's
+// window scales shrink to 0.45 of the first window's by the end), and the camera moves forward. Skipped,
+// saying so, when the clip is absent.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "recon/file_read.h"
+#include "recon/fusion/scene_io.h"
+#include "tests/common/test_support.h"
+
+using namespace lfg;
+
+TEST(HighwayDrive, EveryWindowIsScaledFromTheRoadAndTheScaleStaysLevel) {
+  const auto clip = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
+  LFG_REQUIRE_FILE(clip);
+  const auto out = test::scratch_dir("highway_drive");
+  std::string log;
+  ASSERT_EQ(test::run_command(test::lfg4d_binary().string() + " run " + clip.string() + " --no-export --out " +
+                                  (out / "run").string(),
+                              &log),
+            0)
+      << log;
+  const Scene4D scene = fusion::load_scene(out / "run");
+  const auto report = nlohmann::json::parse(read_text_file(out / "run" / "fusion_report.json"));
+  const int windows = static_cast<int>(scene.windows.size());
+  ASSERT_GT(windows, 40);
+  EXPECT_EQ(report["chain_scale"]["from"], "ground");
+  EXPECT_GE(report["chain_scale"]["ground_scaled_windows"].get<int>(), windows - 3);  // all but a few have a road plane
+
+  const double first = scene.windows.front().scale, last = scene.windows.back().scale;
+  std::printf("[ highway ] %d windows, last window's scale %.3f of the first's, %d scaled from the road\n", windows,
+              last / first, report["chain_scale"]["ground_scaled_windows"].get<int>());
+  EXPECT_GT(last / first, 0.8);
+  EXPECT_LT(last / first, 1.25);
+
+  int steps = 0, forward = 0;
+  const SceneCamera* previous = nullptr;
+  for (const SceneCamera& c : scene.cameras) {
+    if (c.is_future) continue;
+    if (previous && c.frame_index > previous->frame_index) {
+      ++steps;
+      const Eigen::Vector3f step = c.cam_to_world.topRightCorner<3, 1>() - previous->cam_to_world.topRightCorner<3, 1>();
+      forward += (previous->cam_to_world.topLeftCorner<3, 3>().transpose() * step).z() > 0;
+    }
+    previous = &c;
+  }
+  EXPECT_GE(forward, 0.9 * steps);
+}
