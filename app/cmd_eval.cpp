@@ -40,9 +40,7 @@ void whole_clip(const EvalCommand& c) {
   } else {
     Prediction pred = load_prediction(c.pred);
     // Refined and chained exactly as `lfg4d fuse` does with its default options.
-    pose::RefineOptions refine;
-    refine.mode = pose::parse_refine_mode(c.fuse.pose_refine);
-    const nlohmann::json refinement = pose::refine_poses_once(pred, refine);
+    const nlohmann::json refinement = pose::refine_poses_once(pred, c.fuse.pose_refine.options());
     const fusion::FuseOptions fuse = to_fuse_options(c.fuse);
     std::vector<metrics::TrajectoryFrame> trajectory;
     try {
@@ -76,7 +74,7 @@ void add_eval(CLI::App& root) {
   cmd->add_flag("--whole-clip", opt->whole_clip,
                 "Refine and chain the prediction's windows as lfg4d fuse does (--pose-refine) and score the whole clip")
       ->needs(pred);
-  add_pose_refine_option(*cmd, opt->fuse.pose_refine);
+  add_pose_refine_options(*cmd, opt->fuse.pose_refine);
   cmd->add_flag("--json", opt->json, "Print JSON instead of a table");
   cmd->footer("Per window (--pred P.npz --gt G.npz). " + std::string(metrics::kEvalJsonKeys) + "\n\n" +
               metrics::kSceneEvalJsonKeys + "\n");

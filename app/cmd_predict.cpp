@@ -27,7 +27,7 @@ struct PredictCommand {
   std::string input, out, cache;
   ClipFlags clip;
   bool no_cache = false, half = false;
-  std::string pose_refine = "auto";
+  PoseRefineFlags pose_refine;
 };
 
 // "[#####.....] 3/10 windows  1.2 frames/s  ETA 0:42" on a terminal; nothing otherwise.
@@ -71,9 +71,7 @@ void run_predict(const PredictCommand& opt) {
   PredictStats stats;
   Prediction prediction = predictor.predict(clip, options, [&](int done, int total) { bar.update(done, total); },
                                             nullptr, &stats);
-  pose::RefineOptions refine;
-  refine.mode = pose::parse_refine_mode(opt.pose_refine);
-  pose::refine_poses_once(prediction, refine);
+  pose::refine_poses_once(prediction, opt.pose_refine.options());
   save_prediction(prediction, opt.out, opt.half);
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
             << prediction.observed << " observed + " << future << " future) at " << view.width << "x" << view.height
@@ -99,7 +97,7 @@ void add_predict(CLI::App& root) {
   add_half_flag(*cmd, opt->half);
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");
   cmd->add_flag("--no-cache", opt->no_cache, "Do not read or write the per-window cache");
-  add_pose_refine_option(*cmd, opt->pose_refine);
+  add_pose_refine_options(*cmd, opt->pose_refine);
   cmd->footer(
       "Every window's N observed and M predicted frames are written, window-major, with their source frame\n"
       "indices and times (future frame j: the source frame on sampling tick last observed + j, is_future = 1,\n"

@@ -40,11 +40,11 @@ void run_view(const ViewOptions& o) {
   predictor.predict = to_predict_options(o.model);
   predictor.clip = o.clip.clip_options();
   predictor.clip_aspect = o.clip.aspect_mode();
-  predictor.pose_refine = o.fuse.pose_refine;
+  predictor.refine = o.fuse.pose_refine.options();
   predictor.cache_root = default_predict_cache_root();
   run.predict = make_view_predictor(predictor);
   run.load.fuse = to_fuse_options(o.fuse);
-  run.load.refine.mode = pose::parse_refine_mode(o.fuse.pose_refine);
+  run.load.refine = o.fuse.pose_refine.options();
   if (o.screenshot.empty()) run.settings_file = ui::default_settings_file();  // automation reads none
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())

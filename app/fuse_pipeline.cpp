@@ -14,11 +14,22 @@
 
 namespace lfg::app {
 
-void add_pose_refine_option(CLI::App& cmd, std::string& mode) {
-  cmd.add_option("--pose-refine", mode,
+void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags) {
+  cmd.add_option("--pose-refine", flags.mode,
                  "Re-solve each window's cameras from point tracks and the model's depth: auto (where it lowers the "
                  "reprojection error), on, off")
       ->capture_default_str()->check(CLI::IsMember({"auto", "on", "off"}));
+  cmd.add_option("--depth-prior", flags.depth_prior,
+                 "How far refinement trusts the model's depth: the Cauchy scale of its log-depth prior (larger = looser; "
+                 "2-4 suits a small model on real video, see README)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+}
+
+pose::RefineOptions PoseRefineFlags::options() const {
+  pose::RefineOptions o;
+  o.mode = pose::parse_refine_mode(mode);
+  o.solver.depth_prior_sigma = depth_prior;
+  return o;
 }
 
 void add_untrained_size_flag(CLI::App& cmd, bool& allow) {
@@ -27,7 +38,7 @@ void add_untrained_size_flag(CLI::App& cmd, bool& allow) {
 }
 
 void add_fusion_options(CLI::App& cmd, FuseCommandOptions& o) {
-  add_pose_refine_option(cmd, o.pose_refine);
+  add_pose_refine_options(cmd, o.pose_refine);
   const char* group = "Fusion";
   cmd.add_option("--voxel", o.voxel, "Voxel size in world units (0 = --voxel-fraction x median depth)")
       ->check(CLI::NonNegativeNumber)->group(group);
@@ -88,9 +99,7 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
 
 void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out,
                     std::FILE* log) {
-  pose::RefineOptions refine;
-  refine.mode = pose::parse_refine_mode(options.pose_refine);
-  const FusedFolder fused = fuse_to_folder(prediction, to_fuse_options(options), refine, out);
+  const FusedFolder fused = fuse_to_folder(prediction, to_fuse_options(options), options.pose_refine.options(), out);
   const Scene4D& scene = fused.scene;
   const fusion::FuseReport& report = fused.report;
   const nlohmann::json& refinement = fused.refinement;

@@ -7,9 +7,18 @@
 #include <string>
 
 #include "recon/fusion/fuse.h"
+#include "recon/pose/pose_refine.h"
 #include "recon/prediction.h"
 
 namespace lfg::app {
+
+// `--pose-refine` and `--depth-prior` (recon/pose/pose_refine.h), declared once for predict, fuse, run,
+// view and eval.
+struct PoseRefineFlags {
+  std::string mode = "auto";
+  double depth_prior = pose::SolverOptions{}.depth_prior_sigma;
+  pose::RefineOptions options() const;
+};
 
 struct FuseCommandOptions {
   float voxel = 0, voxel_fraction = 0.005f, min_confidence = 0.1f, confidence_percentile = 0;
@@ -17,12 +26,11 @@ struct FuseCommandOptions {
   bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false, full_sequence = false;
   std::string motion = "auto";
   std::string chain_scale = "ground";
-  std::string pose_refine = "auto";
+  PoseRefineFlags pose_refine;
   int sh_degree = 3;
 };
 
-// `--pose-refine auto|on|off` (recon/pose/pose_refine.h), declared once for predict, fuse, run and view.
-void add_pose_refine_option(CLI::App& cmd, std::string& mode);
+void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags);
 // `--untrained-size` (PredictOptions::untrained_size), declared once for predict and validate.
 void add_untrained_size_flag(CLI::App& cmd, bool& allow);
 // The fusion options (with --pose-refine), declared once for fuse, run and view.

@@ -59,9 +59,8 @@ RunSummary run_clip(Predictor& predictor, const fs::path& clip_path, const RunOp
   Prediction prediction = predictor.predict(clip, options, {}, nullptr, &stats);
   std::fprintf(log, "predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
                stats.computed, stats.seconds, stats.reused, clip.size(), clip.source.c_str());
-  pose::RefineOptions refine;  // before saving, so prediction.npz holds the poses the scene was fused with
-  refine.mode = pose::parse_refine_mode(o.fuse.pose_refine);
-  pose::refine_poses_once(prediction, refine);
+  // Before saving, so prediction.npz holds the poses the scene was fused with.
+  pose::refine_poses_once(prediction, o.fuse.pose_refine.options());
   save_prediction(prediction, out / "prediction.npz", o.half);
   fuse_and_write(prediction, o.fuse, out, log);
   // The paper-style grid of the first window (RGB, depth, semantics, motion of its observed and predicted frames).

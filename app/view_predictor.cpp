@@ -57,9 +57,7 @@ ui::PredictClip make_view_predictor(ViewPredictorOptions o) {
     if (o.on_finished) o.on_finished(stats);
     if (stats.cancelled || progress.cancelled()) throw ui::Cancelled();
     spdlog::info("view: {} windows ({} from the cache at {})", stats.windows, stats.reused, options.cache_dir.string());
-    pose::RefineOptions refine;
-    refine.mode = pose::parse_refine_mode(o.pose_refine);
-    pose::refine_poses_once(prediction, refine);
+    pose::refine_poses_once(prediction, o.refine);
     return prediction;
   };
 }

@@ -21,7 +21,7 @@ struct ViewPredictorOptions {
   PredictOptions predict;
   AspectMode clip_aspect = AspectMode::Crop;  // frames of another aspect than the network's
   std::filesystem::path cache_root;  // where per-clip caches go
-  std::string pose_refine = "auto";  // --pose-refine (recon/pose/pose_refine.h)
+  pose::RefineOptions refine;  // --pose-refine, --depth-prior (app/fuse_pipeline.h)
   // Called after each run with what was computed and what came from the cache (tests, logging).
   std::function<void(const PredictStats&)> on_finished;
 };

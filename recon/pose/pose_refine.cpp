@@ -144,7 +144,11 @@ std::string to_string(RefineMode mode) {
 }
 
 nlohmann::json RefineReport::to_json() const {
-  nlohmann::json j{{"mode", mode}, {"applied", applied}, {"seconds", seconds}, {"windows", nlohmann::json::array()}};
+  nlohmann::json j{{"mode", mode},
+                   {"depth_prior_sigma", depth_prior_sigma},
+                   {"applied", applied},
+                   {"seconds", seconds},
+                   {"windows", nlohmann::json::array()}};
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   for (const WindowRefinement& w : windows)
     j["windows"].push_back({{"window", w.window},
@@ -163,6 +167,7 @@ nlohmann::json RefineReport::to_json() const {
 RefineReport refine_poses(Prediction& p, const RefineOptions& o) {
   RefineReport report;
   report.mode = to_string(o.mode);
+  report.depth_prior_sigma = o.solver.depth_prior_sigma;
   if (o.mode == RefineMode::Off || p.kind == Prediction::Kind::GroundTruth) return report;
   const auto t0 = std::chrono::steady_clock::now();
   const int windows = p.num_windows();
