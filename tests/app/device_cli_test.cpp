@@ -59,13 +59,9 @@ TEST(DeviceCli, CpuPredictsExactlyWhatAutoPredictsWithoutAGpu) {
   LFG_REQUIRE_FILE(lfg::bundled_model_path());
   const fs::path dir = lfg::test::scratch_dir("device_cpu_auto");
   std::string text;
-  ASSERT_EQ(run_command(lfg4d_binary().string() + " synth --seed 5 --frames 3 --hz 10 --size 224x126 --out " +
-                            (dir / "clip").string(),
-                        &text),
-            0)
-      << text;
   const std::string predict = lfg4d_binary().string() + " predict --no-cache --pose-refine off --model " +
-                              lfg::bundled_model_path().string() + " --input " + (dir / "clip" / "clip.mp4").string();
+                              lfg::bundled_model_path().string() + " --input " +
+                              lfg::test::synthetic_clip(dir, 5, 3).string();
   ASSERT_EQ(run_command(predict + " --out " + (dir / "auto.npz").string(), &text), 0) << text;
   if (text.find(" on the cuda ") != std::string::npos) GTEST_SKIP() << "auto is the GPU here: " << text;
   EXPECT_NE(text.find(" on the cpu "), std::string::npos) << text;

@@ -10,6 +10,7 @@
 
 #include "recon/file_read.h"
 #include "recon/fusion/scene_io.h"
+#include "tests/common/drive_steps.h"
 #include "tests/common/test_support.h"
 
 using namespace lfg;
@@ -37,16 +38,6 @@ TEST(HighwayDrive, EveryWindowIsScaledFromTheRoadAndTheScaleStaysLevel) {
   EXPECT_GT(last / first, 0.8);
   EXPECT_LT(last / first, 1.25);
 
-  int steps = 0, forward = 0;
-  const SceneCamera* previous = nullptr;
-  for (const SceneCamera& c : scene.cameras) {
-    if (c.is_future) continue;
-    if (previous && c.frame_index > previous->frame_index) {
-      ++steps;
-      const Eigen::Vector3f step = c.cam_to_world.topRightCorner<3, 1>() - previous->cam_to_world.topRightCorner<3, 1>();
-      forward += (previous->cam_to_world.topLeftCorner<3, 3>().transpose() * step).z() > 0;
-    }
-    previous = &c;
-  }
-  EXPECT_GE(forward, 0.9 * steps);
+  const test::DriveSteps d = test::drive_steps(scene);
+  EXPECT_GE(d.forward, 0.9 * d.steps);
 }

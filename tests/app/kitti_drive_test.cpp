@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "recon/fusion/scene_io.h"
+#include "tests/common/drive_steps.h"
 #include "tests/common/test_support.h"
 
 using namespace lfg;
@@ -45,18 +46,8 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
   EXPECT_NEAR(p["end_rotation_deg"].get<double>(), truth["end_rotation_deg"].get<double>(), 2.0);
   EXPECT_NEAR(p["heading_net_deg"].get<double>(), truth["heading_net_deg"].get<double>(), 2.0);
 
-  // Forward: the camera moves along +z of the first camera (the world frame) on every step.
-  const Scene4D scene = fusion::load_scene(out / "run");
-  int steps = 0, forward = 0;
-  const SceneCamera* previous = nullptr;
-  for (const SceneCamera& c : scene.cameras) {
-    if (c.is_future) continue;
-    if (previous && c.frame_index > previous->frame_index) {
-      ++steps;
-      forward += c.cam_to_world(2, 3) > previous->cam_to_world(2, 3);
-    }
-    previous = &c;
-  }
-  EXPECT_EQ(steps, 50);
-  EXPECT_GE(forward, 0.9 * steps);
+  // Forward: the camera moves along its own viewing axis on (nearly) every step.
+  const test::DriveSteps d = test::drive_steps(fusion::load_scene(out / "run"));
+  EXPECT_EQ(d.steps, 50);
+  EXPECT_GE(d.forward, 0.9 * d.steps);
 }

@@ -11,20 +11,10 @@ namespace fs = std::filesystem;
 using lfg::test::lfg4d_binary;
 using lfg::test::run_command;
 
-fs::path synthetic_clip(const fs::path& dir) {
-  std::string text;
-  EXPECT_EQ(run_command(lfg4d_binary().string() + " synth --seed 6 --frames 3 --hz 10 --size 224x126 --out " +
-                            (dir / "clip").string(),
-                        &text),
-            0)
-      << text;
-  return dir / "clip" / "clip.mp4";
-}
-
 TEST(ModelFlagsCli, PredictRunsTheBundledModelWithoutModel) {
   LFG_REQUIRE_FILE(lfg::bundled_model_path());
   const fs::path dir = lfg::test::scratch_dir("model_flags_bundled");
-  const fs::path clip = synthetic_clip(dir);
+  const fs::path clip = lfg::test::synthetic_clip(dir, 6, 3);
   std::string text;
   ASSERT_EQ(run_command(lfg4d_binary().string() + " predict --no-cache --pose-refine off --threads 1 --input " +
                             clip.string() + " --out " + (dir / "p.npz").string(),
@@ -38,7 +28,7 @@ TEST(ModelFlagsCli, PredictRunsTheBundledModelWithoutModel) {
 TEST(ModelFlagsCli, EveryCommandRefusesASizeTheModelWasNotTrainedAt) {
   LFG_REQUIRE_FILE(lfg::bundled_model_path());
   const fs::path dir = lfg::test::scratch_dir("model_flags_size");
-  const fs::path clip = synthetic_clip(dir);
+  const fs::path clip = lfg::test::synthetic_clip(dir, 6, 3);
   const std::string expected = lfg::bundled_model_path().string() + ": was trained at 224x126 only";
   for (const std::string& command :
        {"predict --no-cache --input " + clip.string() + " --out " + (dir / "p.npz").string(),

@@ -17,15 +17,11 @@ using lfg::test::run_command;
 TEST(PoseRefineFlagsCli, TheDepthPriorGivenToPredictIsTheOneRefinementUsed) {
   LFG_REQUIRE_FILE(lfg::bundled_model_path());
   const fs::path dir = lfg::test::scratch_dir("pose_refine_flags");
+  const fs::path clip = lfg::test::synthetic_clip(dir, 6, 5);
   std::string text;
-  ASSERT_EQ(run_command(lfg4d_binary().string() + " synth --seed 6 --frames 5 --hz 10 --size 224x126 --out " +
-                            (dir / "clip").string(),
-                        &text),
-            0)
-      << text;
   const std::string lfg4d = lfg4d_binary().string() + " ";
-  ASSERT_EQ(run_command(lfg4d + "predict --no-cache --threads 1 --pose-refine on --depth-prior 3 --input " +
-                            (dir / "clip" / "clip.mp4").string() + " --out " + (dir / "p.npz").string(),
+  ASSERT_EQ(run_command(lfg4d + "predict --no-cache --threads 1 --pose-refine on --depth-prior 3 --input " + clip.string() +
+                            " --out " + (dir / "p.npz").string(),
                         &text),
             0)
       << text;
@@ -36,7 +32,7 @@ TEST(PoseRefineFlagsCli, TheDepthPriorGivenToPredictIsTheOneRefinementUsed) {
   EXPECT_DOUBLE_EQ(report["pose_refinement"]["depth_prior_sigma"].get<double>(), 3.0);
   EXPECT_GT(report["pose_refinement"]["applied"].get<int>(), 0);
 
-  EXPECT_NE(run_command(lfg4d + "run " + (dir / "clip" / "clip.mp4").string() + " --depth-prior 0 --no-export --out " +
+  EXPECT_NE(run_command(lfg4d + "run " + clip.string() + " --depth-prior 0 --no-export --out " +
                             (dir / "run").string(),
                         &text),
             0);

@@ -42,6 +42,16 @@ int run_command(const std::string& command_line, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::filesystem::path synthetic_clip(const std::filesystem::path& dir, int seed, int frames, const std::string& size) {
+  std::string output;
+  EXPECT_EQ(run_command(lfg4d_binary().string() + " synth --seed " + std::to_string(seed) + " --frames " +
+                            std::to_string(frames) + " --hz 10 --size " + size + " --out " + (dir / "clip").string(),
+                        &output),
+            0)
+      << output;
+  return dir / "clip" / "clip.mp4";
+}
+
 std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, int seed, int frames,
                                             const std::string& size) {
   const std::string bin = lfg4d_binary().string();
