@@ -51,10 +51,14 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
   // The frame at the cursor by the scene-at-time rule (the timeline's latest tick): a decoded frame no
   // window holds yet shows as decoded, marked as waiting for the model.
   const int tick = state_.timeline.current_tick();
+  int i = -1;  // the decoded frame at the cursor; a timeline whose tick decoded_ lacks gets none
   if (decoded_ && tick >= 0 && state_.timeline.timeline().ticks()[tick].waiting) {
-    const TimelineTick& k = state_.timeline.timeline().ticks()[tick];
     const auto& indices = decoded_->frame_index;
-    const int i = static_cast<int>(std::find(indices.begin(), indices.end(), k.frame_index) - indices.begin());
+    const auto found = std::find(indices.begin(), indices.end(), state_.timeline.timeline().ticks()[tick].frame_index);
+    if (found != indices.end()) i = static_cast<int>(found - indices.begin());
+  }
+  if (i >= 0) {
+    const TimelineTick& k = state_.timeline.timeline().ticks()[tick];
     if (i != frame_decoded_) {
       frame_texture_.upload(decoded_->frames[i]);
       frame_decoded_ = i;
