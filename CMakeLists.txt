@@ -53,6 +53,22 @@ find_package(nanoflann QUIET)
 lfg_require(nanoflann_FOUND libnanoflann-dev "nanoflann")
 find_package(Ceres QUIET)
 lfg_require(Ceres_FOUND libceres-dev "Ceres Solver")
+# Debian's Ceres (and the BLAS::BLAS its FindSuiteSparse finds) link ATLAS's libf77blas and libatlas, a
+# generic, untuned build. In the process, ATLAS's sgemm_ then comes before libblas.so.3's, and LibTorch's
+# every float matmul ran on it: 40 GFLOP/s where OpenBLAS gives 110 on one core (README, "Set-up"). Both
+# targets take the BLAS the system chose at run time instead (libblas.so.3; set-up installs OpenBLAS,
+# which LibTorch links too); runtime_info's sgemm_library() says which one the process calls.
+find_library(LFG_SYSTEM_BLAS NAMES libblas.so.3)
+if(NOT LFG_SYSTEM_BLAS)
+  message(WARNING "no libblas.so.3: Ceres's BLAS link is left as it is (install libopenblas0-pthread)")
+endif()
+foreach(target Ceres::ceres BLAS::BLAS)
+  if(LFG_SYSTEM_BLAS AND TARGET ${target})
+    get_target_property(links ${target} INTERFACE_LINK_LIBRARIES)
+    list(FILTER links EXCLUDE REGEX "/lib(blas|f77blas|atlas)\\.so$")
+    set_target_properties(${target} PROPERTIES INTERFACE_LINK_LIBRARIES "${LFG_SYSTEM_BLAS};${links}")
+  endif()
+endforeach()
 # LibTorch: Debian's CPU build (libtorch-dev) by default. LFG_TORCH=official takes another one, found
 # only through Torch_DIR or CMAKE_PREFIX_PATH: a libtorch download or the one inside a PyTorch wheel,
 # CUDA included (README, "Building against another LibTorch"; tools/gpu-check.sh does it on a GPU machine).

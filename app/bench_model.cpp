@@ -66,7 +66,7 @@ ModelConfig small_lfg() {
 
 // Loads a checkpoint and times whole windows; `repeats` timed runs after a warm-up one (with
 // repeats == 1 the single run is timed cold: a full-size forward takes minutes on a laptop CPU).
-void bench_checkpoint(const std::string& label, const fs::path& path, const BenchModelCommand& opt, double sgemm,
+void bench_checkpoint(const std::string& label, const fs::path& path, const BenchModelCommand& opt, Device device,
                       int repeats) {
   const auto t_load = std::chrono::steady_clock::now();
   Predictor predictor = Predictor::load(path);
@@ -77,6 +77,9 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   const Size size{options.size.width, options.size.height};
   const int observed = options.observed, m = predictor.future_frames(options);
   const auto frames = random_frames(observed, size);
+  // The baseline runs with the BLAS threads this network's windows get (runtime_info.h).
+  fit_blas_threads_to_network(c.decoder.dim);
+  const double sgemm = measure_sgemm_gflops(1024, device);
   if (repeats > 1) predictor.predict_window(frames, options);  // warm-up (first touch of weights, allocator)
   double best = 1e30;
   for (int r = 0; r < repeats; ++r) {
@@ -86,6 +89,8 @@ void bench_checkpoint(const std::string& label, const fs::path& path, const Benc
   }
   const double gflop = 2 * estimate_forward_macs(c, observed, m, size.width, size.height, options.kv_cache) / 1e9;
   std::printf("%s: %s\n", label.c_str(), c.summary().c_str());
+  std::printf("  baseline: sgemm 1024^3 %.1f GFLOP/s on the %s (%d BLAS threads)\n", sgemm, device_name(device),
+              std::max(1, openblas_threads()));
   std::printf("  window %d observed + %d future at %dx%d%s: %.3f s per window (best of %d), %.3f observed frames/s, load %.1f s\n",
               observed, m, size.width, size.height, options.bf16_trunk() ? " (bf16 trunk)" : "", best, repeats,
               observed / best, load_s);
@@ -100,8 +105,6 @@ void run_bench_model(const BenchModelCommand& opt) {
   const TorchRuntimeInfo rt = torch_runtime_info();
   std::printf("LibTorch %s, %d threads, BLAS %s, device %s\n", rt.torch_version.c_str(), rt.intra_op_threads,
               loaded_blas().c_str(), device_name(device));
-  const double sgemm = measure_sgemm_gflops(1024, device);
-  std::printf("baseline: sgemm 1024^3 %.1f GFLOP/s on the %s\n", sgemm, device_name(device));
 
   const fs::path dir = fs::temp_directory_path() / ("lfg4d-bench-model-" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -114,17 +117,17 @@ void run_bench_model(const BenchModelCommand& opt) {
   } cleanup{dir};
 
   if (!opt.model.model.empty()) {
-    bench_checkpoint(opt.model.model, opt.model.model, opt, sgemm, opt.repeats);
+    bench_checkpoint(opt.model.model, opt.model.model, opt, device, opt.repeats);
     return;
   }
   write_random_weights(dir / "small.safetensors", small_lfg());
-  bench_checkpoint("small LFG (random weights)", dir / "small.safetensors", opt, sgemm, opt.repeats);
+  bench_checkpoint("small LFG (random weights)", dir / "small.safetensors", opt, device, opt.repeats);
   if (opt.full) {
     const auto t0 = std::chrono::steady_clock::now();
     write_random_weights(dir / "pi3.safetensors", ModelConfig::pi3_full());
     std::printf("wrote full-size pi3 random weights (%.2f GB) in %.1f s\n", fs::file_size(dir / "pi3.safetensors") / 1e9,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    bench_checkpoint("full pi3 (random weights in the real layout)", dir / "pi3.safetensors", opt, sgemm, 1);
+    bench_checkpoint("full pi3 (random weights in the real layout)", dir / "pi3.safetensors", opt, device, 1);
   }
 }
 

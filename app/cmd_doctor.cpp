@@ -33,7 +33,8 @@ void add_doctor(CLI::App& root) {
     std::cout << "lfg4d " << LFG_VERSION << "\n"
               << "cores:         " << std::thread::hardware_concurrency() << "\n"
               << "torch threads: " << torch.intra_op_threads << "\n"
-              << "BLAS:          " << loaded_blas() << "\n";
+              << "BLAS:          " << loaded_blas() << "\n"
+              << "sgemm_ from:   " << sgemm_library() << "\n";
     if (blas_threads > 0)
       std::cout << "BLAS threads:  " << blas_threads << " (OpenBLAS's own pool; OPENBLAS_NUM_THREADS sets it)\n";
     const double gflops = measure_sgemm_gflops(1024);

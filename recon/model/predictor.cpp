@@ -121,6 +121,7 @@ net::NetOutputs on_cpu(net::NetOutputs o) {
 std::vector<PredictedFrame> Predictor::predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options) {
   if (frames.empty()) throw Error("predict_window: no frames");
   configure_torch_cpu(options.threads);
+  fit_blas_threads_to_network(impl_->info.config.decoder.dim);
   impl_->configure(options.device, options.bf16_trunk());
   torch::InferenceMode inference;
   const NetworkView view = network_view(frames[0].cols, frames[0].rows, options);

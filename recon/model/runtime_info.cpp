@@ -30,10 +30,10 @@ namespace {
 // (a quarter of a training step's CPU time was sched_yield in perf) and competes with LibTorch's own
 // intra-op threads and the trainer's render thread. LibTorch parallelises the work itself, so BLAS gets
 // one thread. Looked up at run time: the symbol exists only when OpenBLAS is the BLAS loaded.
-void keep_blas_to_one_thread() {
+void set_blas_threads(int threads) {
   if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return;  // the user's choice stands
   using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(threads);
 }
 
 // LibTorch's CPU allocator frees and re-allocates multi-MB activations on every op; glibc returns large
@@ -50,17 +50,22 @@ void keep_freed_memory() {
 
 }  // namespace
 
-// Together, on the 2-core machine: a training step of the bundled model 0.47 -> 0.19 s, one 518x294
-// window of it 2.59 -> 0.54 s; the full-size pi3, whose large matmuls do gain from BLAS threads, 11.0 ->
-// 11.6 s per 224x126 window (README, "Set-up").
+// Together, on the 2-core machine (while ATLAS still did the float matmuls, README "Set-up"): a training
+// step of the bundled model 0.47 -> 0.19 s, one 518x294 window of it 2.59 -> 0.54 s.
 void configure_torch_cpu(int threads) {
   static std::once_flag once;
   std::call_once(once, [] {
-    keep_blas_to_one_thread();
+    set_blas_threads(1);
     keep_freed_memory();
   });
   at::set_num_threads(usable_threads(threads));
 }
+
+// A network 512 or more wide is the exception to one BLAS thread: each of its matmuls runs long enough
+// that OpenBLAS's threads have work rather than spin. Measured on the 2-core machine, one 518x294 window
+// (`lfg4d bench model --full`, back to back): the full-size pi3 55.4 s with one BLAS thread, 36.1 s with
+// two; the small LFG (64 wide) 0.87 s with one, 1.52 s with two.
+void fit_blas_threads_to_network(int width) { set_blas_threads(width >= 512 ? at::get_num_threads() : 1); }
 
 int openblas_threads() {
   using GetThreads = int (*)();
@@ -84,6 +89,15 @@ std::string loaded_blas() {
       },
       &found);
   return found.empty() ? "none loaded" : found;
+}
+
+std::string sgemm_library() {
+  void* symbol = dlsym(RTLD_DEFAULT, "sgemm_");
+  Dl_info info{};
+  if (symbol == nullptr || dladdr(symbol, &info) == 0 || info.dli_fname == nullptr) return "";
+  std::error_code ec;
+  const auto real = std::filesystem::canonical(info.dli_fname, ec);
+  return ec ? info.dli_fname : real.string();
 }
 
 }  // namespace lfg

@@ -17,6 +17,9 @@ TorchRuntimeInfo torch_runtime_info();
 // BLAS library's own thread pool kept to one thread unless OPENBLAS_NUM_THREADS is set, and glibc
 // malloc told to keep freed memory for reuse. The .cpp says why and what it gains.
 void configure_torch_cpu(int threads);
+// After configure_torch_cpu, for a network whose transformer is `width` wide: OpenBLAS gets LibTorch's
+// thread count for a wide one (full-size pi3, 1024), one thread otherwise; OPENBLAS_NUM_THREADS still wins.
+void fit_blas_threads_to_network(int width);
 
 // OpenBLAS's own thread count, or 0 when the BLAS loaded is not OpenBLAS.
 int openblas_threads();
@@ -24,6 +27,11 @@ int openblas_threads();
 // The BLAS library this process has loaded (resolved path of libblas.so.3 or an OpenBLAS/MKL
 // library), or "none loaded".
 std::string loaded_blas();
+
+// The resolved path of the library whose sgemm_ this process calls, which is where LibTorch's float
+// matmuls on the CPU run, or "" when none is loaded. It should be the loaded libblas.so.3: a library
+// loaded earlier that also defines sgemm_ (Debian's Ceres brings ATLAS's) would take its calls.
+std::string sgemm_library();
 
 }  // namespace lfg
 
