@@ -23,12 +23,17 @@ void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags) {
                  "How far refinement trusts the model's depth: the Cauchy scale of its log-depth prior (larger = looser; "
                  "2-4 suits a small model on real video, see README)")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd.add_option("--depth-tilt", flags.depth_tilt,
+                 "How far refinement lets each frame's model depth ramp across the image: the scale of a prior on its "
+                 "log-depth gradient (0 = no ramp; see README)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
 }
 
 pose::RefineOptions PoseRefineFlags::options() const {
   pose::RefineOptions o;
   o.mode = pose::parse_refine_mode(mode);
   o.solver.depth_prior_sigma = depth_prior;
+  o.solver.depth_tilt_sigma = depth_tilt;
   return o;
 }
 

@@ -12,11 +12,12 @@
 
 namespace lfg::app {
 
-// `--pose-refine` and `--depth-prior` (recon/pose/pose_refine.h), declared once for predict, fuse, run,
-// view and eval.
+// `--pose-refine`, `--depth-prior` and `--depth-tilt` (recon/pose/pose_refine.h), declared once for
+// predict, fuse, run, view and eval.
 struct PoseRefineFlags {
   std::string mode = "auto";
   double depth_prior = pose::SolverOptions{}.depth_prior_sigma;
+  double depth_tilt = pose::SolverOptions{}.depth_tilt_sigma;
   pose::RefineOptions options() const;
 };
 

@@ -143,9 +143,18 @@ std::string to_string(RefineMode mode) {
   return "off";
 }
 
+namespace {
+nlohmann::json tilt_json(const std::vector<Eigen::Vector2d>& tilt) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Eigen::Vector2d& t : tilt) j.push_back({t.x(), t.y()});
+  return j;
+}
+}  // namespace
+
 nlohmann::json RefineReport::to_json() const {
   nlohmann::json j{{"mode", mode},
                    {"depth_prior_sigma", depth_prior_sigma},
+                   {"depth_tilt_sigma", depth_tilt_sigma},
                    {"applied", applied},
                    {"seconds", seconds},
                    {"windows", nlohmann::json::array()}};
@@ -160,6 +169,7 @@ nlohmann::json RefineReport::to_json() const {
                             {"error_before_px", number(w.solve.error_before)},
                             {"error_after_px", number(w.solve.error_after)},
                             {"depth_scale", w.solve.depth_scale},
+                            {"depth_tilt", tilt_json(w.solve.depth_tilt)},
                             {"seconds", w.seconds}});
   return j;
 }
@@ -168,6 +178,7 @@ RefineReport refine_poses(Prediction& p, const RefineOptions& o) {
   RefineReport report;
   report.mode = to_string(o.mode);
   report.depth_prior_sigma = o.solver.depth_prior_sigma;
+  report.depth_tilt_sigma = o.solver.depth_tilt_sigma;
   if (o.mode == RefineMode::Off || p.kind == Prediction::Kind::GroundTruth) return report;
   const auto t0 = std::chrono::steady_clock::now();
   const int windows = p.num_windows();

@@ -56,26 +56,41 @@ struct Reprojection {
   }
 };
 
-// The model's depth of the track in the reference frame, as a prior on log depth.
+// The model's depth of the track in the reference frame, as a prior on log depth, up to the frame's
+// depth tilt (a log-depth gradient across the image, tilt . (x, y) at normalised image position x, y).
 struct ReferenceDepthPrior {
+  Eigen::Vector2d at;
   double log_model, sigma;
   template <typename T>
-  bool operator()(const T* log_depth, T* residual) const {
-    residual[0] = (log_depth[0] - T(log_model)) / T(sigma);
+  bool operator()(const T* log_depth, const T* tilt, T* residual) const {
+    residual[0] = (log_depth[0] - T(log_model) - tilt[0] * T(at.x()) - tilt[1] * T(at.y())) / T(sigma);
     return true;
   }
 };
 
-// The model's depth of the track in frame k, up to that frame's depth scale.
+// The model's depth of the track in frame k, up to that frame's depth scale and tilt.
 struct FrameDepthPrior {
   Eigen::Vector3d ray;
+  Eigen::Vector2d at;  // the track's normalised image position in frame k
   double log_model, sigma;
   template <typename T>
-  bool operator()(const T* pose, const T* log_depth, const T* log_scale, T* residual) const {
+  bool operator()(const T* pose, const T* log_depth, const T* log_scale, const T* tilt, T* residual) const {
     T p[3];
     transform_point(pose, ray, log_depth, p);
     if (p[2] <= T(1e-9)) return false;
-    residual[0] = (ceres::log(p[2]) - log_scale[0] - T(log_model)) / T(sigma);
+    residual[0] =
+        (ceres::log(p[2]) - log_scale[0] - T(log_model) - tilt[0] * T(at.x()) - tilt[1] * T(at.y())) / T(sigma);
+    return true;
+  }
+};
+
+// How far a frame's depth tilt may go: a Gaussian prior of scale `sigma` on each component.
+struct TiltPrior {
+  double sigma;
+  template <typename T>
+  bool operator()(const T* tilt, T* residual) const {
+    residual[0] = tilt[0] / T(sigma);
+    residual[1] = tilt[1] / T(sigma);
     return true;
   }
 };
@@ -104,6 +119,7 @@ double median(std::vector<double> v) {
 struct Solution {
   std::vector<PoseParams> pose;
   std::vector<double> log_depth, log_scale;
+  std::vector<std::array<double, 2>> tilt;  // per frame: the model's log-depth gradient across the image
   double median_error = kNaN;
   int inliers = 0;
 };
@@ -116,26 +132,37 @@ Solution adjust(const std::vector<Track>& tracks, const std::vector<DepthMap>& d
   Solution s;
   s.pose = std::move(pose);
   s.log_scale.assign(frames, 0.0);
+  s.tilt.assign(frames, {0.0, 0.0});
   s.log_depth.resize(lifted.size());
   for (size_t j = 0; j < lifted.size(); ++j) s.log_depth[j] = lifted[j].log_depth;
 
   ceres::Problem problem;
   for (size_t j = 0; j < lifted.size(); ++j) {
     const Track& t = tracks[lifted[j].track];
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ReferenceDepthPrior, 1, 1>(
-                                 new ReferenceDepthPrior{lifted[j].log_depth, o.depth_prior_sigma}),
-                             new ceres::CauchyLoss(1.0), &s.log_depth[j]);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ReferenceDepthPrior, 1, 1, 2>(new ReferenceDepthPrior{
+                                 lifted[j].ray.head<2>(), lifted[j].log_depth, o.depth_prior_sigma}),
+                             new ceres::CauchyLoss(1.0), &s.log_depth[j], s.tilt[0].data());
     for (size_t f = 1; f < frames; ++f) {
       if (!t.seen[f] || !solvable[f]) continue;
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Reprojection, 2, 6, 1>(
                                    new Reprojection{lifted[j].ray, t.pixel[f], K}),
                                new ceres::HuberLoss(o.huber_pixels), s.pose[f].data(), &s.log_depth[j]);
       const double d = depth[f].at(t.pixel[f]);
+      const Eigen::Vector2d at((t.pixel[f].x() - K.cx) / K.fx, (t.pixel[f].y() - K.cy) / K.fy);
       if (std::isfinite(d))
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameDepthPrior, 1, 6, 1, 1>(
-                                     new FrameDepthPrior{lifted[j].ray, std::log(d), o.depth_prior_sigma}),
-                                 new ceres::CauchyLoss(1.0), s.pose[f].data(), &s.log_depth[j], &s.log_scale[f]);
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameDepthPrior, 1, 6, 1, 1, 2>(
+                                     new FrameDepthPrior{lifted[j].ray, at, std::log(d), o.depth_prior_sigma}),
+                                 new ceres::CauchyLoss(1.0), s.pose[f].data(), &s.log_depth[j], &s.log_scale[f],
+                                 s.tilt[f].data());
     }
+  }
+  for (size_t f = 0; f < frames; ++f) {
+    if (!problem.HasParameterBlock(s.tilt[f].data())) continue;
+    if (o.depth_tilt_sigma > 0)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TiltPrior, 2, 2>(new TiltPrior{o.depth_tilt_sigma}),
+                               nullptr, s.tilt[f].data());
+    else
+      problem.SetParameterBlockConstant(s.tilt[f].data());
   }
   if (poses_fixed)
     for (size_t f = 1; f < frames; ++f)
@@ -230,6 +257,7 @@ WindowPoses solve_window_poses(const std::vector<Track>& tracks, const std::vect
   out.cam_to_ref.assign(frames, Eigen::Isometry3d::Identity());
   for (size_t f = 1; f < frames && f < initial.size(); ++f) out.cam_to_ref[f] = initial[f];
   out.depth_scale.assign(frames, 1.0);
+  out.depth_tilt.assign(frames, Eigen::Vector2d::Zero());
   out.error_before = out.error_after = kNaN;
   if (frames < 2 || !K.valid()) return out;
 
@@ -265,6 +293,8 @@ WindowPoses solve_window_poses(const std::vector<Track>& tracks, const std::vect
     out.cam_to_ref[f] = from_params(after.pose[f]);
     out.depth_scale[f] = std::exp(after.log_scale[f]);
   }
+  for (size_t f = 0; f < frames; ++f)
+    if (f == 0 || solvable[f]) out.depth_tilt[f] = Eigen::Vector2d(after.tilt[f][0], after.tilt[f][1]);
   return out;
 }
 

@@ -31,6 +31,11 @@ struct SolverOptions {
   int ransac_iterations = 200;
   double huber_pixels = 1.0;       // reprojection loss: quadratic below, linear above
   double depth_prior_sigma = 0.25; // prior on log depth (Cauchy scale): 25 % depth error is one sigma
+  // A small model's depth is often wrong as a whole ramp across the image (it reads image position).
+  // Each frame's prior then allows exp(tilt . (x, y)) at normalised image position (x, y), with this
+  // Gaussian scale on each component of `tilt`; 0 holds the model's depth untilted. The tilt frees the
+  // poses from the ramp; the fused depth keeps the model's (applying it measured worse, README).
+  double depth_tilt_sigma = 3;
   int max_iterations = 50;
   double inlier_pixels = 2.0;      // what counts as an inlier in the report
   int min_tracks = 12;             // fewer usable tracks in a frame: that frame keeps its initial pose
@@ -39,6 +44,7 @@ struct SolverOptions {
 struct WindowPoses {
   std::vector<Eigen::Isometry3d> cam_to_ref;  // per frame; frame 0 is the identity
   std::vector<double> depth_scale;            // per frame; frame 0 is 1
+  std::vector<Eigen::Vector2d> depth_tilt;    // per frame: the model's depth is off by exp(tilt . (x, y))
   double error_before = 0;  // median reprojection error (pixels) with the initial poses, after fitting depths
   double error_after = 0;   // the same with the solved poses
   int tracks = 0;           // tracks with a usable depth in frame 0

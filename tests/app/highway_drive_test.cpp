@@ -2,8 +2,8 @@
 // frames at 10 Hz of a car at a steady speed on a nearly straight road, no ground truth. What can be
 // asserted without one is what a drive at one height and one speed implies: every window's scale comes
 // from the road and stays level along the clip (chained on the overlap instead, the bundled model's
-// window scales shrink to 0.45 of the first window's by the end), and the camera moves forward. Skipped,
-// saying so, when the clip is absent.
+// window scales shrink to 0.45 of the first window's by the end), the camera moves forward, and the drive
+// stays nearly straight. Skipped, saying so, when the clip is absent.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -15,7 +15,7 @@
 
 using namespace lfg;
 
-TEST(HighwayDrive, EveryWindowIsScaledFromTheRoadAndTheScaleStaysLevel) {
+TEST(HighwayDrive, TheRoadScalesEveryWindowAndTheDriveGoesStraightOn) {
   const auto clip = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
   LFG_REQUIRE_FILE(clip);
   const auto out = test::scratch_dir("highway_drive");
@@ -39,5 +39,10 @@ TEST(HighwayDrive, EveryWindowIsScaledFromTheRoadAndTheScaleStaysLevel) {
   EXPECT_LT(last / first, 1.25);
 
   const test::DriveSteps d = test::drive_steps(scene);
+  std::printf("[ highway ] %d of %d steps forward, last camera turned %.1f deg from the first\n", d.forward, d.steps,
+              d.end_rotation_deg);
   EXPECT_GE(d.forward, 0.9 * d.steps);
+  // The road bends a little; refinement with each frame's depth tilt measures 4.6 degrees, held to the
+  // model's untilted depth 24.0 (`--depth-tilt 0`).
+  EXPECT_LT(d.end_rotation_deg, 10.0);
 }

@@ -73,14 +73,15 @@ struct Solved {
   std::vector<Eigen::Isometry3d> truth;
 };
 
-Solved solve(const std::vector<int>& frames, const std::vector<Track>& tracks, const std::vector<DepthMap>& depth) {
+Solved solve(const std::vector<int>& frames, const std::vector<Track>& tracks, const std::vector<DepthMap>& depth,
+             const SolverOptions& options = {}) {
   Solved s;
   std::vector<Eigen::Isometry3d> initial;
   for (size_t k = 0; k < frames.size(); ++k) {
     s.truth.push_back(true_relative(frames[0], frames[k]));
     initial.push_back(s.truth.back() * perturbation(3.0 * k, 0.5 * k));
   }
-  s.poses = solve_window_poses(tracks, depth, clip().K, initial);
+  s.poses = solve_window_poses(tracks, depth, clip().K, initial, options);
   return s;
 }
 
@@ -143,6 +144,51 @@ TEST(PoseSolver, HoldsWithDepthNoiseAndThirtyPercentOutlierTracks) {
     EXPECT_LT(t_err, 0.08 * moved);  // 3 % from the tracker (see above), the rest from 5 % depth noise
     EXPECT_LT(r_err, 0.2);
   }
+}
+
+// A small model's depth on real video is often a ramp across the image (it reads image position): here
+// every frame's true depth times exp(0.5 x + 0.8 y) at normalised image position (x, y), the same in each
+// frame, 2.2x from the top of the image to the bottom. Each frame's tilt takes the ramp out, so the
+// cameras come out nearly as with exact depth; held to the model's depth, the poses absorb the ramp.
+TEST(PoseSolver, AModelsDepthRampAcrossTheImageIsTakenOutByEachFramesTilt) {
+  const std::vector<int> frames{0, 1, 2};
+  const auto tracks = track_features({gray(0), gray(1), gray(2)});
+  ASSERT_GT(tracks.size(), 200u);
+  const Intrinsics& K = clip().K;
+  const Eigen::Vector2d ramp(0.5, 0.8);
+  std::vector<std::vector<float>> ramped(frames.size());
+  std::vector<DepthMap> depth;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const PredictedFrame& f = clip().gt.frames[frames[k]];
+    for (size_t i = 0; i < clip().gt.pixels(); ++i) {
+      const double x = (static_cast<double>(i % clip().gt.width) - K.cx) / K.fx;
+      const double y = (static_cast<double>(i / clip().gt.width) - K.cy) / K.fy;
+      ramped[k].push_back(static_cast<float>(f.local_points[3 * i + 2] * std::exp(ramp.x() * x + ramp.y() * y)));
+    }
+    depth.push_back({ramped[k].data(), clip().gt.width, clip().gt.height, 1});
+  }
+  SolverOptions held;
+  held.depth_tilt_sigma = 0;
+  double worst_rotation[2] = {0, 0};  // degrees: with the tilt, held to the model's depth
+  for (int pass = 0; pass < 2; ++pass) {
+    const Solved s = solve(frames, tracks, depth, pass == 0 ? SolverOptions{} : held);
+    for (size_t k = 1; k < frames.size(); ++k) {
+      const double moved = s.truth[k].translation().norm();
+      const double t_err = (s.poses.cam_to_ref[k].translation() - s.truth[k].translation()).norm();
+      const double r_err = rotation_degrees(s.poses.cam_to_ref[k], s.truth[k]);
+      std::printf("[ depth ramp, %s ] frame %zu: moved %.3f m, translation error %.4f m, rotation error %.4f deg, tilt (%.3f, %.3f)\n",
+                  pass == 0 ? "tilt" : "held", k, moved, t_err, r_err, s.poses.depth_tilt[k].x(), s.poses.depth_tilt[k].y());
+      worst_rotation[pass] = std::max(worst_rotation[pass], r_err);
+      if (pass == 0) {
+        EXPECT_LT(t_err, 0.04 * moved);  // the tracker's 3 % (see above)
+        EXPECT_LT(r_err, 0.1);
+        EXPECT_LT((s.poses.depth_tilt[k] + ramp).norm(), 0.15);  // the tilt is the ramp, taken out
+      } else {
+        EXPECT_GT(t_err, 0.04 * moved);
+      }
+    }
+  }
+  EXPECT_GT(worst_rotation[1], 2 * worst_rotation[0]) << "the ramp should turn the held solve's cameras";
 }
 
 TEST(PoseSolver, AStaticSceneGivesZeroMotion) {
