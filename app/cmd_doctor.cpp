@@ -34,7 +34,11 @@ void add_doctor(CLI::App& root) {
               << "cores:         " << std::thread::hardware_concurrency() << "\n"
               << "torch threads: " << torch.intra_op_threads << "\n"
               << "BLAS:          " << loaded_blas() << "\n"
-              << "sgemm_ from:   " << sgemm_library() << "\n";
+              << "sgemm_ from:   " << sgemm_library()
+              << (sgemm_library().find("atlas") != std::string::npos
+                      ? "  (ATLAS, not OpenBLAS: a library linked before LibTorch's libblas.so.3 brought it; see README, Set-up)"
+                      : "")
+              << "\n";
     if (blas_threads > 0)
       std::cout << "BLAS threads:  " << blas_threads << " (OpenBLAS's own pool; OPENBLAS_NUM_THREADS sets it)\n";
     const double gflops = measure_sgemm_gflops(1024);
