@@ -148,7 +148,7 @@ TEST(PoseSolver, HoldsWithDepthNoiseAndThirtyPercentOutlierTracks) {
 
 // A small model's depth on real video is often a ramp across the image (it reads image position): here
 // every frame's true depth times exp(0.5 x + 0.8 y) at normalised image position (x, y), the same in each
-// frame, 2.2x from the top of the image to the bottom. Each frame's tilt takes the ramp out, so the
+// frame. Each frame's tilt takes the ramp out (the solved tilt is its negative), so the
 // cameras come out nearly as with exact depth; held to the model's depth, the poses absorb the ramp.
 TEST(PoseSolver, AModelsDepthRampAcrossTheImageIsTakenOutByEachFramesTilt) {
   const std::vector<int> frames{0, 1, 2};
