@@ -27,6 +27,10 @@ void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags) {
                  "How far refinement lets each frame's model depth ramp across the image: the scale of a prior on its "
                  "log-depth gradient (0 = no ramp; see README)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd.add_option("--heading-prior", flags.heading_prior,
+                 "How far refinement lets a camera travel off its heading, sideways, in degrees (a car cannot slide; "
+                 "0 = no prior; see README)")
+      ->capture_default_str()->check(CLI::Range(0.0, 90.0));
 }
 
 pose::RefineOptions PoseRefineFlags::options() const {
@@ -34,6 +38,7 @@ pose::RefineOptions PoseRefineFlags::options() const {
   o.mode = pose::parse_refine_mode(mode);
   o.solver.depth_prior_sigma = depth_prior;
   o.solver.depth_tilt_sigma = depth_tilt;
+  o.solver.heading_sigma_deg = heading_prior;
   return o;
 }
 

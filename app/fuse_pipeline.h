@@ -12,12 +12,13 @@
 
 namespace lfg::app {
 
-// `--pose-refine`, `--depth-prior` and `--depth-tilt` (recon/pose/pose_refine.h), declared once for
-// predict, fuse, run, view and eval.
+// `--pose-refine`, `--depth-prior`, `--depth-tilt` and `--heading-prior`
+// (recon/pose/pose_refine.h), declared once for predict, fuse, run, view and eval.
 struct PoseRefineFlags {
   std::string mode = "auto";
   double depth_prior = pose::SolverOptions{}.depth_prior_sigma;
   double depth_tilt = pose::SolverOptions{}.depth_tilt_sigma;
+  double heading_prior = pose::SolverOptions{}.heading_sigma_deg;
   pose::RefineOptions options() const;
 };
 

@@ -155,6 +155,7 @@ nlohmann::json RefineReport::to_json() const {
   nlohmann::json j{{"mode", mode},
                    {"depth_prior_sigma", depth_prior_sigma},
                    {"depth_tilt_sigma", depth_tilt_sigma},
+                   {"heading_sigma_deg", heading_sigma_deg},
                    {"applied", applied},
                    {"seconds", seconds},
                    {"windows", nlohmann::json::array()}};
@@ -179,6 +180,7 @@ RefineReport refine_poses(Prediction& p, const RefineOptions& o) {
   report.mode = to_string(o.mode);
   report.depth_prior_sigma = o.solver.depth_prior_sigma;
   report.depth_tilt_sigma = o.solver.depth_tilt_sigma;
+  report.heading_sigma_deg = o.solver.heading_sigma_deg;
   if (o.mode == RefineMode::Off || p.kind == Prediction::Kind::GroundTruth) return report;
   const auto t0 = std::chrono::steady_clock::now();
   const int windows = p.num_windows();

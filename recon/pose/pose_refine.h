@@ -40,6 +40,7 @@ struct RefineReport {
   std::string mode;
   double depth_prior_sigma = 0;  // the solver's, as given
   double depth_tilt_sigma = 0;   // the solver's, as given
+  double heading_sigma_deg = 0;  // the solver's, as given
   std::vector<WindowRefinement> windows;
   int applied = 0;
   double seconds = 0;

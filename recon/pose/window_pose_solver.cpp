@@ -95,6 +95,28 @@ struct TiltPrior {
   }
 };
 
+// A road vehicle travels along its heading: between two frames its camera moves along the chord of
+// its turn, which runs along the mean of the two cameras' viewing directions. The prior is on the
+// chord's sideways part (along the mean of the two cameras' x axes) as a fraction of its length, so a
+// camera pitched on its mount is not penalised; `sigma` is the sine of the allowed angle.
+struct HeadingPrior {
+  double sigma;
+  template <typename T>
+  bool operator()(const T* pose, T* residual) const {
+    const T to_ref[3] = {-pose[0], -pose[1], -pose[2]};  // camera k -> reference rotation
+    T rt[3];
+    ceres::AngleAxisRotatePoint(to_ref, pose + 3, rt);  // camera k's centre in the reference is -rt
+    const T x_axis[3] = {T(1), T(0), T(0)};
+    T x_k[3];
+    ceres::AngleAxisRotatePoint(to_ref, x_axis, x_k);
+    const T side[3] = {T(1) + x_k[0], x_k[1], x_k[2]};
+    const T side_norm = ceres::sqrt(side[0] * side[0] + side[1] * side[1] + side[2] * side[2]);
+    const T length = ceres::sqrt(rt[0] * rt[0] + rt[1] * rt[1] + rt[2] * rt[2] + T(1e-12));
+    residual[0] = (rt[0] * side[0] + rt[1] * side[1] + rt[2] * side[2]) / (side_norm * length * T(sigma));
+    return true;
+  }
+};
+
 struct Lifted {
   int track;
   Eigen::Vector3d ray;
@@ -164,9 +186,14 @@ Solution adjust(const std::vector<Track>& tracks, const std::vector<DepthMap>& d
     else
       problem.SetParameterBlockConstant(s.tilt[f].data());
   }
-  if (poses_fixed)
-    for (size_t f = 1; f < frames; ++f)
-      if (problem.HasParameterBlock(s.pose[f].data())) problem.SetParameterBlockConstant(s.pose[f].data());
+  for (size_t f = 1; f < frames; ++f) {
+    if (!problem.HasParameterBlock(s.pose[f].data())) continue;
+    if (o.heading_sigma_deg > 0 && !poses_fixed)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HeadingPrior, 1, 6>(
+                                   new HeadingPrior{std::sin(o.heading_sigma_deg * M_PI / 180)}),
+                               nullptr, s.pose[f].data());
+    if (poses_fixed) problem.SetParameterBlockConstant(s.pose[f].data());
+  }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_SCHUR;
   options.max_num_iterations = o.max_iterations;

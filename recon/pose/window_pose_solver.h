@@ -6,6 +6,11 @@
 // depth), so geometry wins where the model is wrong and the model fixes the scale, which
 // reprojection alone cannot see.
 //
+// A road vehicle cannot slide sideways, and the adjustment knows it (a prior on each camera's travel
+// across its heading): where the model's depth is wrong (cars driving alongside called near), turning
+// the camera while sliding it sideways can explain the tracks best, and on the highway clip it did,
+// 3-5 degrees a window on a straight road (README, pose refinement).
+//
 // Conventions: frame 0 is the reference; poses are camera k to camera 0 (OpenCV axes), translation in
 // the model's depth units; pixels are pixel centres 0..W-1.
 #include <Eigen/Geometry>
@@ -36,6 +41,10 @@ struct SolverOptions {
   // Gaussian scale on each component of `tilt`; 0 holds the model's depth untilted. The tilt frees the
   // poses from the ramp; the fused depth keeps the model's (applying it measured worse, README).
   double depth_tilt_sigma = 3;
+  // A road vehicle moves along its heading (it cannot slide sideways): a Gaussian prior on the angle, in
+  // degrees, between each camera's travel from frame 0 and the two cameras' mean heading, across the image
+  // only (a camera pitched on its mount is not penalised). 0 turns it off.
+  double heading_sigma_deg = 3;
   int max_iterations = 50;
   double inlier_pixels = 2.0;      // what counts as an inlier in the report
   int min_tracks = 12;             // fewer usable tracks in a frame: that frame keeps its initial pose

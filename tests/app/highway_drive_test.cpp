@@ -42,7 +42,8 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowAndTheDriveGoesStraightOn) {
   std::printf("[ highway ] %d of %d steps forward, last camera turned %.1f deg from the first\n", d.forward, d.steps,
               d.end_rotation_deg);
   EXPECT_GE(d.forward, 0.9 * d.steps);
-  // The road bends a little; refinement with each frame's depth tilt measures 4.6 degrees, held to the
-  // model's untilted depth 24.0 (`--depth-tilt 0`).
+  // The road bends a little; refinement with each frame's depth tilt and the heading prior measures 5.4
+  // degrees, held to the model's untilted depth 24.0 (`--depth-tilt 0`). The CamVid stage's drive turns
+  // 86.5 degrees without the heading prior, 1.7 with it (README).
   EXPECT_LT(d.end_rotation_deg, 10.0);
 }

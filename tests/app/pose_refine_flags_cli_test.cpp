@@ -14,13 +14,13 @@ namespace fs = std::filesystem;
 using lfg::test::lfg4d_binary;
 using lfg::test::run_command;
 
-TEST(PoseRefineFlagsCli, TheDepthPriorAndTiltGivenToPredictAreTheOnesRefinementUsed) {
+TEST(PoseRefineFlagsCli, TheDepthPriorTiltAndHeadingPriorGivenToPredictAreTheOnesRefinementUsed) {
   LFG_REQUIRE_FILE(lfg::bundled_model_path());
   const fs::path dir = lfg::test::scratch_dir("pose_refine_flags");
   const fs::path clip = lfg::test::synthetic_clip(dir, 6, 5);
   std::string text;
   const std::string lfg4d = lfg4d_binary().string() + " ";
-  ASSERT_EQ(run_command(lfg4d + "predict --no-cache --threads 1 --pose-refine on --depth-prior 3 --depth-tilt 1.5 --input " + clip.string() +
+  ASSERT_EQ(run_command(lfg4d + "predict --no-cache --threads 1 --pose-refine on --depth-prior 3 --depth-tilt 1.5 --heading-prior 5 --input " + clip.string() +
                             " --out " + (dir / "p.npz").string(),
                         &text),
             0)
@@ -31,6 +31,7 @@ TEST(PoseRefineFlagsCli, TheDepthPriorAndTiltGivenToPredictAreTheOnesRefinementU
   EXPECT_EQ(report["pose_refinement"]["mode"], "on");
   EXPECT_DOUBLE_EQ(report["pose_refinement"]["depth_prior_sigma"].get<double>(), 3.0);
   EXPECT_DOUBLE_EQ(report["pose_refinement"]["depth_tilt_sigma"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(report["pose_refinement"]["heading_sigma_deg"].get<double>(), 5.0);
   EXPECT_GT(report["pose_refinement"]["applied"].get<int>(), 0);
 
   EXPECT_NE(run_command(lfg4d + "run " + clip.string() + " --depth-prior 0 --no-export --out " +
@@ -38,6 +39,9 @@ TEST(PoseRefineFlagsCli, TheDepthPriorAndTiltGivenToPredictAreTheOnesRefinementU
                         &text),
             0);
   EXPECT_NE(text.find("--depth-prior"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+  EXPECT_NE(run_command(lfg4d + "run " + clip.string() + " --heading-prior 120 --no-export --out " + (dir / "run").string(), &text), 0);
+  EXPECT_NE(text.find("--heading-prior"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(dir / "run"));
 }
 

@@ -191,6 +191,63 @@ TEST(PoseSolver, AModelsDepthRampAcrossTheImageIsTakenOutByEachFramesTilt) {
   EXPECT_GT(worst_rotation[1], 2 * worst_rotation[0]) << "the ramp should turn the held solve's cameras";
 }
 
+// Far from the camera, turning and sliding sideways move the image alike (to first order), so tracks
+// on distant points alone hardly tell them apart: here 300 tracks on a wall 40 m ahead (0.3 px noise),
+// the camera driving straight at it 1 m a frame, and the solve starts turned 2 degrees a frame with
+// the sideways slide that hides the turn. Without the heading prior the solve keeps part of the turn;
+// a car cannot slide, so with the prior it comes out straighter. (The real case, a small model's depth
+// on the highway clip, is HighwayDrive's.)
+TEST(PoseSolver, TurningIsNotMistakenForSlidingSidewaysWhenTheCameraIsACar) {
+  const Intrinsics& K = clip().K;
+  const int width = clip().gt.width, height = clip().gt.height;
+  const double wall = 40;
+  std::vector<float> wall_depth(clip().gt.pixels());
+  std::vector<DepthMap> depth;
+  std::vector<Eigen::Isometry3d> truth, initial;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<float>& d = wall_depth;
+    std::fill(d.begin(), d.end(), static_cast<float>(wall - k));
+    depth.push_back({d.data(), width, height, 1});
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation().z() = k;
+    truth.push_back(t);
+    Eigen::Isometry3d turned = t;
+    turned.linear() = Eigen::AngleAxisd(2.0 * k * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    turned.translation().x() = wall * std::tan(2.0 * k * M_PI / 180);  // the slide that hides the turn
+    initial.push_back(turned);
+  }
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(10, width - 10), v(10, height - 10);
+  std::normal_distribution<double> noise(0, 0.3);
+  std::vector<Track> tracks(300);
+  for (Track& t : tracks) {
+    const Eigen::Vector2d p0(u(rng), v(rng));
+    const Eigen::Vector3d x = wall * Eigen::Vector3d((p0.x() - K.cx) / K.fx, (p0.y() - K.cy) / K.fy, 1);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d c = truth[k].inverse() * x;
+      const Eigen::Vector2d p(K.fx * c.x() / c.z() + K.cx, K.fy * c.y() / c.z() + K.cy);
+      t.pixel.push_back(k == 0 ? p0 : p + Eigen::Vector2d(noise(rng), noise(rng)));
+      t.seen.push_back(true);
+    }
+  }
+  SolverOptions sliding;
+  sliding.heading_sigma_deg = 0;
+  double worst_rotation[2] = {0, 0};  // degrees: with the heading prior, without
+  for (int pass = 0; pass < 2; ++pass) {
+    const WindowPoses s = solve_window_poses(tracks, depth, K, initial, pass == 0 ? SolverOptions{} : sliding);
+    for (int k = 1; k < 3; ++k) {
+      const double r_err = rotation_degrees(s.cam_to_ref[k], truth[k]);
+      const double t_err = (s.cam_to_ref[k].translation() - truth[k].translation()).norm();
+      std::printf("[ wall at %.0f m, %s ] frame %d: translation error %.3f m, rotation error %.3f deg\n", wall,
+                  pass == 0 ? "heading prior" : "no prior", k, t_err, r_err);
+      worst_rotation[pass] = std::max(worst_rotation[pass], r_err);
+    }
+  }
+  // Measured: 0.16 degrees with the prior, 0.39 without.
+  EXPECT_LT(worst_rotation[0], 0.25);
+  EXPECT_GT(worst_rotation[1], 2 * worst_rotation[0]) << "without the prior the solve should keep some of the turn";
+}
+
 TEST(PoseSolver, AStaticSceneGivesZeroMotion) {
   const auto tracks = track_features({gray(6), gray(6), gray(6)});
   ASSERT_GT(tracks.size(), 200u);
