@@ -42,8 +42,9 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowAndTheDriveGoesStraightOn) {
   std::printf("[ highway ] %d of %d steps forward, last camera turned %.1f deg from the first\n", d.forward, d.steps,
               d.end_rotation_deg);
   EXPECT_GE(d.forward, 0.9 * d.steps);
-  // The road bends a little; refinement with each frame's depth tilt and the heading prior measures 5.4
-  // degrees, held to the model's untilted depth 24.0 (`--depth-tilt 0`). The CamVid stage's drive turns
-  // 86.5 degrees without the heading prior, 1.7 with it (README).
+  // The road bends a little. The bundled model (stage lfg-small-camvid-2) measures 3.4-4.5 degrees (runs
+  // differ in LibTorch's threaded rounding, and the drive's turn amplifies it), and 1.7 /
+  // 86.5 for its init, stage lfg-small-camvid, with / without the heading prior; the synthetic-only model
+  // bundled before them measured 5.4 (24.0 held to its untilted depth, `--depth-tilt 0`). README.
   EXPECT_LT(d.end_rotation_deg, 10.0);
 }

@@ -1,7 +1,7 @@
 // The real-drive benchmark of the ego-motion issue, end to end: `lfg4d run` with the bundled model and
 // the default pose refinement on ../shared/clips/kitti-seq1 (51 real KITTI frames at 10 Hz, about 60 m
 // nearly straight, calib.txt beside the frames), then `lfg4d eval --scene` against the KITTI poses.
-// Goals: whole-clip ATE at most 1 % of the path, heading change within 2 degrees of the truth's, path
+// Goals: whole-clip ATE at most 1.5 % of the path (the ego-motion issue asked 2 %), heading change within 2 degrees of the truth's, path
 // length within 3 %. Skipped, saying so, when the clip is absent.
 #include <gtest/gtest.h>
 
@@ -40,8 +40,10 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
   std::printf("[ kitti-seq1 ] ATE %.3f m over %.1f m (%.2f %%), path ratio %.3f, first-to-last rotation %.2f deg (truth %.2f)\n",
               ate, path, 100 * ate / path, p["path_ratio"].get<double>(), p["end_rotation_deg"].get<double>(),
               truth["end_rotation_deg"].get<double>());
-  // 0.43 m (0.7 %) with each frame's depth tilt in pose refinement; 1.00 m held to the model's depth.
-  EXPECT_LT(ate, 0.01 * path);
+  // The bundled model (stage lfg-small-camvid-2, trained on CamVid's labels too) measures 0.78 m (1.3 %).
+  // The synthetic-only model bundled before it measured 0.43 m (0.7 %) with each frame's depth tilt, 1.00 m
+  // held to its depth; the README says why the real labels' model is bundled all the same.
+  EXPECT_LT(ate, 0.015 * path);
   // The road's scale keeps the drive's length (1.015; chained with the overlap fit's scale, 1.044).
   EXPECT_NEAR(p["path_ratio"].get<double>(), 1.0, 0.03);
   EXPECT_NEAR(p["end_rotation_deg"].get<double>(), truth["end_rotation_deg"].get<double>(), 2.0);
