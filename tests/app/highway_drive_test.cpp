@@ -15,7 +15,7 @@
 
 using namespace lfg;
 
-TEST(HighwayDrive, TheRoadScalesEveryWindowAndTheDriveGoesStraightOn) {
+TEST(HighwayDrive, TheRoadScalesEveryWindowTheDriveGoesStraightOnAndFewThingsMove) {
   const auto clip = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
   LFG_REQUIRE_FILE(clip);
   const auto out = test::scratch_dir("highway_drive");
@@ -47,4 +47,10 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowAndTheDriveGoesStraightOn) {
   // 86.5 for its init, stage lfg-small-camvid, with / without the heading prior; the synthetic-only model
   // bundled before them measured 5.4 (24.0 held to its untilted depth, `--depth-tilt 0`). README.
   EXPECT_LT(d.end_rotation_deg, 10.0);
+
+  // The real-data issue's goal: fewer than 10 spurious moving objects. The bundled model finds none (the
+  // synthetic-only model before it, 137: its motion head marked a band along the horizon in every window).
+  // It misses the cars truly passing too, which this cannot see.
+  std::printf("[ highway ] %zu moving objects\n", scene.instances.size());
+  EXPECT_LT(scene.instances.size(), 10u);
 }
