@@ -44,7 +44,7 @@ struct SolverOptions {
   // A road vehicle moves along its heading (it cannot slide sideways): a Gaussian prior on the angle, in
   // degrees, between each camera's travel from frame 0 and the two cameras' mean heading, across the image
   // only (a camera pitched on its mount is not penalised). 0 turns it off.
-  double heading_sigma_deg = 3;
+  double heading_sigma_deg = 2;
   int max_iterations = 50;
   double inlier_pixels = 2.0;      // what counts as an inlier in the report
   int min_tracks = 12;             // fewer usable tracks in a frame: that frame keeps its initial pose

@@ -42,10 +42,10 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowTheDriveGoesStraightOnAndFewThingsMov
   std::printf("[ highway ] %d of %d steps forward, last camera turned %.1f deg from the first\n", d.forward, d.steps,
               d.end_rotation_deg);
   EXPECT_GE(d.forward, 0.9 * d.steps);
-  // The road bends a little. The bundled model (stage lfg-small-camvid-2) measures 3.4-4.5 degrees (runs
-  // differ in LibTorch's threaded rounding, and the drive's turn amplifies it), and 1.7 /
-  // 86.5 for its init, stage lfg-small-camvid, with / without the heading prior; the synthetic-only model
-  // bundled before them measured 5.4 (24.0 held to its untilted depth, `--depth-tilt 0`). README.
+  // The road bends a little. The bundled model (stage lfg-small-camvid-2) measures 3.8-4.7 degrees (runs
+  // differ in LibTorch's threaded rounding, and the drive's turn amplifies it), 98.7 without the heading
+  // prior; the synthetic-only model bundled before it measured 5.8 (24.0 held to its untilted depth,
+  // `--depth-tilt 0`). README.
   EXPECT_LT(d.end_rotation_deg, 10.0);
 
   // The real-data issue's goal: fewer than 10 spurious moving objects. The bundled model finds none (the

@@ -243,7 +243,7 @@ TEST(PoseSolver, TurningIsNotMistakenForSlidingSidewaysWhenTheCameraIsACar) {
       worst_rotation[pass] = std::max(worst_rotation[pass], r_err);
     }
   }
-  // Measured: 0.16 degrees with the prior, 0.39 without.
+  // Measured: 0.16 degrees with the prior (the default 2 degrees), 0.39 without.
   EXPECT_LT(worst_rotation[0], 0.25);
   EXPECT_GT(worst_rotation[1], 2 * worst_rotation[0]) << "without the prior the solve should keep some of the turn";
 }
