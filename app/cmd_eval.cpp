@@ -1,6 +1,7 @@
-// `lfg4d eval`: scores a prediction against ground truth and prints a table or JSON. Two modes: per
-// window (--pred P.npz --gt G.npz), and whole clip (--scene DIR, or --pred P.npz --whole-clip, against a
-// gt.npz, a KITTI poses.txt or a TUM trajectory).
+// `lfg4d eval`: scores a prediction against ground truth and prints a table or JSON. Three modes: per
+// window (--pred P.npz --gt G.npz); whole clip (--scene DIR, or --pred P.npz --whole-clip, against a
+// gt.npz, a KITTI poses.txt or a TUM trajectory); and photometric (--scene DIR --photometric: the
+// scene against its own frames, for a clip without ground truth).
 #include <iostream>
 #include <memory>
 
@@ -13,13 +14,16 @@
 #include "recon/metrics/scene_eval.h"
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
+#include "render/gl_context.h"
+#include "render/scene_frame_agreement.h"
 
 namespace lfg::app {
 namespace {
 
 struct EvalCommand {
   std::string pred, scene, gt;
-  bool whole_clip = false, json = false;
+  bool whole_clip = false, photometric = false, json = false;
+  std::string gl = "auto";
   FuseCommandOptions fuse;  // --whole-clip chains as `lfg4d fuse` does: its defaults and its --pose-refine
 };
 
@@ -58,6 +62,14 @@ void whole_clip(const EvalCommand& c) {
   else std::cout << metrics::scene_report_table(report);
 }
 
+void photometric(const EvalCommand& c) {
+  const Scene4D scene = fusion::load_scene(c.scene);
+  auto context = render::create_offscreen_context(render::parse_context_kind(c.gl));
+  const metrics::PhotometricReport report = render::scene_frame_agreement(scene, c.scene);
+  if (c.json) std::cout << metrics::photometric_report_json(report).dump(2) << "\n";
+  else std::cout << metrics::photometric_report_table(report);
+}
+
 }  // namespace
 
 void add_eval(CLI::App& root) {
@@ -65,22 +77,32 @@ void add_eval(CLI::App& root) {
   auto opt = std::make_shared<EvalCommand>();
   auto* input = cmd->add_option_group("Input", "What to score (exactly one)");
   auto* pred = input->add_option("--pred", opt->pred, "Prediction .npz (lfg4d predict): scored per window, or as one trajectory with --whole-clip")->check(CLI::ExistingFile);
-  input->add_option("--scene", opt->scene, "Scene folder (lfg4d fuse / run): whole-clip scoring of its trajectory and static cloud")
+  auto* scene = input->add_option("--scene", opt->scene, "Scene folder (lfg4d fuse / run): whole-clip scoring of its trajectory and static cloud")
       ->check(CLI::ExistingDirectory);
   input->require_option(1);
-  cmd->add_option("--gt", opt->gt,
-                  "Ground truth: a gt.npz (lfg4d synth); whole clip also a KITTI poses.txt or a TUM trajectory")
-      ->required()->check(CLI::ExistingFile);
+  auto* gt = cmd->add_option("--gt", opt->gt,
+                             "Ground truth: a gt.npz (lfg4d synth); whole clip also a KITTI poses.txt or a TUM trajectory")
+                  ->check(CLI::ExistingFile);
+  cmd->add_flag("--photometric", opt->photometric,
+                "No ground truth: draw the scene through each observed camera and score it against that frame "
+                "(PSNR, SSIM, coverage; the previous frame as reference)")
+      ->needs(scene)
+      ->excludes(gt);
+  cmd->add_option("--gl", opt->gl, "GL context for --photometric: auto (LFG_GL, else EGL then OSMesa) | egl | osmesa")
+      ->capture_default_str();
   cmd->add_flag("--whole-clip", opt->whole_clip,
                 "Refine and chain the prediction's windows as lfg4d fuse does (--pose-refine) and score the whole clip")
       ->needs(pred);
   add_pose_refine_options(*cmd, opt->fuse.pose_refine);
   cmd->add_flag("--json", opt->json, "Print JSON instead of a table");
   cmd->footer("Per window (--pred P.npz --gt G.npz). " + std::string(metrics::kEvalJsonKeys) + "\n\n" +
-              metrics::kSceneEvalJsonKeys + "\n");
+              metrics::kSceneEvalJsonKeys + "\n\n" +
+              metrics::kPhotometricJsonKeys + "\n");
   cmd->callback([opt, cmd] {
     if (cmd->count("--pose-refine") > 0 && !opt->whole_clip)
       throw CLI::ValidationError("--pose-refine", "applies to --whole-clip only (a scene folder is already fused)");
+    if (opt->photometric) return photometric(*opt);
+    if (opt->gt.empty()) throw CLI::RequiredError("--gt (or --photometric with --scene)");
     if (opt->scene.empty() && !opt->whole_clip) per_window(*opt);
     else whole_clip(*opt);
   });

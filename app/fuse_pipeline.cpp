@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "recon/disk_usage.h"
@@ -73,6 +75,23 @@ void add_fusion_options(CLI::App& cmd, FuseCommandOptions& o) {
       ->capture_default_str()->check(CLI::IsMember({"ground", "overlap"}))->group(group);
   cmd.add_flag("--allow-gaps", o.allow_gaps, "A window without overlap starts a new segment instead of failing")->group(group);
   cmd.add_flag("--no-future", o.no_future, "Do not fuse the predicted (future) frames")->group(group);
+  cmd.add_option("--hold-out", o.hold_out,
+                 "Keep every K-th observed frame out of the clouds (its camera and image stay), so `lfg4d eval --scene DIR "
+                 "--photometric` scores the scene on frames it was not built from (0 = none)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            int k = -1;
+            size_t used = 0;
+            try {
+              k = std::stoi(text, &used);
+            } catch (const std::exception&) {
+            }
+            return used == text.size() && (k == 0 || k >= 2) ? std::string()
+                                                             : std::string("expected 0 (none) or a whole number of at least 2");
+          },
+          "0 or K>=2"))
+      ->group(group);
 }
 
 void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
@@ -100,6 +119,7 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
   o.chain.allow_gaps = c.allow_gaps;
   o.chain.scale = fusion::parse_chain_scale(c.chain_scale);
   o.fuse_future = !c.no_future;
+  o.hold_out_every = c.hold_out;
   o.motion = c.motion == "head" ? fusion::MotionSource::Head
              : c.motion == "geometry" ? fusion::MotionSource::Geometry
              : c.motion == "none" ? fusion::MotionSource::None
@@ -126,6 +146,9 @@ void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, c
   if (refinement.is_object())
     std::fprintf(log, "  pose refinement (%s): %d of %zu windows refined\n", refinement["mode"].get<std::string>().c_str(),
                 refinement["applied"].get<int>(), refinement["windows"].size());
+  if (report.held_out_frames > 0)
+    std::fprintf(log, "  held out of the clouds: %d observed frames (every %d-th)\n", report.held_out_frames,
+                 options.hold_out);
   std::fprintf(log, "  observed pixels: %s\n", report.observed.summary().c_str());
   std::fprintf(log, "  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
               scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),

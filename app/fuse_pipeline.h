@@ -30,6 +30,7 @@ struct FuseCommandOptions {
   std::string chain_scale = "ground";
   PoseRefineFlags pose_refine;
   int sh_degree = 3;
+  int hold_out = 0;  // FuseOptions::hold_out_every
 };
 
 void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags);

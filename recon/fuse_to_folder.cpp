@@ -46,6 +46,7 @@ nlohmann::json fusion_report_json(const FusedFolder& f) {
   r["motion_source"] = f.report.motion_source;
   r["observed_frames"] = f.report.observed_frames;
   r["future_frames"] = f.report.future_frames;
+  r["held_out_frames"] = f.report.held_out_frames;
   r["segments"] = f.report.segments;
   r["chain_scale"] = {{"from", f.report.chain_scale}, {"ground_scaled_windows", f.report.ground_scaled_windows}};
   r["voxel_size"] = f.scene.voxel_size;

@@ -36,6 +36,7 @@ struct SceneCamera {
   double time = 0;
   bool is_future = false;
   int predicted_from = -1;                  // future frames: the last observed frame of their window
+  bool held_out = false;                    // observed, but kept out of the clouds (FuseOptions::hold_out_every)
   Eigen::Matrix4f cam_to_world = Eigen::Matrix4f::Identity();  // after window chaining
   Intrinsics intrinsics;
   int width = 0, height = 0;

@@ -148,6 +148,8 @@ void validate_prediction(const Prediction& p) {
 
 Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* report_out) {
   validate_prediction(p);
+  if (o.hold_out_every < 0 || o.hold_out_every == 1)
+    throw Error("hold-out: every " + std::to_string(o.hold_out_every) + "-th frame cannot be held out (0 for none, or 2 or more)");
   FuseReport report;
   const ChainResult chain = chain_windows(p, o.filter, o.chain);
   report.warnings = chain.warnings;
@@ -214,9 +216,14 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
     const AlignedFrame a = align(*observed[k], counts);
     if (counts.kept == 0) report.warnings.push_back(frame_name(*observed[k]) + ": no usable pixel (" + counts.summary() + ")");
     report.observed += counts;
+    scene.cameras.push_back(camera_of(p, a));
+    if (o.hold_out_every >= 2 && k % o.hold_out_every == static_cast<size_t>(o.hold_out_every - 1)) {
+      scene.cameras.back().held_out = true;
+      ++report.held_out_frames;
+      continue;
+    }
     moving_mask(a, fallback.empty() ? nullptr : &fallback[k]);
     fuse_static(statics, a);
-    scene.cameras.push_back(camera_of(p, a));
     const size_t moving_count = static_cast<size_t>(std::count(moving.begin(), moving.end(), 1));
     report.moving_pixels += moving_count;
     if (moving_count == 0) continue;

@@ -29,6 +29,12 @@ struct FuseOptions {
   float voxel_size = 0;             // world units; 0 = voxel_fraction * median depth of the observed frames
   float voxel_fraction = 0.005f;
   bool fuse_future = true;
+  // Held-out frames, for scoring the scene against frames it was not built from (`lfg4d eval --scene
+  // DIR --photometric`): with K >= 2, every K-th observed frame (the K-th, 2K-th, ... by time) adds
+  // nothing to the static cloud or the moving things; its camera and image stay, marked held_out.
+  // The chain still uses every frame: held out is what the scene shows, not what the model saw.
+  // 0 holds out nothing.
+  int hold_out_every = 0;
   MotionSource motion = MotionSource::Auto;
   ClusterOptions clusters;
   ObjectTrackOptions tracking;
@@ -39,6 +45,7 @@ struct FuseReport {
   FilterCounts observed, future;    // per-rule pixel counts
   size_t moving_pixels = 0, out_of_grid = 0;
   int observed_frames = 0, future_frames = 0, segments = 1;
+  int held_out_frames = 0;          // observed frames kept out of the clouds (FuseOptions::hold_out_every)
   std::string motion_source;        // "motion head", "geometry (no motion head)", "none"
   std::string chain_scale;          // "ground" or "overlap" (window_chain.h)
   int ground_scaled_windows = 0;    // windows whose scale came from the road plane
@@ -46,7 +53,7 @@ struct FuseReport {
 };
 
 // Throws lfg::Error for an empty or inconsistent prediction, a window without overlap (unless
-// options.chain.allow_gaps) and a prediction without a single usable pixel.
+// options.chain.allow_gaps), a prediction without a single usable pixel and hold_out_every 1 or below 0.
 Scene4D fuse_prediction(const Prediction& prediction, const FuseOptions& options, FuseReport* report = nullptr);
 
 // Checks sizes of every per-frame map against the prediction's W x H; throws naming the frame and map.

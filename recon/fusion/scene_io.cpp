@@ -205,7 +205,8 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   for (size_t i = 0; i < s.cameras.size(); ++i) {
     const auto& c = s.cameras[i];
     j["cameras"].push_back({{"window", c.window}, {"frame_index", c.frame_index}, {"time", c.time}, {"is_future", c.is_future},
-                            {"predicted_from", c.predicted_from}, {"width", c.width}, {"height", c.height}});
+                            {"predicted_from", c.predicted_from}, {"held_out", c.held_out}, {"width", c.width},
+                            {"height", c.height}});
   }
   j["dynamic_frames"] = json::array();
   for (const auto& d : s.dynamic_frames)
@@ -330,6 +331,8 @@ Scene4D load_scene(const std::filesystem::path& dir) {
       c.time = jc[i].at("time").get<double>();
       c.is_future = jc[i].at("is_future").get<bool>();
       c.predicted_from = whole(jc[i].at("predicted_from"));
+      // Optional: scenes written before held-out frames existed have none.
+      c.held_out = jc[i].contains("held_out") && jc[i].at("held_out").get<bool>();
       c.width = whole(jc[i].at("width"));
       c.height = whole(jc[i].at("height"));
       for (int r = 0; r < 4; ++r)

@@ -2,8 +2,9 @@
 // The scene folder: what `lfg4d fuse` / `run` write and `render --scene`, `view` and the exports
 // read back.
 //   DIR/scene.json  format name and version, voxel size, flags, windows (placement, scale, fit
-//                   residual, correspondences, segment), cameras, instances and dynamic frames
-//                   (their metadata; counts index the arrays)
+//                   residual, correspondences, segment), cameras (held_out: an observed frame kept
+//                   out of the clouds; optional when loading), instances and dynamic frames (their
+//                   metadata; counts index the arrays)
 //   DIR/scene.npz   the arrays (numpy.load opens it):
 //     static_* and predicted_*: position [N,3] f4, color [N,3] u1, label [N] u1, confidence [N] f4,
 //                               observations [N] u2, frame_count [N] u2

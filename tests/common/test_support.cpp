@@ -53,7 +53,7 @@ std::filesystem::path synthetic_clip(const std::filesystem::path& dir, int seed,
 }
 
 std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, int seed, int frames,
-                                            const std::string& size) {
+                                            const std::string& size, const std::string& fuse_flags) {
   const std::string bin = lfg4d_binary().string();
   std::string output;
   EXPECT_EQ(run_command(bin + " synth --seed " + std::to_string(seed) + " --frames " + std::to_string(frames) +
@@ -61,7 +61,7 @@ std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, in
                         &output),
             0)
       << output;
-  EXPECT_EQ(run_command(bin + " fuse --no-export --pred " + (dir / "clip" / "gt.npz").string() + " --out " +
+  EXPECT_EQ(run_command(bin + " fuse --no-export " + fuse_flags + " --pred " + (dir / "clip" / "gt.npz").string() + " --out " +
                             (dir / "scene").string(),
                         &output),
             0)

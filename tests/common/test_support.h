@@ -22,10 +22,10 @@ int run_command(const std::string& command_line, std::string* output = nullptr);
 std::filesystem::path synthetic_clip(const std::filesystem::path& dir, int seed, int frames,
                                      const std::string& size = "224x126");
 // A ground-truth scene of the synthetic street: `lfg4d synth --seed SEED --frames FRAMES --size SIZE`
-// into DIR/clip, then `lfg4d fuse --no-export` of its gt.npz into DIR/scene, which it returns. A failed
-// command fails the test (the folder is then missing).
+// into DIR/clip, then `lfg4d fuse --no-export FUSE_FLAGS` of its gt.npz into DIR/scene, which it
+// returns. A failed command fails the test (the folder is then missing).
 std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, int seed, int frames,
-                                            const std::string& size);
+                                            const std::string& size, const std::string& fuse_flags = "");
 
 // What a hostile input must get: one printable line that starts with "PATH: " and says what is
 // wrong in under 300 characters (no raw bytes, no library internals such as "stoul").

@@ -52,7 +52,8 @@ TEST(FusionFuture, PredictedFramesAreFusedApartAndMarked) {
 }
 
 TEST(FusionSceneIo, RoundTripKeepsEverything) {
-  const Scene4D a = fused_with_future();
+  Scene4D a = fused_with_future();
+  a.cameras[1].held_out = true;
   const auto dir = test::scratch_dir("fusion_scene_io") / "scene";
   save_scene(a, dir);
   for (const auto& entry : std::filesystem::directory_iterator(dir))
@@ -77,6 +78,7 @@ TEST(FusionSceneIo, RoundTripKeepsEverything) {
     EXPECT_EQ(b.cameras[i].cam_to_world, a.cameras[i].cam_to_world);
     EXPECT_EQ(b.cameras[i].is_future, a.cameras[i].is_future);
     EXPECT_EQ(b.cameras[i].predicted_from, a.cameras[i].predicted_from);
+    EXPECT_EQ(b.cameras[i].held_out, a.cameras[i].held_out);
     EXPECT_EQ(b.cameras[i].intrinsics.fx, a.cameras[i].intrinsics.fx);
     ASSERT_EQ(b.cameras[i].image.empty(), a.cameras[i].image.empty());
     if (!a.cameras[i].image.empty()) EXPECT_EQ(cv::norm(a.cameras[i].image, b.cameras[i].image, cv::NORM_INF), 0);
