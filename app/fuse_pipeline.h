@@ -22,9 +22,13 @@ struct PoseRefineFlags {
   pose::RefineOptions options() const;
 };
 
+// Defaults are the libraries' own (fusion::FuseOptions), so each is declared once.
 struct FuseCommandOptions {
-  float voxel = 0, voxel_fraction = 0.005f, min_confidence = 0.1f, confidence_percentile = 0;
-  float depth_edge = 0.05f, normal_edge = 0, max_motion = 0.5f;
+  float voxel = 0, voxel_fraction = fusion::FuseOptions{}.voxel_fraction;
+  float min_confidence = fusion::FilterOptions{}.min_confidence;
+  float confidence_percentile = fusion::FilterOptions{}.confidence_percentile;
+  float depth_edge = fusion::FilterOptions{}.depth_edge_rtol, normal_edge = fusion::FilterOptions{}.normal_edge_degrees;
+  float max_motion = fusion::ChainOptions{}.max_motion;
   bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false, full_sequence = false;
   std::string motion = "auto";
   std::string chain_scale = "ground";

@@ -18,15 +18,17 @@ const char* const kPhotometricJsonKeys = R"(Photometric JSON keys (lfg4d eval --
   width, height                     the size each frame was drawn and scored at (its camera's)
   held_out                          true: only the frames the scene holds out (fuse --hold-out K) are scored;
                                     false: it holds none out, and every observed frame is scored
-  conventions.{drawing,covered,psnr,ssim,reference,empty}   how each figure was computed
+  conventions.{drawing,covered,picture,psnr,ssim,reference,empty}   how each figure was computed
   frames_scored, frames_empty       observed frames scored, and those covering under 1 % of the image
   mean_coverage                     mean fraction of each frame covered by the drawn scene
-  scene.{mean_psnr,median_psnr,mean_ssim}   the scene through each camera against its frame (dB; SSIM in [-1,1])
+  scene.{mean_psnr,median_psnr,mean_ssim}   the scene through each camera against its frame, holes at the
+                                    frame's mean colour, over the whole image (dB; SSIM in [-1,1])
+  scene.mean_psnr_covered           the same PSNR over the covered pixels only
   reference.{frames,mean_psnr,mean_ssim}    the previous observed frame against each frame with one
   reference.scene_mean_psnr         the scene's mean PSNR over those same frames
   reference.scene_beats_previous    how many of those frames the scene's picture scores higher than the previous frame
   worst[]                           frame indices of the five lowest scene PSNRs, lowest first
-  frames[].{frame_index,time,coverage,psnr,ssim,previous_psnr,previous_ssim}   per observed frame)";
+  frames[].{frame_index,time,coverage,psnr,psnr_covered,ssim,previous_psnr,previous_ssim}   per frame scored)";
 
 namespace {
 
@@ -72,19 +74,23 @@ ImageAgreement image_agreement(const cv::Mat& drawn, const cv::Mat& covered, con
   require_same(covered, frame, CV_8UC1, "the covered mask");
   const int n = cv::countNonZero(covered);
   if (n == 0) throw Error("image agreement: no pixel is covered");
+  cv::Mat picture(frame.size(), CV_8UC3, cv::mean(frame));
+  drawn.copyTo(picture, covered);
   cv::Mat diff;
-  cv::absdiff(drawn, frame, diff);
+  cv::absdiff(picture, frame, diff);
   diff.convertTo(diff, CV_32FC3);
-  cv::Mat squared = diff.mul(diff);
-  squared.setTo(0, covered == 0);
-  const cv::Scalar sum = cv::sum(squared);
-  const double mse = (sum[0] + sum[1] + sum[2]) / (3.0 * n);
-  ImageAgreement out;
+  const cv::Mat squared = diff.mul(diff);
   // An exact match is capped at 100 dB rather than infinity, so means stay finite.
-  out.psnr = mse <= 0 ? 100.0 : 10.0 * std::log10(255.0 * 255.0 / mse);
-  cv::Mat filled = frame.clone();
-  drawn.copyTo(filled, covered);
-  out.ssim = cv::mean(ssim_map(luminance(filled), luminance(frame)), covered)[0];
+  auto psnr = [](const cv::Scalar& sum, double values) {
+    const double mse = (sum[0] + sum[1] + sum[2]) / values;
+    return mse <= 0 ? 100.0 : 10.0 * std::log10(255.0 * 255.0 / mse);
+  };
+  ImageAgreement out;
+  out.psnr = psnr(cv::sum(squared), 3.0 * static_cast<double>(frame.total()));
+  cv::Mat drawn_squared;
+  squared.copyTo(drawn_squared, covered);
+  out.psnr_covered = psnr(cv::sum(drawn_squared), 3.0 * n);
+  out.ssim = cv::mean(ssim_map(luminance(picture), luminance(frame)))[0];
   return out;
 }
 
@@ -105,7 +111,7 @@ void split_rendering(const cv::Mat& rgba, cv::Mat& rgb, cv::Mat& covered) {
 }
 
 void summarise(PhotometricReport& r) {
-  std::vector<double> coverage, psnr, ssim, previous_psnr, previous_ssim, compared_psnr;
+  std::vector<double> coverage, psnr, psnr_covered, ssim, previous_psnr, previous_ssim, compared_psnr;
   std::vector<std::pair<double, int>> by_psnr;
   r.scored = r.empty = r.beats_previous = 0;
   for (const FrameAgreement& f : r.frames) {
@@ -116,6 +122,7 @@ void summarise(PhotometricReport& r) {
     }
     ++r.scored;
     psnr.push_back(f.scene.psnr);
+    psnr_covered.push_back(f.scene.psnr_covered);
     ssim.push_back(f.scene.ssim);
     by_psnr.emplace_back(f.scene.psnr, f.frame_index);
     if (f.has_previous) {
@@ -127,6 +134,7 @@ void summarise(PhotometricReport& r) {
   }
   r.mean_coverage = mean_of(coverage);
   r.mean_psnr = mean_of(psnr);
+  r.mean_psnr_covered = mean_of(psnr_covered);
   r.mean_ssim = mean_of(ssim);
   r.median_psnr = 0;
   if (!psnr.empty()) {
@@ -152,6 +160,7 @@ json photometric_report_json(const PhotometricReport& r) {
                       {"time", f.time},
                       {"coverage", f.coverage},
                       {"psnr", number_or_null(scored, f.scene.psnr)},
+                      {"psnr_covered", number_or_null(scored, f.scene.psnr_covered)},
                       {"ssim", number_or_null(scored, f.scene.ssim)},
                       {"previous_psnr", number_or_null(scored && f.has_previous, f.previous.psnr)},
                       {"previous_ssim", number_or_null(scored && f.has_previous, f.previous.ssim)}});
@@ -165,10 +174,11 @@ json photometric_report_json(const PhotometricReport& r) {
            {{"drawing", "the scene at each observed frame's time through that frame's camera, at its size, as lfg4d render "
                         "--camera frame:K draws it (splats, sky hidden, no overlays), over a transparent background"},
             {"covered", "drawn alpha >= 0.5; the colour is un-premultiplied there"},
-            {"psnr", "over the covered pixels' RGB, peak 255 (an exact match counts as 100 dB)"},
-            {"ssim", "luminance, 11x11 Gaussian window sigma 1.5, K1 0.01, K2 0.03; uncovered pixels take the frame's "
-                     "values; mean over the covered pixels"},
-            {"reference", "the previous observed frame's image scored against each frame over the same covered pixels"},
+            {"picture", "the drawn colour on covered pixels, the frame's mean colour elsewhere"},
+            {"psnr", "the picture's RGB over the whole image, peak 255 (an exact match counts as 100 dB); psnr_covered: "
+                     "over the covered pixels only"},
+            {"ssim", "the picture's luminance, 11x11 Gaussian window sigma 1.5, K1 0.01, K2 0.03, mean over the image"},
+            {"reference", "the previous observed frame's image as the picture of each frame"},
             {"empty", "frames covering under 1 % of the image are left out of the means"}}},
           {"frames_scored", r.scored},
           {"frames_empty", r.empty},
@@ -176,6 +186,7 @@ json photometric_report_json(const PhotometricReport& r) {
           {"scene",
            {{"mean_psnr", number_or_null(r.scored > 0, r.mean_psnr)},
             {"median_psnr", number_or_null(r.scored > 0, r.median_psnr)},
+            {"mean_psnr_covered", number_or_null(r.scored > 0, r.mean_psnr_covered)},
             {"mean_ssim", number_or_null(r.scored > 0, r.mean_ssim)}}},
           {"reference",
            {{"frames", r.compared},
@@ -195,8 +206,10 @@ std::string photometric_report_table(const PhotometricReport& r) {
   std::snprintf(line, sizeof line, "  frames scored %d, empty %d; mean coverage %.3f\n", r.scored, r.empty, r.mean_coverage);
   out << line;
   if (r.scored > 0) {
-    std::snprintf(line, sizeof line, "  scene through each camera:  PSNR mean %.2f dB, median %.2f dB; SSIM mean %.3f\n",
-                  r.mean_psnr, r.median_psnr, r.mean_ssim);
+    std::snprintf(line, sizeof line,
+                  "  scene through each camera:  PSNR mean %.2f dB, median %.2f dB (covered pixels only %.2f dB); SSIM "
+                  "mean %.3f\n",
+                  r.mean_psnr, r.median_psnr, r.mean_psnr_covered, r.mean_ssim);
     out << line;
   }
   if (r.compared > 0) {

@@ -11,11 +11,15 @@
 // Conventions (also in the report):
 //  - covered pixels: drawn alpha >= 0.5 (sky is hidden by the renderer's default filter, so it is
 //    mostly uncovered); the drawn colour is un-premultiplied there;
-//  - PSNR over the covered pixels' RGB (peak 255);
-//  - SSIM (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03) of the luminance,
-//    uncovered pixels taking the frame's own values, averaged over the covered pixels;
-//  - reference: the previous observed frame's image as the picture of this frame, scored over the
-//    same covered pixels (what showing the last frame would give; the first frame has none);
+//  - the picture scored: the drawn colour on covered pixels, the frame's mean colour elsewhere (the
+//    best constant guess), so a drawn point raises the score only where it predicts its pixel better
+//    than that; dropping points cannot buy a better score;
+//  - PSNR (peak 255) of that picture's RGB over the whole image, and, apart, over the covered pixels
+//    only (psnr_covered: how good what is drawn is, whatever it leaves out);
+//  - SSIM (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03) of the picture's
+//    luminance, averaged over the whole image;
+//  - reference: the previous observed frame's image as the picture of this frame (what showing the last
+//    frame would give; the first frame has none);
 //  - frames covering less than 1 % of the image are counted as empty and left out of the means.
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -27,10 +31,10 @@ namespace lfg::metrics {
 inline constexpr double kMinFrameCoverage = 0.01;
 
 struct ImageAgreement {
-  double psnr = 0, ssim = 0;
+  double psnr = 0, psnr_covered = 0, ssim = 0;
 };
 
-// DRAWN: RGB8 picture, COVERED: 8-bit mask (non-zero = scored), FRAME: RGB8, all the same size.
+// DRAWN: RGB8 picture, COVERED: 8-bit mask (non-zero = drawn), FRAME: RGB8, all the same size.
 // Throws lfg::Error when the sizes or types differ or nothing is covered.
 ImageAgreement image_agreement(const cv::Mat& drawn, const cv::Mat& covered, const cv::Mat& frame);
 
@@ -53,7 +57,7 @@ struct PhotometricReport {
   std::vector<FrameAgreement> frames;  // observed frames in frame order
   int scored = 0, empty = 0;           // frames with coverage at or above / below kMinFrameCoverage
   double mean_coverage = 0;
-  double mean_psnr = 0, median_psnr = 0, mean_ssim = 0;   // scored frames
+  double mean_psnr = 0, median_psnr = 0, mean_psnr_covered = 0, mean_ssim = 0;  // scored frames
   int compared = 0;                                        // scored frames with a previous frame
   double previous_mean_psnr = 0, previous_mean_ssim = 0;   // over those
   double scene_mean_psnr_compared = 0;                      // the scene's mean PSNR over the same frames

@@ -40,7 +40,8 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
   std::printf("[ kitti-seq1 ] ATE %.3f m over %.1f m (%.2f %%), path ratio %.3f, first-to-last rotation %.2f deg (truth %.2f)\n",
               ate, path, 100 * ate / path, p["path_ratio"].get<double>(), p["end_rotation_deg"].get<double>(),
               truth["end_rotation_deg"].get<double>());
-  // The bundled model (stage lfg-small-camvid-2, trained on CamVid's labels too) measures 0.80 m (1.3 %).
+  // The bundled model (stage lfg-small-camvid-2, trained on CamVid's labels too) measures 0.78 m (1.3 %;
+  // 0.80 m with fusion's confidence threshold at 0.1 before it was 0.2).
   // The synthetic-only model bundled before it measured 0.43 m (0.7 %) with each frame's depth tilt, 1.00 m
   // held to its depth; the README says why the real labels' model is bundled all the same.
   EXPECT_LT(ate, 0.015 * path);

@@ -31,6 +31,7 @@ TEST(FrameAgreement, AnExactPictureScoresTheCapAndAUniformOffsetItsClosedFormPsn
   const cv::Mat brighter = frame + cv::Scalar(10, 10, 10);
   const ImageAgreement off = image_agreement(brighter, all, frame);
   EXPECT_NEAR(off.psnr, 10 * std::log10(255.0 * 255.0 / 100.0), 1e-9);
+  EXPECT_DOUBLE_EQ(off.psnr_covered, off.psnr);
   EXPECT_LT(off.ssim, 1.0);
   EXPECT_GT(off.ssim, 0.9) << "a small brightness offset keeps the structure";
 
@@ -40,17 +41,31 @@ TEST(FrameAgreement, AnExactPictureScoresTheCapAndAUniformOffsetItsClosedFormPsn
   EXPECT_LT(image_agreement(flipped, all, frame).ssim, 0.5);
 }
 
-TEST(FrameAgreement, OnlyCoveredPixelsCount) {
+TEST(FrameAgreement, HolesCountAsTheFramesMeanColourSoDroppingPointsBuysNothing) {
   const cv::Mat frame = textured(64, 40);
-  cv::Mat drawn = frame.clone();
-  drawn(cv::Rect(0, 0, 32, 40)).setTo(cv::Scalar(0, 0, 0));  // wrong on the left half
   cv::Mat right(frame.size(), CV_8UC1, cv::Scalar(0));
   right(cv::Rect(32, 0, 32, 40)).setTo(255);
-  EXPECT_DOUBLE_EQ(image_agreement(drawn, right, frame).psnr, 100.0);
-  cv::Mat left = 255 - right;
-  EXPECT_LT(image_agreement(drawn, left, frame).psnr, 15.0);
-  EXPECT_THROW(image_agreement(drawn, cv::Mat(frame.size(), CV_8UC1, cv::Scalar(0)), frame), Error);
-  EXPECT_THROW(image_agreement(drawn(cv::Rect(0, 0, 10, 10)).clone(), right, frame), Error);
+  // Exact on the right half, nothing drawn on the left: the left half scores as the frame's mean colour.
+  const ImageAgreement half = image_agreement(frame, right, frame);
+  EXPECT_DOUBLE_EQ(half.psnr_covered, 100.0);
+  const cv::Scalar mean = cv::mean(frame);
+  double squared = 0;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 32; ++x)
+      for (int k = 0; k < 3; ++k) {
+        const double d = frame.at<cv::Vec3b>(y, x)[k] - std::round(mean[k]);
+        squared += d * d;
+      }
+  EXPECT_NEAR(half.psnr, 10 * std::log10(255.0 * 255.0 / (squared / (3.0 * frame.total()))), 1e-9);
+  const cv::Mat all(frame.size(), CV_8UC1, cv::Scalar(255));
+  EXPECT_GT(image_agreement(frame, all, frame).psnr, half.psnr + 10) << "drawing the left half right must pay";
+  cv::Mat black_left = frame.clone();
+  black_left(cv::Rect(0, 0, 32, 40)).setTo(cv::Scalar(0, 0, 0));
+  const ImageAgreement wrong = image_agreement(black_left, all, frame);
+  EXPECT_LT(wrong.psnr, half.psnr) << "drawing it wrong must cost more than leaving it out";
+  EXPECT_LT(wrong.ssim, image_agreement(frame, all, frame).ssim);
+  EXPECT_THROW(image_agreement(frame, cv::Mat(frame.size(), CV_8UC1, cv::Scalar(0)), frame), Error);
+  EXPECT_THROW(image_agreement(frame(cv::Rect(0, 0, 10, 10)).clone(), right, frame), Error);
 }
 
 TEST(FrameAgreement, SplitUnpremultipliesAndCoversFromHalfAlpha) {
@@ -73,9 +88,9 @@ TEST(FrameAgreement, TheSummaryLeavesEmptyFramesOutAndComparesWithThePreviousFra
     FrameAgreement f;
     f.frame_index = k;
     f.coverage = coverage;
-    f.scene = {psnr, 0.5};
+    f.scene = {psnr, psnr + 1, 0.5};
     f.has_previous = previous;
-    f.previous = {previous_psnr, 0.7};
+    f.previous = {previous_psnr, previous_psnr, 0.7};
     r.frames.push_back(f);
   };
   add(0, 0.8, 20, false, 0);
@@ -88,6 +103,7 @@ TEST(FrameAgreement, TheSummaryLeavesEmptyFramesOutAndComparesWithThePreviousFra
   EXPECT_NEAR(r.mean_coverage, (0.8 + 0.9 + 0.005 + 0.7) / 4, 1e-12);
   EXPECT_NEAR(r.mean_psnr, 64.0 / 3, 1e-12);
   EXPECT_DOUBLE_EQ(r.median_psnr, 20);
+  EXPECT_NEAR(r.mean_psnr_covered, 64.0 / 3 + 1, 1e-12);
   EXPECT_EQ(r.compared, 2);
   EXPECT_DOUBLE_EQ(r.previous_mean_psnr, 25.5);
   EXPECT_DOUBLE_EQ(r.scene_mean_psnr_compared, 22);
