@@ -72,7 +72,7 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std
       f.scene = metrics::image_agreement(drawn, covered, c.image);
       if (previous && previous->size() == c.image.size()) {
         f.has_previous = true;
-        f.previous = metrics::image_agreement(*previous, covered, c.image);
+        f.previous = metrics::image_agreement(*previous, cv::Mat(covered.size(), CV_8UC1, cv::Scalar(255)), c.image);
       }
     }
     report.frames.push_back(f);
