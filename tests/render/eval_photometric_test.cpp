@@ -95,6 +95,13 @@ TEST(EvalPhotometric, RefusesWhatItCannotScore) {
                               &output),
             0);
   EXPECT_NE(output.find("excludes"), std::string::npos) << output;
+  // Holding out every frame would leave nothing to draw: a usage error naming the flag, nothing written.
+  EXPECT_EQ(test::run_command(test::lfg4d_binary().string() + " fuse --hold-out 1 --pred " +
+                                  (dir / "scene" / "scene.npz").string() + " --out " + (dir / "held").string(),
+                              &output),
+            2);
+  EXPECT_NE(output.find("--hold-out"), std::string::npos) << output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "held"));
 }
 
 }  // namespace
