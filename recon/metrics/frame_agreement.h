@@ -13,7 +13,7 @@
 //    mostly uncovered); the drawn colour is un-premultiplied there;
 //  - the picture scored: the drawn colour on covered pixels, the frame's mean colour elsewhere (the
 //    best constant guess), so a drawn point raises the score only where it predicts its pixel better
-//    than that; dropping points cannot buy a better score;
+//    than that: leaving pixels out helps only where what was drawn there was worse than a flat colour;
 //  - PSNR (peak 255) of that picture's RGB over the whole image, and, apart, over the covered pixels
 //    only (psnr_covered: how good what is drawn is, whatever it leaves out);
 //  - SSIM (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03) of the picture's

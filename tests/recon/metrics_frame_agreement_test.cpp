@@ -41,7 +41,7 @@ TEST(FrameAgreement, AnExactPictureScoresTheCapAndAUniformOffsetItsClosedFormPsn
   EXPECT_LT(image_agreement(flipped, all, frame).ssim, 0.5);
 }
 
-TEST(FrameAgreement, HolesCountAsTheFramesMeanColourSoDroppingPointsBuysNothing) {
+TEST(FrameAgreement, HolesCountAsTheFramesMeanColourAndWrongPointsCostMoreThanHoles) {
   const cv::Mat frame = textured(64, 40);
   cv::Mat right(frame.size(), CV_8UC1, cv::Scalar(0));
   right(cv::Rect(32, 0, 32, 40)).setTo(255);
