@@ -15,6 +15,7 @@
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
 #include "render/gl_context.h"
+#include "render/image_io.h"
 #include "render/scene_frame_agreement.h"
 
 namespace lfg::app {
@@ -23,7 +24,7 @@ namespace {
 struct EvalCommand {
   std::string pred, scene, gt;
   bool whole_clip = false, photometric = false, json = false;
-  std::string gl = "auto";
+  std::string gl = "auto", figure;
   FuseCommandOptions fuse;  // --whole-clip chains as `lfg4d fuse` does: its defaults and its --pose-refine
 };
 
@@ -65,7 +66,13 @@ void whole_clip(const EvalCommand& c) {
 void photometric(const EvalCommand& c) {
   const Scene4D scene = fusion::load_scene(c.scene);
   auto context = render::create_offscreen_context(render::parse_context_kind(c.gl));
-  const metrics::PhotometricReport report = render::scene_frame_agreement(scene, c.scene);
+  cv::Mat figure;
+  const metrics::PhotometricReport report =
+      render::scene_frame_agreement(scene, c.scene, c.figure.empty() ? nullptr : &figure);
+  if (!c.figure.empty()) {
+    if (figure.empty()) throw file_error(c.scene, "no frame was scored, so there is no figure to write");
+    render::write_png(c.figure, figure);
+  }
   if (c.json) std::cout << metrics::photometric_report_json(report).dump(2) << "\n";
   else std::cout << metrics::photometric_report_table(report);
 }
@@ -83,13 +90,17 @@ void add_eval(CLI::App& root) {
   auto* gt = cmd->add_option("--gt", opt->gt,
                              "Ground truth: a gt.npz (lfg4d synth); whole clip also a KITTI poses.txt or a TUM trajectory")
                   ->check(CLI::ExistingFile);
-  cmd->add_flag("--photometric", opt->photometric,
+  auto* photometric_flag = cmd->add_flag("--photometric", opt->photometric,
                 "No ground truth: draw the scene through each observed camera and score it against that frame "
                 "(PSNR, SSIM, coverage; the previous frame as reference)")
       ->needs(scene)
       ->excludes(gt);
   cmd->add_option("--gl", opt->gl, "GL context for --photometric: auto (LFG_GL, else EGL then OSMesa) | egl | osmesa")
       ->capture_default_str();
+  cmd->add_option("--figure", opt->figure,
+                  "With --photometric: a PNG of the five worst frames, each row the frame, the scene drawn through its "
+                  "camera (holes black) and their difference")
+      ->needs(photometric_flag);
   cmd->add_flag("--whole-clip", opt->whole_clip,
                 "Refine and chain the prediction's windows as lfg4d fuse does (--pose-refine) and score the whole clip")
       ->needs(pred);

@@ -1,19 +1,51 @@
 #include "render/scene_frame_agreement.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
+#include <opencv2/imgproc.hpp>
 
 #include "recon/error.h"
 #include "recon/scene_at_time.h"
 #include "render/camera.h"
+#include "render/color_maps.h"
 #include "render/renderer.h"
 #include "render/scene_layers.h"
 #include "render/scene_scale.h"
 #include "splat/init_from_scene.h"
 
 namespace lfg::render {
+namespace {
 
-metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std::string& source) {
+// One figure row: caption strip, then the frame, the drawn scene and the difference side by side.
+cv::Mat figure_row(const cv::Mat& frame, const cv::Mat& drawn, const cv::Mat& covered, const metrics::FrameAgreement& f) {
+  const int w = frame.cols, h = frame.rows;
+  cv::Mat row(h + kFigureCaptionHeight, 3 * w, CV_8UC3, cv::Scalar(0, 0, 0));
+  frame.copyTo(row(cv::Rect(0, kFigureCaptionHeight, w, h)));
+  cv::Mat shown(frame.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  drawn.copyTo(shown, covered);
+  shown.copyTo(row(cv::Rect(w, kFigureCaptionHeight, w, h)));
+  cv::Mat picture(frame.size(), CV_8UC3, cv::mean(frame));
+  drawn.copyTo(picture, covered);
+  cv::Mat diff, grey;
+  cv::absdiff(picture, frame, diff);
+  cv::cvtColor(diff, grey, cv::COLOR_RGB2GRAY);
+  cv::Mat heat = row(cv::Rect(2 * w, kFigureCaptionHeight, w, h));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Rgb8 c = magma(grey.at<uint8_t>(y, x) / 128.0f);
+      heat.at<cv::Vec3b>(y, x) = cv::Vec3b(c[0], c[1], c[2]);
+    }
+  char caption[128];
+  std::snprintf(caption, sizeof caption, "frame %d  PSNR %.1f dB  coverage %.2f", f.frame_index, f.scene.psnr, f.coverage);
+  cv::putText(row, caption, cv::Point(4, kFigureCaptionHeight - 5), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return row;
+}
+
+}  // namespace
+
+metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std::string& source, cv::Mat* figure) {
   // The first observed camera of each frame, as frame:K picks it.
   std::map<int, int> observed;
   for (size_t i = 0; i < scene.cameras.size(); ++i) {
@@ -41,6 +73,22 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std
   base.background = Eigen::Vector4f::Zero();  // transparent, so alpha is the coverage
   renderer.set_layers(base);
 
+  // The scene through camera INDEX at its frame's time: un-premultiplied RGB and the covered mask.
+  auto draw = [&](int index, cv::Mat& drawn, cv::Mat& covered) {
+    const SceneCamera& c = scene.cameras[index];
+    const VisibleAt visible = visible_at(scene, c.time, FramePreference::Observed, period);
+    TimeLayers moving = build_time_layers(scene, &gaussians, options, visible, c.time, -1, scale);
+    SceneLayers now;
+    now.points.push_back(base.points.front());
+    now.points.push_back(std::move(moving.points));
+    now.background = base.background;
+    renderer.set_layers_keeping_splats(now);
+    renderer.set_dynamic_splats(moving.splats);
+    metrics::split_rendering(
+        renderer.render_image(camera_through_frame(c.cam_to_world, c.intrinsics, c.width, c.height, c.width, c.height)),
+        drawn, covered);
+  };
+
   metrics::PhotometricReport report;
   report.source = source;
   report.held_out = held_out;
@@ -51,18 +99,8 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std
       previous = &c.image;
       continue;
     }
-    const VisibleAt visible = visible_at(scene, c.time, FramePreference::Observed, period);
-    TimeLayers moving = build_time_layers(scene, &gaussians, options, visible, c.time, -1, scale);
-    SceneLayers now;
-    now.points.push_back(base.points.front());
-    now.points.push_back(std::move(moving.points));
-    now.background = base.background;
-    renderer.set_layers_keeping_splats(now);
-    renderer.set_dynamic_splats(moving.splats);
-    const cv::Mat rgba =
-        renderer.render_image(camera_through_frame(c.cam_to_world, c.intrinsics, c.width, c.height, c.width, c.height));
     cv::Mat drawn, covered;
-    metrics::split_rendering(rgba, drawn, covered);
+    draw(index, drawn, covered);
 
     metrics::FrameAgreement f;
     f.frame_index = frame_index;
@@ -81,6 +119,18 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std
     previous = &c.image;
   }
   metrics::summarise(report);
+  if (figure) {
+    // Drawn again rather than kept from the pass above, so memory stays one frame whatever the clip's length.
+    std::vector<cv::Mat> rows;
+    for (int k : report.worst) {
+      const auto f = std::find_if(report.frames.begin(), report.frames.end(),
+                                  [&](const metrics::FrameAgreement& a) { return a.frame_index == k; });
+      cv::Mat drawn, covered;
+      draw(observed.at(k), drawn, covered);
+      rows.push_back(figure_row(scene.cameras[observed.at(k)].image, drawn, covered, *f));
+    }
+    if (!rows.empty()) cv::vconcat(rows, *figure);
+  }
   return report;
 }
 

@@ -14,6 +14,13 @@ namespace lfg::render {
 // frames only when the scene holds any out (fusion::FuseOptions::hold_out_every), else every frame.
 // The reference's "previous frame" is the previous observed frame, held out or not. Throws lfg::Error
 // naming SOURCE when the scene has no observed frame with an image.
-metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std::string& source);
+//
+// FIGURE (may be null) receives an RGB8 picture of the report's worst frames (report.worst, lowest
+// PSNR first), one row each under a 16-pixel caption "frame K  PSNR x dB  coverage c": the frame, the
+// scene drawn through its camera (uncovered pixels black), and |drawn - frame| in magma (uncovered
+// pixels at the frame's mean colour, as scored: black = agreement, bright = 128 levels or more).
+inline constexpr int kFigureCaptionHeight = 16;
+metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std::string& source,
+                                                 cv::Mat* figure = nullptr);
 
 }  // namespace lfg::render

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "recon/fusion/scene_io.h"
 #include "recon/prediction_io.h"
+#include "render/scene_frame_agreement.h"
 #include "tests/common/test_support.h"
 
 namespace lfg::render {
@@ -66,6 +69,24 @@ TEST(EvalPhotometric, AGroundTruthSceneAgreesWithItsHeldOutFramesAndAPileOfFrame
   EXPECT_LT(figure(piled, "mean_psnr_covered"), figure(truth, "mean_psnr_covered") - 2.0);
   EXPECT_LT(figure(piled, "mean_psnr"), figure(truth, "mean_psnr") - 0.5);
   EXPECT_LT(figure(piled, "mean_ssim"), figure(truth, "mean_ssim") - 0.03);
+
+  // --figure: one row per worst frame (all four here), the frame itself in the first cell.
+  const auto png = dir / "worst.png";
+  ASSERT_EQ(test::run_command(test::lfg4d_binary().string() + " eval --gl osmesa --photometric --scene " +
+                                  truth_scene.string() + " --figure " + png.string(),
+                              &output),
+            0)
+      << output;
+  cv::Mat bgr = cv::imread(png.string(), cv::IMREAD_COLOR), rgb;
+  ASSERT_FALSE(bgr.empty());
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  EXPECT_EQ(rgb.cols, 3 * 224);
+  EXPECT_EQ(rgb.rows, 4 * (126 + kFigureCaptionHeight));
+  const Scene4D scene = fusion::load_scene(truth_scene);
+  const int worst = truth["worst"][0];
+  for (const auto& c : scene.cameras)
+    if (c.frame_index == worst && !c.is_future)
+      EXPECT_EQ(cv::norm(rgb(cv::Rect(0, kFigureCaptionHeight, 224, 126)), c.image, cv::NORM_INF), 0) << "frame " << worst;
 }
 
 TEST(EvalPhotometric, RefusesWhatItCannotScore) {
@@ -95,6 +116,8 @@ TEST(EvalPhotometric, RefusesWhatItCannotScore) {
                               &output),
             0);
   EXPECT_NE(output.find("excludes"), std::string::npos) << output;
+  EXPECT_EQ(test::run_command(eval + "--scene " + (dir / "scene").string() + " --figure " + (dir / "f.png").string(), &output), 2);
+  EXPECT_NE(output.find("--photometric"), std::string::npos) << output;
   // Holding out every frame would leave nothing to draw: a usage error naming the flag, nothing written.
   EXPECT_EQ(test::run_command(test::lfg4d_binary().string() + " fuse --hold-out 1 --pred " +
                                   (dir / "scene" / "scene.npz").string() + " --out " + (dir / "held").string(),
