@@ -16,10 +16,12 @@
 namespace lfg::render {
 namespace {
 
-nlohmann::json photometric_json(const std::filesystem::path& scene) {
+// The JSON report of SCENE (stderr left out: a GL driver's warnings must not break the parse), with
+// FLAGS added to the command.
+nlohmann::json photometric_json(const std::filesystem::path& scene, const std::string& flags = "") {
   std::string output;
   const int rc = test::run_command(test::lfg4d_binary().string() + " eval --gl osmesa --photometric --json --scene " +
-                                       scene.string(),
+                                       scene.string() + " " + flags + " 2>/dev/null",
                                    &output);
   EXPECT_EQ(rc, 0) << output;
   return nlohmann::json::parse(output.substr(output.find('{')));
@@ -70,20 +72,17 @@ TEST(EvalPhotometric, AGroundTruthSceneAgreesWithItsHeldOutFramesAndAPileOfFrame
   EXPECT_LT(figure(piled, "mean_psnr"), figure(truth, "mean_psnr") - 0.5);
   EXPECT_LT(figure(piled, "mean_ssim"), figure(truth, "mean_ssim") - 0.03);
 
-  // --figure: one row per worst frame (all four here), the frame itself in the first cell.
+  // --figure: one row per worst frame (all four here), the frame itself in the first cell; the worst
+  // frame read from the same run's report.
   const auto png = dir / "worst.png";
-  ASSERT_EQ(test::run_command(test::lfg4d_binary().string() + " eval --gl osmesa --photometric --scene " +
-                                  truth_scene.string() + " --figure " + png.string(),
-                              &output),
-            0)
-      << output;
+  const nlohmann::json drawn = photometric_json(truth_scene, "--figure " + png.string());
   cv::Mat bgr = cv::imread(png.string(), cv::IMREAD_COLOR), rgb;
   ASSERT_FALSE(bgr.empty());
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   EXPECT_EQ(rgb.cols, 3 * 224);
   EXPECT_EQ(rgb.rows, 4 * (126 + kFigureCaptionHeight));
   const Scene4D scene = fusion::load_scene(truth_scene);
-  const int worst = truth["worst"][0];
+  const int worst = drawn["worst"][0];
   for (const auto& c : scene.cameras)
     if (c.frame_index == worst && !c.is_future)
       EXPECT_EQ(cv::norm(rgb(cv::Rect(0, kFigureCaptionHeight, 224, 126)), c.image, cv::NORM_INF), 0) << "frame " << worst;
