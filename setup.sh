@@ -57,10 +57,10 @@ case "${1:-}" in
     # through the model (predict, fuse, export), then figures, a render and the scores against the
     # clip's exact ground truth, per window and over the whole clip.
     demo=out/demo
-    ./build/lfg4d synth --seed 7 --frames 24 --hz 10 --size 224x126 --out "$demo/clip"
+    ./build/lfg4d synth --seed 7 --frames 24 --hz 10 --frame-size 224x126 --out "$demo/clip"
     ./build/lfg4d run "$demo/clip/clip.mp4" --hz 10 --out "$demo/run"
     ./build/lfg4d figure --pred "$demo/run/prediction.npz" --ref "$demo/clip/gt.npz" --out "$demo/figure.png"
-    ./build/lfg4d render --scene "$demo/run" --camera orbit:30,25,1.5x --size 1280x720 --out "$demo/orbit.png"
+    ./build/lfg4d render --scene "$demo/run" --camera orbit:30,25,1.5x --image-size 1280x720 --out "$demo/orbit.png"
     ./build/lfg4d eval --pred "$demo/run/prediction.npz" --gt "$demo/clip/gt.npz"
     ./build/lfg4d eval --scene "$demo/run" --gt "$demo/clip/gt.npz"   # the whole clip's trajectory and cloud
     echo "demo: results in $demo/ (run/ holds the scene, splats and exports)"

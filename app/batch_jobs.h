@@ -3,7 +3,7 @@
 // pipeline of `lfg4d run`) and fingerprint it (the weights and the values of the run options).
 #include <CLI/CLI.hpp>
 
-#include "app/run_pipeline.h"
+#include "app/run_clip.h"
 #include "recon/batch/batch_run.h"
 
 namespace lfg::app {

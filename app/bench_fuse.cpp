@@ -23,6 +23,7 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
+#include "pipeline/pipeline.h"
 #include "recon/fusion/aligned_frame.h"
 #include "recon/fusion/fuse.h"
 #include "recon/fusion/voxel_grid.h"
@@ -206,8 +207,10 @@ void run_bench_fuse(const BenchFuseOptions& o) {
   std::vector<fusion::AlignedFrame> aligned(window.frames.size());
   const double aligning = best_cpu_seconds(o.repeats, [&] {
     fusion::FilterCounts c;
-    for (size_t k = 0; k < window.frames.size(); ++k)
-      aligned[k] = fusion::align_frame(window.frames[k], window.width, window.height, fusion::Sim3{}, filter, c);
+    for (size_t k = 0; k < window.frames.size(); ++k) {
+      fusion::filter_frame(window.frames[k], window.width, window.height, filter, keep, c);
+      aligned[k] = fusion::align_frame(window.frames[k], window.width, window.height, fusion::Sim3{}, keep);
+    }
   });
   report("align_frame (filter + to world)", points, aligning, read_pass, "read pass");
 
@@ -282,8 +285,17 @@ void run_bench_fuse(const BenchFuseOptions& o) {
               "over them), scale error %.1e\n",
               chaining * 1e3, a.correspondences, 100 * read_pass / 2 / chaining, std::abs(a.scale * moved.scale - 1));
 
+  // Through the pipeline's fuse stage, timed inside it (the copy of the window that the run takes is not).
+  pipeline::Options fuse_only;
+  fuse_only.last = pipeline::Stage::Fuse;
+  fuse_only.refine.mode = pose::RefineMode::Off;
   fusion::FuseReport fuse_report;
-  const double fusing = best_cpu_seconds(std::max(1, o.repeats / 2), [&] { fusion::fuse_prediction(window, {}, &fuse_report); });
+  double fusing = 1e300;
+  for (int r = 0; r < std::max(1, o.repeats / 2); ++r) {
+    pipeline::Result fused = pipeline::run(pipeline::Input::predicted(window, "bench window"), fuse_only);
+    fusing = std::min(fusing, fused.seconds.fuse);
+    fuse_report = std::move(fused.fuse_report);
+  }
   report("fuse_prediction (whole window)", points, fusing, read_pass, "read pass");
   std::printf("    (%zu moving pixels tracked as objects, motion from the %s)\n", fuse_report.moving_pixels,
               fuse_report.motion_source.c_str());

@@ -83,7 +83,7 @@ FrameTimes time_frames(render::Renderer& renderer, render::Framebuffer& fb, int 
 }
 
 void run(const BenchRenderOptions& opt) {
-  const Size size = parse_size(opt.size);
+  const Size size = parse_size(opt.size, "--image-size");
   auto context = render::create_offscreen_context(render::parse_context_kind(opt.gl));
   const render::ContextInfo info = context->info();
   const char* threads = std::getenv("LP_NUM_THREADS");
@@ -153,7 +153,7 @@ void add_bench_render(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("render", "Benchmark the renderer: splat sort, 1 M splats at 1280x720, points");
   auto opt = std::make_shared<BenchRenderOptions>();
   cmd->add_option("--frames", opt->frames, "Frames per measurement")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--size", opt->size, "Framebuffer size WxH")->capture_default_str();
+  cmd->add_option("--image-size", opt->size, "Framebuffer (image) size WxH")->capture_default_str();
   cmd->add_option("--gl", opt->gl, "GL context: osmesa | egl | auto")->capture_default_str();
   cmd->callback([opt] { run(*opt); });
 }

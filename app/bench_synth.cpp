@@ -56,11 +56,11 @@ void add_bench_synth(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("synth", "Synthetic world: frames per second, threads vs one thread");
   auto opt = std::make_shared<BenchSynthCommand>();
   cmd->add_option("--frames", opt->frames, "Frames per clip")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--size", opt->size, "Frame size WxH")->capture_default_str();
+  cmd->add_option("--frame-size", opt->size, "Frame size WxH")->capture_default_str();
   cmd->add_option("--threads", opt->threads, "Threads of the measured run")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opt->seed, "World seed")->capture_default_str();
   cmd->callback([opt] {
-    const Size size = parse_size(opt->size);
+    const Size size = parse_size(opt->size, "--frame-size");
     SynthOptions options;
     options.seed = opt->seed;
     options.frames = opt->frames;

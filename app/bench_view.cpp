@@ -97,7 +97,7 @@ std::shared_ptr<ui::LoadedScene> bench_scene(const BenchViewOptions& o, bool sta
 ui::ViewerRunReport measure(const BenchViewOptions& o, std::shared_ptr<ui::LoadedScene> scene, bool splats,
                             const std::string& screenshot) {
   ui::ViewerRun run;
-  const Size size = parse_size(o.size);
+  const Size size = parse_size(o.size, "--window-size");
   run.width = size.width;
   run.height = size.height;
   run.context = render::parse_context_kind(o.gl);
@@ -137,7 +137,7 @@ void add_bench_view(CLI::App& bench) {
   auto o = std::make_shared<BenchViewOptions>();
   cmd->add_option("--points", o->points, "Static points")->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frames per measurement")->capture_default_str();
-  cmd->add_option("--size", o->size, "Viewer size WxH")->capture_default_str();
+  cmd->add_option("--window-size", o->size, "Viewer window size WxH")->capture_default_str();
   cmd->add_option("--gl", o->gl, "Offscreen context: osmesa or egl")->capture_default_str();
   cmd->callback([o] { run_bench(*o); });
 }

@@ -6,13 +6,13 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "app/fuse_pipeline.h"
+#include "app/fusion_flags.h"
+#include "pipeline/pipeline.h"
 #include "recon/error.h"
 #include "recon/fusion/scene_io.h"
 #include "recon/metrics/clip_trajectory.h"
 #include "recon/metrics/evaluate.h"
 #include "recon/metrics/scene_eval.h"
-#include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
 #include "render/gl_context.h"
 #include "render/image_io.h"
@@ -43,13 +43,14 @@ void whole_clip(const EvalCommand& c) {
     const Scene4D scene = fusion::load_scene(c.scene);
     report = metrics::evaluate_whole_clip(metrics::scene_trajectory(scene), truth, c.scene, "scene", &scene.static_cloud);
   } else {
-    Prediction pred = load_prediction(c.pred);
     // Refined and chained exactly as `lfg4d fuse` does with its default options.
-    const nlohmann::json refinement = pose::refine_poses_once(pred, c.fuse.pose_refine.options());
-    const fusion::FuseOptions fuse = to_fuse_options(c.fuse);
+    pipeline::Options options = to_pipeline_options(c.fuse, {});
+    options.last = pipeline::Stage::Refine;
+    const pipeline::Result refined = pipeline::run(pipeline::Input::predicted(load_prediction(c.pred), c.pred), options);
+    const nlohmann::json& refinement = refined.refinement;
     std::vector<metrics::TrajectoryFrame> trajectory;
     try {
-      trajectory = metrics::chained_trajectory(pred, fuse.filter, fuse.chain);
+      trajectory = metrics::chained_trajectory(refined.prediction, options.fuse.filter, options.fuse.chain);
     } catch (const Error& e) {
       throw file_error(c.pred, e.what());
     }
@@ -64,11 +65,13 @@ void whole_clip(const EvalCommand& c) {
 }
 
 void photometric(const EvalCommand& c) {
-  const Scene4D scene = fusion::load_scene(c.scene);
+  pipeline::Options options;
+  options.last = pipeline::Stage::Splats;
+  const pipeline::Result r = pipeline::run(pipeline::Input::scene_folder(c.scene), options);
   auto context = render::create_offscreen_context(render::parse_context_kind(c.gl));
   cv::Mat figure;
   const metrics::PhotometricReport report =
-      render::scene_frame_agreement(scene, c.scene, c.figure.empty() ? nullptr : &figure);
+      render::scene_frame_agreement(r.scene, r.splats, c.scene, c.figure.empty() ? nullptr : &figure);
   if (!c.figure.empty()) {
     if (figure.empty()) throw file_error(c.scene, "no frame was scored, so there is no figure to write");
     render::write_png(c.figure, figure);

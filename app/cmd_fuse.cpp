@@ -1,13 +1,12 @@
 // `lfg4d fuse`: a prediction (or a gt.npz from `lfg4d synth`, a perfect prediction) -> scene folder
 // with splats and exports (layout in the README, "Output folder").
 #include <memory>
-#include <spdlog/spdlog.h>
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
-#include "app/fuse_pipeline.h"
-#include "recon/clip.h"
-#include "recon/fusion/clip_colours.h"
+#include "app/fusion_flags.h"
+#include "app/pipeline_report.h"
+#include "pipeline/pipeline.h"
 #include "recon/prediction_io.h"
 
 namespace lfg::app {
@@ -21,15 +20,11 @@ struct FuseCommand {
 
 void run_fuse(const FuseCommand& c) {
   Prediction prediction = load_prediction(c.pred);
-  const bool has_images = std::all_of(prediction.frames.begin(), prediction.frames.end(), [](const auto& f) { return !f.image.empty(); });
-  if (!c.clip.empty() && !has_images) {
-    const Clip clip = load_clip(c.clip, clip_options_for(prediction, c.clip_flags));
-    if (const int missing = fusion::attach_clip_images(prediction, clip); missing > 0)
-      spdlog::warn("{}: {} of {} frames have no matching clip frame and stay grey", c.clip, missing, prediction.frames.size());
-  } else if (c.clip.empty() && !has_images) {
-    spdlog::warn("{}: no images in the prediction and no --clip: points are grey", c.pred);
-  }
-  fuse_and_write(prediction, c.fuse, c.out);
+  pipeline::Options options = to_pipeline_options(c.fuse, c.out);
+  options.decode = clip_options_for(prediction, c.clip_flags);  // the colours' clip, read as the prediction was
+  const pipeline::Result r = pipeline::run(pipeline::Input::predicted(std::move(prediction), c.pred, c.clip), options);
+  print_fusion(r, options, stdout);
+  print_exports(r, stdout);
 }
 
 }  // namespace

@@ -12,15 +12,14 @@
 #include "app/commands.h"
 #include "app/device_option.h"
 #include "app/model_flags.h"
-#include "app/fuse_pipeline.h"
-#include "app/run_pipeline.h"
-#include "recon/clip.h"
+#include "app/fusion_flags.h"
+#include "app/run_clip.h"
+#include "pipeline/pipeline.h"
 #include "recon/model/predictor.h"
-#include "recon/pose/pose_refine.h"
-#include "recon/prediction_io.h"
 
 namespace lfg::app {
 namespace {
+namespace fs = std::filesystem;
 
 struct PredictCommand {
   ModelFlags model;
@@ -53,36 +52,34 @@ class ProgressBar {
 };
 
 void run_predict(const PredictCommand& opt) {
-  PredictOptions options = to_predict_options(opt.model);
   const std::string model = model_path(opt.model).string();
   refuse_output_over_input("--out", opt.out, {{"--input", opt.input}, {"--model", model}});
-  const Clip clip = load_clip(opt.input, opt.clip.clip_options());
+  pipeline::Options options;
+  options.decode = opt.clip.clip_options();
+  options.predict = to_predict_options(opt.model);
+  options.predict.aspect = opt.clip.aspect_mode();
+  if (!opt.no_cache) options.predict.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
+  options.refine = opt.pose_refine.options();
+  options.last = pipeline::Stage::Refine;
+  options.prediction_file = opt.out;
+  options.half = opt.half;
   Predictor predictor = load_predictor(opt.model);
-  options.aspect = opt.clip.aspect_mode();
-  if (!opt.no_cache) options.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
-  const NetworkView view = predictor.network_view(clip.width(), clip.height(), options);
-  if (view.kind != NetworkView::Kind::Whole)
-    spdlog::info("{}x{} frames {} to {}x{} at ({}, {}) for the {}x{} network input", clip.width(), clip.height(),
-                 view.kind == NetworkView::Kind::Crop ? "centre-cropped" : "padded", view.region.width, view.region.height,
-                 view.region.x, view.region.y, view.width, view.height);
-  const int future = predictor.future_frames(options);
-
-  ProgressBar bar(std::min<int>(opt.model.observed, static_cast<int>(clip.size())));
-  PredictStats stats;
-  Prediction prediction = predictor.predict(clip, options, [&](int done, int total) { bar.update(done, total); },
-                                            nullptr, &stats);
-  pose::refine_poses_once(prediction, opt.pose_refine.options());
-  save_prediction(prediction, opt.out, opt.half);
+  ProgressBar bar(opt.model.observed);
+  pipeline::Callbacks callbacks;
+  callbacks.on_window = [&](int done, int total) { bar.update(done, total); };
+  const pipeline::Result r = pipeline::run(pipeline::Input::clip_file(opt.input), options, pipeline::given(predictor), callbacks);
+  const Prediction& prediction = r.prediction;
+  const PredictStats& stats = r.predict_stats;
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
-            << prediction.observed << " observed + " << future << " future) at " << view.width << "x" << view.height
-            << " on the " << device_name(options.device) << " from " << clip.size() << " sampled frames of " << clip.source
-            << "\n"
+            << prediction.observed << " observed + " << prediction.future << " future) at " << r.network_view.width << "x"
+            << r.network_view.height << " on the " << device_name(options.predict.device) << " from " << r.clip.size()
+            << " sampled frames of " << r.clip.source << "\n"
             << stats.computed << " windows computed";
   if (stats.computed > 0)
     std::printf(" in %.1f s (%.2f s per window, %.2f observed frames/s)", stats.seconds, stats.seconds / stats.computed,
                 stats.computed * prediction.observed / stats.seconds);
-  std::cout << ", " << stats.reused << " reused from the cache" << (options.cache_dir.empty() ? "" : " " + options.cache_dir.string())
-            << "\n";
+  const fs::path& cache = options.predict.cache_dir;
+  std::cout << ", " << stats.reused << " reused from the cache" << (cache.empty() ? "" : " " + cache.string()) << "\n";
 }
 
 }  // namespace

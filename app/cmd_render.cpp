@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "pipeline/pipeline.h"
 #include "recon/error.h"
 #include "recon/fusion/scene_io.h"
 #include "render/camera_spec.h"
@@ -13,7 +14,6 @@
 #include "recon/scene_at_time.h"
 #include "render/scene_layers.h"
 #include "render/scene_scale.h"
-#include "splat/init_from_scene.h"
 #include "splat/ply_3dgs.h"
 #include "splat/splat_file.h"
 
@@ -29,8 +29,13 @@ struct RenderCommand {
   std::string frames = "all";
 };
 
-splat::GaussianScene load_splats(const RenderCommand& opt, const Scene4D& scene) {
-  if (opt.splats.empty()) return splat::init_from_scene(scene);  // as the viewer does
+// The splats to draw: read from --splats, or made from the scene as the viewer makes them.
+splat::GaussianScene load_splats(const RenderCommand& opt, const std::shared_ptr<const Scene4D>& scene) {
+  if (opt.splats.empty()) {
+    pipeline::Options options;
+    options.last = pipeline::Stage::Splats;
+    return pipeline::run(pipeline::Input::fused(scene, opt.scene), options).splats;
+  }
   const std::filesystem::path path(opt.splats);
   splat::GaussianScene file;
   if (path.extension() == ".splat") file.static_gaussians = splat::read_splat_file(path);
@@ -40,8 +45,9 @@ splat::GaussianScene load_splats(const RenderCommand& opt, const Scene4D& scene)
 }
 
 void run(const RenderCommand& opt) {
-  const Size size = parse_size(opt.size);
-  const Scene4D scene = fusion::load_scene(opt.scene);
+  const Size size = parse_size(opt.size, "--image-size");
+  const auto loaded = std::make_shared<const Scene4D>(fusion::load_scene(opt.scene));
+  const Scene4D& scene = *loaded;
   const render::CameraChoice view =
       render::parse_camera_spec(opt.camera, scene, std::isnan(opt.time) ? 0.0 : opt.time, size.width, size.height);
   const double time = std::isnan(opt.time) ? view.time : opt.time;
@@ -62,7 +68,7 @@ void run(const RenderCommand& opt) {
   layers.predicted_cloud = opt.predicted_cloud;
   layers.all_frustums = opt.all_frustums;
   layers.frames = render::parse_frame_filter(opt.frames);
-  const splat::GaussianScene gaussians = layers.as_splats ? load_splats(opt, scene) : splat::GaussianScene{};
+  const splat::GaussianScene gaussians = layers.as_splats ? load_splats(opt, loaded) : splat::GaussianScene{};
   const VisibleAt visible = visible_at(scene, time, FramePreference::Observed, frame_period(scene));
   const render::SceneLayers drawn =
       render::scene_layers(scene, &gaussians, layers, visible, time, render::measure_scene(scene));
@@ -85,7 +91,7 @@ void add_render(CLI::App& root) {
   cmd->add_option("--scene", opt->scene, "Scene folder (from fuse or run)")->required();
   cmd->add_option("--time", opt->time, "Time in seconds (default: the frame's time for frame:K, else 0)");
   cmd->add_option("--camera", opt->camera, "frame:K | orbit:AZ,EL,DIST (DIST: scene units, or Kx of the scene's size) | FILE.json")->capture_default_str();
-  cmd->add_option("--size", opt->size, "Image size WxH")->capture_default_str();
+  cmd->add_option("--image-size", opt->size, "Image size WxH")->capture_default_str();
   cmd->add_option("--out", opt->out, "Output PNG")->required();
   cmd->add_option("--draw", opt->draw,
                   "points | splats (the static cloud and moving things as Gaussian splats) | auto (splats through a "

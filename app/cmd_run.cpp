@@ -1,11 +1,11 @@
-// `lfg4d run`: predict (recon/model/predictor.h), fuse and export a clip in one go (app/run_pipeline.h).
+// `lfg4d run`: predict (recon/model/predictor.h), fuse and export a clip in one go (app/run_clip.h).
 // The prediction is kept in OUT/prediction.npz; per-window results wait in OUT/prediction.cache until
 // the run is complete, so an interrupted run resumes; OUT/figure.png is the paper-style grid of the
 // first window.
 #include <memory>
 
 #include "app/commands.h"
-#include "app/run_pipeline.h"
+#include "app/run_clip.h"
 
 namespace lfg::app {
 namespace {

@@ -6,6 +6,8 @@
 
 #include "app/commands.h"
 #include "recon/atomic_file.h"
+#include "recon/model/model_config.h"
+#include "recon/network_view.h"
 #include "recon/synth/synth_output.h"
 #include "recon/synth/world.h"
 
@@ -21,14 +23,12 @@ struct SynthCommand {
   bool png = false, vary_camera = false, vary_light = false;
 };
 
-// The model works on 14-pixel patches, so clips are made in sizes it can take without resizing.
-// Returns what is wrong with a --size value, or an empty string.
-std::string patch_size_problem(const std::string& text) {
+// The model works on patches (pi3's 14 pixels), so clips are made in sizes it can take without
+// resizing. Returns what is wrong with a --frame-size value, or an empty string.
+std::string frame_size_problem(const std::string& text) {
   try {
-    const Size s = parse_size(text);
-    if (s.width % 14 != 0 || s.height % 14 != 0)
-      return "'" + text + "': width and height must be multiples of 14 (for example 518x294)";
-    return "";
+    const Size s = parse_size(text, "--frame-size");
+    return patch_size_problem({s.width, s.height}, ModelConfig{}.patch);
   } catch (const CLI::ValidationError&) {
     return "'" + text + "' is not WIDTHxHEIGHT (for example 518x294)";
   }
@@ -42,9 +42,9 @@ void add_synth(CLI::App& root) {
   cmd->add_option("--seed", opt->seed, "World seed (same seed, same clip, byte for byte)")->capture_default_str();
   cmd->add_option("--frames", opt->frames, "Number of frames")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--hz", opt->hz, "Frame rate (frames per second)")->capture_default_str()->check(CLI::Range(0.001, 1000.0));
-  cmd->add_option("--size", opt->size, "Frame size WxH (multiples of 14)")
+  cmd->add_option("--frame-size", opt->size, "Frame size WxH (multiples of 14)")
       ->capture_default_str()
-      ->check(CLI::Validator([](std::string& text) { return patch_size_problem(text); }, "WxH"));
+      ->check(CLI::Validator([](std::string& text) { return frame_size_problem(text); }, "WxH"));
   cmd->add_option("--out", opt->out, "Output folder (created if missing)")->required();
   cmd->add_flag("--png", opt->png, "Also write PNG frames to OUT/frames/");
   cmd->add_flag("--vary-camera", opt->vary_camera,
@@ -58,7 +58,7 @@ void add_synth(CLI::App& root) {
       "points, camera_poses, intrinsics, segmentation, motion, conf, instance, images). Sky pixels have depth 1000 m\n"
       "and conf 0; motion is 1 on things that move in the world (parked cars are 0).");
   cmd->callback([opt] {
-    const Size size = parse_size(opt->size);  // validated while parsing
+    const Size size = parse_size(opt->size, "--frame-size");  // validated while parsing
     SynthOptions options;
     options.seed = opt->seed;
     options.frames = opt->frames;

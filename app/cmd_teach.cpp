@@ -12,8 +12,8 @@
 #include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/model_flags.h"
+#include "pipeline/pipeline.h"
 #include "recon/atomic_file.h"
-#include "recon/clip.h"
 #include "recon/error.h"
 #include "recon/model/predictor.h"
 #include "recon/model/segmenter.h"
@@ -75,15 +75,20 @@ void run_teach(TeachCommand opt) {
                              {"clips", nlohmann::json::array()}};
   int files = 0;
   for (size_t c = 0; c < opt.clips.size(); ++c) {
-    const Clip clip = load_clip(opt.clips[c], opt.clip.clip_options());
+    pipeline::Options stages;
+    stages.decode = opt.clip.clip_options();
+    stages.last = pipeline::Stage::Decode;
+    Clip clip = pipeline::run(pipeline::Input::clip_file(opt.clips[c]), stages).clip;
     if (static_cast<int>(clip.size()) < opt.model.observed)
       throw file_error(opt.clips[c], "has " + std::to_string(clip.size()) + " sampled frames; a teacher window needs " +
                                          std::to_string(opt.model.observed) + " (N + M)");
-    // Finished windows wait in a per-clip cache, so an interrupted run resumes where it stopped; the
-    // cache goes once the clip's files are written.
-    PredictOptions clip_options = options;
-    clip_options.cache_dir = fs::path(opt.out) / ".cache" / stems[c];
-    const Prediction prediction = teacher.predict(clip, clip_options);
+    // The teacher's own poses are the targets: no refinement. Finished windows wait in a per-clip
+    // cache, so an interrupted run resumes where it stopped; the cache goes once the clip's files are written.
+    stages.predict = options;
+    stages.predict.cache_dir = fs::path(opt.out) / ".cache" / stems[c];
+    stages.last = pipeline::Stage::Predict;
+    const Prediction prediction =
+        pipeline::run(pipeline::Input::decoded(std::move(clip)), stages, pipeline::given(teacher)).prediction;
     teach::AddSemantics add_semantics;
     if (segmenter)
       add_semantics = [&](PredictedFrame& f) { f.semantics = segmenter->probabilities(f.image, prediction.width, prediction.height); };
@@ -100,7 +105,7 @@ void run_teach(TeachCommand opt) {
       ++files;
     }
     std::error_code ignored;
-    fs::remove_all(clip_options.cache_dir, ignored);
+    fs::remove_all(stages.predict.cache_dir, ignored);
     spdlog::info("{}: {} teacher windows of {} frames at {}x{}", opt.clips[c], prediction.num_windows(),
                  opt.model.observed, prediction.width, prediction.height);
     manifest["clips"].push_back(clip_json);

@@ -1,6 +1,6 @@
 // `lfg4d validate`: a model's scores on held-out synthetic clips, averaged over the clips, with the
 // observed, future and static-baseline columns of the paper's tables, and on CamVid's val split. The
-// protocol is recon/model/validation.h; this file parses, calls and prints.
+// protocol is pipeline/validation.h; this file parses, calls and prints.
 #include <spdlog/spdlog.h>
 
 #include <fstream>
@@ -10,10 +10,10 @@
 
 #include "app/commands.h"
 #include "app/model_flags.h"
+#include "pipeline/validation.h"
 #include "recon/atomic_file.h"
 #include "recon/metrics/evaluate.h"
 #include "recon/model/predictor.h"
-#include "recon/model/validation.h"
 #include "recon/semantics.h"
 
 namespace lfg::app {
@@ -50,10 +50,10 @@ void run_validate(const ValidateCommand& opt) {
   Predictor predictor = Predictor::load(model_path);
   nlohmann::json camvid;
   if (!opt.camvid.empty()) {
-    camvid = validate_camvid(predictor, po, opt.camvid);
+    camvid = pipeline::validate_camvid(predictor, po, opt.camvid);
     spdlog::info("validate: CamVid val scored ({} frames)", camvid["frames"].get<int>());
   }
-  nlohmann::json mean = validate_synthetic(predictor, po, model_path, {opt.clips, opt.seed});
+  nlohmann::json mean = pipeline::validate_synthetic(predictor, po, model_path, {opt.clips, opt.seed});
   const int observed = mean["clips"]["observed"], future = mean["clips"]["future"];
   const int width = mean["clips"]["width"], height = mean["clips"]["height"];
   if (!camvid.is_null()) mean["camvid"] = camvid;

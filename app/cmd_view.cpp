@@ -4,12 +4,11 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
-#include "app/fuse_pipeline.h"
+#include "app/fusion_flags.h"
 #include "app/model_flags.h"
-#include "app/view_predictor.h"
-#include "recon/model/cache_location.h"
+#include "pipeline/cache_location.h"
 #include "recon/error.h"
-#include "recon/pose/pose_refine.h"
+#include "recon/model/lazy_predictor.h"
 #include "ui/viewer_app.h"
 #include "ui/viewer_settings.h"
 
@@ -30,21 +29,19 @@ void run_view(const ViewOptions& o) {
   run.input = o.input;
   run.screenshot = o.screenshot;
   run.frames = o.frames;
-  const Size size = parse_size(o.size);
+  const Size size = parse_size(o.size, "--window-size");
   run.width = size.width;
   run.height = size.height;
   run.time = o.time;
   run.context = render::parse_context_kind(o.gl);
-  app::ViewPredictorOptions predictor;
-  predictor.model = model_path(o.model);
-  predictor.predict = to_predict_options(o.model);
-  predictor.clip = o.clip.clip_options();
-  predictor.clip_aspect = o.clip.aspect_mode();
-  predictor.refine = o.fuse.pose_refine.options();
-  predictor.cache_root = default_predict_cache_root();
-  run.predict = make_view_predictor(predictor);
-  run.load.fuse = to_fuse_options(o.fuse);
-  run.load.refine = o.fuse.pose_refine.options();
+  // The weights load when a clip is first opened (a scene folder needs none), then stay.
+  auto model = std::make_shared<LazyPredictor>(model_path(o.model));
+  run.load.model = [model]() -> WindowPredictor& { return model->get(); };
+  run.load.cache_root = pipeline::default_predict_cache_root();
+  run.load.pipeline = to_pipeline_options(o.fuse, {});
+  run.load.pipeline.decode = o.clip.clip_options();
+  run.load.pipeline.predict = to_predict_options(o.model);
+  run.load.pipeline.predict.aspect = o.clip.aspect_mode();
   if (o.screenshot.empty()) run.settings_file = ui::default_settings_file();  // automation reads none
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())
@@ -62,12 +59,12 @@ void add_view(CLI::App& root) {
   cmd->add_option("input", o->input, "Clip (video or folder of frames), scene folder or prediction .npz");
   cmd->add_option("--screenshot", o->screenshot, "Render --frames frames, write the last one here (PNG) and quit");
   cmd->add_option("--frames", o->frames, "Frames to render for --screenshot")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--size", o->size, "Window size WxH")->capture_default_str();
+  cmd->add_option("--window-size", o->size, "Window size WxH")->capture_default_str();
   cmd->add_option("--time", o->time, "Start with the cursor at this time (seconds)");
   cmd->add_option("--gl", o->gl, "GL context: auto (a window when there is a display), window, osmesa, egl")
       ->capture_default_str();
   ModelFlagSet model_flags;
-  model_flags.size = false;  // --size is the window's here; the network runs at the checkpoint's size
+  model_flags.size = false;  // the network runs at the checkpoint's size
   model_flags.model_help = "Weights for clips (.safetensors; default: the bundled model)";
   add_model_flags(*cmd, o->model, model_flags);
   add_model_clip_flags(*cmd, o->clip);

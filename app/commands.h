@@ -28,10 +28,12 @@ void add_teach(CLI::App& root);
 void refuse_output_over_input(const std::string& out_option, const std::string& out,
                               const std::vector<std::pair<std::string, std::string>>& inputs);
 
-// Parses "WxH" (e.g. 518x294); throws CLI::ValidationError on anything else.
+// Parses "WxH" (e.g. 518x294), the value of FLAG; throws CLI::ValidationError naming FLAG on anything else.
+// Each size has its own flag: --size is the network's input, --frame-size a synthetic clip's frames,
+// --image-size a rendered image's, --window-size the viewer's window.
 struct Size {
   int width = 0, height = 0;
 };
-Size parse_size(const std::string& text);
+Size parse_size(const std::string& text, const std::string& flag);
 
 }  // namespace lfg::app

@@ -9,12 +9,12 @@
 
 namespace lfg::app {
 
-Size parse_size(const std::string& text) {
+Size parse_size(const std::string& text, const std::string& flag) {
   Size s;
   char x = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 || (x != 'x' && x != 'X') ||
       s.width <= 0 || s.height <= 0)
-    throw CLI::ValidationError("--size", "'" + text + "' is not WIDTHxHEIGHT (for example 518x294)");
+    throw CLI::ValidationError(flag, "'" + text + "' is not WIDTHxHEIGHT (for example 518x294)");
   return s;
 }
 

@@ -4,7 +4,7 @@
 
 #include "app/commands.h"
 #include "app/device_option.h"
-#include "app/fuse_pipeline.h"
+#include "app/fusion_flags.h"
 #include "recon/bundled_model.h"
 #include "recon/model/device.h"
 
@@ -45,7 +45,7 @@ PredictOptions to_predict_options(const ModelFlags& f) {
   o.untrained_size = f.untrained_size;
   o.device = resolve_device(f.device);
   if (!f.size.empty()) {
-    const Size s = parse_size(f.size);
+    const Size s = parse_size(f.size, "--size");
     o.size = {s.width, s.height};
   }
   return o;

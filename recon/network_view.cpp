@@ -16,6 +16,11 @@ AspectMode parse_aspect_mode(const std::string& text) {
 
 const char* aspect_mode_name(AspectMode mode) { return mode == AspectMode::Crop ? "crop" : "pad"; }
 
+std::string patch_size_problem(InputSize size, int patch) {
+  if (size.width > 0 && size.height > 0 && size.width % patch == 0 && size.height % patch == 0) return "";
+  return "input size " + size.text() + " is not a positive multiple of the patch size " + std::to_string(patch);
+}
+
 namespace {
 
 const char* kind_name(NetworkView::Kind kind) {

@@ -19,7 +19,12 @@ namespace lfg {
 struct InputSize {
   int width = 0, height = 0;
   bool operator==(const InputSize& o) const { return width == o.width && height == o.height; }
+  std::string text() const { return std::to_string(width) + "x" + std::to_string(height); }
 };
+
+// The network's one rule on its input: both sides positive multiples of its patch (pi3: 14 pixels).
+// Empty when SIZE keeps it, else what is wrong ("... is not a positive multiple of the patch size 14").
+std::string patch_size_problem(InputSize size, int patch);
 
 // What is done to a frame whose aspect ratio is not the network's: centre-crop it to the network's
 // aspect (nothing squashed, the edges lost) or pad it with black (everything kept, black bars).

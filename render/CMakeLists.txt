@@ -12,5 +12,5 @@ add_custom_command(OUTPUT ${embedded_shaders}
 
 lfg_library(lfg_render)
 target_sources(lfg_render PRIVATE ${embedded_shaders})
-target_link_libraries(lfg_render PUBLIC lfg_splat PRIVATE PkgConfig::OSMESA PkgConfig::EGL glfw)
+target_link_libraries(lfg_render PUBLIC lfg_splat lfg_metrics PRIVATE PkgConfig::OSMESA PkgConfig::EGL glfw)
 target_include_directories(lfg_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})

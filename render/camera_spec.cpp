@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "recon/atomic_file.h"
 #include "recon/error.h"
 #include "recon/scene_at_time.h"
 #include "render/scene_scale.h"
@@ -104,21 +103,6 @@ Camera read_camera_json(const std::filesystem::path& path, const Scene4D& scene,
   } catch (const Error& e) {
     throw file_error(path.string(), e.what());
   }
-}
-
-void write_camera_json(const std::filesystem::path& path, const Camera& camera) {
-  nlohmann::json j;
-  j["cam_to_world"] = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r)
-    j["cam_to_world"].push_back({camera.cam_to_world(r, 0), camera.cam_to_world(r, 1), camera.cam_to_world(r, 2),
-                                 camera.cam_to_world(r, 3)});
-  j["fx"] = camera.intrinsics.fx;
-  j["fy"] = camera.intrinsics.fy;
-  j["cx"] = camera.intrinsics.cx;
-  j["cy"] = camera.intrinsics.cy;
-  j["width"] = camera.width;
-  j["height"] = camera.height;
-  write_file_atomic(path, j.dump(2) + "\n");
 }
 
 }  // namespace lfg::render

@@ -25,7 +25,5 @@ CameraChoice parse_camera_spec(const std::string& spec, const Scene4D& scene, do
 
 // Reads a camera JSON file (format above).
 Camera read_camera_json(const std::filesystem::path& path, const Scene4D& scene, double time, int width, int height);
-// Writes CAMERA as a camera JSON file (cam_to_world + intrinsics), atomically.
-void write_camera_json(const std::filesystem::path& path, const Camera& camera);
 
 }  // namespace lfg::render

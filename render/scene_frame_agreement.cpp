@@ -12,7 +12,6 @@
 #include "render/renderer.h"
 #include "render/scene_layers.h"
 #include "render/scene_scale.h"
-#include "splat/init_from_scene.h"
 
 namespace lfg::render {
 namespace {
@@ -45,7 +44,8 @@ cv::Mat figure_row(const cv::Mat& frame, const cv::Mat& drawn, const cv::Mat& co
 
 }  // namespace
 
-metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std::string& source, cv::Mat* figure) {
+metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const splat::GaussianScene& gaussians,
+                                                 const std::string& source, cv::Mat* figure) {
   // The first observed camera of each frame, as frame:K picks it.
   std::map<int, int> observed;
   for (size_t i = 0; i < scene.cameras.size(); ++i) {
@@ -61,7 +61,6 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std
   LayerOptions options;
   options.as_splats = true;
   options.cameras = options.trajectory = options.grid = options.instances = false;
-  const splat::GaussianScene gaussians = splat::init_from_scene(scene);
   const SceneScale scale = measure_scene(scene);
   const double period = frame_period(scene);
   StaticLayers fixed = build_static_layers(scene, &gaussians, options, Eigen::Vector3f::Zero(), scale);

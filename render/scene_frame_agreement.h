@@ -7,6 +7,7 @@
 
 #include "recon/metrics/frame_agreement.h"
 #include "recon/scene.h"
+#include "splat/gaussian.h"
 
 namespace lfg::render {
 
@@ -20,7 +21,8 @@ namespace lfg::render {
 // scene drawn through its camera (uncovered pixels black), and |drawn - frame| in magma (uncovered
 // pixels at the frame's mean colour, as scored: black = agreement, bright = 128 levels or more).
 inline constexpr int kFigureCaptionHeight = 16;
-metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std::string& source,
-                                                 cv::Mat* figure = nullptr);
+// SPLATS are the scene's (pipeline/pipeline.h makes them).
+metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const splat::GaussianScene& splats,
+                                                 const std::string& source, cv::Mat* figure = nullptr);
 
 }  // namespace lfg::render

@@ -1,7 +1,7 @@
 # One test executable per area (tests/<area>/*.cpp); GL tests carry the label "gl" (ctest -LE gl skips them).
 include(GoogleTest)
 add_library(lfg_test_common STATIC common/test_support.cpp)
-target_link_libraries(lfg_test_common PUBLIC lfg_recon GTest::gtest)
+target_link_libraries(lfg_test_common PUBLIC lfg_core GTest::gtest)
 target_include_directories(lfg_test_common PUBLIC ${CMAKE_SOURCE_DIR})
 # Absolute source and build paths (golden images, the bundled model, the lfg4d binary): never derived
 # from __FILE__, which a compiler cache may make relative.
@@ -23,8 +23,8 @@ function(lfg_test_area area)
   gtest_discover_tests(test_${area} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-lfg_test_area(recon LIBS lfg_recon ZLIB::ZLIB)  # the hostile .npz tests deflate members themselves
-lfg_test_area(model LIBS lfg_model)
+lfg_test_area(recon LIBS lfg_batch lfg_teach lfg_metrics lfg_fusion lfg_pose lfg_synth lfg_datasets ZLIB::ZLIB)  # the hostile .npz tests deflate members themselves
+lfg_test_area(model LIBS lfg_model lfg_fusion lfg_synth)
 lfg_test_area(train LIBS lfg_train ${TORCH_LIBRARIES})
 if(TARGET test_train)
   target_include_directories(test_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})  # tests reach the internal losses.h
@@ -34,18 +34,18 @@ if(TARGET test_train)
   target_compile_definitions(test_train PRIVATE LFG_TRAIN_WORKER="$<TARGET_FILE:train_worker>")
   add_dependencies(test_train train_worker lfg4d)  # the teach test runs `lfg4d teach` and `lfg4d train`
 endif()
-lfg_test_area(splat LIBS lfg_splat)
-lfg_test_area(render LIBS lfg_render LABEL gl)
+lfg_test_area(splat LIBS lfg_splat lfg_metrics lfg_synth)
+lfg_test_area(pipeline LIBS lfg_pipeline lfg_model)
+lfg_test_area(render LIBS lfg_render lfg_fusion LABEL gl)
 lfg_test_area(render_nogl LIBS lfg_render)
 lfg_test_area(ui LIBS lfg_ui)
-lfg_test_area(ui_gl LIBS lfg_ui lfg_model LABEL gl)
+lfg_test_area(ui_gl LIBS lfg_ui lfg_model lfg_synth LABEL gl)
 if(TARGET test_ui_gl)
   target_link_libraries(test_ui_gl PRIVATE glfw)
-  target_sources(test_ui_gl PRIVATE ${CMAKE_SOURCE_DIR}/app/view_predictor.cpp  # the viewer's background inference
-                 ${CMAKE_SOURCE_DIR}/tests/render/render_test_support.cpp)  # the golden images' comparison
+  target_sources(test_ui_gl PRIVATE ${CMAKE_SOURCE_DIR}/tests/render/render_test_support.cpp)  # the golden images' comparison
   add_dependencies(test_ui_gl lfg4d)  # the window tests run `lfg4d view`
 endif()
-lfg_test_area(app LIBS lfg_recon)
+lfg_test_area(app LIBS lfg_fusion lfg_synth)
 if(TARGET test_app)
   add_dependencies(test_app lfg4d)  # these tests run the command line itself
   if(TARGET test_train)
@@ -58,5 +58,15 @@ add_executable(make_fuzz_seeds fuzz/make_fuzz_seeds.cpp ${CMAKE_SOURCE_DIR}/reco
                ${CMAKE_SOURCE_DIR}/recon/model/random_weights.cpp ${CMAKE_SOURCE_DIR}/recon/model/safetensors.cpp
                ${CMAKE_SOURCE_DIR}/recon/model/model_config.cpp)
 target_include_directories(make_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(make_fuzz_seeds PRIVATE lfg_splat lfg_recon ZLIB::ZLIB)
+target_link_libraries(make_fuzz_seeds PRIVATE lfg_splat lfg_synth lfg_fusion ZLIB::ZLIB)
 set_target_properties(make_fuzz_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+
+# Includes point down the layers (tools/check_layering.cmake), and the check does fail on one that
+# reaches up (a fixture tree where fusion includes splat/).
+add_test(NAME Layering.IncludesPointDown
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tools/check_layering.cmake)
+add_test(NAME Layering.AnIncludeThatReachesUpFails
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering/wrong_way
+                 -P ${CMAKE_SOURCE_DIR}/tools/check_layering.cmake)
+set_tests_properties(Layering.AnIncludeThatReachesUpFails PROPERTIES
+                     PASS_REGULAR_EXPRESSION "includes that run back up the layers: 1.*recon/fusion/reaches_up.h: #include \"splat/gaussian.h\"")

@@ -12,40 +12,14 @@
 #include <string>
 #include <thread>
 
+#include "pipeline/progress.h"
+
 namespace lfg::ui {
 
-// Shared between the task (writer) and the UI (reader).
-class Progress {
- public:
-  using Clock = std::chrono::steady_clock;
-  Progress() : started_(Clock::now()), measured_since_(started_) {}
-  void set(double fraction, const std::string& stage = {});
-  double fraction() const { return fraction_.load(); }
-  std::string stage() const;
-  // Seconds left, extrapolated from the rate since the last measure_from() (else since the start);
-  // negative while nothing is done since then.
-  double eta_seconds(Clock::time_point now = Clock::now()) const;
-  // The work from here on sets the pace: a clip's windows, not the decoding and weight loading before
-  // them, whose speed says nothing about the model's (from those the viewer once promised 22 s for a
-  // clip that took 30).
-  void measure_from(Clock::time_point now = Clock::now());
-  double elapsed_seconds(Clock::time_point now = Clock::now()) const;
-  void cancel() { cancel_ = true; }
-  bool cancelled() const { return cancel_.load(); }
-
- private:
-  Clock::time_point started_, measured_since_;
-  double measured_from_ = 0;  // fraction at measured_since_ (guarded by mutex_)
-  std::atomic<double> fraction_{0};
-  std::atomic<bool> cancel_{false};
-  mutable std::mutex mutex_;
-  std::string stage_;
-};
-
-// Thrown by a task that saw its cancel flag (or use any exception: done() then has error() set).
-struct Cancelled : std::exception {
-  const char* what() const noexcept override { return "cancelled"; }
-};
+// The task's progress and cancel flag, and the exception a cancelled task throws, are the pipeline's
+// (pipeline/progress.h): the same ones its stages report through.
+using pipeline::Cancelled;
+using pipeline::Progress;
 
 template <typename Result>
 class BackgroundJob {

@@ -139,8 +139,17 @@ void Viewer::draw_export_dialog() {
   remember_item("Export");
   if (export_clicked) {
     export_job_.start(
-        [scene = scene_, dir = std::filesystem::path(export_dir_), options = o](Progress&) {
-          return splat::export_all(scene->scene, scene->splats, dir, options);
+        [scene = scene_, dir = std::filesystem::path(export_dir_), options = o](Progress& progress) {
+          pipeline::Options run;
+          run.exports = options;
+          run.scene_dir = dir;
+          // The shown scene and splats are lent to the run: the job holds them alive.
+          pipeline::Input input = pipeline::Input::fused(std::shared_ptr<const Scene4D>(scene, &scene->scene),
+                                                         scene->source,
+                                                         std::shared_ptr<const splat::GaussianScene>(scene, &scene->splats));
+          pipeline::Callbacks callbacks;
+          callbacks.progress = &progress;
+          return pipeline::run(std::move(input), run, {}, callbacks).exports;
         },
         "export");
   }

@@ -1,19 +1,11 @@
 #include "ui/scene_source.h"
 
-#include <spdlog/spdlog.h>
-
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 
-#include "recon/clip.h"
+#include "pipeline/cache_location.h"
 #include "recon/error.h"
-#include "recon/fusion/clip_colours.h"
-#include "recon/fusion/fuse.h"
-#include "recon/fusion/scene_io.h"
-#include "recon/pose/pose_refine.h"
 #include "recon/prediction_io.h"
-#include "splat/init_from_scene.h"
 
 namespace lfg::ui {
 namespace fs = std::filesystem;
@@ -26,60 +18,19 @@ std::string lower_extension(const fs::path& path) {
   return ext;
 }
 
-void check_cancel(const Progress& progress) {
-  if (progress.cancelled()) throw Cancelled();
-}
-
 // A prediction without images takes its colours from a clip beside it (what `lfg4d synth` writes).
-void attach_neighbouring_clip(Prediction& prediction, const fs::path& npz) {
-  const bool has_images = std::all_of(prediction.frames.begin(), prediction.frames.end(),
-                                      [](const PredictedFrame& f) { return !f.image.empty(); });
-  if (has_images) return;
+fs::path neighbouring_clip(const fs::path& npz) {
   const fs::path clip = npz.parent_path() / "clip.mp4";
-  if (fs::exists(clip)) fusion::attach_clip_images(prediction, load_clip(clip));
+  return fs::exists(clip) ? clip : fs::path();
 }
 
-LoadedScene fuse_and_splat(Prediction prediction, std::string source, const SceneLoadOptions& options,
-                           Progress& progress) {
-  progress.set(0.8, "fusing windows");
+LoadedScene loaded(pipeline::Result r) {
   LoadedScene out;
-  pose::refine_poses_once(prediction, options.refine);
-  out.scene = fusion::fuse_prediction(prediction, options.fuse);
-  out.prediction = std::move(prediction);
-  check_cancel(progress);
-  progress.set(0.9, "initialising splats");
-  out.splats = splat::init_from_scene(out.scene);
-  out.source = std::move(source);
-  progress.set(1.0, "done");
+  out.source = std::move(r.source);
+  out.scene = std::move(r.scene);
+  if (r.has_prediction) out.prediction = std::move(r.prediction);
+  out.splats = std::move(r.splats);
   return out;
-}
-
-// Streams the windows predicted so far to options.on_partial (see SceneLoadOptions).
-PartialPrediction streamer(const SceneLoadOptions& options, const std::string& source) {
-  if (!options.on_partial) return {};
-  using Clock = std::chrono::steady_clock;
-  struct Pace {
-    bool first = true;
-    Clock::time_point last;
-    double gap = kStreamSeconds;  // grows with the fusion's cost, so fusing takes at most 1/4 of the time
-  };
-  auto pace = std::make_shared<Pace>();
-  return [&options, source, pace](const Prediction& so_far) {
-    const auto now = Clock::now();
-    if (!pace->first && std::chrono::duration<double>(now - pace->last).count() < pace->gap) return;
-    pace->first = false;
-    try {
-      auto partial = std::make_shared<LoadedScene>();
-      partial->scene = fusion::fuse_prediction(so_far, options.fuse);
-      partial->splats = splat::init_from_scene(partial->scene);
-      partial->source = source;
-      options.on_partial(std::move(partial));
-    } catch (const Error& e) {  // windows that do not chain yet: the next call may
-      spdlog::debug("{}: no partial scene yet: {}", source, e.what());
-    }
-    pace->last = Clock::now();
-    pace->gap = std::max(kStreamSeconds, 4 * std::chrono::duration<double>(pace->last - now).count());
-  };
 }
 
 }  // namespace
@@ -91,39 +42,35 @@ InputKind classify_input(const fs::path& path) {
   return InputKind::Clip;  // anything else is handed to the video decoder, which names what is wrong
 }
 
-LoadedScene load_input(const fs::path& path, const PredictClip& predict, const SceneLoadOptions& options,
-                       Progress& progress) {
+LoadedScene load_input(const fs::path& path, const SceneLoadOptions& options, Progress& progress) {
+  pipeline::Options o = options.pipeline;
+  o.last = pipeline::Stage::Splats;
+  o.prediction_file.clear();
+  o.scene_dir.clear();
+  pipeline::Callbacks callbacks;
+  callbacks.progress = &progress;
   switch (classify_input(path)) {
-    case InputKind::SceneFolder: {
-      progress.set(0.05, "reading the scene folder");
-      LoadedScene out;
-      out.scene = fusion::load_scene(path);
-      check_cancel(progress);
-      for (const char* name : {"prediction.npz", "pred.npz"})
-        if (fs::exists(path / name)) {
-          progress.set(0.4, "reading the prediction");
-          out.prediction = load_prediction(path / name);
-          break;
-        }
-      check_cancel(progress);
-      progress.set(0.7, "initialising splats");
-      out.splats = splat::init_from_scene(out.scene);
-      out.source = path.string();
-      progress.set(1.0, "done");
-      return out;
-    }
+    case InputKind::SceneFolder:
+      return loaded(pipeline::run(pipeline::Input::scene_folder(path, true), o, {}, callbacks));
     case InputKind::Prediction: {
-      progress.set(0.05, "reading the prediction");
-      Prediction prediction = load_prediction(path);
-      attach_neighbouring_clip(prediction, path);
-      check_cancel(progress);
-      return fuse_and_splat(std::move(prediction), path.string(), options, progress);
+      progress.set(0.01, "reading the prediction");
+      o.decode = {};  // the colours' clip: every frame, matched to the prediction's by index
+      pipeline::Input input = pipeline::Input::predicted(load_prediction(path), path.string(), neighbouring_clip(path));
+      return loaded(pipeline::run(std::move(input), o, {}, callbacks));
     }
     case InputKind::Clip: {
-      if (!predict) throw file_error(path.string(), "a clip needs a model to run, and none is available");
-      Prediction prediction = predict(path, progress, streamer(options, path.string()), options.on_decoded);
-      check_cancel(progress);
-      return fuse_and_splat(std::move(prediction), path.string(), options, progress);
+      if (!options.model) throw file_error(path.string(), "a clip needs a model to run, and none is available");
+      if (!options.cache_root.empty()) o.predict.cache_dir = pipeline::predict_cache_dir(path, options.cache_root);
+      callbacks.on_decoded = options.on_decoded;
+      if (options.on_partial)
+        callbacks.on_partial = [&options, source = path.string()](std::shared_ptr<const pipeline::PartialScene> p) {
+          auto partial = std::make_shared<LoadedScene>();
+          partial->source = source;
+          partial->scene = p->scene;
+          partial->splats = p->splats;
+          options.on_partial(std::move(partial));
+        };
+      return loaded(pipeline::run(pipeline::Input::clip_file(path), o, options.model, callbacks));
     }
   }
   throw file_error(path.string(), "cannot open");
@@ -132,8 +79,12 @@ LoadedScene load_input(const fs::path& path, const PredictClip& predict, const S
 LoadedScene from_scene(Scene4D scene, std::string source) {
   LoadedScene out;
   out.scene = std::move(scene);
-  out.splats = splat::init_from_scene(out.scene);
   out.source = std::move(source);
+  pipeline::Options o;
+  o.last = pipeline::Stage::Splats;
+  // The scene is lent to the run, not copied: `out` outlives it.
+  const std::shared_ptr<const Scene4D> lent(std::shared_ptr<const Scene4D>(), &out.scene);
+  out.splats = pipeline::run(pipeline::Input::fused(lent, out.source), o).splats;
   return out;
 }
 

@@ -76,7 +76,6 @@ Viewer::~Viewer() {
 void Viewer::open(const std::filesystem::path& path) {
   error_.clear();
   remember_recent(recent_, path);
-  const PredictClip predict = options_.predict;
   SceneLoadOptions load = options_.load;
   stream_ = Stream::None;
   decoded_.reset();
@@ -90,7 +89,7 @@ void Viewer::open(const std::filesystem::path& path) {
     std::lock_guard<std::mutex> lock(slot->mutex);
     slot->decoded = std::move(decoded);
   };
-  load_job_.start([path, predict, load](Progress& p) { return load_input(path, predict, load, p); },
+  load_job_.start([path, load](Progress& p) { return load_input(path, load, p); },
                   path.filename().string());
 }
 

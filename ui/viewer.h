@@ -22,8 +22,7 @@
 namespace lfg::ui {
 
 struct ViewerOptions {
-  PredictClip predict;          // runs the model over a clip (the app wires the Predictor)
-  SceneLoadOptions load;        // fusion and pose refinement of predictions and clips (view's flags)
+  SceneLoadOptions load;        // the pipeline's options (view's flags) and the model for clips
   bool wait_for_work = false;   // draw only finished layers and sorts (automation: deterministic frames)
   std::filesystem::path screenshot_dir = ".";  // where the screenshot button writes
   std::filesystem::path export_dir = "lfg4d-export";  // the export dialog's folder to start with

@@ -73,7 +73,6 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
   report.context = (window ? window->info() : offscreen->info()).renderer;
 
   ViewerOptions options;
-  options.predict = run.predict;
   options.load = run.load;
   ViewerSettings settings;
   if (!run.settings_file.empty()) settings = load_settings(run.settings_file);

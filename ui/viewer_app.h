@@ -20,8 +20,7 @@ struct ViewerRun {
   // Window: a GLFW window; OSMesa / Egl: offscreen (screenshot only); Auto: a window when there is a
   // display, else offscreen.
   render::ContextKind context = render::ContextKind::Auto;
-  PredictClip predict;
-  SceneLoadOptions load;                          // how predictions and clips are fused
+  SceneLoadOptions load;                          // how predictions and clips are fused, and the model
   std::shared_ptr<const LoadedScene> scene;       // shown instead of opening INPUT (benchmarks)
   std::function<void(ViewerState&)> setup;        // adjusts the state before the first timed frame
   bool wait_for_work = true;                      // screenshot mode: draw only finished layers and sorts

@@ -16,15 +16,14 @@ bool AlignedFrame::project(const Eigen::Vector3f& p, uint32_t& pixel, float& z) 
   return true;
 }
 
-AlignedFrame align_frame(const PredictedFrame& f, int width, int height, const Sim3& s, const FilterOptions& filter,
-                         FilterCounts& counts) {
+AlignedFrame align_frame(const PredictedFrame& f, int width, int height, const Sim3& s, const std::vector<uint8_t>& keep) {
   AlignedFrame a;
   a.source = &f;
   a.width = width;
   a.height = height;
   a.scale = s.scale;
   const size_t n = a.pixels();
-  filter_frame(f, width, height, filter, a.keep, counts);
+  a.keep = keep;
   a.world.resize(3 * n);
   a.depth.resize(n);
   const Eigen::Matrix3f m = (s.scale * s.rotation).cast<float>();

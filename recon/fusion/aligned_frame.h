@@ -27,7 +27,8 @@ struct AlignedFrame {
   bool project(const Eigen::Vector3f& world_point, uint32_t& pixel, float& depth_along_axis) const;
 };
 
+// KEEP is the frame's filter verdict (filters.h; in a fusion, FilteredFrames' mask), copied in.
 AlignedFrame align_frame(const PredictedFrame& frame, int width, int height, const Sim3& window_to_world,
-                         const FilterOptions& filter, FilterCounts& counts);
+                         const std::vector<uint8_t>& keep);
 
 }  // namespace lfg::fusion

@@ -5,6 +5,7 @@
 
 #include "recon/error.h"
 #include "recon/fusion/aligned_frame.h"
+#include "recon/fusion/filtered_frames.h"
 #include "recon/fusion/voxel_grid.h"
 #include "recon/semantics.h"
 
@@ -36,17 +37,17 @@ std::vector<const PredictedFrame*> observed_frames(const Prediction& p) {
   return out;
 }
 
+// The median depth of the pixels fusion keeps (the filter's verdict: one confidence rule for everything).
 float median_depth(const Prediction& p, const std::vector<const PredictedFrame*>& frames, const ChainResult& chain,
-                   float min_confidence) {
+                   FilteredFrames& filtered) {
   std::vector<float> depths;
   const size_t n = p.pixels();
   const size_t step = std::max<size_t>(1, n * frames.size() / 200000);
   for (const auto* f : frames) {
     const float s = static_cast<float>(chain.window_to_world[f->window].scale);
-    for (size_t i = 0; i < n; i += step) {
-      const float z = f->local_points[3 * i + 2];
-      if (std::isfinite(z) && z > 0 && confidence_of(*f, i) >= min_confidence) depths.push_back(z * s);
-    }
+    const std::vector<uint8_t>& keep = filtered.keep(*f);
+    for (size_t i = 0; i < n; i += step)
+      if (keep[i]) depths.push_back(f->local_points[3 * i + 2] * s);
   }
   if (depths.empty()) return 0;
   auto mid = depths.begin() + static_cast<long>(depths.size() / 2);
@@ -151,7 +152,8 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   if (o.hold_out_every < 0 || o.hold_out_every == 1)
     throw Error("hold-out: every " + std::to_string(o.hold_out_every) + "-th frame cannot be held out (0 for none, or 2 or more)");
   FuseReport report;
-  const ChainResult chain = chain_windows(p, o.filter, o.chain);
+  FilteredFrames filtered(p, o.filter);
+  const ChainResult chain = chain_windows(p, filtered, o.chain);
   report.warnings = chain.warnings;
   report.chain_scale = to_string(o.chain.scale);
   report.ground_scaled_windows = chain.ground_scaled;
@@ -164,7 +166,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   for (auto& w : scene.windows) w.segment = chain.segment[w.window];
   scene.voxel_size = o.voxel_size;
   if (!(scene.voxel_size > 0)) {
-    const float median = median_depth(p, observed, chain, o.filter.min_confidence);
+    const float median = median_depth(p, observed, chain, filtered);
     if (!(median > 0)) throw Error("the prediction holds no usable pixel (every depth is non-finite, non-positive or below the confidence threshold)");
     scene.voxel_size = o.voxel_fraction * median;
   }
@@ -176,15 +178,14 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   scene.has_motion = source != MotionSource::None;
   report.motion_source = source == MotionSource::Head ? "motion head" : source == MotionSource::Geometry ? "geometry (no motion head)" : "none";
 
-  auto align = [&](const PredictedFrame& f, FilterCounts& counts) {
-    return align_frame(f, p.width, p.height, chain.window_to_world[f.window], o.filter, counts);
+  auto align = [&](const PredictedFrame& f) {
+    return align_frame(f, p.width, p.height, chain.window_to_world[f.window], filtered.keep(f));
   };
   std::vector<std::vector<uint32_t>> fallback;
   if (source == MotionSource::Geometry) {
     std::vector<double> times;
     for (auto* f : observed) times.push_back(f->time);
-    FilterCounts ignored;
-    auto result = geometric_motion(static_cast<int>(observed.size()), [&](int k) { return align(*observed[k], ignored); },
+    auto result = geometric_motion(static_cast<int>(observed.size()), [&](int k) { return align(*observed[k]); },
                                    times, o.fallback);
     fallback = std::move(result.moving_pixels);
   }
@@ -212,8 +213,8 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   };
 
   for (size_t k = 0; k < observed.size(); ++k) {
-    FilterCounts counts;
-    const AlignedFrame a = align(*observed[k], counts);
+    const FilterCounts& counts = filtered.counts(*observed[k]);
+    const AlignedFrame a = align(*observed[k]);
     if (counts.kept == 0) report.warnings.push_back(frame_name(*observed[k]) + ": no usable pixel (" + counts.summary() + ")");
     report.observed += counts;
     scene.cameras.push_back(camera_of(p, a));
@@ -238,9 +239,8 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
     VoxelGrid predicted(scene.voxel_size);
     for (const auto& f : p.frames) {
       if (!f.is_future) continue;
-      FilterCounts counts;
-      const AlignedFrame a = align(f, counts);
-      report.future += counts;
+      const AlignedFrame a = align(f);
+      report.future += filtered.counts(f);
       ++report.future_frames;
       moving_mask(a, nullptr);  // the geometric fallback needs observed neighbours: predicted frames stay static
       fuse_static(predicted, a);

@@ -120,12 +120,6 @@ size_t VoxelGrid::size() const {
   return count_;
 }
 
-size_t VoxelGrid::memory_bytes() const {
-  size_t records = blocks_.empty() ? 0 : size_t{1} << kFirstBlockBits;
-  for (size_t b = 1; b < blocks_.size(); ++b) records += size_t{1} << (kFirstBlockBits + b - 1);
-  return (mask_ + 1) * sizeof(Slot) + records * sizeof(Voxel) + sizeof(*this);
-}
-
 PointCloud VoxelGrid::to_cloud() const {
   flush();
   PointCloud cloud;  // filled in place: push_back's six capacity checks per point cost more than the rest

@@ -64,7 +64,6 @@ class VoxelGrid {
   // Sizes the hash table for about `voxels` voxels (a hint: it grows past it as needed).
   void reserve(size_t voxels);
   size_t size() const;
-  size_t memory_bytes() const;
   // The fused points (observations = pixels, frame_count = distinct frames), in insertion order.
   PointCloud to_cloud() const;
 

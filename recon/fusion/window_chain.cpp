@@ -8,6 +8,7 @@
 
 #include "recon/error.h"
 
+
 namespace lfg::fusion {
 namespace {
 
@@ -41,16 +42,14 @@ struct Correspondences {
 };
 
 Correspondences collect(const Prediction& p, const std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>>& pairs,
-                        const Sim3& prev_to_world, const FilterOptions& filter, const ChainOptions& o) {
+                        const Sim3& prev_to_world, FilteredFrames& filtered, const ChainOptions& o) {
   const size_t n = p.pixels();
   std::vector<std::vector<uint8_t>> usable(pairs.size());
   size_t total = 0;
-  FilterCounts ignored;
-  std::vector<uint8_t> keep_a, keep_b;
   for (size_t k = 0; k < pairs.size(); ++k) {
     const auto& [a, b] = pairs[k];
-    filter_frame(*a, p.width, p.height, filter, keep_a, ignored);
-    filter_frame(*b, p.width, p.height, filter, keep_b, ignored);
+    const std::vector<uint8_t>& keep_a = filtered.keep(*a);
+    const std::vector<uint8_t>& keep_b = filtered.keep(*b);
     auto& u = usable[k];
     u.resize(n);
     for (size_t i = 0; i < n; ++i) {
@@ -124,20 +123,17 @@ Sim3 lock_to_shared_camera(const Sim3& fit, const PredictedFrame& in_prev, const
 }
 
 // The camera's height above the road in a frame, in its window's units; NaN where no plane is found.
-double ground_height(const Prediction& p, const PredictedFrame& f, const FilterOptions& filter, const GroundOptions& o) {
-  std::vector<uint8_t> keep;
-  FilterCounts ignored;
-  filter_frame(f, p.width, p.height, filter, keep, ignored);
-  const GroundFit g = fit_ground(f, p.width, p.height, keep, o);
+double ground_height(const Prediction& p, const PredictedFrame& f, FilteredFrames& filtered, const GroundOptions& o) {
+  const GroundFit g = fit_ground(f, p.width, p.height, filtered.keep(f), o);
   return g.ok ? g.height : std::numeric_limits<double>::quiet_NaN();
 }
 
 // The median road height of the later window's shared frames (NaN when none has a road plane).
 double shared_ground_height(const Prediction& p, const std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>>& pairs,
-                            const FilterOptions& filter, const GroundOptions& o) {
+                            FilteredFrames& filtered, const GroundOptions& o) {
   std::vector<double> heights;
   for (const auto& pair : pairs)
-    if (const double h = ground_height(p, *pair.second, filter, o); std::isfinite(h)) heights.push_back(h);
+    if (const double h = ground_height(p, *pair.second, filtered, o); std::isfinite(h)) heights.push_back(h);
   if (heights.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(heights.begin(), heights.end());
   return heights[heights.size() / 2];
@@ -172,6 +168,11 @@ ChainScale parse_chain_scale(const std::string& text) {
 std::string to_string(ChainScale scale) { return scale == ChainScale::Overlap ? "overlap" : "ground"; }
 
 ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, const ChainOptions& o) {
+  FilteredFrames filtered(p, filter);
+  return chain_windows(p, filtered, o);
+}
+
+ChainResult chain_windows(const Prediction& p, FilteredFrames& filtered, const ChainOptions& o) {
   if (p.frames.empty()) throw Error("the prediction holds no frames");
   const int windows = p.num_windows();
   ChainResult r;
@@ -192,7 +193,7 @@ ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, cons
     }
     if (!first_observed(frames, false)) throw Error("window " + std::to_string(w) + " holds no observed frame");
     if (prev_window < 0) {  // the first window defines the world frame
-      if (by_ground) road_height = ground_height(p, *first_observed(frames, false), filter, o.ground);
+      if (by_ground) road_height = ground_height(p, *first_observed(frames, false), filtered, o.ground);
       prev = frames;
       prev_window = w;
       continue;
@@ -201,12 +202,12 @@ ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, cons
     const Sim3& prev_to_world = r.window_to_world[prev_window];
     auto pairs = shared_frames(prev, frames, false);
     Correspondences c;
-    if (!pairs.empty()) c = collect(p, pairs, prev_to_world, filter, o);
+    if (!pairs.empty()) c = collect(p, pairs, prev_to_world, filtered, o);
     bool on_observed = static_cast<int>(c.src.size()) >= o.min_correspondences;
     if (static_cast<int>(c.src.size()) < o.min_correspondences) {
       auto predicted = shared_frames(prev, frames, true);
       if (!predicted.empty()) {
-        Correspondences cp = collect(p, predicted, prev_to_world, filter, o);
+        Correspondences cp = collect(p, predicted, prev_to_world, filtered, o);
         if (static_cast<int>(cp.src.size()) >= o.min_correspondences) {
           r.warnings.push_back(who + " shares no usable observed frame with window " + std::to_string(prev_window) +
                                "; chained on that window's predicted frames");
@@ -223,7 +224,7 @@ ChainResult chain_windows(const Prediction& p, const FilterOptions& filter, cons
       if (fit.ok && on_observed) {
         bool road_scaled = false;
         if (by_ground) {
-          const double h = shared_ground_height(p, pairs, filter, o.ground);
+          const double h = shared_ground_height(p, pairs, filtered, o.ground);
           if (!std::isfinite(h))
             r.warnings.push_back(who + ": no road plane in its shared frames; its scale comes from the overlap");
           else if (!std::isfinite(road_height))

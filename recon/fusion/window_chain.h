@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "recon/fusion/filtered_frames.h"
 #include "recon/fusion/filters.h"
 #include "recon/fusion/ground_height.h"
 #include "recon/fusion/sim3.h"
@@ -55,8 +56,11 @@ struct ChainResult {
   std::vector<std::string> warnings;
 };
 
-// `filter` is applied to the overlap frames to choose usable pixels. Throws lfg::Error for a window
-// without overlap (unless allow_gaps) and for a prediction without frames.
+// The overlap frames' usable pixels (and the road planes' candidates) are FILTERED's masks, which a
+// fusion shares with its later steps. Throws lfg::Error for a window without overlap (unless
+// allow_gaps) and for a prediction without frames.
+ChainResult chain_windows(const Prediction& prediction, FilteredFrames& filtered, const ChainOptions& options);
+// The same with the masks of FILTER made for this call alone (whole-clip trajectories, tests).
 ChainResult chain_windows(const Prediction& prediction, const FilterOptions& filter, const ChainOptions& options);
 
 }  // namespace lfg::fusion

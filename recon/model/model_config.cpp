@@ -160,16 +160,6 @@ ModelConfig ModelConfig::pi3_full() {
   return c;
 }
 
-ModelConfig ModelConfig::lfg_full() {
-  ModelConfig c = pi3_full();
-  c.ar = {2048, 4, 8, 3072};
-  c.future_frames = 3;
-  c.segmentation_classes = 7;
-  c.motion_channels = 1;
-  c.modality_decoder = true;
-  return c;
-}
-
 ModelConfig infer_model_config(const SafetensorsFile& f) {
   nlohmann::json cfg = nlohmann::json::object();
   if (auto it = f.metadata().find("config"); it != f.metadata().end()) {

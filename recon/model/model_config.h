@@ -52,7 +52,6 @@ struct ModelConfig {
   int64_t parameter_count() const;  // every tensor of expected_tensors(), buffers included
 
   static ModelConfig pi3_full();    // the released yyfz233/Pi3
-  static ModelConfig lfg_full();    // pi3 + AR (4 layers, 8 heads, 3072 MLP) + segmentation + motion
 };
 
 // Reads the architecture from a checkpoint. Throws lfg::Error naming the file when a tensor that

@@ -54,9 +54,8 @@ namespace {
 InputSize fixed_input_size(const ModelInfo& info, const PredictOptions& options) {
   const ModelConfig& c = info.config;
   if (options.size.width > 0 || options.size.height > 0) {
-    const std::string asked = std::to_string(options.size.width) + "x" + std::to_string(options.size.height);
-    if (options.size.width <= 0 || options.size.height <= 0 || options.size.width % c.patch || options.size.height % c.patch)
-      throw Error("input size " + asked + " is not a positive multiple of the patch size " + std::to_string(c.patch));
+    const std::string asked = options.size.text();
+    if (const std::string problem = patch_size_problem(options.size, c.patch); !problem.empty()) throw Error(problem);
     const InputSize trained{c.input_width, c.input_height};
     if (trained.width > 0 && !(options.size == trained) && !options.untrained_size)
       throw file_error(info.path, "was trained at " + std::to_string(trained.width) + "x" + std::to_string(trained.height) +

@@ -1,7 +1,8 @@
 #pragma once
-// Torch-free inference API for the rest of the app (`lfg4d predict`, `run`, the viewer's background
-// inference): load a pi3 / LFG checkpoint, run it over a clip in overlapping windows, get an
-// lfg::Prediction. LibTorch stays inside recon/model/*.cpp.
+// Torch-free inference API for the rest of the app (the pipeline, `lfg4d predict`, `run`, the viewer's
+// background inference): load a pi3 / LFG checkpoint, run it over a clip in overlapping windows, get an
+// lfg::Prediction. LibTorch stays inside recon/model/*.cpp. The pipeline sees it as a WindowPredictor
+// (recon/model/window_predictor.h), so libraries above it need not link LibTorch.
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -16,38 +17,9 @@
 #include "recon/model/preprocess.h"
 #include "recon/npz.h"
 #include "recon/prediction.h"
+#include "recon/model/window_predictor.h"
 
 namespace lfg {
-
-struct PredictOptions {
-  int observed = 3;        // N observed frames per window
-  int stride = 0;          // sampled frames between window starts; 0 = N-1 (one frame of overlap)
-  int future = -1;         // M future frames per window; -1 = the checkpoint's default (pi3: 0)
-  InputSize size;          // network input; 0x0 = the checkpoint's rule (pi3 rule / LFG 518x294)
-  // A checkpoint `lfg4d train` made records the one size it was trained at; another explicit size
-  // is refused (a small network collapses on inputs it has never seen) unless this is set.
-  bool untrained_size = false;
-  AspectMode aspect = AspectMode::Crop;  // a fixed-size input of another aspect than the frames' (NetworkView)
-  int threads = 0;         // LibTorch intra-op threads; 0 = all cores
-  bool bf16 = false;       // transformer trunk in bfloat16 (heads stay float32)
-  bool kv_cache = true;    // AR rollout with a key/value cache (same result, fewer frame passes)
-  Device device = Device::Cpu;  // weights and activations there; outputs come back to the CPU
-  std::filesystem::path cache_dir;  // per-window results, reused when weights and options match
-
-  bool bf16_trunk() const { return bf16 || device == Device::Cuda; }  // CUDA always runs the trunk in bf16
-};
-
-struct PredictStats {
-  int windows = 0, computed = 0, reused = 0;
-  bool cancelled = false;
-  double seconds = 0;  // spent computing (not loading cached windows)
-};
-
-// Called after each window with (windows done, windows total).
-using PredictProgress = std::function<void(int done, int total)>;
-// The prediction so far (every finished window's frames), after each window: for showing a clip while
-// it is still being predicted.
-using PredictedSoFar = std::function<void(const Prediction& so_far)>;
 
 struct ModelInfo {
   std::string path;
@@ -56,7 +28,7 @@ struct ModelInfo {
   std::string summary() const { return config.summary(); }
 };
 
-class Predictor {
+class Predictor final : public WindowPredictor {
  public:
   // Reads the architecture and all weights strictly; throws lfg::Error naming the file.
   static Predictor load(const std::filesystem::path& path);
@@ -68,19 +40,19 @@ class Predictor {
   // The size frames of width x height are resized to under `options`. Throws lfg::Error for an
   // explicit size that is not a multiple of the patch size, or (naming the checkpoint) not the
   // size it was trained at without options.untrained_size.
-  InputSize input_size(int width, int height, const PredictOptions& options) const;
+  InputSize input_size(int width, int height, const PredictOptions& options) const override;
   // How frames of width x height become the network input: pi3's size rule keeps their aspect
   // (the whole frame, resized); a fixed size (the checkpoint's, LFG's 518x294 or options.size) of
   // another aspect takes a centre crop or a padded frame, by options.aspect.
-  NetworkView network_view(int width, int height, const PredictOptions& options) const;
+  NetworkView network_view(int width, int height, const PredictOptions& options) const override;
   // M for `options`; a pi3 checkpoint gives 0 (and logs that it cannot predict future frames).
-  int future_frames(const PredictOptions& options) const;
+  int future_frames(const PredictOptions& options) const override;
 
   // One window: RGB frames (any size, all equal) -> N + M frames with maps, poses, intrinsics and
   // images filled (a future frame gets the last observed image, its nearest colour source);
   // window / frame_index / time / predicted_from are left to the caller, is_future is set. Pixels
   // of a padded view that show no scene (NetworkView::is_padding) get confidence 0.
-  std::vector<PredictedFrame> predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options);
+  std::vector<PredictedFrame> predict_window(const std::vector<cv::Mat>& frames, const PredictOptions& options) override;
 
   // A whole clip in windows (see plan_windows). Future frame j of a window predicts the source frame
   // on grid tick (last observed tick + j), with that frame's index and time (Clip::frame_of_tick),
@@ -92,7 +64,7 @@ class Predictor {
   // so far are returned and stats->cancelled is set. ON_WINDOW, when set, sees the result after each window.
   Prediction predict(const Clip& clip, const PredictOptions& options, const PredictProgress& progress = {},
                      std::atomic<bool>* cancel = nullptr, PredictStats* stats = nullptr,
-                     const PredictedSoFar& on_window = {});
+                     const PredictedSoFar& on_window = {}) override;
 
   // Raw network outputs for images [B, N, 3, H, W] float32 RGB in [0,1], as the reference returns
   // them (local_points, conf, camera_poses, points, segmentation, motion: [B, N+M, ...], logits

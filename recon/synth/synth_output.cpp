@@ -95,10 +95,6 @@ std::unique_ptr<TempPath> encode_h264_temp(const std::vector<cv::Mat>& frames, d
 
 }  // namespace
 
-void write_h264_video(const std::vector<cv::Mat>& frames, double fps, const fs::path& path) {
-  encode_h264_temp(frames, fps, path)->move_to(path);
-}
-
 SynthOutputPaths write_synthetic_clip(const SynthClip& clip, double hz, const fs::path& dir, bool png) {
   ensure_writable_dir(dir);
   SynthOutputPaths out{dir / "clip.mp4", dir / "gt.npz", {}};

@@ -16,9 +16,4 @@ struct SynthOutputPaths {
 
 SynthOutputPaths write_synthetic_clip(const SynthClip& clip, double hz, const std::filesystem::path& dir, bool png);
 
-// Encodes RGB8 frames as H.264 in an MP4 (OpenCV's FFmpeg writer, or the ffmpeg program when that
-// lacks an H.264 encoder), checks that the file decodes to the same number of frames, then renames
-// it to `path`. Throws lfg::Error naming the path on failure.
-void write_h264_video(const std::vector<cv::Mat>& rgb_frames, double fps, const std::filesystem::path& path);
-
 }  // namespace lfg

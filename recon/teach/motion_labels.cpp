@@ -30,10 +30,11 @@ cv::Mat geometric_candidates(const std::vector<PredictedFrame>& window, int w, i
   cv::Mat mask = cv::Mat::zeros(h, w, CV_8U);
   std::vector<double> times;
   for (const PredictedFrame& f : window) times.push_back(f.time);
+  std::vector<std::vector<uint8_t>> keep(window.size());  // each frame filtered once, as in fusion
   fusion::FilterCounts ignored;
+  for (size_t k = 0; k < window.size(); ++k) fusion::filter_frame(window[k], w, h, fusion::FilterOptions{}, keep[k], ignored);
   const fusion::MotionFallbackResult moving = fusion::geometric_motion(
-      static_cast<int>(window.size()),
-      [&](int k) { return fusion::align_frame(window[k], w, h, fusion::Sim3{}, fusion::FilterOptions{}, ignored); },
+      static_cast<int>(window.size()), [&](int k) { return fusion::align_frame(window[k], w, h, fusion::Sim3{}, keep[k]); },
       times, fusion::MotionFallbackOptions{});
   for (uint32_t p : moving.moving_pixels.front()) mask.data[p] = 255;
   return mask;

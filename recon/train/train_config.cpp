@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "recon/error.h"
+#include "recon/network_view.h"
 #include "recon/file_read.h"
 #include "recon/json_integer.h"
 
@@ -288,7 +289,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     if (c.augment.noise_sigma_max < 0 || c.augment.noise_sigma_max > 0.5) a.fail("noise_sigma_max", "must be in [0, 0.5]");
     if (c.augment.jpeg_quality_min < 1 || c.augment.jpeg_quality_min > 95) a.fail("jpeg_quality_min", "must be in 1..95");
   }
-  if (c.input_width <= 0 || c.input_height <= 0 || c.input_width % c.model.patch || c.input_height % c.model.patch)
+  if (!patch_size_problem({c.input_width, c.input_height}, c.model.patch).empty())
     r.fail("input_width", "and input_height must be positive multiples of the patch size " +
                               std::to_string(c.model.patch));
   if (c.observed < 1 || c.future < 0 || c.observed + c.future > 1024)

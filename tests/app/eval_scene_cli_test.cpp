@@ -39,7 +39,7 @@ const Fixture& fixture() {
     x.gt = x.dir / "synth" / "gt.npz";
     x.scene = x.dir / "scene";
     std::string output;
-    EXPECT_EQ(run("synth --seed 8 --frames 10 --hz 10 --size 98x56 --out " + (x.dir / "synth").string(), &output), 0) << output;
+    EXPECT_EQ(run("synth --seed 8 --frames 10 --hz 10 --frame-size 98x56 --out " + (x.dir / "synth").string(), &output), 0) << output;
     EXPECT_EQ(run("fuse --pred " + x.gt.string() + " --no-export --out " + x.scene.string(), &output), 0) << output;
     return x;
   }();

@@ -1,4 +1,4 @@
-// The pose refinement options are declared once (app/fuse_pipeline.h, PoseRefineFlags) and reach the
+// The pose refinement options are declared once (app/fusion_flags.h, PoseRefineFlags) and reach the
 // refinement from the command line: what `predict` was given is what the prediction and, after `fuse`,
 // fusion_report.json record.
 #include <gtest/gtest.h>

@@ -34,7 +34,7 @@ const fs::path& small_synth() {
   static const fs::path dir = [] {
     const fs::path d = test::scratch_dir("cli_synth") / "out";
     std::string output;
-    EXPECT_EQ(run("synth --seed 4 --frames 6 --hz 10 --size 98x56 --png --out " + d.string(), &output), 0) << output;
+    EXPECT_EQ(run("synth --seed 4 --frames 6 --hz 10 --frame-size 98x56 --png --out " + d.string(), &output), 0) << output;
     return d;
   }();
   return dir;
@@ -83,16 +83,16 @@ TEST(SynthEvalCli, GroundTruthAgainstItselfIsPerfect) {
 TEST(SynthEvalCli, BadSynthInputFailsWithoutPartialFiles) {
   const fs::path root = test::scratch_dir("cli_synth_bad");
   std::string output;
-  EXPECT_EQ(run("synth --frames 0 --size 98x56 --out " + (root / "zero").string(), &output), 2);
+  EXPECT_EQ(run("synth --frames 0 --frame-size 98x56 --out " + (root / "zero").string(), &output), 2);
   EXPECT_NE(output.find("--frames"), std::string::npos) << output;
   EXPECT_EQ(entries(root / "zero"), 0u);
-  EXPECT_EQ(run("synth --frames 2 --size 100x56 --out " + (root / "size").string(), &output), 2);
-  EXPECT_NE(output.find("multiples of 14"), std::string::npos) << output;
+  EXPECT_EQ(run("synth --frames 2 --frame-size 100x56 --out " + (root / "size").string(), &output), 2);
+  EXPECT_NE(output.find("multiple of the patch size 14"), std::string::npos) << output;
   EXPECT_EQ(entries(root / "size"), 0u);
   // A folder that cannot be created: its parent is a regular file.
   const fs::path blocker = root / "file";
   { std::ofstream(blocker) << "x"; }
-  EXPECT_EQ(run("synth --frames 2 --size 98x56 --out " + (blocker / "out").string(), &output), 1);
+  EXPECT_EQ(run("synth --frames 2 --frame-size 98x56 --out " + (blocker / "out").string(), &output), 1);
   EXPECT_EQ(last_line(output).rfind("lfg4d: error: " + (blocker / "out").string() + ": ", 0), 0u) << output;
   EXPECT_EQ(entries(root), 1u);  // only the blocking file
 }
@@ -111,7 +111,7 @@ TEST(SynthEvalCli, EvalNamesTheFileAndArrayOfBadInput) {
   EXPECT_NE(last_line(output).find((root / "no_poses.npz").string()), std::string::npos) << output;
   EXPECT_NE(last_line(output).find("camera_poses"), std::string::npos) << output;
   // A prediction at another size than the ground truth.
-  ASSERT_EQ(run("synth --seed 4 --frames 2 --size 70x42 --out " + (root / "other").string(), &output), 0) << output;
+  ASSERT_EQ(run("synth --seed 4 --frames 2 --frame-size 70x42 --out " + (root / "other").string(), &output), 0) << output;
   EXPECT_EQ(run("eval --pred " + (root / "other" / "gt.npz").string() + " --gt " + gt.string(), &output), 1);
   EXPECT_NE(last_line(output).find("70x42"), std::string::npos) << output;
   EXPECT_NE(last_line(output).find("98x56"), std::string::npos) << output;

@@ -194,7 +194,7 @@ class WriteFaultCli : public ::testing::Test {
     root_ = new fs::path(test::scratch_dir("write_fault_cli"));
     std::string output;
     // 8 frames of the synthetic street, small: four prediction windows, eight fused frames.
-    ASSERT_EQ(test::run_command(lfg4d() + " synth --seed 3 --frames 8 --size 112x56 --out " + (*root_ / "clip").string(), &output), 0)
+    ASSERT_EQ(test::run_command(lfg4d() + " synth --seed 3 --frames 8 --frame-size 112x56 --out " + (*root_ / "clip").string(), &output), 0)
         << output;
     std::ofstream(*root_ / "train.json") << R"({
       "model": {"enc_embed_dim": 32, "enc_depth": 1, "enc_num_heads": 2, "enc_img_size": 56,

@@ -45,7 +45,7 @@ int run_command(const std::string& command_line, std::string* output) {
 std::filesystem::path synthetic_clip(const std::filesystem::path& dir, int seed, int frames, const std::string& size) {
   std::string output;
   EXPECT_EQ(run_command(lfg4d_binary().string() + " synth --seed " + std::to_string(seed) + " --frames " +
-                            std::to_string(frames) + " --hz 10 --size " + size + " --out " + (dir / "clip").string(),
+                            std::to_string(frames) + " --hz 10 --frame-size " + size + " --out " + (dir / "clip").string(),
                         &output),
             0)
       << output;
@@ -57,7 +57,7 @@ std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, in
   const std::string bin = lfg4d_binary().string();
   std::string output;
   EXPECT_EQ(run_command(bin + " synth --seed " + std::to_string(seed) + " --frames " + std::to_string(frames) +
-                            " --size " + size + " --out " + (dir / "clip").string(),
+                            " --frame-size " + size + " --out " + (dir / "clip").string(),
                         &output),
             0)
       << output;

@@ -17,11 +17,11 @@ std::filesystem::path scratch_dir(const std::string& name);
 std::filesystem::path lfg4d_binary();
 // Runs a shell command line, returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command_line, std::string* output = nullptr);
-// A synthetic street clip at 10 Hz: `lfg4d synth --seed SEED --frames FRAMES --hz 10 --size SIZE` into
+// A synthetic street clip at 10 Hz: `lfg4d synth --seed SEED --frames FRAMES --hz 10 --frame-size SIZE` into
 // DIR/clip; returns DIR/clip/clip.mp4. A failed command fails the test.
 std::filesystem::path synthetic_clip(const std::filesystem::path& dir, int seed, int frames,
                                      const std::string& size = "224x126");
-// A ground-truth scene of the synthetic street: `lfg4d synth --seed SEED --frames FRAMES --size SIZE`
+// A ground-truth scene of the synthetic street: `lfg4d synth --seed SEED --frames FRAMES --frame-size SIZE`
 // into DIR/clip, then `lfg4d fuse --no-export FUSE_FLAGS` of its gt.npz into DIR/scene, which it
 // returns. A failed command fails the test (the folder is then missing).
 std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, int seed, int frames,

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "recon/fusion/aligned_frame.h"
+#include "recon/fusion/filtered_frames.h"
 #include "recon/fusion/fuse.h"
 #include "recon/fusion/motion_fallback.h"
 #include "recon/semantics.h"
@@ -125,8 +126,8 @@ FallbackScore score_fallback(bool semantics) {
   const FilterOptions filter;
   std::vector<double> times;
   for (const auto& f : gt.frames) times.push_back(f.time);
-  FilterCounts counts;
-  auto frame = [&](int k) { return align_frame(gt.frames[k], gt.width, gt.height, Sim3{}, filter, counts); };
+  FilteredFrames filtered(gt, filter);
+  auto frame = [&](int k) { return align_frame(gt.frames[k], gt.width, gt.height, Sim3{}, filtered.keep(gt.frames[k])); };
   const auto result = geometric_motion(static_cast<int>(gt.frames.size()), frame, times, {});
   FallbackScore s;
   size_t inter = 0, uni = 0, object_pixels[2] = {0, 0}, object_found[2] = {0, 0};

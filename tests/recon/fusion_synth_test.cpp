@@ -13,6 +13,7 @@
 #include <map>
 
 #include "recon/fusion/aligned_frame.h"
+#include "recon/fusion/filtered_frames.h"
 #include "recon/fusion/fuse.h"
 #include "recon/fusion/motion_fallback.h"
 #include "recon/fusion/point_index.h"
@@ -342,8 +343,8 @@ TEST(FusionSynth, GeometricFallbackFindsTheMovingObjectsAndLeavesParkedCarsStati
   const FilterOptions filter;
   std::vector<double> times;
   for (const auto& f : gt.frames) times.push_back(f.time);
-  FilterCounts counts;
-  auto frame = [&](int k) { return align_frame(gt.frames[k], gt.width, gt.height, Sim3{}, filter, counts); };
+  FilteredFrames filtered(gt, filter);
+  auto frame = [&](int k) { return align_frame(gt.frames[k], gt.width, gt.height, Sim3{}, filtered.keep(gt.frames[k])); };
   const auto result = geometric_motion(static_cast<int>(gt.frames.size()), frame, times, {});
   const auto cars = visible_moving_objects(clip().gt, 100, 6);
   size_t inter = 0, uni = 0, parked = 0, parked_flagged = 0, true_pixels = 0, flagged_pixels = 0;

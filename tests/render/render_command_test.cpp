@@ -38,7 +38,7 @@ TEST(RenderCommand, RendersAFrameCameraAndRejectsBadCameras) {
   fusion::save_scene(road_scene(), dir / "scene");
   const std::string base = test::lfg4d_binary().string() + " render --gl osmesa --scene " + (dir / "scene").string();
   std::string output;
-  ASSERT_EQ(test::run_command(base + " --camera frame:1 --size 160x96 --point-size 3 --out " + (dir / "f.png").string(),
+  ASSERT_EQ(test::run_command(base + " --camera frame:1 --image-size 160x96 --point-size 3 --out " + (dir / "f.png").string(),
                               &output),
             0)
       << output;
@@ -49,7 +49,7 @@ TEST(RenderCommand, RendersAFrameCameraAndRejectsBadCameras) {
   const cv::Vec3b bottom = img.at<cv::Vec3b>(90, 80), top = img.at<cv::Vec3b>(5, 80);
   EXPECT_GT(bottom[2], 200) << "BGR " << bottom;
   EXPECT_LT(top[2], 60) << "BGR " << top;
-  EXPECT_EQ(test::run_command(base + " --camera orbit:30,40,12 --size 160x96 --out " + (dir / "o.png").string(), &output), 0)
+  EXPECT_EQ(test::run_command(base + " --camera orbit:30,40,12 --image-size 160x96 --out " + (dir / "o.png").string(), &output), 0)
       << output;
   EXPECT_EQ(test::run_command(base + " --camera frame:7 --out " + (dir / "x.png").string(), &output), 1);
   EXPECT_NE(output.find("frame 7"), std::string::npos) << output;
@@ -75,7 +75,7 @@ TEST(RenderCommand, ThroughAFrameCameraTheDefaultsGiveAFullImage) {
   auto lower_half_psnr = [&](const std::string& flags) {
     const auto png = dir / "f.png";
     EXPECT_EQ(test::run_command(bin + " render --gl osmesa --scene " + (dir / "scene").string() +
-                                    " --camera frame:6 --size 224x126 " + flags + " --out " + png.string(),
+                                    " --camera frame:6 --image-size 224x126 " + flags + " --out " + png.string(),
                                 &output),
               0)
         << output;

@@ -71,7 +71,7 @@ TEST(TeachCli, WritesTeacherFilesThatTrainReads) {
   const fs::path dir = test::scratch_dir("teach-cli");
   const std::string bin = test::lfg4d_binary().string();
   std::string out;
-  ASSERT_EQ(test::run_command(bin + " synth --seed 4 --frames 11 --size 112x56 --out " + (dir / "clip").string(), &out), 0) << out;
+  ASSERT_EQ(test::run_command(bin + " synth --seed 4 --frames 11 --frame-size 112x56 --out " + (dir / "clip").string(), &out), 0) << out;
   const fs::path seg = scripted_segmenter(dir, kRowSegmenter);
   const fs::path teachers = dir / "teachers";
   ASSERT_EQ(test::run_command(bin + " teach " + (dir / "clip/clip.mp4").string() + " --model " + pi3.string() +

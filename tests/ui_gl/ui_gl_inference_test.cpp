@@ -12,8 +12,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "app/view_predictor.h"
-#include "recon/model/cache_location.h"
+#include "tests/ui_gl/recording_model.h"
+#include "pipeline/cache_location.h"
 #include "recon/prediction_io.h"
 #include "tests/common/test_support.h"
 #include "tests/ui_gl/headless_viewer.h"
@@ -23,41 +23,22 @@ namespace lfg::ui {
 namespace {
 namespace fs = std::filesystem;
 
-// What the predictor reported after each run.
-struct StatsLog {
-  std::mutex mutex;
-  std::vector<PredictStats> runs;
-  PredictStats last() {
-    std::lock_guard<std::mutex> lock(mutex);
-    return runs.empty() ? PredictStats{} : runs.back();
-  }
-  size_t count() {
-    std::lock_guard<std::mutex> lock(mutex);
-    return runs.size();
-  }
-};
-
 struct InferenceFixture {
   fs::path dir, clip, cache_root;
-  std::shared_ptr<StatsLog> log = std::make_shared<StatsLog>();
+  std::shared_ptr<test::RecordingModel> log =
+      std::make_shared<test::RecordingModel>(fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors");
   ViewerOptions options;
 
   InferenceFixture(const std::string& name, int frames) : dir(test::scratch_dir(name)), cache_root(dir / "cache") {
     clip = test::synthetic_frames(dir, frames);
-    app::ViewPredictorOptions p;
-    p.model = fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
-    p.clip.hz = 10;
-    p.clip.fps = 10;  // the folder's frame rate (not assumed)
-    p.cache_root = cache_root;
-    p.predict.threads = 1;  // the tests share the machine
-    p.on_finished = [log = log](const PredictStats& s) {
-      std::lock_guard<std::mutex> lock(log->mutex);
-      log->runs.push_back(s);
-    };
-    options.predict = app::make_view_predictor(p);
+    options.load.pipeline.decode.hz = 10;
+    options.load.pipeline.decode.fps = 10;  // the folder's frame rate (not assumed)
+    options.load.pipeline.predict.threads = 1;  // the tests share the machine
+    options.load.cache_root = cache_root;
+    options.load.model = log->loader();
   }
   fs::path model() const { return fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors"; }
-  fs::path cache() const { return predict_cache_dir(clip, cache_root); }
+  fs::path cache() const { return pipeline::predict_cache_dir(clip, cache_root); }
   // Window files in the cache; every one must load whole, and no temporary file may be left.
   std::map<fs::path, fs::file_time_type> cache_files() const {
     std::map<fs::path, fs::file_time_type> out;
@@ -202,10 +183,6 @@ struct Gate {
     open = true;
     changed.notify_all();
   }
-  void wait(const Progress& progress) {
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!open && !progress.cancelled()) changed.wait_for(lock, std::chrono::milliseconds(10));
-  }
 };
 
 // Mean absolute difference (0..255 per channel) between the frame panel's picture in the last frame
@@ -229,19 +206,16 @@ TEST(UiGlInference, DecodedFramesAreOnScreenBeforeTheFirstWindow) {
   InferenceFixture f("ui_gl_decoded", 13);  // 13 frames at 10 Hz; windows start at frames 0, 2, ..., 10
   LFG_REQUIRE_FILE(f.model());
   auto gate = std::make_shared<Gate>();
-  auto handed = std::make_shared<Clip>();  // what the predictor handed over
-  const PredictClip predict = f.options.predict;
-  f.options.predict = [=](const fs::path& clip, Progress& progress, const PartialPrediction& so_far,
-                          const DecodedClip& decoded) {
-    return predict(clip, progress, so_far, [&](const Clip& frames) {
-      {
-        std::lock_guard<std::mutex> lock(gate->mutex);
-        *handed = frames;
-      }
-      decoded(frames);
-      gate->wait(progress);
-    });
-  };
+  auto handed = std::make_shared<Clip>();  // the decoded frames at the network's size, as the viewer gets them
+  // The pipeline hands the viewer the decoded frames just before the model runs; the model then waits.
+  f.log->hold_with([gate, handed, model = f.log.get()](const Clip& clip, const PredictOptions& options,
+                                                       std::atomic<bool>* cancel) {
+    const NetworkView view = model->network_view(clip.width(), clip.height(), options);
+    std::unique_lock<std::mutex> lock(gate->mutex);
+    *handed = clip;
+    for (auto& frame : handed->frames) frame = view.apply(frame);
+    while (!gate->open && !(cancel && *cancel)) gate->changed.wait_for(lock, std::chrono::milliseconds(10));
+  });
   auto h = test::make_headless_viewer(f.options);
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();
@@ -315,13 +289,13 @@ TEST(UiGlInference, DecodedFramesAreOnScreenBeforeTheFirstWindow) {
 TEST(UiGlInference, ARealClipShowsItsFirstPictureWithinSeconds) {
   const fs::path clip = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
   LFG_REQUIRE_FILE(clip);
-  app::ViewPredictorOptions p;
-  p.model = fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
-  LFG_REQUIRE_FILE(p.model);
-  p.clip.hz = 10;  // lfg4d view's default
-  p.cache_root = test::scratch_dir("ui_gl_first_picture_real") / "cache";
+  const fs::path weights = fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors";
+  LFG_REQUIRE_FILE(weights);
+  test::RecordingModel model(weights);
   ViewerOptions options;
-  options.predict = app::make_view_predictor(p);
+  options.load.pipeline.decode.hz = 10;  // lfg4d view's default
+  options.load.cache_root = test::scratch_dir("ui_gl_first_picture_real") / "cache";
+  options.load.model = model.loader();
   auto h = test::make_headless_viewer(options);
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();

@@ -66,7 +66,7 @@ TEST(UiGlRenderMatchesView, RenderDrawsTheViewersPicture) {
   for (const Case& c : cases) {
     const fs::path png = dir / (c.name + ".png");
     ASSERT_EQ(test::run_command(bin + " render --gl osmesa --scene " + (dir / "scene").string() + " --camera " + c.camera +
-                                    " --time " + std::to_string(c.time) + " --size 320x180 " + c.flags + " --out " +
+                                    " --time " + std::to_string(c.time) + " --image-size 320x180 " + c.flags + " --out " +
                                     png.string(),
                                 &output),
               0)

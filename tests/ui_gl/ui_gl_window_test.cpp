@@ -41,7 +41,7 @@ TEST(UiGlWindow, ScreenshotOffscreenWithoutADisplay) {
   const auto png = scene.parent_path() / "shot.png";
   std::string out;
   const int rc = run_command("env -u DISPLAY -u WAYLAND_DISPLAY LFG_GL=osmesa " + lfg4d_binary().string() + " view " +
-                                 scene.string() + " --screenshot " + png.string() + " --frames 4 --size 800x450",
+                                 scene.string() + " --screenshot " + png.string() + " --frames 4 --window-size 800x450",
                              &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("fps"), std::string::npos) << out;
@@ -55,7 +55,7 @@ TEST(UiGlWindow, RealWindowUnderXvfbStartsDrawsAndCloses) {
   std::string out;
   const int rc = run_command("xvfb-run -a -s '-screen 0 1024x768x24' " + lfg4d_binary().string() + " view " +
                                  scene.string() + " --gl window --screenshot " + png.string() +
-                                 " --frames 5 --size 800x450",
+                                 " --frames 5 --window-size 800x450",
                              &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("5 frames"), std::string::npos) << out;
@@ -71,7 +71,7 @@ TEST(UiGlWindow, AClipRunsTheModelOnceThenComesFromTheCache) {
   const auto frames = synthetic_frames(dir, 5);  // windows at frames 0 and 2
   const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY LFG_GL=osmesa XDG_CACHE_HOME=" + (dir / "cache").string() +
                           " " + lfg4d_binary().string() + " view " + frames.string() + " --model " + model.string() +
-                          " --screenshot " + (dir / "shot.png").string() + " --frames 2 --size 640x360";
+                          " --screenshot " + (dir / "shot.png").string() + " --frames 2 --window-size 640x360";
   std::string out;
   ASSERT_EQ(run_command(cmd, &out), 0) << out;
   EXPECT_NE(out.find("view: 2 windows (0 from the cache at " + (dir / "cache" / "lfg4d" / "predict").string()),
@@ -97,7 +97,7 @@ TEST(UiGlWindow, AnIdleWindowWaitsForInput) {
   const auto scene = saved_scene("ui_gl_idle");
   const auto script = scene.parent_path() / "idle.sh";
   // Its own settings folder: an interactive viewer reads (and on closing writes) the user's settings.
-  std::ofstream(script) << "XDG_CONFIG_HOME=\"$3\" \"$1\" view \"$2\" --gl window --size 800x450 >/dev/null 2>&1 &\n"
+  std::ofstream(script) << "XDG_CONFIG_HOME=\"$3\" \"$1\" view \"$2\" --gl window --window-size 800x450 >/dev/null 2>&1 &\n"
                            "pid=$!\nsleep 3\na=$(cut -d' ' -f14,15 /proc/$pid/stat)\nsleep 3\n"
                            "b=$(cut -d' ' -f14,15 /proc/$pid/stat)\nkill $pid\necho \"cpu $a $b\"\n";
   std::string out;
@@ -112,19 +112,19 @@ TEST(UiGlWindow, AnIdleWindowWaitsForInput) {
   EXPECT_LT(cpu_seconds, 0.3) << "an idle viewer used " << cpu_seconds << " s of CPU in 3 s";
 }
 
-// `lfg4d view` takes `lfg4d fuse`'s fusion options (declared once, app/fuse_pipeline.h): a coarser
+// `lfg4d view` takes `lfg4d fuse`'s fusion options (declared once, app/fusion_flags.h): a coarser
 // voxel fuses a prediction into fewer points (measured on this clip: 29,864 at the default 0.005,
 // 4,489 at 0.05).
 TEST(UiGlWindow, FusionFlagsReachTheViewer) {
   const auto dir = scratch_dir("ui_gl_view_fusion");
   std::string out;
-  ASSERT_EQ(run_command(lfg4d_binary().string() + " synth --seed 5 --frames 8 --size 112x56 --out " + dir.string(), &out), 0)
+  ASSERT_EQ(run_command(lfg4d_binary().string() + " synth --seed 5 --frames 8 --frame-size 112x56 --out " + dir.string(), &out), 0)
       << out;
   auto points_drawn = [&](const std::string& flags) {
     std::string log;
     EXPECT_EQ(run_command("env -u DISPLAY -u WAYLAND_DISPLAY LFG_GL=osmesa " + lfg4d_binary().string() + " view " +
                               (dir / "gt.npz").string() + " --screenshot " + (dir / "v.png").string() +
-                              " --frames 2 --size 800x450 " + flags,
+                              " --frames 2 --window-size 800x450 " + flags,
                           &log),
               0)
         << log;

@@ -1,8 +1,8 @@
-#include "ui/background_job.h"
+#include "pipeline/progress.h"
 
 #include <algorithm>
 
-namespace lfg::ui {
+namespace lfg::pipeline {
 
 void Progress::set(double fraction, const std::string& stage) {
   fraction_ = std::clamp(fraction, 0.0, 1.0);
@@ -35,4 +35,4 @@ void Progress::measure_from(Clock::time_point now) {
   measured_from_ = fraction();
 }
 
-}  // namespace lfg::ui
+}  // namespace lfg::pipeline

@@ -1,6 +1,6 @@
 #pragma once
 // What `lfg4d run` and `lfg4d batch` share: the run options on the command line (declared once here)
-// and the step clip -> prediction -> fused scene + exports + figure in one output folder.
+// and one clip through the whole pipeline into one output folder, with the figure and a size report.
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <cstdio>
@@ -8,9 +8,9 @@
 #include <string>
 
 #include "app/clip_flags.h"
-#include "app/fuse_pipeline.h"
+#include "app/fusion_flags.h"
 #include "app/model_flags.h"
-#include "recon/model/predictor.h"
+#include "recon/model/window_predictor.h"
 
 namespace lfg::app {
 
@@ -32,10 +32,11 @@ struct RunSummary {
   uint64_t bytes = 0;  // of everything the run left in OUT
 };
 
-// Predicts (resuming from OUT/prediction.cache), refines the poses, writes OUT/prediction.npz, fuses
-// and exports, draws OUT/figure.png, then removes the per-window cache (prediction.npz holds the same
-// frames) and reports each output's size and the total to `log`.
-RunSummary run_clip(Predictor& predictor, const std::filesystem::path& clip, const RunOptions& options,
+// The pipeline (pipeline/pipeline.h) from the clip to the exports, resuming from OUT/prediction.cache
+// and removing it once everything is written (OUT/prediction.npz holds the same frames, with the
+// refined poses the scene was fused with); then OUT/figure.png, the paper-style grid of the first
+// window. Reports each stage and each output's size, and the total, to `log`.
+RunSummary run_clip(WindowPredictor& model, const std::filesystem::path& clip, const RunOptions& options,
                     const std::filesystem::path& out, std::FILE* log = stdout);
 
 }  // namespace lfg::app

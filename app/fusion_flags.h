@@ -1,11 +1,13 @@
 #pragma once
-// What `lfg4d fuse` and `lfg4d run` share: the fusion options on the command line and the step
-// prediction -> fused scene -> scene folder + splat exports + fusion report.
+// The fusion, pose refinement and export options on the command line, declared once for every command
+// that fuses (fuse, run, batch, view, eval), and what they become in the pipeline's options
+// (pipeline/pipeline.h).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "pipeline/pipeline.h"
 #include "recon/fusion/fuse.h"
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction.h"
@@ -45,11 +47,8 @@ void add_fusion_options(CLI::App& cmd, FuseCommandOptions& options);
 // The fusion options and what is exported (--no-export, --full-sequence, --sh-degree): fuse and run.
 void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);
 fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
-
-// recon/fuse_to_folder.h (refine once, fuse, scene folder and fusion_report.json), then, unless
-// --no-export, the splat exports (splat/export_all.h); prints a summary, with each export's size, to
-// `log`. Nothing is written when fusion fails.
-void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out,
-                    std::FILE* log = stdout);
+// Refinement, fusion and exports as the flags say, up to the exports (or the scene folder with
+// --no-export), written into OUT.
+pipeline::Options to_pipeline_options(const FuseCommandOptions& options, const std::filesystem::path& out);
 
 }  // namespace lfg::app

@@ -1,4 +1,4 @@
-#include "recon/model/cache_location.h"
+#include "pipeline/cache_location.h"
 
 #include <cstdlib>
 #include <functional>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-namespace lfg {
+namespace lfg::pipeline {
 namespace fs = std::filesystem;
 
 fs::path default_predict_cache_root() {
@@ -25,4 +25,4 @@ fs::path predict_cache_dir(const fs::path& clip, const fs::path& cache_root) {
   return cache_root / name.str();
 }
 
-}  // namespace lfg
+}  // namespace lfg::pipeline

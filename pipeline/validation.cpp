@@ -1,14 +1,15 @@
-#include "recon/model/validation.h"
+#include "pipeline/validation.h"
 
 #include <spdlog/spdlog.h>
 
 #include "recon/datasets/camvid.h"
+#include "pipeline/pipeline.h"
 #include "recon/error.h"
 #include "recon/metrics/camvid_scores.h"
 #include "recon/metrics/evaluate.h"
 #include "recon/synth/world.h"
 
-namespace lfg {
+namespace lfg::pipeline {
 namespace {
 
 // Clip i is rendered at 2, 5 or 10 Hz in turn, the frame rates the trainer samples.
@@ -27,9 +28,9 @@ Clip observed_frames(const SynthClip& synth, double hz, int observed) {
 
 }  // namespace
 
-nlohmann::json validate_camvid(Predictor& predictor, PredictOptions po, const std::filesystem::path& dir) {
+nlohmann::json validate_camvid(WindowPredictor& model, PredictOptions po, const std::filesystem::path& dir) {
   po.size = {};  // the checkpoint's own size; CamVid's 4:3 frames get its centre crop, as in predict
-  const NetworkView view = predictor.network_view(camvid::kWidth, camvid::kHeight, po);
+  const NetworkView view = model.network_view(camvid::kWidth, camvid::kHeight, po);
   metrics::CamvidScorer observed, future;
   int windows = 0;
   for (const camvid::Run& run : camvid::load_split(dir, "val")) {
@@ -39,7 +40,7 @@ nlohmann::json validate_camvid(Predictor& predictor, PredictOptions po, const st
       const int first = std::min(start, n - po.observed);  // the last window ends at the run's end
       std::vector<cv::Mat> frames;
       for (int i = 0; i < po.observed; ++i) frames.push_back(camvid::read_image(run.frames[first + i].image));
-      const std::vector<PredictedFrame> out = predictor.predict_window(frames, po);
+      const std::vector<PredictedFrame> out = model.predict_window(frames, po);
       for (size_t k = 0; k < out.size(); ++k) {
         const int index = first + static_cast<int>(k);
         if (index >= n || (!out[k].is_future && index < start)) continue;  // scored by the window before
@@ -59,14 +60,14 @@ nlohmann::json validate_camvid(Predictor& predictor, PredictOptions po, const st
 }
 
 
-nlohmann::json validate_synthetic(Predictor& predictor, PredictOptions po, const std::string& model_path,
+nlohmann::json validate_synthetic(WindowPredictor& model, PredictOptions po, const std::string& model_path,
                                   const SyntheticValidation& protocol) {
-  const int future = predictor.future_frames(po);
+  const int future = model.future_frames(po);
   if (future == 0) throw file_error(model_path, "predicts no future frames (a pi3 checkpoint?): nothing to validate");
   po.future = future;
   // Clips are rendered at the size the network takes (--size, else the checkpoint's, e.g. 224x126 for
   // the bundled model, else the paper's 518x294 rule), so nothing is resized between synth and predict.
-  const InputSize size = predictor.input_size(518, 294, po);
+  const InputSize size = model.input_size(518, 294, po);
   po.size = size;
   const int observed = po.observed;
   std::vector<nlohmann::json> reports;
@@ -78,7 +79,10 @@ nlohmann::json validate_synthetic(Predictor& predictor, PredictOptions po, const
     so.width = size.width;
     so.height = size.height;
     const SynthClip synth = render_synthetic_clip(so);
-    const Prediction pred = predictor.predict(observed_frames(synth, so.hz, observed), po);
+    Options options;
+    options.predict = po;
+    options.last = Stage::Predict;
+    const Prediction pred = run(Input::decoded(observed_frames(synth, so.hz, observed)), options, given(model)).prediction;
     const std::string name = "seed " + std::to_string(so.seed) + " at " + std::to_string(static_cast<int>(so.hz)) + " Hz";
     reports.push_back(metrics::report_json(metrics::evaluate(pred, synth.gt, model_path, name)));
     spdlog::info("validate: clip {}/{} ({}) scored", i + 1, protocol.clips, name);
@@ -93,4 +97,4 @@ nlohmann::json validate_synthetic(Predictor& predictor, PredictOptions po, const
   return mean;
 }
 
-}  // namespace lfg
+}  // namespace lfg::pipeline

@@ -1,18 +1,8 @@
-#include "app/fuse_pipeline.h"
+#include "app/fusion_flags.h"
 
-#include <spdlog/spdlog.h>
-
-#include <chrono>
-#include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
-#include <nlohmann/json.hpp>
 
-#include "recon/disk_usage.h"
-#include "recon/fuse_to_folder.h"
-#include "splat/export_all.h"
-#include "splat/init_from_scene.h"
 
 namespace lfg::app {
 
@@ -127,53 +117,15 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
   return o;
 }
 
-void fuse_and_write(Prediction& prediction, const FuseCommandOptions& options, const std::filesystem::path& out,
-                    std::FILE* log) {
-  const FusedFolder fused = fuse_to_folder(prediction, to_fuse_options(options), options.pose_refine.options(), out);
-  const Scene4D& scene = fused.scene;
-  const fusion::FuseReport& report = fused.report;
-  const nlohmann::json& refinement = fused.refinement;
-  const fusion::PredictionErrorReport& prediction_error = fused.prediction_error;
-  const double fuse_seconds = fused.seconds;
-
-  std::fprintf(log, "fused %d observed + %d predicted frames from %zu windows in %.2f s (moving pixels from the %s)\n",
-              report.observed_frames, report.future_frames, scene.windows.size(), fuse_seconds, report.motion_source.c_str());
-  for (const auto& w : scene.windows)
-    if (w.window > 0)
-      std::fprintf(log, "  window %d: scale %.4f, residual %s, %d correspondences%s\n", w.window, w.scale,
-                  std::isfinite(w.residual) ? std::to_string(w.residual).c_str() : "n/a (gap)", w.correspondences,
-                  w.segment > 0 ? (", segment " + std::to_string(w.segment)).c_str() : "");
-  if (refinement.is_object())
-    std::fprintf(log, "  pose refinement (%s): %d of %zu windows refined\n", refinement["mode"].get<std::string>().c_str(),
-                refinement["applied"].get<int>(), refinement["windows"].size());
-  if (report.held_out_frames > 0)
-    std::fprintf(log, "  held out of the clouds: %d observed frames (every %d-th)\n", report.held_out_frames,
-                 options.hold_out);
-  std::fprintf(log, "  observed pixels: %s\n", report.observed.summary().c_str());
-  std::fprintf(log, "  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
-              scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),
-              scene.dynamic_frames.size());
-  if (prediction_error.all.pairs > 0)
-    std::fprintf(log, "  predicted object poses vs later observed: %d pairs, mean %.3g (max %.3g) world units, %.2f deg\n",
-                prediction_error.all.pairs, prediction_error.all.mean_translation, prediction_error.all.max_translation,
-                prediction_error.all.mean_rotation_deg);
-  std::fprintf(log, "wrote %s (scene.json, scene.npz, fusion_report.json)\n", out.string().c_str());
-  if (options.no_export) return;
-
-  const auto splat_start = std::chrono::steady_clock::now();
-  const splat::GaussianScene splats = splat::init_from_scene(scene);
-  splat::ExportOptions export_options;
-  export_options.sh_degree = options.sh_degree;
-  export_options.sequence_with_static = options.full_sequence;
-  if (options.full_sequence)
-    std::fprintf(log, "writing a full-frame splat sequence (static + moving splats in every frame): %s\n",
-                 byte_text(splat::sequence_bytes(scene, splats, export_options)).c_str());
-  const auto files = splat::export_all(scene, splats, out, export_options);
-  const double export_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - splat_start).count();
-  std::fprintf(log, "splats and exports in %.2f s:\n", export_seconds);
-  for (const auto& f : files)
-    std::fprintf(log, "  %-24s %9s  %s\n", f.path.filename().string().c_str(), byte_text(disk_bytes(f.path)).c_str(),
-                 f.description.c_str());
+pipeline::Options to_pipeline_options(const FuseCommandOptions& c, const std::filesystem::path& out) {
+  pipeline::Options o;
+  o.refine = c.pose_refine.options();
+  o.fuse = to_fuse_options(c);
+  o.exports.sh_degree = c.sh_degree;
+  o.exports.sequence_with_static = c.full_sequence;
+  o.last = c.no_export ? pipeline::Stage::Fuse : pipeline::Stage::Export;
+  o.scene_dir = out;
+  return o;
 }
 
 }  // namespace lfg::app

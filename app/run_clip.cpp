@@ -1,14 +1,13 @@
-#include "app/run_pipeline.h"
+#include "app/run_clip.h"
 
 
 #include <algorithm>
 #include <vector>
 
+#include "app/pipeline_report.h"
+#include "pipeline/pipeline.h"
 #include "recon/atomic_file.h"
-#include "recon/clip.h"
 #include "recon/disk_usage.h"
-#include "recon/pose/pose_refine.h"
-#include "recon/prediction_io.h"
 #include "render/figure_grid.h"
 #include "render/image_io.h"
 
@@ -48,30 +47,30 @@ uint64_t report_sizes(const fs::path& out, std::FILE* log) {
 
 }  // namespace
 
-RunSummary run_clip(Predictor& predictor, const fs::path& clip_path, const RunOptions& o, const fs::path& out,
+RunSummary run_clip(WindowPredictor& model, const fs::path& clip_path, const RunOptions& o, const fs::path& out,
                     std::FILE* log) {
-  const Clip clip = load_clip(clip_path, o.clip_flags.clip_options());
-  PredictOptions options = to_predict_options(o.model);
-  options.aspect = o.clip_flags.aspect_mode();
-  options.cache_dir = out / "prediction.cache";
+  pipeline::Options options = to_pipeline_options(o.fuse, out);
+  options.decode = o.clip_flags.clip_options();
+  options.predict = to_predict_options(o.model);
+  options.predict.aspect = o.clip_flags.aspect_mode();
+  options.predict.cache_dir = out / "prediction.cache";
+  options.prediction_file = out / "prediction.npz";
+  options.half = o.half;
+  options.remove_cache_when_done = true;
   ensure_writable_dir(out);
-  PredictStats stats;
-  Prediction prediction = predictor.predict(clip, options, {}, nullptr, &stats);
+  const pipeline::Result r = pipeline::run(pipeline::Input::clip_file(clip_path), options, pipeline::given(model));
+  const PredictStats& stats = r.predict_stats;
   std::fprintf(log, "predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
-               stats.computed, stats.seconds, stats.reused, clip.size(), clip.source.c_str());
-  // Before saving, so prediction.npz holds the poses the scene was fused with.
-  pose::refine_poses_once(prediction, o.fuse.pose_refine.options());
-  save_prediction(prediction, out / "prediction.npz", o.half);
-  fuse_and_write(prediction, o.fuse, out, log);
+               stats.computed, stats.seconds, stats.reused, r.clip.size(), r.clip.source.c_str());
+  print_fusion(r, options, log);
+  print_exports(r, log);
   // The paper-style grid of the first window (RGB, depth, semantics, motion of its observed and predicted frames).
   const fs::path figure = out / "figure.png";
-  render::write_png(figure, render::make_figure(prediction, &clip, nullptr, render::FigureOptions{}));
-  std::fprintf(log, "wrote %s (window 0 of %d)\n", figure.string().c_str(), prediction.num_windows());
-  // The cache only serves an interrupted run; once everything is written it would store the prediction twice.
-  fs::remove_all(options.cache_dir);
+  render::write_png(figure, render::make_figure(r.prediction, &r.clip, nullptr, render::FigureOptions{}));
+  std::fprintf(log, "wrote %s (window 0 of %d)\n", figure.string().c_str(), r.prediction.num_windows());
 
   RunSummary summary;
-  summary.frames = static_cast<int>(clip.size());
+  summary.frames = static_cast<int>(r.clip.size());
   summary.windows = stats.windows;
   summary.computed = stats.computed;
   summary.reused = stats.reused;

@@ -4,8 +4,8 @@
 //  - synthetic: clip i of `clips` has seed first_seed + i and is rendered at 2, 5 or 10 Hz in turn
 //    (the trainer's rates), at the size the network takes (the checkpoint's, else the paper's
 //    518x294 rule), N + M frames; the model sees the first N (as `lfg4d predict --max-frames N`
-//    would read them) and `lfg4d eval` scores all N + M against the ground truth; the report is the
-//    mean over clips, with "clips" recording the protocol;
+//    would read them, through the pipeline's predict stage) and `lfg4d eval` scores all N + M against
+//    the ground truth; the report is the mean over clips, with "clips" recording the protocol;
 //  - CamVid: the val split (never trained on) in windows of N consecutive labelled frames, every
 //    frame an observed frame of exactly one window, each window's future frames scored against the
 //    later labels its run has; the checkpoint's own size through the centre crop `predict` uses.
@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "recon/model/predictor.h"
+#include "recon/model/window_predictor.h"
 
-namespace lfg {
+namespace lfg::pipeline {
 
 struct SyntheticValidation {
   int clips = 12;
@@ -24,10 +24,10 @@ struct SyntheticValidation {
 };
 
 // Throws lfg::Error naming `model_name` when the model predicts no future frames (pi3).
-nlohmann::json validate_synthetic(Predictor& predictor, PredictOptions options, const std::string& model_name,
+nlohmann::json validate_synthetic(WindowPredictor& model, PredictOptions options, const std::string& model_name,
                                   const SyntheticValidation& protocol);
 
 // {"observed": segmentation json, "future": ..., "frames", "future_frames", "windows", "dir", "view"}.
-nlohmann::json validate_camvid(Predictor& predictor, PredictOptions options, const std::filesystem::path& dir);
+nlohmann::json validate_camvid(WindowPredictor& model, PredictOptions options, const std::filesystem::path& dir);
 
-}  // namespace lfg
+}  // namespace lfg::pipeline

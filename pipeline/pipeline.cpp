@@ -1,0 +1,301 @@
+#include "pipeline/pipeline.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <opencv2/core/utility.hpp>
+
+#include "pipeline/fusion_report.h"
+#include "pipeline/partial_pace.h"
+#include "recon/atomic_file.h"
+#include "recon/disk_usage.h"
+#include "recon/error.h"
+#include "recon/fusion/clip_colours.h"
+#include "recon/fusion/scene_io.h"
+#include "recon/prediction_io.h"
+
+namespace lfg::pipeline {
+namespace fs = std::filesystem;
+
+const char* stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::Decode: return "decode";
+    case Stage::Predict: return "predict";
+    case Stage::Refine: return "refine";
+    case Stage::Fuse: return "fuse";
+    case Stage::Splats: return "splats";
+    case Stage::Export: return "export";
+  }
+  return "?";
+}
+
+Input Input::clip_file(const fs::path& path) {
+  Input in;
+  in.kind = Kind::ClipFile;
+  in.path = path;
+  in.source = path.string();
+  return in;
+}
+
+Input Input::decoded(Clip frames) {
+  Input in;
+  in.kind = Kind::Frames;
+  in.source = frames.source;
+  in.frames = std::move(frames);
+  return in;
+}
+
+Input Input::predicted(Prediction prediction, std::string source, fs::path colours) {
+  Input in;
+  in.kind = Kind::Prediction;
+  in.prediction = std::move(prediction);
+  in.source = std::move(source);
+  in.colours = std::move(colours);
+  return in;
+}
+
+Input Input::scene_folder(const fs::path& dir, bool with_prediction) {
+  Input in;
+  in.kind = Kind::SceneFolder;
+  in.path = dir;
+  in.with_prediction = with_prediction;
+  in.source = dir.string();
+  return in;
+}
+
+Input Input::fused(std::shared_ptr<const Scene4D> scene, std::string source,
+                   std::shared_ptr<const splat::GaussianScene> splats) {
+  Input in;
+  in.kind = Kind::Scene;
+  in.scene = std::move(scene);
+  in.splats = std::move(splats);
+  in.source = std::move(source);
+  return in;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// The stage each kind of input enters at.
+Stage first_stage(Input::Kind kind) {
+  switch (kind) {
+    case Input::Kind::ClipFile: return Stage::Decode;
+    case Input::Kind::Frames: return Stage::Predict;
+    case Input::Kind::Prediction: return Stage::Decode;  // colours from a clip, when it has none
+    case Input::Kind::SceneFolder: return Stage::Decode;
+    case Input::Kind::Scene: return Stage::Splats;
+  }
+  return Stage::Decode;
+}
+
+// One run's state: what it was given, what its stages made so far.
+class Run {
+ public:
+  Run(Input input, const Options& options, const LoadModel& load_model, const Callbacks& callbacks)
+      : in_(std::move(input)), o_(options), load_model_(load_model), cb_(callbacks) {
+    result_.source = in_.source;
+  }
+
+  Result execute() {
+    // The weights load while the clip decodes: on a long clip both take a while.
+    if (in_.kind == Input::Kind::ClipFile && o_.last >= Stage::Predict && load_model_)
+      model_ = std::async(std::launch::async, [this]() -> WindowPredictor* { return &load_model_(); });
+    const Stage first = first_stage(in_.kind);
+    // A scene folder was fused already, and a prediction has no clip to predict.
+    auto runs = [&](Stage s) {
+      if (s < first || s > o_.last) return false;
+      if (in_.kind == Input::Kind::SceneFolder) return s == Stage::Decode || s == Stage::Splats;
+      if (in_.kind == Input::Kind::Prediction) return s != Stage::Predict;
+      if (in_.kind == Input::Kind::Scene) return s == Stage::Export || !in_.splats;
+      return true;
+    };
+    if (runs(Stage::Decode)) timed(Stage::Decode, result_.seconds.decode, 0.01, "reading " + in_.source, [&] { decode(); });
+    if (in_.kind == Input::Kind::Frames) result_.clip = std::move(in_.frames);
+    if (runs(Stage::Predict)) timed(Stage::Predict, result_.seconds.predict, 0.02, "loading the model", [&] { predict(); });
+    if (in_.kind == Input::Kind::Prediction) {
+      result_.prediction = std::move(in_.prediction);
+      result_.has_prediction = true;
+    }
+    if (runs(Stage::Refine)) timed(Stage::Refine, result_.seconds.refine, 0.76, "refining the cameras", [&] { refine(); });
+    if (runs(Stage::Fuse)) timed(Stage::Fuse, result_.seconds.fuse, 0.8, "fusing windows", [&] { fuse(); });
+    if (runs(Stage::Splats)) timed(Stage::Splats, result_.seconds.splats, 0.9, "initialising splats", [&] { make_splats(); });
+    if (runs(Stage::Export)) timed(Stage::Export, result_.seconds.exports, 0.95, "writing exports", [&] { write_exports(); });
+    if (o_.remove_cache_when_done && !o_.predict.cache_dir.empty()) {
+      std::error_code ignored;
+      fs::remove_all(o_.predict.cache_dir, ignored);
+    }
+    if (cb_.progress) cb_.progress->set(1.0, "done");
+    return std::move(result_);
+  }
+
+ private:
+  template <typename Body>
+  void timed(Stage stage, double& seconds, double fraction, const std::string& what, const Body& body) {
+    check_cancel();
+    if (cb_.on_stage) cb_.on_stage(stage);
+    if (cb_.progress) cb_.progress->set(fraction, what);
+    const auto start = Clock::now();
+    body();
+    seconds = seconds_since(start);
+  }
+
+  void check_cancel() const {
+    if (cb_.progress && cb_.progress->cancelled()) throw Cancelled();
+  }
+
+  void decode() {
+    switch (in_.kind) {
+      case Input::Kind::ClipFile:
+        result_.clip = load_clip(in_.path, o_.decode);
+        break;
+      case Input::Kind::Prediction: {
+        Prediction& p = in_.prediction;
+        const bool has_images =
+            std::all_of(p.frames.begin(), p.frames.end(), [](const PredictedFrame& f) { return !f.image.empty(); });
+        if (has_images) break;
+        if (in_.colours.empty()) {
+          spdlog::warn("{}: no images in the prediction and no clip to take colours from: points are grey", in_.source);
+          break;
+        }
+        if (const int missing = fusion::attach_clip_images(p, load_clip(in_.colours, o_.decode)); missing > 0)
+          spdlog::warn("{}: {} of {} frames have no matching clip frame and stay grey", in_.colours.string(), missing,
+                       p.frames.size());
+        break;
+      }
+      case Input::Kind::SceneFolder:
+        result_.scene = fusion::load_scene(in_.path);
+        if (!in_.with_prediction) break;
+        check_cancel();
+        for (const char* name : {"prediction.npz", "pred.npz"})
+          if (fs::exists(in_.path / name)) {
+            result_.prediction = load_prediction(in_.path / name);
+            result_.has_prediction = true;
+            break;
+          }
+        break;
+      case Input::Kind::Frames:
+      case Input::Kind::Scene:
+        break;
+    }
+  }
+
+  WindowPredictor& model() {
+    if (!model_.valid()) {
+      if (!load_model_) throw file_error(in_.source, "a clip needs a model to run, and none is available");
+      return load_model_();
+    }
+    return *model_.get();
+  }
+
+  // The clip's frames as the network sees them (its crop or pad, resized): the images its prediction carries.
+  static Clip network_frames(const Clip& clip, const NetworkView& view) {
+    Clip out = clip;
+    cv::parallel_for_(cv::Range(0, static_cast<int>(out.size())), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i) out.frames[i] = view.apply(clip.frames[i]);
+    });
+    if (clip.intrinsics.valid()) out.intrinsics = view.to_network(clip.intrinsics);
+    return out;
+  }
+
+  void predict() {
+    WindowPredictor& m = model();
+    const Clip& clip = result_.clip;
+    if (clip.frames.empty()) throw file_error(in_.source, "clip holds no frames");
+    const NetworkView& view = result_.network_view = m.network_view(clip.width(), clip.height(), o_.predict);
+    if (view.kind != NetworkView::Kind::Whole)
+      spdlog::info("{}x{} frames {} to {}x{} at ({}, {}) for the {}x{} network input", clip.width(), clip.height(),
+                   view.kind == NetworkView::Kind::Crop ? "centre-cropped" : "padded", view.region.width,
+                   view.region.height, view.region.x, view.region.y, view.width, view.height);
+    if (cb_.on_decoded) cb_.on_decoded(network_frames(clip, view));
+    check_cancel();
+    if (cb_.progress) {
+      cb_.progress->set(0.05, "running the model");
+      cb_.progress->measure_from();  // the time left comes from the windows the model finishes
+    }
+    std::atomic<bool> never{false};
+    std::atomic<bool>& cancel = cb_.progress ? cb_.progress->cancel_flag() : never;
+    PredictedSoFar so_far;
+    if (cb_.on_partial) so_far = [this](const Prediction& p) { stream_partial(p); };
+    result_.prediction = m.predict(
+        clip, o_.predict,
+        [&](int done, int total) {
+          if (cb_.progress) {
+            cb_.progress->set(0.05 + 0.7 * done / std::max(1, total),
+                              "window " + std::to_string(done) + " of " + std::to_string(total));
+          }
+          if (cb_.on_window) cb_.on_window(done, total);
+        },
+        &cancel, &result_.predict_stats, so_far);
+    if (result_.predict_stats.cancelled) throw Cancelled();
+    result_.has_prediction = true;
+  }
+
+  // Streams the windows finished so far (see Callbacks::on_partial), paced by PartialPace.
+  void stream_partial(const Prediction& so_far) {
+    if (!pace_.due()) return;
+    const auto start = Clock::now();
+    try {
+      auto partial = std::make_shared<PartialScene>();
+      partial->scene = fusion::fuse_prediction(so_far, o_.fuse);
+      partial->splats = splat::init_from_scene(partial->scene, o_.splats);
+      cb_.on_partial(std::move(partial));
+    } catch (const Error& e) {  // windows that do not chain yet: the next call may
+      spdlog::debug("{}: no partial scene yet: {}", in_.source, e.what());
+    }
+    pace_.took(seconds_since(start));
+  }
+
+  void refine() {
+    if (!result_.has_prediction) return;
+    result_.refinement = pose::refine_poses_once(result_.prediction, o_.refine);
+    if (!o_.prediction_file.empty()) save_prediction(result_.prediction, o_.prediction_file, o_.half);
+  }
+
+  void fuse() {
+    if (!result_.has_prediction) throw Error(in_.source + ": nothing to fuse (no prediction)");
+    const auto start = Clock::now();
+    result_.scene = fusion::fuse_prediction(result_.prediction, o_.fuse, &result_.fuse_report);
+    const double fusion_seconds = seconds_since(start);
+    for (const auto& w : result_.fuse_report.warnings) spdlog::warn("{}", w);
+    result_.prediction_error = fusion::instance_prediction_errors(result_.scene);
+    if (o_.scene_dir.empty()) return;
+    fusion::save_scene(result_.scene, o_.scene_dir);
+    write_file_atomic(o_.scene_dir / "fusion_report.json",
+                      fusion_report_json(result_, fusion_seconds).dump(1) + "\n");
+  }
+
+  const Scene4D& scene() const { return in_.kind == Input::Kind::Scene ? *in_.scene : result_.scene; }
+  const splat::GaussianScene& splats() const { return in_.splats ? *in_.splats : result_.splats; }
+
+  void make_splats() { result_.splats = splat::init_from_scene(scene(), o_.splats); }
+
+  void write_exports() {
+    if (o_.scene_dir.empty()) return;
+    if (o_.exports.sequence_with_static)  // said first: each frame holds the whole static world
+      spdlog::info("writing a full-frame splat sequence (static + moving splats in every frame): {}",
+                   byte_text(splat::sequence_bytes(scene(), splats(), o_.exports)));
+    result_.exports = splat::export_all(scene(), splats(), o_.scene_dir, o_.exports);
+  }
+
+  Input in_;
+  const Options& o_;
+  const LoadModel& load_model_;
+  const Callbacks& cb_;
+  std::future<WindowPredictor*> model_;
+  PartialPace pace_{kPartialSeconds};
+  Result result_;
+};
+
+}  // namespace
+
+Result run(Input input, const Options& options, const LoadModel& load_model, const Callbacks& callbacks) {
+  return Run(std::move(input), options, load_model, callbacks).execute();
+}
+
+}  // namespace lfg::pipeline

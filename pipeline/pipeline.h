@@ -1,0 +1,139 @@
+#pragma once
+// The one composition of lfg4d's stages, for every command and the viewer (COLMAP's controllers are
+// the model):
+//
+//   decode -> predict -> refine -> fuse -> splats -> export
+//
+// A run starts where its input stands (a clip to decode, frames already decoded, a prediction, a scene
+// folder, a scene in memory), runs each later stage at most once, up to Options::last, and returns
+// what every stage made. Stages take the libraries' own option structs; the command line and the
+// viewer only fill them in (app/, ui/). Progress, cancellation and the partial results of a clip
+// still being predicted reach the caller through Callbacks.
+//
+// This library knows no GL and links no LibTorch: the model comes in as a WindowPredictor
+// (recon/model/window_predictor.h), which lfg::Predictor implements and tests may fake.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "pipeline/progress.h"
+#include "recon/clip.h"
+#include "recon/fusion/fuse.h"
+#include "recon/fusion/prediction_error.h"
+#include "recon/model/window_predictor.h"
+#include "recon/pose/pose_refine.h"
+#include "recon/prediction.h"
+#include "recon/scene.h"
+#include "splat/export_all.h"
+#include "splat/gaussian.h"
+#include "splat/init_from_scene.h"
+
+namespace lfg::pipeline {
+
+enum class Stage { Decode, Predict, Refine, Fuse, Splats, Export };
+const char* stage_name(Stage stage);
+
+// Where a run starts. A clip file (or folder of frames) is decoded; frames in memory go straight to
+// the model; a prediction is refined and fused; a scene folder is read instead of fused (with the
+// prediction.npz beside it, for the viewer's per-pixel maps); a scene in memory gets its splats (unless
+// given) and exports.
+struct Input {
+  enum class Kind { ClipFile, Frames, Prediction, SceneFolder, Scene };
+  Kind kind = Kind::ClipFile;
+  std::filesystem::path path;   // ClipFile, SceneFolder
+  bool with_prediction = false; // SceneFolder
+  Clip frames;                  // Frames
+  Prediction prediction;        // Prediction
+  // Prediction: where its colours come from when it holds no images (a clip, read with
+  // Options::decode; `lfg4d fuse --clip`, or the clip.mp4 beside a synthetic gt.npz). Empty: none.
+  std::filesystem::path colours;
+  std::shared_ptr<const Scene4D> scene;                // Scene (Result::scene stays empty: it is this)
+  std::shared_ptr<const splat::GaussianScene> splats;  // Scene: null = made by the splats stage
+  std::string source;           // how messages name the input
+
+  static Input clip_file(const std::filesystem::path& path);
+  static Input decoded(Clip frames);
+  static Input predicted(Prediction prediction, std::string source, std::filesystem::path colours = {});
+  // WITH_PREDICTION: also its prediction.npz (or pred.npz) when there is one.
+  static Input scene_folder(const std::filesystem::path& dir, bool with_prediction = false);
+  static Input fused(std::shared_ptr<const Scene4D> scene, std::string source,
+                     std::shared_ptr<const splat::GaussianScene> splats = nullptr);
+};
+
+struct Options {
+  ClipOptions decode;           // how the clip is read (sampling, frame rate, intrinsics)
+  PredictOptions predict;       // window, size, threads, device; cache_dir keeps finished windows
+  pose::RefineOptions refine;   // a prediction that records a refinement already is not refined again
+  fusion::FuseOptions fuse;
+  splat::InitOptions splats;
+  splat::ExportOptions exports;
+  Stage last = Stage::Export;   // the run stops after this stage
+  // What is written; empty paths write nothing (the viewer keeps everything in memory).
+  std::filesystem::path prediction_file;  // after refinement (`predict`, `run`)
+  bool half = false;                      // that file's maps as float16
+  std::filesystem::path scene_dir;        // after fusion: scene.json, scene.npz, fusion_report.json;
+                                          // after export: the splat files and exports beside them
+  // Removes predict.cache_dir once everything is written (`run`: prediction.npz then holds the same
+  // windows). Kept otherwise, so a rerun or a reopened clip reuses them.
+  bool remove_cache_when_done = false;
+};
+
+// What the run made so far, as the viewer shows it while a clip is still predicted.
+struct PartialScene {
+  Scene4D scene;
+  splat::GaussianScene splats;
+};
+
+struct Callbacks {
+  Progress* progress = nullptr;          // stage, fraction and time left; cancel is checked between stages and windows
+  std::function<void(Stage)> on_stage;   // as each stage begins
+  // Once, after decoding and before the first window: every sampled frame at the network's input size,
+  // cut as the prediction's images will be (the viewer lays out its timeline and shows frames at once).
+  std::function<void(const Clip& network_frames)> on_decoded;
+  std::function<void(int done, int total)> on_window;  // after each predicted window
+  // While a clip is predicted (Rerun's way: show what there is): the scene of the windows finished so
+  // far, fused with the model's poses (not refined), after the first window and then at most every
+  // kPartialSeconds, or every 4 fusion times when fusing takes longer, so streaming costs the
+  // prediction at most a fifth of its time.
+  std::function<void(std::shared_ptr<const PartialScene>)> on_partial;
+};
+inline constexpr double kPartialSeconds = 1.0;
+
+struct Timings {
+  double decode = 0, predict = 0, refine = 0, fuse = 0, splats = 0, exports = 0;
+};
+
+struct Result {
+  std::string source;
+  Clip clip;                        // as decoded (Decode ran on a clip file, or the frames given)
+  bool has_prediction = false;
+  Prediction prediction;            // after refinement, when the run had one
+  PredictStats predict_stats;
+  NetworkView network_view;         // how the clip's frames became the network's input (Predict ran)
+  nlohmann::json refinement;        // pose refinement's record (null for ground truth)
+  Scene4D scene;                    // fused, or read from the scene folder
+  fusion::FuseReport fuse_report;
+  fusion::PredictionErrorReport prediction_error;
+  splat::GaussianScene splats;
+  std::vector<splat::ExportedFile> exports;
+  Timings seconds;
+};
+
+// Runs INPUT through the stages it needs up to options.last. The predict stage asks LOAD_MODEL for the
+// model, beside the decoding (on a long clip both take seconds); it is not called when no stage needs
+// a model, and may be empty then. Throws lfg::Error naming the input or file at fault, and Cancelled
+// when callbacks.progress is cancelled (a prediction's finished windows stay in its cache). Nothing
+// is written for a stage that fails.
+using LoadModel = std::function<WindowPredictor&()>;
+Result run(Input input, const Options& options, const LoadModel& load_model = {}, const Callbacks& callbacks = {});
+
+// A model already loaded.
+inline LoadModel given(WindowPredictor& model) {
+  return [&model]() -> WindowPredictor& { return model; };
+}
+
+}  // namespace lfg::pipeline

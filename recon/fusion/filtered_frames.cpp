@@ -1,0 +1,40 @@
+#include "recon/fusion/filtered_frames.h"
+
+#include "recon/error.h"
+
+namespace lfg::fusion {
+
+FilteredFrames::FilteredFrames(const Prediction& prediction, const FilterOptions& options)
+    : prediction_(prediction),
+      options_(options),
+      keep_(prediction.frames.size()),
+      counts_(prediction.frames.size()),
+      done_(prediction.frames.size(), 0) {}
+
+size_t FilteredFrames::index_of(const PredictedFrame& frame) const {
+  const PredictedFrame* first = prediction_.frames.data();
+  if (&frame < first || &frame >= first + prediction_.frames.size())
+    throw Error("filtered frames: frame " + std::to_string(frame.frame_index) + " is not one of the prediction's");
+  return static_cast<size_t>(&frame - first);
+}
+
+void FilteredFrames::ensure(size_t i) {
+  if (done_[i]) return;
+  filter_frame(prediction_.frames[i], prediction_.width, prediction_.height, options_, keep_[i], counts_[i]);
+  done_[i] = 1;
+  ++filtered_;
+}
+
+const std::vector<uint8_t>& FilteredFrames::keep(const PredictedFrame& frame) {
+  const size_t i = index_of(frame);
+  ensure(i);
+  return keep_[i];
+}
+
+const FilterCounts& FilteredFrames::counts(const PredictedFrame& frame) {
+  const size_t i = index_of(frame);
+  ensure(i);
+  return counts_[i];
+}
+
+}  // namespace lfg::fusion

@@ -1,0 +1,209 @@
+// The pipeline on a synthetic clip, with a model that answers with the synthetic world's ground truth:
+// each stage runs once and in order from whatever the input is, a cancel during prediction stops
+// between windows, and the windows reach the caller in order while the clip is still predicted.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/partial_pace.h"
+#include "pipeline/pipeline.h"
+#include "recon/error.h"
+#include "recon/model/preprocess.h"
+#include "recon/synth/world.h"
+#include "tests/common/test_support.h"
+
+namespace lfg::pipeline {
+namespace {
+namespace fs = std::filesystem;
+
+// A perfect model: each window of the clip is the synthetic world's ground truth of its frames.
+class GroundTruthModel final : public WindowPredictor {
+ public:
+  explicit GroundTruthModel(Prediction truth) : truth_(std::move(truth)) {}
+  InputSize input_size(int width, int height, const PredictOptions&) const override { return {width, height}; }
+  NetworkView network_view(int width, int height, const PredictOptions&) const override {
+    return fit_network_view(width, height, width, height, AspectMode::Crop);
+  }
+  int future_frames(const PredictOptions&) const override { return 0; }
+  std::vector<PredictedFrame> predict_window(const std::vector<cv::Mat>&, const PredictOptions&) override {
+    throw Error("not used");
+  }
+  Prediction predict(const Clip& clip, const PredictOptions& options, const PredictProgress& progress,
+                     std::atomic<bool>* cancel, PredictStats* stats, const PredictedSoFar& on_window) override {
+    ++runs;
+    Prediction out = truth_;
+    out.kind = Prediction::Kind::Model;  // so that refinement applies
+    out.observed = options.observed;
+    out.frames.clear();
+    const auto windows = plan_windows(static_cast<int>(clip.size()), options.observed, options.stride);
+    PredictStats s;
+    for (size_t w = 0; w < windows.size(); ++w) {
+      if (cancel && *cancel) {
+        s.cancelled = true;
+        break;
+      }
+      for (int k = windows[w].first; k < windows[w].first + windows[w].count; ++k) {
+        PredictedFrame f = truth_.frames[k];
+        f.window = static_cast<int>(w);
+        out.frames.push_back(std::move(f));
+      }
+      ++s.windows;
+      ++s.computed;
+      if (on_window) on_window(out);
+      if (progress) progress(static_cast<int>(w) + 1, static_cast<int>(windows.size()));
+    }
+    if (stats) *stats = s;
+    return out;
+  }
+  int runs = 0;
+
+ private:
+  Prediction truth_;
+};
+
+struct SyntheticClip {
+  fs::path dir, frames;
+  SynthClip synth;
+  explicit SyntheticClip(const std::string& name, int count = 7) : dir(test::scratch_dir(name)) {
+    SynthOptions o;
+    o.frames = count;
+    o.width = 112;
+    o.height = 64;
+    o.threads = 1;
+    synth = render_synthetic_clip(o);
+    frames = dir / "frames";
+    fs::create_directories(frames);
+    for (int i = 0; i < count; ++i) {
+      cv::Mat bgr;
+      cv::cvtColor(synth.frames[i], bgr, cv::COLOR_RGB2BGR);
+      cv::imwrite((frames / (std::to_string(1000 + i) + ".png")).string(), bgr);
+    }
+  }
+  Options options() const {
+    Options o;
+    o.decode.fps = 10;
+    o.refine.mode = pose::RefineMode::Off;  // exact poses: nothing to refine, and it is quick
+    return o;
+  }
+};
+
+std::vector<Stage> stages_of(Input input, const Options& options, WindowPredictor* model = nullptr) {
+  std::vector<Stage> seen;
+  Callbacks callbacks;
+  callbacks.on_stage = [&](Stage s) { seen.push_back(s); };
+  run(std::move(input), options, model ? given(*model) : LoadModel{}, callbacks);
+  return seen;
+}
+
+TEST(Pipeline, EveryStageRunsOnceFromAClipToItsExports) {
+  SyntheticClip clip("pipeline_stages");
+  GroundTruthModel model(clip.synth.gt);
+  Options o = clip.options();
+  o.scene_dir = clip.dir / "out";
+  o.prediction_file = o.scene_dir / "prediction.npz";
+  o.predict.cache_dir = o.scene_dir / "prediction.cache";
+  fs::create_directories(o.predict.cache_dir);
+  o.remove_cache_when_done = true;
+  const std::vector<Stage> expected{Stage::Decode, Stage::Predict, Stage::Refine, Stage::Fuse, Stage::Splats, Stage::Export};
+  EXPECT_EQ(stages_of(Input::clip_file(clip.frames), o, &model), expected);
+  EXPECT_EQ(model.runs, 1);
+  for (const char* name : {"prediction.npz", "scene.json", "scene.npz", "fusion_report.json", "splats_static.ply"})
+    EXPECT_TRUE(fs::exists(o.scene_dir / name)) << name;
+  EXPECT_FALSE(fs::exists(o.predict.cache_dir)) << "the cache goes once everything is written";
+}
+
+TEST(Pipeline, EachInputEntersAtItsOwnStageAndStopsAtTheLastAsked) {
+  SyntheticClip clip("pipeline_inputs");
+  GroundTruthModel model(clip.synth.gt);
+  Options o = clip.options();
+  o.last = Stage::Refine;
+  EXPECT_EQ(stages_of(Input::clip_file(clip.frames), o, &model),
+            (std::vector<Stage>{Stage::Decode, Stage::Predict, Stage::Refine}));
+  Clip decoded;
+  for (int i = 0; i < 7; ++i) decoded.add(clip.synth.frames[i], i);
+  decoded.fps = 10;
+  EXPECT_EQ(stages_of(Input::decoded(decoded), o, &model), (std::vector<Stage>{Stage::Predict, Stage::Refine}));
+  EXPECT_EQ(model.runs, 2);
+
+  o.last = Stage::Export;
+  o.scene_dir = clip.dir / "scene";
+  EXPECT_EQ(stages_of(Input::predicted(clip.synth.gt, "gt"), o),
+            (std::vector<Stage>{Stage::Decode, Stage::Refine, Stage::Fuse, Stage::Splats, Stage::Export}));
+  // A scene folder is read, not fused again; a scene in memory with its splats is only exported.
+  EXPECT_EQ(stages_of(Input::scene_folder(o.scene_dir), o), (std::vector<Stage>{Stage::Decode, Stage::Splats}));
+  const Result folder = run(Input::scene_folder(o.scene_dir), o);
+  auto scene = std::make_shared<const Scene4D>(folder.scene);
+  auto splats = std::make_shared<const splat::GaussianScene>(folder.splats);
+  o.scene_dir = clip.dir / "again";
+  EXPECT_EQ(stages_of(Input::fused(scene, "memory", splats), o), (std::vector<Stage>{Stage::Export}));
+  EXPECT_EQ(stages_of(Input::fused(scene, "memory"), o), (std::vector<Stage>{Stage::Splats, Stage::Export}));
+  EXPECT_TRUE(fs::exists(o.scene_dir / "splats_static.ply"));
+}
+
+TEST(Pipeline, AClipWithoutAModelIsAnErrorNamingIt) {
+  SyntheticClip clip("pipeline_no_model", 3);
+  const std::string message = test::expect_file_error([&] { run(Input::clip_file(clip.frames), clip.options()); },
+                                                      clip.frames.string());
+  EXPECT_NE(message.find("needs a model"), std::string::npos) << message;
+}
+
+TEST(Pipeline, ACancelDuringPredictionStopsBetweenWindowsAndRunsNoLaterStage) {
+  SyntheticClip clip("pipeline_cancel", 11);  // windows start at frames 0, 2, 4, 6, 8
+  GroundTruthModel model(clip.synth.gt);
+  Progress progress;
+  std::vector<int> done;
+  std::vector<Stage> seen;
+  Callbacks callbacks;
+  callbacks.progress = &progress;
+  callbacks.on_stage = [&](Stage s) { seen.push_back(s); };
+  callbacks.on_window = [&](int d, int total) {
+    done.push_back(d);
+    EXPECT_EQ(total, 5);
+    if (d == 2) progress.cancel();
+  };
+  EXPECT_THROW(run(Input::clip_file(clip.frames), clip.options(), given(model), callbacks), Cancelled);
+  EXPECT_EQ(done, (std::vector<int>{1, 2})) << "the model stops at the next window";
+  EXPECT_EQ(seen, (std::vector<Stage>{Stage::Decode, Stage::Predict}));
+}
+
+TEST(Pipeline, WindowsReachTheCallerInOrderWhileTheClipIsPredicted) {
+  SyntheticClip clip("pipeline_partial", 11);
+  GroundTruthModel model(clip.synth.gt);
+  std::vector<int> done;
+  std::vector<size_t> partial_cameras;
+  Clip decoded;
+  Callbacks callbacks;
+  callbacks.on_decoded = [&](const Clip& frames) { decoded = frames; };
+  callbacks.on_window = [&](int d, int) { done.push_back(d); };
+  callbacks.on_partial = [&](std::shared_ptr<const PartialScene> p) { partial_cameras.push_back(p->scene.cameras.size()); };
+  Options o = clip.options();
+  o.last = Stage::Splats;
+  const Result r = run(Input::clip_file(clip.frames), o, given(model), callbacks);
+  EXPECT_EQ(done, (std::vector<int>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(decoded.size(), 11u) << "every decoded frame, before the first window";
+  // The first partial scene is the first window's 3 frames (the model is quicker than the pace).
+  ASSERT_FALSE(partial_cameras.empty());
+  EXPECT_EQ(partial_cameras.front(), 3u);
+  EXPECT_TRUE(std::is_sorted(partial_cameras.begin(), partial_cameras.end()));
+  EXPECT_EQ(r.scene.cameras.size(), 11u);
+}
+
+TEST(PartialPace, TheFirstAtOnceThenEveryGapOrFourFusionTimes) {
+  using Clock = PartialPace::Clock;
+  const Clock::time_point t0{};
+  PartialPace pace(1.0);
+  EXPECT_TRUE(pace.due(t0));
+  pace.took(0.1, t0);
+  EXPECT_FALSE(pace.due(t0 + std::chrono::milliseconds(900)));
+  EXPECT_TRUE(pace.due(t0 + std::chrono::milliseconds(1000)));
+  pace.took(0.5, t0);  // a slow fusion: wait 4 x 0.5 s
+  EXPECT_FALSE(pace.due(t0 + std::chrono::milliseconds(1900)));
+  EXPECT_TRUE(pace.due(t0 + std::chrono::milliseconds(2000)));
+}
+
+}  // namespace
+}  // namespace lfg::pipeline
