@@ -13,7 +13,7 @@ set(BUILD_SHARED_LIBS ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer for the whole project, in a build folder of its own
-# (README, "Sanitizer and fuzzing builds"). Any report fails the run: UBSan does not recover.
+# (docs/sanitizers-and-fuzzing.md). Any report fails the run: UBSan does not recover.
 option(LFG_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 # libFuzzer targets in tests/fuzz (needs clang: -DCMAKE_CXX_COMPILER=clang++); implies the sanitizers.
 option(LFG_FUZZ "Build the libFuzzer targets of tests/fuzz" OFF)
@@ -55,7 +55,7 @@ find_package(Ceres QUIET)
 lfg_require(Ceres_FOUND libceres-dev "Ceres Solver")
 # Debian's Ceres (and the BLAS::BLAS its FindSuiteSparse finds) link ATLAS's libf77blas and libatlas, a
 # generic, untuned build. In the process, ATLAS's sgemm_ then comes before libblas.so.3's, and LibTorch's
-# every float matmul ran on it: 40 GFLOP/s where OpenBLAS gives 110 on one core (README, "Set-up"). Both
+# every float matmul ran on it: 40 GFLOP/s where OpenBLAS gives 110 on one core (docs/performance.md). Both
 # targets take the BLAS the system chose at run time instead (libblas.so.3; set-up installs OpenBLAS,
 # which LibTorch links too); runtime_info's sgemm_library() says which one the process calls.
 find_library(LFG_SYSTEM_BLAS NAMES libblas.so.3)
@@ -71,7 +71,7 @@ foreach(target Ceres::ceres BLAS::BLAS)
 endforeach()
 # LibTorch: Debian's CPU build (libtorch-dev) by default. LFG_TORCH=official takes another one, found
 # only through Torch_DIR or CMAKE_PREFIX_PATH: a libtorch download or the one inside a PyTorch wheel,
-# CUDA included (README, "Building against another LibTorch"; tools/gpu-check.sh does it on a GPU machine).
+# CUDA included (docs/gpus-and-distributed.md, "Building against another LibTorch"; tools/gpu-check.sh does it on a GPU machine).
 set(LFG_TORCH "debian" CACHE STRING "LibTorch to build against: debian (libtorch-dev) or official (Torch_DIR / CMAKE_PREFIX_PATH)")
 set_property(CACHE LFG_TORCH PROPERTY STRINGS debian official)
 if(LFG_TORCH STREQUAL "debian")

@@ -36,7 +36,7 @@ build() {
 # The readers' tests (npz, predictions, scenes, PLY, .splat, training configs: where hostile input
 # arrives first) and the fusion library's tests once more under AddressSanitizer +
 # UndefinedBehaviorSanitizer. Only that code is built with the sanitizers, in minutes; the whole suite
-# under them is the README's longer command ("Sanitizer and fuzzing builds"). The one fusion test that
+# under them is the longer command of docs/sanitizers-and-fuzzing.md. The one fusion test that
 # runs the lfg4d binary, which this build does not make, is left out rather than skipped.
 sanitized_tests() {
   if [ ! -f build-asan/Makefile ]; then

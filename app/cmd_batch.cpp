@@ -56,7 +56,7 @@ void add_batch(CLI::App& root) {
   add_run_options(*cmd, c->run);
   cmd->footer("Every run option applies to each clip. A clip whose folder records the same inputs, weights and options\n"
               "is skipped; a failing clip is reported and the others carry on (exit 1 at the end). Prints a table and\n"
-              "writes OUT/batch_summary.json (OUT/batch_summary.shard-I-of-N.json for a shard). README, \"Batches\".");
+              "writes OUT/batch_summary.json (OUT/batch_summary.shard-I-of-N.json for a shard). See docs/batches.md.");
   cmd->callback([c, cmd] { run_batch_command(*c, *cmd); });
 }
 

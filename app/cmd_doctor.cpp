@@ -36,7 +36,7 @@ void add_doctor(CLI::App& root) {
               << "BLAS:          " << loaded_blas() << "\n"
               << "sgemm_ from:   " << sgemm_library()
               << (sgemm_library().find("atlas") != std::string::npos
-                      ? "  (ATLAS, not OpenBLAS: a library linked before LibTorch's libblas.so.3 brought it; see README, Set-up)"
+                      ? "  (ATLAS, not OpenBLAS: a library linked before LibTorch's libblas.so.3 brought it; see docs/performance.md)"
                       : "")
               << "\n";
     if (blas_threads > 0)

@@ -1,5 +1,5 @@
 // `lfg4d fuse`: a prediction (or a gt.npz from `lfg4d synth`, a perfect prediction) -> scene folder
-// with splats and exports (layout in the README, "Output folder").
+// with splats and exports (layout in docs/fusion-and-outputs.md, "Output folder").
 #include <memory>
 #include <spdlog/spdlog.h>
 
@@ -45,7 +45,7 @@ void add_fuse(CLI::App& root) {
   cmd->footer(
       "Windows are chained by robust Sim(3) fits on the frames they share (pixels that move, sky, low confidence\n"
       "and depth edges left out). A window sharing no frame with the previous one is an error; --allow-gaps\n"
-      "starts a new segment instead. See the README (\"Output folder\") for what is written.");
+      "starts a new segment instead. See docs/fusion-and-outputs.md (\"Output folder\") for what is written.");
   cmd->callback([c] { run_fuse(*c); });
 }
 

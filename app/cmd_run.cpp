@@ -23,7 +23,7 @@ void add_run(CLI::App& root) {
   cmd->add_option("clip", c->clip, "Video file or folder of frames")->required();
   cmd->add_option("--out", c->out, "Output folder")->required();
   add_run_options(*cmd, c->options);
-  cmd->footer("Writes OUT/prediction.npz, then the same scene folder and exports as lfg4d fuse (README, \"Output folder\").");
+  cmd->footer("Writes OUT/prediction.npz, then the same scene folder and exports as lfg4d fuse (docs/fusion-and-outputs.md, \"Output folder\").");
   cmd->callback([c] {
     Predictor predictor = load_predictor(c->options.model);
     run_clip(predictor, c->clip, c->options, c->out);

@@ -23,15 +23,15 @@ void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags) {
       ->capture_default_str()->check(CLI::IsMember({"auto", "on", "off"}));
   cmd.add_option("--depth-prior", flags.depth_prior,
                  "How far refinement trusts the model's depth: the Cauchy scale of its log-depth prior (larger = looser; "
-                 "2-4 suits a small model on real video, see README)")
+                 "2-4 suits a small model on real video, see docs/fusion-and-outputs.md)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   cmd.add_option("--depth-tilt", flags.depth_tilt,
                  "How far refinement lets each frame's model depth ramp across the image: the scale of a prior on its "
-                 "log-depth gradient (0 = no ramp; see README)")
+                 "log-depth gradient (0 = no ramp; see docs/fusion-and-outputs.md)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd.add_option("--heading-prior", flags.heading_prior,
                  "How far refinement lets a camera travel off its heading, sideways, in degrees (a car cannot slide; "
-                 "0 = no prior; see README)")
+                 "0 = no prior; see docs/fusion-and-outputs.md)")
       ->capture_default_str()->check(CLI::Range(0.0, 90.0));
 }
 

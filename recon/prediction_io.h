@@ -1,6 +1,6 @@
 #pragma once
 // Saving and loading predictions and ground truth as .npz (numpy.load opens them). The array names,
-// dtypes and shapes are documented in the README ("Data files").
+// dtypes and shapes are documented in docs/data-files.md.
 #include <filesystem>
 
 #include "recon/prediction.h"

@@ -1,6 +1,6 @@
 #pragma once
 // Every export of a fused scene and its splats into one folder, each file written atomically, so
-// `lfg4d fuse/run` and the viewer's export dialog produce the same layout (see the README):
+// `lfg4d fuse/run` and the viewer's export dialog produce the same layout (docs/fusion-and-outputs.md, "Exported files"):
 //   splats_static.ply      3DGS PLY (INRIA layout) of the static splats
 //   splats_static.splat    the same as antimatter15 .splat records, importance order
 //   splats_sequence/frame_NNNN.ply   the moving splats of each observed frame (when objects move); with

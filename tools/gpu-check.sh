@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The GPU check in one go (README, "GPUs, other LibTorch builds and distributed training"). On a GPU
+# The GPU check in one go (docs/gpus-and-distributed.md, "tools/gpu-check.sh"). On a GPU
 # machine with CUDA, CMake, ninja and a PyTorch 2.x wheel but no Debian -dev packages and no network:
 # builds lfg4d against the wheel's LibTorch, runs the parity fixtures on CUDA, `bench model --full
 # --device cuda`, a short training run and the two-rank distributed test, and prints one table.

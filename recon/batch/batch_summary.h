@@ -1,6 +1,6 @@
 #pragma once
 // The end of a batch: a table of every clip (status, time, frames, windows, ATE, size) and the same as
-// JSON (README, "Batches").
+// JSON (docs/batches.md).
 #include <nlohmann/json.hpp>
 #include <string>
 

@@ -15,7 +15,7 @@ struct FilterOptions {
   // Absolute probability; pixels below are dropped. 0.2: on the real clips' held-out frames (`lfg4d
   // eval --photometric`) the pixels the bundled model gives under 0.2 draw worse than a flat colour
   // would (+1.3 dB on kitti-seq1, +2.2 dB on the highway against 0.1); higher thresholds gain more on
-  // kitti-seq1 but lengthen its fused path past 3 % (README, Fusion).
+  // kitti-seq1 but lengthen its fused path past 3 % (docs/fusion-and-outputs.md).
   float min_confidence = 0.2f;
   float confidence_percentile = 0;   // 0..100: also drop this lowest share of each frame's confidences
   bool remove_sky = true;            // drop pixels whose semantic argmax is sky (needs semantics)

@@ -66,7 +66,7 @@ std::string report_table(const EvalReport& report);
 // pairs, windows) become sums; "notes" are joined, other values come from the first report.
 nlohmann::json mean_report_json(const std::vector<nlohmann::json>& reports);
 
-// Documentation of every JSON key, for `lfg4d eval --help` and the README.
+// Documentation of every JSON key, for `lfg4d eval --help` and docs/evaluation.md.
 extern const char* const kEvalJsonKeys;
 
 // Shared by the report writers: a number, or null when not valid or not finite; and a number of a

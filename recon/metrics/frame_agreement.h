@@ -71,7 +71,7 @@ void summarise(PhotometricReport& report);
 nlohmann::json photometric_report_json(const PhotometricReport& report);
 std::string photometric_report_table(const PhotometricReport& report);
 
-// Documentation of every JSON key, for `lfg4d eval --help` and the README.
+// Documentation of every JSON key, for `lfg4d eval --help` and docs/evaluation.md.
 extern const char* const kPhotometricJsonKeys;
 
 }  // namespace lfg::metrics

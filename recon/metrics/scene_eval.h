@@ -74,7 +74,7 @@ SceneEvalReport evaluate_whole_clip(const std::vector<TrajectoryFrame>& trajecto
 nlohmann::json scene_report_json(const SceneEvalReport& report);
 std::string scene_report_table(const SceneEvalReport& report);
 
-// Documentation of every JSON key, for `lfg4d eval --help` and the README.
+// Documentation of every JSON key, for `lfg4d eval --help` and docs/evaluation.md.
 extern const char* const kSceneEvalJsonKeys;
 
 }  // namespace lfg::metrics

@@ -18,7 +18,7 @@ Device resolve_device(const std::string& name) {
   if (name != "cuda") throw Error("--device " + name + ": not one of cpu, cuda, auto");
   if (!cuda_built())
     throw Error(std::string("--device cuda: this build's LibTorch ") + TORCH_VERSION +
-                " has no CUDA (README, \"Building against another LibTorch\"); use --device cpu or auto");
+                " has no CUDA (docs/gpus-and-distributed.md, \"Building against another LibTorch\"); use --device cpu or auto");
   if (!torch::cuda::is_available())
     throw Error("--device cuda: LibTorch has CUDA but sees no GPU (driver, CUDA_VISIBLE_DEVICES?); use --device cpu or auto");
   return Device::Cuda;

@@ -27,7 +27,8 @@ struct ModelConfig {
   // of observed frame i before the decoder; 0 = none. pi3 and LFG leave it out: their trunk is
   // permutation-equivariant, so which way the camera went can only come from correspondences. A
   // small model cannot learn those in hours of CPU training and settles for standing still; told
-  // the frames' order, it learns the drive's forward motion (see the README, "the bundled model").
+  // the frames' order, it learns the drive's forward motion (see docs/training.md,
+  // "Why the camera head stood still, and the frame-order table").
   int frame_order_rows = 0;
   TransformerDims head_decoder;     // point / conf / camera / segmentation / motion decoders
   int point_out = 0, camera_out = 0;  // linear_out widths (the camera head works at camera_out)

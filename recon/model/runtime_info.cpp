@@ -50,7 +50,7 @@ void keep_freed_memory() {
 
 }  // namespace
 
-// Together, on the 2-core machine (while ATLAS still did the float matmuls, README "Set-up"): a training
+// Together, on the 2-core machine (while ATLAS still did the float matmuls, docs/performance.md): a training
 // step of the bundled model 0.47 -> 0.19 s, one 518x294 window of it 2.59 -> 0.54 s.
 void configure_torch_cpu(int threads) {
   static std::once_flag once;

@@ -1,5 +1,5 @@
 #pragma once
-// The validation protocol of `lfg4d validate` and of the README's tables, in one place so that a
+// The validation protocol of `lfg4d validate` and of docs/training.md's tables, in one place so that a
 // reported figure always means the same measurement:
 //  - synthetic: clip i of `clips` has seed first_seed + i and is rendered at 2, 5 or 10 Hz in turn
 //    (the trainer's rates), at the size the network takes (the checkpoint's, else the paper's

@@ -44,7 +44,7 @@ struct RefineReport {
   std::vector<WindowRefinement> windows;
   int applied = 0;
   double seconds = 0;
-  nlohmann::json to_json() const;  // mode, applied, seconds, windows[] (see README)
+  nlohmann::json to_json() const;  // mode, applied, seconds, windows[] (see docs/fusion-and-outputs.md)
 };
 
 // Refines `prediction` in place (cam_to_world of every frame, local points scaled by the solved

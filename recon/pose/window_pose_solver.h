@@ -9,7 +9,7 @@
 // A road vehicle cannot slide sideways, and the adjustment knows it (a prior on each camera's travel
 // across its heading): where the model's depth is wrong (cars driving alongside called near), turning
 // the camera while sliding it sideways can explain the tracks best, and on the highway clip it did,
-// 3-5 degrees a window on a straight road (README, pose refinement).
+// 3-5 degrees a window on a straight road (docs/fusion-and-outputs.md, pose refinement).
 //
 // Conventions: frame 0 is the reference; poses are camera k to camera 0 (OpenCV axes), translation in
 // the model's depth units; pixels are pixel centres 0..W-1.
@@ -39,7 +39,8 @@ struct SolverOptions {
   // A small model's depth is often wrong as a whole ramp across the image (it reads image position).
   // Each frame's prior then allows exp(tilt . (x, y)) at normalised image position (x, y), with this
   // Gaussian scale on each component of `tilt`; 0 holds the model's depth untilted. The tilt frees the
-  // poses from the ramp; the fused depth keeps the model's (applying it measured worse, README).
+  // poses from the ramp; the fused depth keeps the model's (applying it measured worse,
+  // docs/fusion-and-outputs.md).
   double depth_tilt_sigma = 3;
   // A road vehicle moves along its heading (it cannot slide sideways): a Gaussian prior on the angle, in
   // degrees, between each camera's travel from frame 0 and the two cameras' mean heading, across the image

@@ -86,8 +86,8 @@ ProcessGroup::ProcessGroup(const DistributedEnv& env, const torch::Device& devic
       nccl->timeout = timeout;
       impl_->backend = c10::make_intrusive<c10d::ProcessGroupNCCL>(impl_->store, env.rank, env.world_size, nccl);
 #else
-      throw Error("distributed training on CUDA needs NCCL, and this build found no nccl.h (README, \"Building "
-                  "against another LibTorch\")");
+      throw Error("distributed training on CUDA needs NCCL, and this build found no nccl.h (docs/gpus-and-distributed.md, "
+                  "\"Building against another LibTorch\")");
 #endif
     } else {
 #ifdef USE_C10D_GLOO

@@ -45,7 +45,7 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowTheDriveGoesStraightOnAndFewThingsMov
   // The road bends a little. The bundled model (stage lfg-small-camvid-2) measures 3.8-4.7 degrees (runs
   // differ in LibTorch's threaded rounding, and the drive's turn amplifies it), 98.7 without the heading
   // prior; the synthetic-only model bundled before it measured 5.8 (24.0 held to its untilted depth,
-  // `--depth-tilt 0`). README.
+  // `--depth-tilt 0`). docs/fusion-and-outputs.md, pose refinement.
   EXPECT_LT(d.end_rotation_deg, 10.0);
 
   // The real-data issue's goal: fewer than 10 spurious moving objects. The bundled model finds none (the

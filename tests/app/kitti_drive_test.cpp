@@ -43,7 +43,7 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
   // The bundled model (stage lfg-small-camvid-2, trained on CamVid's labels too) measures 0.78 m (1.3 %;
   // 0.80 m with fusion's confidence threshold at 0.1 before it was 0.2).
   // The synthetic-only model bundled before it measured 0.43 m (0.7 %) with each frame's depth tilt, 1.00 m
-  // held to its depth; the README says why the real labels' model is bundled all the same.
+  // held to its depth; docs/training.md says why the real labels' model is bundled all the same.
   EXPECT_LT(ate, 0.015 * path);
   // The road's scale keeps the drive's length (1.015; chained with the overlap fit's scale, 1.044).
   EXPECT_NEAR(p["path_ratio"].get<double>(), 1.0, 0.03);

@@ -1,7 +1,7 @@
 # The readers built with ASan + UBSan on their own, for two uses: libFuzzer targets (LFG_FUZZ=ON, clang),
 # one per input format, linked with -fsanitize=fuzzer; and test_parsers, the reader tests over the same
-# instrumented code, which `./setup.sh test` runs in a gcc LFG_SANITIZE build (README, "Sanitizer and
-# fuzzing builds"). tests/fuzz/run.sh TARGET SECONDS runs one fuzz target.
+# instrumented code, which `./setup.sh test` runs in a gcc LFG_SANITIZE build
+# (docs/sanitizers-and-fuzzing.md). tests/fuzz/run.sh TARGET SECONDS runs one fuzz target.
 # Both compile just the reading code they exercise (listed here) rather than the whole lfg_recon /
 # lfg_splat / lfg_model libraries: the build then takes minutes, not an hour, and needs no LibTorch.
 # make_fuzz_seeds, which uses the full writers, is built by the normal build.
@@ -30,7 +30,7 @@ if(LFG_FUZZ)
 endif()
 
 # The reader tests over the same instrumented code: the ASan + UBSan run of the npz, prediction,
-# scene, PLY, .splat and training-config tests without building the whole project (README).
+# scene, PLY, .splat and training-config tests without building the whole project (docs/sanitizers-and-fuzzing.md).
 add_executable(test_parsers ${src}/tests/common/test_support.cpp
   ${src}/tests/recon/npz_test.cpp ${src}/tests/recon/npz_hostile_test.cpp ${src}/tests/recon/prediction_io_test.cpp
   ${src}/tests/recon/prediction_hostile_test.cpp ${src}/tests/recon/scene_io_hostile_test.cpp

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Runs one libFuzzer target for a given time: tests/fuzz/run.sh TARGET SECONDS [BUILD_DIR]
 # TARGET is npz, npy, prediction, scene, ply, splat, safetensors, train_config or trajectory; BUILD_DIR (default
-# build-fuzz) was configured with -DLFG_FUZZ=ON and clang (README, "Sanitizer and fuzzing builds").
+# build-fuzz) was configured with -DLFG_FUZZ=ON and clang (docs/sanitizers-and-fuzzing.md).
 # Seeds come from make_fuzz_seeds of the normal build (SEEDS_TOOL, default build/fuzz/make_fuzz_seeds:
 # the project's writers) into BUILD_DIR/fuzz/seeds/TARGET; new inputs collect in
 # BUILD_DIR/fuzz/corpus/TARGET and crashes in BUILD_DIR/fuzz/crashes/TARGET.
