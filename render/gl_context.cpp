@@ -62,13 +62,13 @@ std::unique_ptr<GlContext> create_offscreen_context(ContextKind kind, GlVersion 
   std::string why;
   try {
     return detail::create_egl_context(version);
-  } catch (const Error& e) {
+  } catch (const Error& e) {  // whatever fails with EGL, OSMesa may still work
     why = e.what();
   }
   try {
     return detail::create_osmesa_context(version);
-  } catch (const Error& e) {
-    throw Error("no offscreen OpenGL context: " + why + "; " + e.what());
+  } catch (const NoGlContext& e) {
+    throw NoGlContext("no offscreen OpenGL context: " + why + "; " + e.what());
   }
 }
 

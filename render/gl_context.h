@@ -1,16 +1,26 @@
 #pragma once
 // OpenGL contexts: OSMesa (software, offscreen; what the tests use), EGL surfaceless (offscreen, a GPU
 // when there is one) and a GLFW window (the viewer). All of them load the same GL functions through
-// render/gl_api.h when made current. Creating one never crashes when GL is missing: it throws lfg::Error.
+// render/gl_api.h when made current. Creating one never crashes when GL is missing: it throws NoGlContext.
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "recon/error.h"
 
 struct GLFWwindow;
 
 namespace lfg::render {
 
 enum class ContextKind { Auto, OSMesa, Egl, Window };
+
+// This machine cannot give the context asked for (no driver, no display, the version refused): what the
+// GL tests skip on. Anything else that goes wrong once a context exists (a GL function missing from the
+// loaded library, a shader that does not compile) is a plain lfg::Error: a bug, never a skip.
+class NoGlContext : public Error {
+ public:
+  using Error::Error;
+};
 const char* context_kind_name(ContextKind kind);
 // "osmesa", "egl", "window" or "auto" (case-insensitive); throws lfg::Error on anything else.
 ContextKind parse_context_kind(const std::string& text);
@@ -45,7 +55,7 @@ class GlContext {
   ContextKind kind_;
 };
 
-// A window with a GL context (GLFW). Needs a display; throws lfg::Error when there is none.
+// A window with a GL context (GLFW). Needs a display; throws NoGlContext when there is none.
 class WindowContext : public GlContext {
  public:
   ~WindowContext() override;
@@ -63,7 +73,7 @@ class WindowContext : public GlContext {
 };
 
 // An offscreen context of KIND. Auto tries LFG_GL from the environment ("osmesa" or "egl") when set,
-// else EGL surfaceless then OSMesa. Throws lfg::Error listing why each kind failed.
+// else EGL surfaceless then OSMesa. Throws NoGlContext listing why each kind failed.
 std::unique_ptr<GlContext> create_offscreen_context(ContextKind kind = ContextKind::Auto, GlVersion version = {});
 std::unique_ptr<WindowContext> create_window_context(const std::string& title, int width, int height,
                                                      GlVersion version = {}, bool visible = true);

@@ -41,12 +41,12 @@ class EglContext : public GlContext {
 std::unique_ptr<GlContext> create_egl_context(GlVersion version) {
   auto get_platform_display =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (!get_platform_display) throw Error("EGL: eglGetPlatformDisplayEXT is not available");
+  if (!get_platform_display) throw NoGlContext("EGL: eglGetPlatformDisplayEXT is not available");
   EGLDisplay display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (display == EGL_NO_DISPLAY) throw Error("EGL: no surfaceless display (Mesa's EGL_MESA_platform_surfaceless)");
+  if (display == EGL_NO_DISPLAY) throw NoGlContext("EGL: no surfaceless display (Mesa's EGL_MESA_platform_surfaceless)");
   EGLint major = 0, minor = 0;
-  if (!eglInitialize(display, &major, &minor)) throw Error(egl_error("eglInitialize"));
-  if (!eglBindAPI(EGL_OPENGL_API)) throw Error(egl_error("eglBindAPI(OpenGL)"));
+  if (!eglInitialize(display, &major, &minor)) throw NoGlContext(egl_error("eglInitialize"));
+  if (!eglBindAPI(EGL_OPENGL_API)) throw NoGlContext(egl_error("eglBindAPI(OpenGL)"));
   const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
   EGLConfig config = nullptr;
   EGLint configs = 0;
@@ -56,7 +56,7 @@ std::unique_ptr<GlContext> create_egl_context(GlVersion version) {
                                     EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attribs);
   if (ctx == EGL_NO_CONTEXT)
-    throw Error(egl_error(("eglCreateContext(OpenGL " + std::to_string(version.major) + "." +
+    throw NoGlContext(egl_error(("eglCreateContext(OpenGL " + std::to_string(version.major) + "." +
                            std::to_string(version.minor) + " core)").c_str()));
   auto out = std::make_unique<EglContext>(display, ctx);
   out->make_current();

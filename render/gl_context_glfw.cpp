@@ -23,7 +23,7 @@ void init_glfw() {
     ok = glfwInit() == GLFW_TRUE;
     if (ok) std::atexit(glfwTerminate);
   });
-  if (!ok) throw Error("GLFW: " + (last_glfw_error.empty() ? std::string("glfwInit failed") : last_glfw_error));
+  if (!ok) throw NoGlContext("GLFW: " + (last_glfw_error.empty() ? std::string("glfwInit failed") : last_glfw_error));
 }
 
 }  // namespace
@@ -48,7 +48,7 @@ std::unique_ptr<WindowContext> create_window_context(const std::string& title, i
   glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
   last_glfw_error.clear();
   GLFWwindow* window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
-  if (!window) throw Error("GLFW: " + (last_glfw_error.empty() ? std::string("no window") : last_glfw_error));
+  if (!window) throw NoGlContext("GLFW: " + (last_glfw_error.empty() ? std::string("no window") : last_glfw_error));
   std::unique_ptr<WindowContext> out(new WindowContext(window));
   out->make_current();
   return out;

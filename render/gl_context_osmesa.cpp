@@ -35,7 +35,7 @@ std::unique_ptr<GlContext> create_osmesa_context(GlVersion version) {
                          OSMESA_CONTEXT_MAJOR_VERSION, version.major, OSMESA_CONTEXT_MINOR_VERSION, version.minor, 0};
   OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!ctx)
-    throw Error("OSMesa: no OpenGL " + std::to_string(version.major) + "." + std::to_string(version.minor) +
+    throw NoGlContext("OSMesa: no OpenGL " + std::to_string(version.major) + "." + std::to_string(version.minor) +
                 " core context (llvmpipe offers up to 4.5)");
   auto out = std::make_unique<OsmesaContext>(ctx);
   out->make_current();

@@ -1,5 +1,6 @@
 # Writes OUTPUT, a C++ file holding every GLSL file given in SOURCES (|-separated) as a raw string literal,
-# looked up by file name through lfg::render::shader_source(). Run with cmake -P at build time.
+# looked up by file name through lfg::render::detail::embedded_shader_source() (render/shader_sources.h).
+# Run with cmake -P at build time.
 set(body "")
 string(REPLACE "|" ";" SOURCES "${SOURCES}")  # passed |-separated: a ;-list would split the argument
 foreach(path ${SOURCES})
@@ -19,9 +20,9 @@ file(WRITE ${OUTPUT}.tmp "// Generated from shaders/*.glsl by shaders/embed_shad
 
 #include \"recon/error.h\"
 
-namespace lfg::render {
+namespace lfg::render::detail {
 
-std::string_view shader_source(std::string_view name) {
+std::string_view embedded_shader_source(std::string_view name) {
   static const std::map<std::string_view, std::string_view> sources = {
 ${body}  };
   const auto it = sources.find(name);
@@ -29,7 +30,7 @@ ${body}  };
   return it->second;
 }
 
-}  // namespace lfg::render
+}  // namespace lfg::render::detail
 ")
 file(COPY_FILE ${OUTPUT}.tmp ${OUTPUT} ONLY_IF_DIFFERENT)
 file(REMOVE ${OUTPUT}.tmp)

@@ -38,14 +38,14 @@ TEST(RenderContext, ImpossibleVersionIsAClearError) {
   try {
     create_offscreen_context(ContextKind::OSMesa, {9, 9});
     FAIL() << "a GL 9.9 context was created";
-  } catch (const Error& e) {
+  } catch (const NoGlContext& e) {  // what the GL tests skip on
     EXPECT_NE(std::string(e.what()).find("9.9"), std::string::npos) << e.what();
   }
 }
 
 TEST(RenderContext, WindowWithoutDisplayIsAClearError) {
   if (std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY")) GTEST_SKIP() << "a display is present";
-  EXPECT_THROW(create_window_context("test", 32, 32, {}, false), Error);
+  EXPECT_THROW(create_window_context("test", 32, 32, {}, false), NoGlContext);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
 // The viewer driven headless for the ui_gl tests: an OSMesa context, a headless ImGui session and a
 // framebuffer; each step() is one UI frame with the given mouse state, click() presses and releases on
-// a widget the last frame drew.
+// a widget the last frame drew. Only a machine without OSMesa skips: make_headless_viewer lets every
+// other failure (the session, a shader, the viewer's constructor) through, so it fails the test.
 #include <gtest/gtest.h>
 #include <imgui.h>
 
@@ -20,8 +21,8 @@ class HeadlessViewer {
  public:
   static constexpr int kWidth = 960, kHeight = 420;
 
-  explicit HeadlessViewer(ui::ViewerOptions options)
-      : context_(render::create_offscreen_context(render::ContextKind::OSMesa)),
+  HeadlessViewer(std::unique_ptr<render::GlContext> context, ui::ViewerOptions options)
+      : context_(std::move(context)),
         session_(nullptr, kWidth, kHeight),
         target_(kWidth, kHeight),
         viewer_(with_deterministic_frames(std::move(options))) {}
@@ -97,13 +98,21 @@ class HeadlessViewer {
   ui::Viewer viewer_;
 };
 
-// A headless viewer, or nullptr when no OSMesa context can be made (the caller skips).
-inline std::unique_ptr<HeadlessViewer> make_headless_viewer(ui::ViewerOptions options = {}) {
+// An OSMesa context, made current, or nullptr when this machine cannot make one (the caller skips).
+inline std::unique_ptr<render::GlContext> make_osmesa_context_or_null() {
   try {
-    return std::make_unique<HeadlessViewer>(std::move(options));
-  } catch (const std::exception&) {
+    return render::create_offscreen_context(render::ContextKind::OSMesa);
+  } catch (const render::NoGlContext&) {
     return nullptr;
   }
+}
+
+// A headless viewer, or nullptr when no OSMesa context can be made (the caller skips). Anything that
+// fails once the context exists throws.
+inline std::unique_ptr<HeadlessViewer> make_headless_viewer(ui::ViewerOptions options = {}) {
+  std::unique_ptr<render::GlContext> context = make_osmesa_context_or_null();
+  if (!context) return nullptr;
+  return std::make_unique<HeadlessViewer>(std::move(context), std::move(options));
 }
 
 }  // namespace lfg::test

@@ -35,7 +35,7 @@ TEST(UiGlRenderMatchesView, RenderDrawsTheViewersPicture) {
   std::unique_ptr<render::GlContext> context;
   try {
     context = render::create_offscreen_context(render::ContextKind::OSMesa);
-  } catch (const Error& e) {
+  } catch (const render::NoGlContext& e) {
     GTEST_SKIP() << "no OSMesa context: " << e.what();
   }
   const fs::path dir = test::scratch_dir("render_matches_view");
