@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -74,6 +75,30 @@ render::LayerOptions layers_from(const json& j) {
   return l;
 }
 
+// A panel's box as [x, y, w, h]; one that is not four finite numbers with a positive size is dropped
+// (the panel starts in its slot).
+json panels_json(const std::map<std::string, PanelRect>& panels) {
+  json j = json::object();
+  for (const auto& [name, r] : panels) j[name] = {r.x, r.y, r.w, r.h};
+  return j;
+}
+
+std::map<std::string, PanelRect> panels_from(const json& j) {
+  std::map<std::string, PanelRect> panels;
+  if (!j.is_object()) return panels;
+  for (const auto& [name, box] : j.items()) {
+    if (!box.is_array() || box.size() != 4) continue;
+    float v[4];
+    bool ok = true;
+    for (size_t i = 0; i < 4; ++i) {
+      ok = ok && box[i].is_number() && std::isfinite(box[i].get<double>());
+      v[i] = ok ? box[i].get<float>() : 0;
+    }
+    if (ok && v[2] > 0 && v[3] > 0) panels[name] = {v[0], v[1], v[2], v[3]};
+  }
+  return panels;
+}
+
 }  // namespace
 
 void remember_recent(std::vector<std::string>& recent, const fs::path& path) {
@@ -101,6 +126,7 @@ ViewerSettings load_settings(const fs::path& file) {
     if (const auto it = j.find("recent"); it != j.end() && it->is_array())
       for (const auto& r : *it)
         if (r.is_string() && s.recent.size() < kRecentFiles) s.recent.push_back(r.get<std::string>());
+    if (j.contains("panels")) s.panels = panels_from(j["panels"]);
   } catch (const std::exception& e) {
     spdlog::warn("{}: viewer settings ignored ({}); using the defaults", file.string(), e.what());
     return ViewerSettings{};
@@ -110,7 +136,10 @@ ViewerSettings load_settings(const fs::path& file) {
 
 void save_settings(const ViewerSettings& s, const fs::path& file) {
   if (file.has_parent_path()) ensure_writable_dir(file.parent_path());
-  const json j = {{"layers", layers_json(s.layers)}, {"camera_mode", static_cast<int>(s.camera_mode)}, {"recent", s.recent}};
+  const json j = {{"layers", layers_json(s.layers)},
+                  {"camera_mode", static_cast<int>(s.camera_mode)},
+                  {"recent", s.recent},
+                  {"panels", panels_json(s.panels)}};
   write_file_atomic(file, j.dump(1) + "\n");
 }
 

@@ -1,12 +1,14 @@
 #pragma once
-// What the viewer remembers between runs: the layer options, the camera mode and the files opened
-// last, in one JSON file ($XDG_CONFIG_HOME/lfg4d/viewer.json, else ~/.config/lfg4d/viewer.json).
+// What the viewer remembers between runs: the layer options, the camera mode, the files opened last and
+// where the user moved or resized panels, in one JSON file ($XDG_CONFIG_HOME/lfg4d/viewer.json, else ~/.config/lfg4d/viewer.json).
 // A missing file gives the defaults; an unreadable one too, with a warning, so a bad settings file
 // never stops the viewer. Plain C++ (no ImGui).
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "ui/panel_layout.h"
 #include "ui/viewer_state.h"
 
 namespace lfg::ui {
@@ -17,6 +19,7 @@ struct ViewerSettings {
   render::LayerOptions layers;
   CameraMode camera_mode = CameraMode::FollowEgo;
   std::vector<std::string> recent;  // most recent first, at most kRecentFiles, no duplicates
+  std::map<std::string, PanelRect> panels;  // the panels moved from their slots, by name (PanelLayout::moved)
 };
 
 // Puts PATH (made absolute) first in RECENT, keeping at most kRecentFiles and no duplicates.

@@ -1,5 +1,5 @@
-// What the viewer remembers between runs: layer options, camera mode and recent files round-trip
-// through the settings file; a bad file gives the defaults instead of an error; the recent list keeps
+// What the viewer remembers between runs: layer options, camera mode, recent files and moved panels
+// round-trip through the settings file; a bad file gives the defaults instead of an error; the recent list keeps
 // the latest first, without duplicates, at most kRecentFiles.
 #include <gtest/gtest.h>
 
@@ -25,6 +25,7 @@ TEST(UiViewerSettings, RoundTripThroughTheFile) {
   s.layers.hidden_classes.set(1);
   s.camera_mode = CameraMode::Fly;
   s.recent = {"/data/a.mp4", "/data/b"};
+  s.panels["Layers"] = {40, 30, 260.5f, 300};
   save_settings(s, file);
   const ViewerSettings back = load_settings(file);
   EXPECT_EQ(back.layers.color, render::PointColoring::Motion);
@@ -34,6 +35,18 @@ TEST(UiViewerSettings, RoundTripThroughTheFile) {
   EXPECT_EQ(back.layers.hidden_classes, s.layers.hidden_classes);
   EXPECT_EQ(back.camera_mode, CameraMode::Fly);
   EXPECT_EQ(back.recent, s.recent);
+  ASSERT_EQ(back.panels.size(), 1u);
+  EXPECT_TRUE(same_place(back.panels.at("Layers"), s.panels["Layers"]));
+}
+
+TEST(UiViewerSettings, APanelBoxThatIsNotFourNumbersWithASizeIsDropped) {
+  const fs::path dir = test::scratch_dir("viewer_settings_panels");
+  std::ofstream(dir / "viewer.json")
+      << R"({"panels": {"Layers": [1, 2, 3, 4], "Frame": [1, 2, 0, 4], "Timeline": [1, 2, 3], "Help": "x",)"
+      << R"( "Export": [1, "2", 3, 4]}})";
+  const ViewerSettings s = load_settings(dir / "viewer.json");
+  ASSERT_EQ(s.panels.size(), 1u);
+  EXPECT_TRUE(same_place(s.panels.at("Layers"), {1, 2, 3, 4}));
 }
 
 TEST(UiViewerSettings, ABadFileGivesTheDefaults) {
