@@ -1,4 +1,5 @@
-# Panels and the timeline. Timeline and playback state are plain C++ (no ImGui), tested without a window.
+# The viewer, its panels (panels/) and the timeline. Timeline and playback state are plain C++ (no ImGui),
+# tested without a window.
 #
 # Debian's prebuilt ImGui OpenGL3 backend (in libimgui.a) loads GL through its own gl3w, which fails under
 # OSMesa. The backend sources Debian ships are compiled here instead (referenced in place, not copied),
@@ -14,7 +15,8 @@ set_source_files_properties(${imgui_gl3} PROPERTIES COMPILE_DEFINITIONS IMGUI_IM
 set_source_files_properties(${imgui_glfw} PROPERTIES COMPILE_OPTIONS "-w")
 
 lfg_library(lfg_ui)
-target_sources(lfg_ui PRIVATE ${imgui_gl3} ${imgui_glfw})
+file(GLOB panel_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/panels/*.cpp)  # one file per panel
+target_sources(lfg_ui PRIVATE ${panel_sources} ${imgui_gl3} ${imgui_glfw})
 list(TRANSFORM IMGUI_INCLUDE_DIRS APPEND /backends OUTPUT_VARIABLE imgui_backend_headers)
 target_include_directories(lfg_ui SYSTEM PRIVATE ${imgui_backend_headers})
 target_link_libraries(lfg_ui PUBLIC lfg_render PkgConfig::IMGUI PRIVATE glfw)

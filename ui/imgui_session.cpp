@@ -55,7 +55,7 @@ ImGuiSession::ImGuiSession(GLFWwindow* window, int width, int height) : window_(
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;  // the layout is fixed; nothing to remember between runs
+  io.IniFilename = nullptr;  // where panels were moved is kept in the viewer's settings (ui/panel_layout.h)
   ImGui::StyleColorsDark();
   if (window_) {
     // The backend's own callbacks would apply each event as it comes, several per frame; ours queue them.

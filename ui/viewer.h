@@ -1,8 +1,9 @@
 #pragma once
-// The interactive viewer as one object that draws a frame of UI per call: the 3D view, the timeline,
-// the layers panel, the frame panel, progress of a background load, the export dialog and the help
-// overlay. The caller owns the platform (a GLFW window, or an offscreen context in tests and
-// `--screenshot`): it starts the ImGui frame (ui/imgui_session.h), calls frame(), then renders ImGui.
+// The interactive viewer as one object that draws a frame of UI per call: its panels (ui/panel.h; by
+// default the 3D view, the layers panel, the frame panel, the timeline, progress of a background load,
+// the export dialog and the help overlay), over the state, scene and background jobs they share. The
+// caller owns the platform (a GLFW window, or an offscreen context in tests and `--screenshot`): it starts
+// the ImGui frame (ui/imgui_session.h), calls frame(), then renders ImGui.
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -12,9 +13,8 @@
 
 #include "splat/export_all.h"
 #include "ui/background_job.h"
-#include "ui/camera_controller.h"
-#include "ui/gl_texture.h"
-#include "ui/point_hover.h"
+#include "ui/panel.h"
+#include "ui/panel_layout.h"
 #include "ui/scene_source.h"
 #include "ui/scene_view.h"
 #include "ui/viewer_state.h"
@@ -30,24 +30,14 @@ struct ViewerOptions {
   std::vector<std::string> recent;  // files opened before, most recent first (the open dialog lists them)
 };
 
-// A widget's box in display pixels, as the last frame laid it out.
-struct ItemRect {
-  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  float cx() const { return (x0 + x1) / 2; }
-  float cy() const { return (y0 + y1) / 2; }
-};
-
-// Fixed layout, in pixels of the ImGui display.
-struct ViewerLayout {
-  float left = 300;     // layers panel width
-  float right = 340;    // frame panel width
-  float bottom = 118;   // timeline height
-};
-
 class Viewer {
  public:
-  explicit Viewer(ViewerOptions options);  // GL context current, ImGui context created
+  explicit Viewer(ViewerOptions options);  // GL context current, ImGui context created; the default panels
   ~Viewer();
+
+  // Adds PANEL, drawn each frame after those added before it (so over them where they overlap). Throws
+  // lfg::Error when a panel of its name is there already (names key the remembered layout).
+  void add_panel(std::unique_ptr<Panel> panel);
 
   // Starts loading PATH on a worker thread; the current scene stays on screen until it is ready.
   void open(const std::filesystem::path& path);
@@ -61,7 +51,9 @@ class Viewer {
   void frame(double dt);
 
   ViewerState& state() { return state_; }
-  const ViewerLayout& layout() const { return layout_; }
+  const ViewerLayout& layout() const { return layout_; }  // the docked panels' slot sizes
+  // Where the docked panels are; the app saves and restores the ones the user moved (viewer_settings).
+  PanelLayout& panel_layout() { return panel_layout_; }
   bool loading() const { return load_job_.running(); }
   // The running (or last finished) load's progress; nullptr before the first open().
   const Progress* load_progress() const { return load_job_.progress(); }
@@ -79,10 +71,10 @@ class Viewer {
   bool saving_screenshot() const { return screenshot_job_.running(); }
   SceneView& scene_view() { return *view_; }
   const render::Camera& last_camera() const { return camera_; }
-  // The timeline bar's pixel span in the last frame (for tests that drag it).
-  float timeline_x0() const { return bar_x0_; }
-  float timeline_x1() const { return bar_x1_; }
-  float timeline_y() const { return bar_y_; }
+  // The timeline bar's pixel span in the last frame (for tests that drag it); 0 when it was not drawn.
+  float timeline_x0() const;
+  float timeline_x1() const;
+  float timeline_y() const;
   // Where the last frame drew a named widget (buttons by their label, "frame image" for the frame
   // panel's picture), for tests that click them; nullptr when it was not drawn.
   const ItemRect* item_rect(const std::string& name) const;
@@ -90,38 +82,23 @@ class Viewer {
  private:
   void poll_jobs();
   void handle_keys();
-  void draw_view(float x, float y, float w, float h, double dt);
-  void draw_timeline(float x, float y, float w, float h);
-  void draw_layers_panel(float x, float y, float w, float h);
-  void draw_frame_panel(float x, float y, float w, float h);
-  void draw_frame_image(bool predicted);  // frame_texture_ across the panel, outlined when PREDICTED
-  void draw_progress(float x, float w);  // over the 3D view at X, W wide
-  void draw_export_dialog();
-  void draw_help();
   void take_screenshot();
-  void remember_item(const std::string& name);  // the last ImGui item's box, under NAME
 
   ViewerOptions options_;
   ViewerLayout layout_;
+  PanelLayout panel_layout_;
+  std::vector<std::unique_ptr<Panel>> panels_;
   ViewerState state_;
   std::shared_ptr<const LoadedScene> scene_;
+  uint64_t shown_generation_ = 0;  // bumped whenever another scene or more decoded frames are shown
   std::unique_ptr<SceneView> view_;
-  CameraController controller_;
   render::Camera camera_;
   VisibleAt visible_;
-  PointHover hover_;
   BackgroundJob<LoadedScene> load_job_;
-  BackgroundJob<std::vector<splat::ExportedFile>> export_job_;
+  BackgroundJob<std::vector<splat::ExportedFile>> export_job_;  // named by the folder it writes
   BackgroundJob<std::string> screenshot_job_;
   std::vector<splat::ExportedFile> exported_;
   std::string error_, status_;
-  // Frame panel
-  ImageTexture frame_texture_;
-  int frame_camera_ = -2;   // the scene camera frame_texture_ holds, or -2
-  int frame_decoded_ = -1;  // the decoded frame it holds (index into decoded_), or -1
-  FrameOverlay frame_overlay_ = FrameOverlay::None;
-  // Dialogs
-  bool show_export_ = false, show_open_ = false;
   // Streaming a clip while it is predicted: the loader thread leaves its decoded frames and the newest
   // partial scene here (one slot per open), the UI takes them. stream_: what this load has shown so
   // far; once anything is, later arrivals keep the cursor (and, after the first scene, the camera).
@@ -138,12 +115,8 @@ class Viewer {
   void show_streamed(std::shared_ptr<const LoadedScene> scene);
   Timeline current_timeline() const;  // of scene_ and decoded_
   std::vector<std::string> recent_;
-  std::string export_dir_, open_path_;
-  splat::ExportOptions export_options_;
   bool frame_pending_ = false;  // fit the orbit view to the scene once the view's size is known
   std::map<std::string, ItemRect> items_;
-  float bar_x0_ = 0, bar_x1_ = 0, bar_y_ = 0;
-  double fps_ = 0;
 };
 
 }  // namespace lfg::ui

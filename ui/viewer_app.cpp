@@ -91,6 +91,7 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
   if (!run.settings_file.empty()) {
     viewer.state().layers = settings.layers;
     viewer.state().camera_mode = settings.camera_mode;
+    viewer.panel_layout().restore(settings.panels);
   }
   if (window) install_drop_target(window->window(), &viewer);
 
@@ -163,6 +164,7 @@ ViewerRunReport run_viewer(const ViewerRun& run) {
     const CameraMode mode = viewer.state().camera_mode;
     settings.camera_mode = mode == CameraMode::ThroughFrame ? CameraMode::FollowEgo : mode;
     settings.recent = viewer.recent();
+    settings.panels = viewer.panel_layout().moved();
     try {
       save_settings(settings, run.settings_file);
     } catch (const Error& e) {

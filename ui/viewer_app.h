@@ -25,8 +25,9 @@ struct ViewerRun {
   std::shared_ptr<const LoadedScene> scene;       // shown instead of opening INPUT (benchmarks)
   std::function<void(ViewerState&)> setup;        // adjusts the state before the first timed frame
   bool wait_for_work = true;                      // screenshot mode: draw only finished layers and sorts
-  // Interactive runs: the layer options, camera mode and recent files are read from here at the start
-  // and written back at the end (ui/viewer_settings.h); empty: neither (automation stays reproducible).
+  // Interactive runs: the layer options, camera mode, recent files and moved panels are read from here at
+  // the start and written back at the end (ui/viewer_settings.h); empty: neither (automation stays
+  // reproducible).
   std::filesystem::path settings_file;
 };
 

@@ -52,6 +52,8 @@ struct ViewerState {
   FrameOverlay overlay = FrameOverlay::None;
   Selection selection;
   bool show_help = false;
+  bool show_open = false;    // the open field under the layers panel's buttons
+  bool show_export = false;  // the export dialog
   // One-shot requests the window loop carries out (they need GL or the camera).
   bool reset_view_requested = false;
   bool screenshot_requested = false;

@@ -1,12 +1,11 @@
-// The frame panel on the right: the input frame at the cursor with an overlay; a predicted frame gets a
-// dashed red outline and says which observed frame it was predicted from; while a clip is predicted, a
-// decoded frame no window holds yet is shown as decoded and marked as waiting for the model.
+#include "ui/panels/frame_panel.h"
+
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 
-#include "ui/frame_overlay.h"
-#include "ui/viewer.h"
+#include "ui/docked_window.h"
 
 namespace lfg::ui {
 namespace {
@@ -28,70 +27,74 @@ void dashed_rect(ImDrawList* draw, ImVec2 a, ImVec2 b, ImU32 color, float dash, 
 
 }  // namespace
 
-void Viewer::draw_frame_image(bool predicted) {
+void FramePanel::draw_frame_image(PanelContext& context, bool predicted) {
   const float avail = ImGui::GetContentRegionAvail().x;
   const float scale = avail / frame_texture_.width();
   const ImVec2 size(avail, frame_texture_.height() * scale);
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(frame_texture_.id())), size);
-  remember_item("frame image");
+  context.remember_item("frame image");
   if (predicted)
     dashed_rect(ImGui::GetWindowDrawList(), ImVec2(p0.x + 1, p0.y + 1), ImVec2(p0.x + size.x - 1, p0.y + size.y - 1),
                 IM_COL32(render::kPredictedColor[0], render::kPredictedColor[1], render::kPredictedColor[2], 255), 8, 3);
 }
 
-void Viewer::draw_frame_panel(float x, float y, float w, float h) {
-  ImGui::SetNextWindowPos(ImVec2(x, y));
-  ImGui::SetNextWindowSize(ImVec2(w, h));
-  ImGui::Begin("Frame", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-  int overlay = static_cast<int>(state_.overlay);
+void FramePanel::draw(PanelContext& context) {
+  const DockedWindow window(context, *this, ImGuiWindowFlags_NoCollapse);
+  if (context.shown_generation != generation_) {  // another scene, or more decoded frames: indices changed
+    frame_camera_ = -2;
+    frame_decoded_ = -1;
+    generation_ = context.shown_generation;
+  }
+  ViewerState& state = context.state;
+  int overlay = static_cast<int>(state.overlay);
   ImGui::Combo("overlay", &overlay, kFrameOverlayNames.data(), static_cast<int>(kFrameOverlayNames.size()));
-  state_.overlay = static_cast<FrameOverlay>(overlay);
+  state.overlay = static_cast<FrameOverlay>(overlay);
   const ImU32 waiting_color = IM_COL32(240, 200, 90, 255);
   // The frame at the cursor by the scene-at-time rule (the timeline's latest tick): a decoded frame no
   // window holds yet shows as decoded, marked as waiting for the model.
-  const int tick = state_.timeline.current_tick();
-  int i = -1;  // the decoded frame at the cursor; a timeline whose tick decoded_ lacks gets none
-  if (decoded_ && tick >= 0 && state_.timeline.timeline().ticks()[tick].waiting) {
-    const auto& indices = decoded_->frame_index;
-    const auto found = std::find(indices.begin(), indices.end(), state_.timeline.timeline().ticks()[tick].frame_index);
+  const int tick = state.timeline.current_tick();
+  const Clip* decoded = context.decoded.get();
+  int i = -1;  // the decoded frame at the cursor; a timeline whose tick the decoded frames lack gets none
+  if (decoded && tick >= 0 && state.timeline.timeline().ticks()[tick].waiting) {
+    const auto& indices = decoded->frame_index;
+    const auto found = std::find(indices.begin(), indices.end(), state.timeline.timeline().ticks()[tick].frame_index);
     if (found != indices.end()) i = static_cast<int>(found - indices.begin());
   }
   if (i >= 0) {
-    const TimelineTick& k = state_.timeline.timeline().ticks()[tick];
+    const TimelineTick& k = state.timeline.timeline().ticks()[tick];
     if (i != frame_decoded_) {
-      frame_texture_.upload(decoded_->frames[i]);
+      frame_texture_.upload(decoded->frames[i]);
       frame_decoded_ = i;
       frame_camera_ = -2;
     }
-    draw_frame_image(false);
+    draw_frame_image(context, false);
     ImGui::PushStyleColor(ImGuiCol_Text, waiting_color);
     ImGui::TextWrapped("frame %d, decoded: WAITING FOR THE MODEL", k.frame_index);
-    if (state_.overlay != FrameOverlay::None) ImGui::TextWrapped("no %s map until a window holds this frame",
-                                                                 kFrameOverlayNames[overlay]);
+    if (state.overlay != FrameOverlay::None) ImGui::TextWrapped("no %s map until a window holds this frame",
+                                                                kFrameOverlayNames[overlay]);
     ImGui::PopStyleColor();
     ImGui::Text("t = %.2f s", k.time);
-    ImGui::End();
     return;
   }
-  const int cam_index = scene_ ? visible_.camera : -1;
+  const LoadedScene* scene = context.scene.get();
+  const int cam_index = scene ? context.visible.camera : -1;
   if (cam_index < 0) {
     ImGui::TextDisabled("no frame at the cursor");
-    ImGui::End();
     return;
   }
-  const SceneCamera& cam = scene_->scene.cameras[cam_index];
-  if (cam_index != frame_camera_ || state_.overlay != frame_overlay_) {
-    const Prediction* p = scene_->prediction ? &*scene_->prediction : nullptr;
+  const SceneCamera& cam = scene->scene.cameras[cam_index];
+  if (cam_index != frame_camera_ || state.overlay != frame_overlay_) {
+    const Prediction* p = scene->prediction ? &*scene->prediction : nullptr;
     const cv::Mat picture = frame_picture(cam, p ? find_predicted_frame(*p, cam) : nullptr, p ? p->width : 0,
-                                          p ? p->height : 0, state_.overlay);
+                                          p ? p->height : 0, state.overlay);
     if (!picture.empty()) frame_texture_.upload(picture);
     frame_camera_ = picture.empty() ? -1 : cam_index;
     frame_decoded_ = -1;
-    frame_overlay_ = state_.overlay;
+    frame_overlay_ = state.overlay;
   }
   if (frame_camera_ == cam_index && !frame_texture_.empty()) {
-    draw_frame_image(cam.is_future);
+    draw_frame_image(context, cam.is_future);
   } else {
     ImGui::TextDisabled("no image for this frame");
   }
@@ -103,8 +106,8 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
     ImGui::Text("frame %d, observed (window %d)", cam.frame_index, cam.window);
   }
   ImGui::Text("t = %.2f s", cam.time);
-  if (state_.overlay != FrameOverlay::None && !scene_->prediction) {
-    if (loading()) {  // a streamed scene: the maps come with the finished one
+  if (state.overlay != FrameOverlay::None && !scene->prediction) {
+    if (context.loading()) {  // a streamed scene: the maps come with the finished one
       ImGui::PushStyleColor(ImGuiCol_Text, waiting_color);
       ImGui::TextWrapped("WAITING FOR THE MODEL: the %s map comes with the finished scene", kFrameOverlayNames[overlay]);
       ImGui::PopStyleColor();
@@ -112,7 +115,6 @@ void Viewer::draw_frame_panel(float x, float y, float w, float h) {
       ImGui::TextDisabled("overlays need the prediction (open a .npz or a clip)");
     }
   }
-  ImGui::End();
 }
 
 }  // namespace lfg::ui

@@ -1,11 +1,8 @@
-// The timeline along the bottom: transport buttons, speed, the cursor's frame, and the bar with one tick
-// per frame (observed blue above the centre line, predicted red below, decoded frames no window holds
-// yet grey), window spans and the cursor.
+#include "ui/panels/timeline_panel.h"
+
 #include <imgui.h>
 
-#include <iterator>
-
-#include "ui/viewer.h"
+#include "ui/docked_window.h"
 
 namespace lfg::ui {
 namespace {
@@ -31,11 +28,12 @@ std::string cursor_caption(const Timeline& timeline, int tick, double t) {
 
 }  // namespace
 
-void Viewer::draw_timeline(float x, float y, float w, float h) {
-  ImGui::SetNextWindowPos(ImVec2(x, y));
-  ImGui::SetNextWindowSize(ImVec2(w, h));
-  ImGui::Begin("Timeline", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
-  TimelineState& tl = state_.timeline;
+void TimelinePanel::draw(PanelContext& context) {
+  // No title bar to drag it by, so it stays put (a press beside the bar must not move it); its top edge resizes it.
+  const DockedWindow window(context, *this,
+                            ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoCollapse |
+                                ImGuiWindowFlags_NoMove);
+  TimelineState& tl = context.state.timeline;
   PlaybackClock& clock = tl.clock();
 
   if (ImGui::Button("|<")) tl.seek(tl.timeline().start());
@@ -79,9 +77,7 @@ void Viewer::draw_timeline(float x, float y, float w, float h) {
   const float bar_h = std::max(30.0f, ImGui::GetContentRegionAvail().y - 4);
   ImGui::InvisibleButton("bar", ImVec2(bar_w, bar_h));
   const TimelineAxis axis{origin.x + pad, origin.x + bar_w - pad, tl.timeline().start(), tl.timeline().end()};
-  bar_x0_ = axis.x0;
-  bar_x1_ = axis.x1;
-  bar_y_ = origin.y + bar_h / 2;
+  context.items[kTimelineAxis] = {axis.x0, origin.y, axis.x1, origin.y + bar_h};
   const float mouse_x = ImGui::GetIO().MousePos.x;
   if (ImGui::IsItemActivated()) tl.press(axis, mouse_x);
   else if (ImGui::IsItemActive()) tl.drag(axis, mouse_x);
@@ -111,7 +107,6 @@ void Viewer::draw_timeline(float x, float y, float w, float h) {
   const float cx = axis.x_at(tl.time());
   draw->AddLine(ImVec2(cx, top), ImVec2(cx, bottom), color(render::kCurrentColor), 2);
   draw->AddTriangleFilled(ImVec2(cx - 5, top), ImVec2(cx + 5, top), ImVec2(cx, top + 7), color(render::kCurrentColor));
-  ImGui::End();
 }
 
 }  // namespace lfg::ui

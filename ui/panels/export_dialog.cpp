@@ -1,0 +1,57 @@
+#include "ui/panels/export_dialog.h"
+
+#include <imgui.h>
+
+namespace lfg::ui {
+
+ExportDialog::ExportDialog(const std::filesystem::path& folder) : folder_(folder.string()) {
+  options_.sequence = false;  // the slowest export; one click away in the dialog
+}
+
+void ExportDialog::draw(PanelContext& context) {
+  if (!context.state.show_export) return;
+  ImGui::SetNextWindowPos(ImVec2(context.slot(Dock::Center).x + 40, 80), ImGuiCond_Appearing);
+  ImGui::Begin(name(), &context.state.show_export, ImGuiWindowFlags_AlwaysAutoResize);
+  char buffer[1024];
+  std::snprintf(buffer, sizeof buffer, "%s", folder_.c_str());
+  ImGui::SetNextItemWidth(320);
+  if (ImGui::InputText("folder", buffer, sizeof buffer)) folder_ = buffer;
+  std::error_code ec;  // where that is, so a relative folder is no surprise
+  const std::filesystem::path where = std::filesystem::absolute(folder_, ec).lexically_normal();
+  ImGui::TextDisabled("= %s", ec ? folder_.c_str() : where.c_str());
+  context.remember_item("export folder");
+  auto& o = options_;
+  const std::pair<const char*, bool*> formats[] = {{"3DGS PLY (splats_static.ply)", &o.splat_ply},
+                                                   {".splat (splats_static.splat)", &o.splat_binary},
+                                                   {"PLY sequence of moving splats (splats_sequence/)", &o.sequence},
+                                                   {"point-cloud PLY (cloud_*.ply)", &o.point_clouds},
+                                                   {"GLB with frustums (scene.glb)", &o.glb},
+                                                   {"TUM trajectories (trajectory_*.txt)", &o.tum},
+                                                   {"COLMAP text model (colmap/)", &o.colmap}};
+  for (const auto& [label, enabled] : formats) {
+    ImGui::Checkbox(label, enabled);
+    context.remember_item(label);
+  }
+  ImGui::SliderInt("SH degree", &o.sh_degree, 0, 3);
+  const bool can = context.scene && !context.export_job.running();
+  if (!can) ImGui::BeginDisabled();
+  const bool export_clicked = ImGui::Button("Export");
+  context.remember_item("Export");
+  if (export_clicked) {
+    context.export_job.start(
+        [scene = context.scene, dir = std::filesystem::path(folder_), options = o](Progress&) {
+          return splat::export_all(scene->scene, scene->splats, dir, options);
+        },
+        folder_);
+  }
+  if (!can) ImGui::EndDisabled();
+  if (context.export_job.running()) {
+    ImGui::SameLine();
+    ImGui::TextUnformatted("exporting...");
+  }
+  for (const auto& f : context.exported)
+    ImGui::BulletText("%s: %s", f.path.filename().string().c_str(), f.description.c_str());
+  ImGui::End();
+}
+
+}  // namespace lfg::ui

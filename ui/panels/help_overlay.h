@@ -1,0 +1,14 @@
+#pragma once
+// The help overlay (H, F1 or the layers panel's "?"): every shortcut and mouse gesture, in the middle of
+// the display, with Close and Reset layout (puts every panel the user moved back in its slot).
+#include "ui/panel.h"
+
+namespace lfg::ui {
+
+class HelpOverlay final : public Panel {
+ public:
+  const char* name() const override { return "Help"; }
+  void draw(PanelContext& context) override;
+};
+
+}  // namespace lfg::ui
