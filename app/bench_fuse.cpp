@@ -41,6 +41,7 @@ using Clock = std::chrono::steady_clock;
 struct BenchFuseOptions {
   int repeats = 5;
   uint64_t seed = 1;
+  std::string pred;  // set: a whole clip's fusion instead (app/bench_fuse_clip.cpp)
 };
 
 // Best of `repeats` wall times of fn().
@@ -310,7 +311,9 @@ void add_bench_fuse(CLI::App& bench) {
   auto o = std::make_shared<BenchFuseOptions>();
   cmd->add_option("--repeats", o->repeats, "Runs per measurement (best is reported)")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o->seed, "Synthetic street seed")->capture_default_str();
-  cmd->callback([o] { run_bench_fuse(*o); });
+  cmd->add_option("--pred", o->pred, "Instead: fuse this whole prediction (.npz) as lfg4d run does, through the pipeline")
+      ->check(CLI::ExistingFile);
+  cmd->callback([o] { o->pred.empty() ? run_bench_fuse(*o) : bench_fuse_clip(o->pred, o->repeats); });
 }
 
 }  // namespace lfg::app

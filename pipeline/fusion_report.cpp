@@ -42,6 +42,7 @@ nlohmann::json fusion_report_json(const Result& f, double fusion_seconds) {
   r["held_out_frames"] = f.fuse_report.held_out_frames;
   r["segments"] = f.fuse_report.segments;
   r["chain_scale"] = {{"from", f.fuse_report.chain_scale}, {"ground_scaled_windows", f.fuse_report.ground_scaled_windows}};
+  r["filter"] = {{"frames", f.fuse_report.filtered_frames}, {"requests", f.fuse_report.filter_requests}};
   r["voxel_size"] = f.scene.voxel_size;
   r["observed_pixels"] = counts_json(f.fuse_report.observed);
   r["future_pixels"] = counts_json(f.fuse_report.future);

@@ -20,9 +20,11 @@ set(allowed_splat "splat;recon")
 # The pipeline sees the model only through recon/model's torch-free headers (window_predictor.h).
 set(allowed_pipeline "pipeline;splat;recon/model;recon/metrics;recon/datasets;recon/synth;recon/pose;recon/fusion;recon")
 set(allowed_render "render;splat;recon/metrics;recon")
-set(allowed_ui "ui;render;pipeline;splat;recon")
+# ui/panels is part of lfg_ui: the viewer registers its panels.
+set(allowed_ui "ui;ui/panels;render;pipeline;splat;recon")
+set(allowed_ui/panels "ui/panels;ui;render;pipeline;splat;recon")
 set(folders recon recon/synth recon/fusion recon/pose recon/datasets recon/metrics recon/teach recon/batch recon/model
-    recon/train splat pipeline render ui)
+    recon/train splat pipeline render ui ui/panels)
 set(project_roots recon splat pipeline render ui app)
 
 if(NOT SOURCE_DIR)

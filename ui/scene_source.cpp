@@ -1,5 +1,7 @@
 #include "ui/scene_source.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cctype>
 
@@ -70,7 +72,10 @@ LoadedScene load_input(const fs::path& path, const SceneLoadOptions& options, Pr
           partial->splats = p->splats;
           options.on_partial(std::move(partial));
         };
-      return loaded(pipeline::run(pipeline::Input::clip_file(path), o, options.model, callbacks));
+      pipeline::Result r = pipeline::run(pipeline::Input::clip_file(path), o, options.model, callbacks);
+      spdlog::info("view: {} windows ({} from the cache at {})", r.predict_stats.windows, r.predict_stats.reused,
+                   o.predict.cache_dir.string());
+      return loaded(std::move(r));
     }
   }
   throw file_error(path.string(), "cannot open");

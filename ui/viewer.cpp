@@ -197,7 +197,9 @@ bool Viewer::animating() const {
 
 void Viewer::poll_jobs() {
   std::exception_ptr error;
-  if (load_job_.running()) {
+  // What the loader handed over, also when it has just finished: a cancel right after a window still
+  // shows that window.
+  if (load_job_.running() || load_job_.done()) {
     std::shared_ptr<const Clip> decoded;
     std::shared_ptr<const LoadedScene> partial;
     {

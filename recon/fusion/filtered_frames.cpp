@@ -1,5 +1,7 @@
 #include "recon/fusion/filtered_frames.h"
 
+#include <opencv2/core/utility.hpp>
+
 #include "recon/error.h"
 
 namespace lfg::fusion {
@@ -18,6 +20,20 @@ size_t FilteredFrames::index_of(const PredictedFrame& frame) const {
   return static_cast<size_t>(&frame - first);
 }
 
+void FilteredFrames::filter_all(bool with_future) {
+  std::vector<size_t> todo;
+  for (size_t i = 0; i < prediction_.frames.size(); ++i)
+    if (!done_[i] && (with_future || !prediction_.frames[i].is_future)) todo.push_back(i);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(todo.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const size_t i = todo[k];
+      filter_frame(prediction_.frames[i], prediction_.width, prediction_.height, options_, keep_[i], counts_[i]);
+      done_[i] = 1;  // distinct elements per thread
+    }
+  });
+  filtered_ += static_cast<int>(todo.size());
+}
+
 void FilteredFrames::ensure(size_t i) {
   if (done_[i]) return;
   filter_frame(prediction_.frames[i], prediction_.width, prediction_.height, options_, keep_[i], counts_[i]);
@@ -27,6 +43,7 @@ void FilteredFrames::ensure(size_t i) {
 
 const std::vector<uint8_t>& FilteredFrames::keep(const PredictedFrame& frame) {
   const size_t i = index_of(frame);
+  ++requests_;
   ensure(i);
   return keep_[i];
 }

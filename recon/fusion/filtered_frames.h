@@ -2,7 +2,9 @@
 // Fusion's per-pixel filter (filters.h) applied to each frame of a prediction once, however many steps
 // of one fusion ask for it: the window chain (its overlaps and road planes), the geometric motion
 // check, the scene's voxel size and the voxel fusion all read the same masks. A mask is made on first
-// use and kept until the fusion ends (one byte per pixel of each frame asked for).
+// use, or for every frame at once by filter_all (in parallel), and kept until the fusion ends (one
+// byte per pixel of each frame).
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -16,12 +18,18 @@ class FilteredFrames {
   // PREDICTION must outlive this object and keep its frames where they are.
   FilteredFrames(const Prediction& prediction, const FilterOptions& options);
 
+  // Filters every observed frame, and the predicted ones too with WITH_FUTURE, on all cores. Afterwards
+  // keep() and counts() of those frames only read, so several threads may ask at once.
+  void filter_all(bool with_future);
+
   // FRAME's mask (W*H, 1 = usable); FRAME is one of the prediction's frames.
   const std::vector<uint8_t>& keep(const PredictedFrame& frame);
   // How many of FRAME's pixels each rule dropped.
   const FilterCounts& counts(const PredictedFrame& frame);
-  // How many frames were filtered so far (each once).
+  // Frames filtered so far (each once), and how often a step asked for a mask: what filtering on every
+  // request would have cost.
   int filtered() const { return filtered_; }
+  int requests() const { return requests_.load(); }
 
  private:
   size_t index_of(const PredictedFrame& frame) const;
@@ -33,6 +41,7 @@ class FilteredFrames {
   std::vector<FilterCounts> counts_;
   std::vector<uint8_t> done_;
   int filtered_ = 0;
+  std::atomic<int> requests_{0};
 };
 
 }  // namespace lfg::fusion

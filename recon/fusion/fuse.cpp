@@ -1,7 +1,9 @@
 #include "recon/fusion/fuse.h"
 
 #include <algorithm>
+#include <future>
 #include <map>
+#include <optional>
 
 #include "recon/error.h"
 #include "recon/fusion/aligned_frame.h"
@@ -153,6 +155,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
     throw Error("hold-out: every " + std::to_string(o.hold_out_every) + "-th frame cannot be held out (0 for none, or 2 or more)");
   FuseReport report;
   FilteredFrames filtered(p, o.filter);
+  filtered.filter_all(o.fuse_future);  // every frame is used, and the masks are then read from two threads
   const ChainResult chain = chain_windows(p, filtered, o.chain);
   report.warnings = chain.warnings;
   report.chain_scale = to_string(o.chain.scale);
@@ -191,12 +194,9 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   }
 
   const size_t n = p.pixels();
-  VoxelGrid statics(scene.voxel_size);
-  statics.reserve(n);  // about one frame's pixels: the first frame alone makes nearly that many voxels
-  ObjectTracker tracker(scene.voxel_size, o.tracking);
-  std::vector<uint8_t> moving(n);
-  auto moving_mask = [&](const AlignedFrame& a, const std::vector<uint32_t>* list) {
-    std::fill(moving.begin(), moving.end(), 0);
+  // Which of a frame's pixels are moving, into MOVING (each loop below has its own).
+  auto moving_mask = [&](const AlignedFrame& a, const std::vector<uint32_t>* list, std::vector<uint8_t>& moving) {
+    moving.assign(n, 0);
     const PredictedFrame& f = *a.source;
     if (list) {
       for (uint32_t i : *list) moving[i] = a.keep[i];
@@ -204,14 +204,54 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       for (size_t i = 0; i < n; ++i) moving[i] = a.keep[i] && f.motion[i] > o.chain.max_motion;
     }
   };
-  auto fuse_static = [&](VoxelGrid& grid, const AlignedFrame& a) {
+  // A frame's kept, still pixels into GRID; returns how many lay beyond the grid's range.
+  auto fuse_static = [&](VoxelGrid& grid, const AlignedFrame& a, const std::vector<uint8_t>& moving) {
     const PredictedFrame& f = *a.source;
+    size_t out_of_grid = 0;
     grid.begin_frame();
     for (size_t i = 0; i < n; ++i)
       if (a.keep[i] && !moving[i])
-        if (!grid.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i))) ++report.out_of_grid;
+        if (!grid.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i))) ++out_of_grid;
+    return out_of_grid;
   };
 
+  // The predicted frames fill a grid of their own, beside the observed frames' (both cores at work);
+  // only matching their moving objects to the observed tracks waits for the observed frames.
+  struct FuturePart {
+    const PredictedFrame* frame;
+    SceneCamera camera;
+    std::optional<MovingPart> part;  // when it has moving pixels
+  };
+  struct FutureFusion {
+    std::vector<FuturePart> frames;
+    PointCloud cloud;
+    FilterCounts counts;
+    size_t out_of_grid = 0;
+  };
+  std::future<FutureFusion> future_fusion;
+  if (o.fuse_future)
+    future_fusion = std::async(std::launch::async, [&] {
+      FutureFusion out;
+      VoxelGrid predicted(scene.voxel_size);
+      std::vector<uint8_t> moving;
+      for (const auto& f : p.frames) {
+        if (!f.is_future) continue;
+        const AlignedFrame a = align(f);
+        out.counts += filtered.counts(f);
+        moving_mask(a, nullptr, moving);  // the geometric fallback needs observed neighbours: predicted frames stay static
+        out.out_of_grid += fuse_static(predicted, a, moving);
+        FuturePart entry{&f, camera_of(p, a), std::nullopt};
+        if (std::count(moving.begin(), moving.end(), 1) > 0) entry.part = moving_part(a, moving, scene.voxel_size, o.clusters);
+        out.frames.push_back(std::move(entry));
+      }
+      out.cloud = predicted.to_cloud();
+      return out;
+    });
+
+  VoxelGrid statics(scene.voxel_size);
+  statics.reserve(n);  // about one frame's pixels: the first frame alone makes nearly that many voxels
+  ObjectTracker tracker(scene.voxel_size, o.tracking);
+  std::vector<uint8_t> moving;
   for (size_t k = 0; k < observed.size(); ++k) {
     const FilterCounts& counts = filtered.counts(*observed[k]);
     const AlignedFrame a = align(*observed[k]);
@@ -223,8 +263,8 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       ++report.held_out_frames;
       continue;
     }
-    moving_mask(a, fallback.empty() ? nullptr : &fallback[k]);
-    fuse_static(statics, a);
+    moving_mask(a, fallback.empty() ? nullptr : &fallback[k], moving);
+    report.out_of_grid += fuse_static(statics, a, moving);
     const size_t moving_count = static_cast<size_t>(std::count(moving.begin(), moving.end(), 1));
     report.moving_pixels += moving_count;
     if (moving_count == 0) continue;
@@ -233,28 +273,26 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
     scene.dynamic_frames.push_back(dynamic_frame(*observed[k], part, track_of));
   }
   report.observed_frames = static_cast<int>(observed.size());
+  // (On a throw, future_fusion's destructor waits for the predicted frames' thread.)
   if (report.observed.kept == 0) throw Error("the prediction holds no usable pixel: " + report.observed.summary());
 
-  if (o.fuse_future) {
-    VoxelGrid predicted(scene.voxel_size);
-    for (const auto& f : p.frames) {
-      if (!f.is_future) continue;
-      const AlignedFrame a = align(f);
-      report.future += filtered.counts(f);
+  if (future_fusion.valid()) {
+    FutureFusion fused = future_fusion.get();
+    report.future = fused.counts;
+    report.out_of_grid += fused.out_of_grid;
+    for (FuturePart& entry : fused.frames) {
+      const PredictedFrame& f = *entry.frame;
       ++report.future_frames;
-      moving_mask(a, nullptr);  // the geometric fallback needs observed neighbours: predicted frames stay static
-      fuse_static(predicted, a);
-      scene.cameras.push_back(camera_of(p, a));
-      if (std::count(moving.begin(), moving.end(), 1) == 0) continue;
-      const MovingPart part = moving_part(a, moving, scene.voxel_size, o.clusters);
+      scene.cameras.push_back(std::move(entry.camera));
+      if (!entry.part) continue;
       std::vector<int> track_of;
-      for (const auto& obj : part.objects) {
+      for (const auto& obj : entry.part->objects) {
         track_of.push_back(tracker.match(obj.centroid, obj.radius, f.time));
         if (track_of.back() >= 0) tracker.add_predicted(track_of.back(), f.frame_index, f.time, f.predicted_from, obj);
       }
-      scene.dynamic_frames.push_back(dynamic_frame(f, part, track_of));
+      scene.dynamic_frames.push_back(dynamic_frame(f, *entry.part, track_of));
     }
-    scene.predicted_cloud = predicted.to_cloud();
+    scene.predicted_cloud = std::move(fused.cloud);
   }
   scene.static_cloud = statics.to_cloud();
 
@@ -270,6 +308,8 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   std::stable_sort(scene.dynamic_frames.begin(), scene.dynamic_frames.end(), [&](const DynamicFrame& a, const DynamicFrame& b) {
     return order(a.time, a.is_future, a.predicted_from) < order(b.time, b.is_future, b.predicted_from);
   });
+  report.filtered_frames = filtered.filtered();
+  report.filter_requests = filtered.requests();
   if (report.out_of_grid > 0)
     report.warnings.push_back(std::to_string(report.out_of_grid) + " points lay beyond the voxel grid's range and were dropped");
   if (report_out) *report_out = std::move(report);

@@ -49,6 +49,8 @@ struct FuseReport {
   std::string motion_source;        // "motion head", "geometry (no motion head)", "none"
   std::string chain_scale;          // "ground" or "overlap" (window_chain.h)
   int ground_scaled_windows = 0;    // windows whose scale came from the road plane
+  int filtered_frames = 0;          // frames the filter ran on (each once: filtered_frames.h)
+  int filter_requests = 0;          // masks the steps asked for (chaining, road planes, voxel size, fusion)
   std::vector<std::string> warnings;
 };
 

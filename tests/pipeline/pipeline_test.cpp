@@ -36,7 +36,7 @@ class GroundTruthModel final : public WindowPredictor {
                      std::atomic<bool>* cancel, PredictStats* stats, const PredictedSoFar& on_window) override {
     ++runs;
     Prediction out = truth_;
-    out.kind = Prediction::Kind::Model;  // so that refinement applies
+    out.kind = Prediction::Kind::Prediction;  // so that refinement applies
     out.observed = options.observed;
     out.frames.clear();
     const auto windows = plan_windows(static_cast<int>(clip.size()), options.observed, options.stride);

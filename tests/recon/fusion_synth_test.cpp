@@ -414,5 +414,19 @@ TEST(FusionSynth, PredictedFramesGiveInstancesPredictedPoses) {
     for (bool future : inst.is_future) EXPECT_FALSE(future);  // track keys stay observed (splats interpolate them)
 }
 
+// Issue 28 item 3: one fusion filters each frame once and shares the mask with chaining, the road
+// planes, the voxel size and the voxel fusion; the scene is the one a fresh filter per request gives.
+TEST(FusionSynth, EachFrameIsFilteredOnceHoweverManyStepsAskForIt) {
+  const Prediction windows = test::cut_into_windows(clip().gt, windows_of_six(2, 0, 0, 43));
+  FuseReport report;
+  const Scene4D scene = fuse_prediction(windows, {}, &report);
+  EXPECT_EQ(report.filtered_frames, static_cast<int>(windows.frames.size())) << "every frame is used, each filtered once";
+  EXPECT_GT(report.filter_requests, report.filtered_frames + 3) << "the overlaps and road planes asked again";
+  // The chain alone, with masks of its own, places the windows exactly as the shared masks did.
+  const ChainResult alone = chain_windows(windows, FilterOptions{}, ChainOptions{});
+  ASSERT_EQ(alone.alignments.size(), scene.windows.size());
+  for (size_t w = 0; w < scene.windows.size(); ++w) EXPECT_EQ(alone.alignments[w].window_to_world, scene.windows[w].window_to_world);
+}
+
 }  // namespace
 }  // namespace lfg::fusion
