@@ -13,6 +13,7 @@
 
 #include "app/batch_jobs.h"
 #include "app/bench.h"
+#include "app/number_checks.h"
 #include "recon/batch/manifest.h"
 #include "recon/error.h"
 
@@ -51,7 +52,7 @@ void add_bench_batch(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("batch", "Batch throughput: clips per hour, --jobs K clips at once vs one at a time");
   auto c = std::make_shared<BenchBatchCommand>();
   cmd->add_option("manifest", c->manifest, "Clips, as for lfg4d batch")->required()->check(CLI::ExistingPath);
-  cmd->add_option("--jobs", c->jobs, "Clips at once in the measured run")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", c->jobs, "Clips at once in the measured run")->capture_default_str()->check(positive_number());
   cmd->add_option("--work", c->work, "Scratch folder for the outputs (default: the system's temporary folder)");
   add_run_options(*cmd, c->run);
   cmd->callback([c, cmd] {

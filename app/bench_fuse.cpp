@@ -23,6 +23,7 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
+#include "app/number_checks.h"
 #include "recon/fusion/aligned_frame.h"
 #include "recon/fusion/fuse.h"
 #include "recon/fusion/voxel_grid.h"
@@ -296,7 +297,7 @@ void run_bench_fuse(const BenchFuseOptions& o) {
 void add_bench_fuse(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("fuse", "Fusion speed: filtering, voxel fusion and Sim(3) chaining of one 6-frame window at 294x518");
   auto o = std::make_shared<BenchFuseOptions>();
-  cmd->add_option("--repeats", o->repeats, "Runs per measurement (best is reported)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--repeats", o->repeats, "Runs per measurement (best is reported)")->capture_default_str()->check(positive_number());
   cmd->add_option("--seed", o->seed, "Synthetic street seed")->capture_default_str();
   cmd->callback([o] { run_bench_fuse(*o); });
 }

@@ -16,6 +16,7 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
+#include "app/number_checks.h"
 #include "render/framebuffer.h"
 #include "render/gl_api.h"
 #include "render/gl_context.h"
@@ -152,7 +153,7 @@ void run(const BenchRenderOptions& opt) {
 void add_bench_render(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("render", "Benchmark the renderer: splat sort, 1 M splats at 1280x720, points");
   auto opt = std::make_shared<BenchRenderOptions>();
-  cmd->add_option("--frames", opt->frames, "Frames per measurement")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--frames", opt->frames, "Frames per measurement")->capture_default_str()->check(positive_number());
   cmd->add_option("--size", opt->size, "Framebuffer size WxH")->capture_default_str();
   cmd->add_option("--gl", opt->gl, "GL context: osmesa | egl | auto")->capture_default_str();
   cmd->callback([opt] { run(*opt); });

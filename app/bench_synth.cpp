@@ -10,6 +10,7 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
+#include "app/number_checks.h"
 #include "recon/error.h"
 #include "recon/synth/world.h"
 
@@ -55,9 +56,9 @@ void print_timing(const char* label, const Timing& t, int frames, const Timing* 
 void add_bench_synth(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("synth", "Synthetic world: frames per second, threads vs one thread");
   auto opt = std::make_shared<BenchSynthCommand>();
-  cmd->add_option("--frames", opt->frames, "Frames per clip")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--frames", opt->frames, "Frames per clip")->capture_default_str()->check(positive_number());
   cmd->add_option("--size", opt->size, "Frame size WxH")->capture_default_str();
-  cmd->add_option("--threads", opt->threads, "Threads of the measured run")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", opt->threads, "Threads of the measured run")->capture_default_str()->check(positive_number());
   cmd->add_option("--seed", opt->seed, "World seed")->capture_default_str();
   cmd->callback([opt] {
     const Size size = parse_size(opt->size);

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/number_checks.h"
 #include "recon/camera_calibration.h"
 
 namespace lfg::app {
@@ -19,16 +20,16 @@ void add_fps_flag(CLI::App& cmd, ClipFlags& flags) {
   cmd.add_option("--fps", flags.fps,
                  "Frame rate of a folder of frames (default " + std::to_string(static_cast<int>(kDefaultFolderFps)) +
                      ", with a warning); a video's own rate wins")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
 }
 
 void add_model_clip_flags(CLI::App& cmd, ClipFlags& flags) {
   cmd.add_option("--hz", flags.hz, "Sampling rate: the source frame nearest each tick k/hz (0 = every frame)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   add_fps_flag(cmd, flags);
   cmd.add_option("--max-frames", flags.max_frames, "Use at most this many sampled frames (0 = all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd.add_option("--aspect", flags.aspect,
                  "Frames of another aspect than a fixed-size network input: centre-crop or pad them to it (never "
                  "squashed; pi3's size rule keeps the frames' aspect)")

@@ -5,6 +5,7 @@
 
 #include "app/batch_jobs.h"
 #include "app/commands.h"
+#include "app/number_checks.h"
 #include "recon/atomic_file.h"
 #include "recon/batch/batch_summary.h"
 #include "recon/batch/manifest.h"
@@ -50,9 +51,9 @@ void add_batch(CLI::App& root) {
   cmd->add_option("--shard", c->shard, "Take clips I, I+N, I+2N, ... of the manifest (I counts from 0; default: "
                                        "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX with --shards)");
   cmd->add_option("--shards", c->shards, "Number of shards N for a Kubernetes Indexed Job (its completions)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--jobs", c->jobs, "Clips run at once, --threads divided between them")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(positive_number());
   add_run_options(*cmd, c->run);
   cmd->footer("Every run option applies to each clip. A clip whose folder records the same inputs, weights and options\n"
               "is skipped; a failing clip is reported and the others carry on (exit 1 at the end). Prints a table and\n"

@@ -6,6 +6,7 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/number_checks.h"
 #include "recon/clip.h"
 #include "recon/prediction_io.h"
 #include "render/figure_grid.h"
@@ -49,7 +50,7 @@ void add_figure(CLI::App& root) {
   cmd->add_option("--window", opt->window, "Which window's frames form the rows")->capture_default_str();
   cmd->add_option("--cell-width", opt->cell_width, "Width of each cell in pixels")
       ->capture_default_str()
-      ->check(CLI::Range(32, 4096));
+      ->check(number_in(32, 4096));
   cmd->footer("Observed frames are labelled blue; predicted future frames red with a dashed red outline.");
   cmd->callback([opt] { run(*opt); });
 }

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/number_checks.h"
 #include "recon/atomic_file.h"
 #include "recon/synth/synth_output.h"
 #include "recon/synth/world.h"
@@ -40,8 +41,8 @@ void add_synth(CLI::App& root) {
   auto* cmd = root.add_subcommand("synth", "Render a seeded synthetic driving clip with exact ground truth (clip.mp4, gt.npz)");
   auto opt = std::make_shared<SynthCommand>();
   cmd->add_option("--seed", opt->seed, "World seed (same seed, same clip, byte for byte)")->capture_default_str();
-  cmd->add_option("--frames", opt->frames, "Number of frames")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--hz", opt->hz, "Frame rate (frames per second)")->capture_default_str()->check(CLI::Range(0.001, 1000.0));
+  cmd->add_option("--frames", opt->frames, "Number of frames")->capture_default_str()->check(number_in(1, 1000000));
+  cmd->add_option("--hz", opt->hz, "Frame rate (frames per second)")->capture_default_str()->check(number_in(0.001, 1000.0));
   cmd->add_option("--size", opt->size, "Frame size WxH (multiples of 14)")
       ->capture_default_str()
       ->check(CLI::Validator([](std::string& text) { return patch_size_problem(text); }, "WxH"));

@@ -12,6 +12,7 @@
 #include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/model_flags.h"
+#include "app/number_checks.h"
 #include "recon/atomic_file.h"
 #include "recon/clip.h"
 #include "recon/error.h"
@@ -130,10 +131,10 @@ void add_teach(CLI::App& root) {
   cmd->remove_option(cmd->get_option("--intrinsics"));  // teach refines no poses: the teacher's are the targets
   cmd->add_option("--student-observed", opt->student_observed, "The student's observed frames per window (N)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--student-future", opt->student_future, "The student's future frames per window (M)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--seg-model", opt->seg_model,
                   "TorchScript segmenter for the semantic targets: input [1,3,H,W] RGB in [0,1], output [1,7,h,w] "
                   "logits in LFG's class order (recon/model/segmenter.h)")
@@ -141,10 +142,10 @@ void add_teach(CLI::App& root) {
   cmd->add_option("--motion-threshold", opt->motion.threshold,
                   "An object moves on a step when its tracks' median 3D step exceeds this times the window's mean point distance")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--min-moving-steps", opt->motion.min_moving_steps, "Steps an object must move on to be dynamic (K_min)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->footer(
       "The teacher runs on windows of N + M frames (--stride: sampled frames between window starts, default\n"
       "N + M - 1); each window becomes one file, the student's N observed frames first. Without --seg-model the\n"

@@ -4,6 +4,7 @@
 
 #include "app/commands.h"
 #include "app/device_option.h"
+#include "app/number_checks.h"
 #include "recon/train/distributed_env.h"
 #include "recon/train/trainer.h"
 
@@ -28,7 +29,7 @@ void add_train(CLI::App& root) {
   cmd->add_option("--checkpoint-dir", args->checkpoint_dir, "Checkpoints, loss CSV and plot (default OUT.train)");
   cmd->add_flag("--resume", args->resume, "Continue from the checkpoint folder's last checkpoint");
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many steps of this run (with a checkpoint)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   add_device_option(*cmd, args->device);
   cmd->footer(

@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "app/model_flags.h"
+#include "app/number_checks.h"
 #include "recon/atomic_file.h"
 #include "recon/metrics/evaluate.h"
 #include "recon/model/predictor.h"
@@ -85,7 +86,7 @@ void add_validate(CLI::App& root) {
   ModelFlagSet model_flags;
   model_flags.stride = false;  // one window per clip
   add_model_flags(*cmd, opt->model, model_flags);
-  cmd->add_option("--clips", opt->clips, "Held-out clips to render and score")->check(CLI::PositiveNumber);
+  cmd->add_option("--clips", opt->clips, "Held-out clips to render and score")->check(positive_number());
   cmd->add_option("--seed", opt->seed, "Seed of the first clip (the trainer never uses seeds >= 1000000 for training)");
   cmd->add_option("--out", opt->out, "Also write the mean report as JSON to this file");
   cmd->add_option("--camvid", opt->camvid,

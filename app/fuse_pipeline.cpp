@@ -9,6 +9,7 @@
 #include <string>
 #include <nlohmann/json.hpp>
 
+#include "app/number_checks.h"
 #include "recon/disk_usage.h"
 #include "recon/fuse_to_folder.h"
 #include "splat/export_all.h"
@@ -24,15 +25,15 @@ void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags) {
   cmd.add_option("--depth-prior", flags.depth_prior,
                  "How far refinement trusts the model's depth: the Cauchy scale of its log-depth prior (larger = looser; "
                  "2-4 suits a small model on real video, see README)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(positive_number());
   cmd.add_option("--depth-tilt", flags.depth_tilt,
                  "How far refinement lets each frame's model depth ramp across the image: the scale of a prior on its "
                  "log-depth gradient (0 = no ramp; see README)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(non_negative_number());
   cmd.add_option("--heading-prior", flags.heading_prior,
                  "How far refinement lets a camera travel off its heading, sideways, in degrees (a car cannot slide; "
                  "0 = no prior; see README)")
-      ->capture_default_str()->check(CLI::Range(0.0, 90.0));
+      ->capture_default_str()->check(number_in(0.0, 90.0));
 }
 
 pose::RefineOptions PoseRefineFlags::options() const {
@@ -53,22 +54,22 @@ void add_fusion_options(CLI::App& cmd, FuseCommandOptions& o) {
   add_pose_refine_options(cmd, o.pose_refine);
   const char* group = "Fusion";
   cmd.add_option("--voxel", o.voxel, "Voxel size in world units (0 = --voxel-fraction x median depth)")
-      ->check(CLI::NonNegativeNumber)->group(group);
+      ->check(non_negative_number())->group(group);
   cmd.add_option("--voxel-fraction", o.voxel_fraction, "Voxel size as a fraction of the median depth")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(group);
+      ->capture_default_str()->check(positive_number())->group(group);
   cmd.add_option("--min-conf", o.min_confidence, "Drop pixels with confidence below this probability")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(group);
+      ->capture_default_str()->check(number_in(0.0, 1.0))->group(group);
   cmd.add_option("--conf-percentile", o.confidence_percentile, "Also drop this lowest percentage of each frame's confidences")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0))->group(group);
+      ->capture_default_str()->check(number_in(0.0, 100.0))->group(group);
   cmd.add_flag("--keep-sky", o.keep_sky, "Keep pixels labelled sky")->group(group);
   cmd.add_option("--depth-edge", o.depth_edge, "Flying-pixel filter: relative depth second difference (0 = off)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(group);
+      ->capture_default_str()->check(non_negative_number())->group(group);
   cmd.add_option("--normal-edge", o.normal_edge, "Drop pixels whose normal turns by more than this many degrees (0 = off)")
-      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(group);
+      ->capture_default_str()->check(number_in(0.0, 180.0))->group(group);
   cmd.add_option("--motion", o.motion, "Moving pixels from: auto (head if present, else geometry), head, geometry, none")
       ->capture_default_str()->check(CLI::IsMember({"auto", "head", "geometry", "none"}))->group(group);
   cmd.add_option("--max-motion", o.max_motion, "Motion probability above which a pixel is moving")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(group);
+      ->capture_default_str()->check(number_in(0.0, 1.0))->group(group);
   cmd.add_option("--chain-scale", o.chain_scale,
                  "Each window's scale from: ground (the camera's height above the road, as in the first window; "
                  "no drift), overlap (the fit on the shared frame; drifts with the model's depth)")

@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   // Logs go to stderr: stdout carries what a command prints as its result (tables, `--json`).
   spdlog::set_default_logger(spdlog::stderr_color_mt("lfg4d"));
   app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
+  // A usage error is one line too, in the same shape as a failure's (CLI11 adds a second line).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("lfg4d: error: ") + e.what() + " (see --help)\n";
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -43,6 +47,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    return 2;
+  } catch (const lfg::UsageError& e) {
+    std::cerr << "lfg4d: error: " << e.what() << "\n";
     return 2;
   } catch (const lfg::Error& e) {
     std::cerr << "lfg4d: error: " << e.what() << "\n";

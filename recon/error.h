@@ -11,6 +11,13 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Options or environment that make no sense together or alone, found after parsing (a command line
+// parser cannot see them): the command line prints it as one line too, and exits 2.
+class UsageError : public Error {
+ public:
+  using Error::Error;
+};
+
 // "PATH: what is wrong", the shape of every error about a file.
 inline Error file_error(const std::string& path, const std::string& what) {
   return Error(path + ": " + what);
