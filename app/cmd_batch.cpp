@@ -1,7 +1,9 @@
 // `lfg4d batch MANIFEST --out DIR`: `lfg4d run` over many clips (recon/batch), resumable, sharded by
 // --shard or the scheduler's environment (Slurm job arrays, Kubernetes Indexed Jobs), K clips at once.
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "app/batch_jobs.h"
 #include "app/commands.h"
@@ -21,9 +23,25 @@ struct BatchCommand {
   RunOptions run;
 };
 
+// Every path the batch reads. A folder manifest itself is not among them: --out may be a new entry of
+// it (the batch then skips it as a clip), as long as it is none of the clips, in none and holds none.
+std::vector<std::pair<std::string, std::string>> batch_inputs(const BatchCommand& c,
+                                                              const std::vector<batch::ClipEntry>& clips) {
+  std::vector<std::pair<std::string, std::string>> inputs;
+  if (!std::filesystem::is_directory(c.manifest)) inputs.push_back({"the manifest", c.manifest});
+  for (const batch::ClipEntry& clip : clips) {
+    inputs.push_back({"the clip", clip.entry.string()});
+    inputs.push_back({"the clip", clip.source.string()});
+    inputs.push_back({"the ground truth", clip.ground_truth.string()});
+  }
+  return inputs;
+}
+
 void run_batch_command(const BatchCommand& c, const CLI::App& cmd) {
+  const std::optional<std::string> shard_flag = cmd.count("--shard") ? std::optional(c.shard) : std::nullopt;
+  const batch::Shard shard = batch::detect_shard(shard_flag, c.shards, batch::process_environment());
   const std::vector<batch::ClipEntry> clips = batch::read_manifest(c.manifest, c.out);  // --out may lie among the clips
-  const batch::Shard shard = batch::detect_shard(c.shard, c.shards, batch::process_environment());
+  refuse_output_folder_among_inputs("--out", c.out, batch_inputs(c, clips));
   const std::vector<size_t> positions = batch::shard_positions(clips.size(), shard);
   batch::BatchOptions options;
   options.out = c.out;

@@ -27,6 +27,11 @@ void add_teach(CLI::App& root);
 // path) by any spelling or link: a command must never overwrite what it reads.
 void refuse_output_over_input(const std::string& out_option, const std::string& out,
                               const std::vector<std::pair<std::string, std::string>>& inputs);
+// Throws lfg::UsageError naming out_option when OUT, a folder a command fills
+// with many outputs, is one of the inputs (description, path), lies inside one of them, or holds one,
+// with links followed: a clip folder, say, would otherwise be filled or replaced by its own results.
+void refuse_output_folder_among_inputs(const std::string& out_option, const std::string& out,
+                                       const std::vector<std::pair<std::string, std::string>>& inputs);
 
 // Parses "WxH" (e.g. 518x294); throws CLI::ValidationError on anything else.
 struct Size {

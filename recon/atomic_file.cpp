@@ -83,4 +83,17 @@ void ensure_writable_dir(const fs::path& dir) {
   if (::access(dir.c_str(), W_OK) != 0) throw file_error(dir.string(), "output folder is not writable");
 }
 
+bool holds_only_folders(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::is_symlink(dir, ec) || !fs::is_directory(dir, ec)) return false;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_symlink() || !it->is_directory()) return false;
+  return !ec;
+}
+
+void remove_if_only_folders(const fs::path& dir) {
+  std::error_code ec;
+  if (holds_only_folders(dir)) fs::remove_all(dir, ec);
+}
+
 }  // namespace lfg

@@ -33,4 +33,10 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& byt
 // Creates DIR (and parents) and checks that a file can be created in it; throws naming DIR otherwise.
 void ensure_writable_dir(const std::filesystem::path& dir);
 
+// Whether DIR is a folder (not a link to one) and it and the folders under it hold nothing but
+// folders: what a command that failed before writing any output leaves behind.
+bool holds_only_folders(const std::filesystem::path& dir);
+// Removes DIR with the folders under it when holds_only_folders(DIR); a file or link anywhere keeps it all.
+void remove_if_only_folders(const std::filesystem::path& dir);
+
 }  // namespace lfg

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "recon/atomic_file.h"
+#include "recon/batch/output_layout.h"
 #include "recon/disk_usage.h"
 #include "recon/error.h"
 #include "recon/fusion/scene_io.h"
@@ -24,8 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kRecordName = "batch_clip.json";        // in a finished clip's folder
-constexpr const char* kPartialName = "batch_fingerprint.txt";  // in a partial clip's folder
 constexpr const char* kRecordFormat = "lfg4d-batch-clip";
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -41,7 +40,7 @@ std::string read_text(const fs::path& path) {
 
 // The record of a finished clip folder, or null when absent or unreadable.
 nlohmann::json read_record(const fs::path& dir) {
-  const auto record = nlohmann::json::parse(read_text(dir / kRecordName), nullptr, false);
+  const auto record = nlohmann::json::parse(read_text(dir / kClipRecordName), nullptr, false);
   if (!record.is_object() || record.value("format", "") != kRecordFormat || !record.contains("fingerprint") ||
       !record["fingerprint"].is_string())
     return nullptr;
@@ -70,10 +69,32 @@ void fill_from_record(ClipResult& r, const nlohmann::json& record) {
   if (record.contains("note") && record["note"].is_string()) r.note = record["note"].get<std::string>();
 }
 
-// Moves a complete partial folder to its final place; an older result there is replaced.
+// What may stand where a clip's result goes: nothing, or a folder an earlier batch finished. Anything
+// else (the user's folder, a link, a file) is not the batch's to replace.
+void check_replaceable(const fs::path& final_dir) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(final_dir, ec)) || is_batch_clip_folder(final_dir)) return;
+  throw file_error(final_dir.string(), "is in the way and is no clip folder of a batch (no " + std::string(kClipRecordName) +
+                                           "); move it away");
+}
+
+// A partial folder the batch can reuse or clear: absent, empty, or marked by the batch.
+void check_partial(const fs::path& partial) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(partial, ec))) return;
+  if (!fs::is_symlink(partial, ec) && fs::is_directory(partial, ec) &&
+      (fs::is_empty(partial, ec) || fs::is_regular_file(partial / kPartialMarkName, ec)))
+    return;
+  throw file_error(partial.string(), "is in the way and was not written by a batch (no " + std::string(kPartialMarkName) +
+                                         "); move it away");
+}
+
+// Moves a complete partial folder to its final place; an older result there is replaced. The old
+// one waits under a name no clip can have ('~' never appears in one) until the new one is in place.
 void promote(const fs::path& partial, const fs::path& final_dir) {
+  check_replaceable(final_dir);
   if (fs::exists(final_dir)) {
-    const fs::path old = partial.string() + ".replaced";
+    const fs::path old = partial.string() + "~replaced";
     fs::remove_all(old);
     fs::rename(final_dir, old);
     fs::rename(partial, final_dir);
@@ -81,7 +102,7 @@ void promote(const fs::path& partial, const fs::path& final_dir) {
   } else {
     fs::rename(partial, final_dir);
   }
-  fs::remove(final_dir / kPartialName);
+  fs::remove(final_dir / kPartialMarkName);
 }
 
 class LogFile {
@@ -106,8 +127,10 @@ ClipResult process_clip(const ClipEntry& clip, const Fingerprinter& fingerprint,
   r.source = clip.source.string();
   r.ground_truth = clip.ground_truth.string();
   const auto start = std::chrono::steady_clock::now();
-  const fs::path final_dir = out / clip.name, partial = out / ".partial" / clip.name;
+  const fs::path final_dir = out / clip.name, partial = out / kPartialFolderName / clip.name;
   try {
+    check_replaceable(final_dir);  // before the clip is computed, not after
+    check_partial(partial);
     const std::string expected = fingerprint(clip);
     if (const nlohmann::json record = read_record(final_dir); record.is_object() && record["fingerprint"] == expected) {
       r.status = "skipped";
@@ -123,9 +146,9 @@ ClipResult process_clip(const ClipEntry& clip, const Fingerprinter& fingerprint,
       return r;
     }
     // A partial folder of other inputs or options holds nothing this run may reuse.
-    if (fs::exists(partial) && read_text(partial / kPartialName) != expected) fs::remove_all(partial);
+    if (fs::exists(partial) && read_text(partial / kPartialMarkName) != expected) fs::remove_all(partial);
     ensure_writable_dir(partial);
-    write_file_atomic(partial / kPartialName, expected);
+    write_file_atomic(partial / kPartialMarkName, expected);
     {
       const LogFile log(partial / "run.log");
       try {
@@ -143,7 +166,7 @@ ClipResult process_clip(const ClipEntry& clip, const Fingerprinter& fingerprint,
       }
     }
     r.seconds = seconds_since(start);
-    write_file_atomic(partial / kRecordName, record_json(r, expected).dump(1) + "\n");
+    write_file_atomic(partial / kClipRecordName, record_json(r, expected).dump(1) + "\n");
     promote(partial, final_dir);
     r.status = "done";
     r.bytes = disk_bytes(final_dir);
@@ -212,7 +235,7 @@ BatchResult run_batch(const std::vector<ClipEntry>& clips, const std::vector<siz
   for (auto& t : threads) t.join();
   result.seconds = seconds_since(start);
   std::error_code ec;
-  fs::remove(options.out / ".partial", ec);  // only when empty: nothing left to resume
+  fs::remove(options.out / kPartialFolderName, ec);  // only when empty: nothing left to resume
   return result;
 }
 

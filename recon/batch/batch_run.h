@@ -3,7 +3,9 @@
 // (kept when the clip fails or the process is killed, so a rerun resumes its per-window cache) and
 // renamed to OUT/NAME once complete, with OUT/NAME/batch_clip.json recording its fingerprint and
 // figures. A clip whose folder records the current fingerprint is skipped; a failing clip is reported
-// and the others carry on. K jobs run K clips at once, the threads divided between them.
+// and the others carry on. K jobs run K clips at once, the threads divided between them. The batch
+// replaces or clears only folders it wrote (recon/batch/output_layout.h): anything else in the way of
+// a clip fails that clip.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>

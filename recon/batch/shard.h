@@ -15,19 +15,20 @@ struct Shard {
   std::string source = "none";  // where it came from: "none", "--shard", "slurm", "kubernetes"
 };
 
-// "I/N" with 0 <= I < N; throws lfg::Error saying what is wrong.
+// "I/N" with 0 <= I < N; throws lfg::UsageError saying what is wrong.
 Shard parse_shard(const std::string& text);
 
 // Reads one environment variable; std::getenv in the program, a table in tests.
 using EnvironmentLookup = std::function<std::optional<std::string>(const std::string& name)>;
 EnvironmentLookup process_environment();
 
-// The shard of this process: `flag` (--shard I/N) when given; else Slurm's SLURM_ARRAY_TASK_ID and
-// SLURM_ARRAY_TASK_COUNT (the index counted from SLURM_ARRAY_TASK_MIN when set, so --array=1-4 works;
-// arrays with a step are refused); else Kubernetes' JOB_COMPLETION_INDEX with `shards` (--shards N,
-// the Job's completions); else the whole manifest. Throws lfg::Error naming the variable or flag that
-// is malformed, out of range, or missing its partner.
-Shard detect_shard(const std::string& flag, int shards, const EnvironmentLookup& environment);
+// The shard of this process: `flag` (--shard I/N) when given, even empty (a scheduler's index that
+// says otherwise is warned about); else Slurm's SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (the
+// index counted from SLURM_ARRAY_TASK_MIN when set, so --array=1-4 works; arrays with a step are
+// refused); else Kubernetes' JOB_COMPLETION_INDEX with `shards` (--shards N, the Job's completions);
+// else the whole manifest. Throws lfg::UsageError naming the variable or flag that is malformed, out
+// of range, missing its partner, or given with a scheduler it does not belong to.
+Shard detect_shard(const std::optional<std::string>& flag, int shards, const EnvironmentLookup& environment);
 
 // Positions in a manifest of `clips` entries that `shard` takes, in order.
 std::vector<size_t> shard_positions(size_t clips, const Shard& shard);

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -103,6 +104,7 @@ TEST(BatchCli, KilledAfterThreeClipsAndRestartedRecomputesNothingDone) {
 
   std::string output;
   ASSERT_EQ(test::run_command(command, &output), 0) << output;
+  EXPECT_TRUE(test::no_library_lines(output));
   const nlohmann::json summary = read_json(out / "batch_summary.json");
   const auto status = statuses(summary);
   ASSERT_EQ(status.size(), static_cast<size_t>(kClips));
@@ -146,4 +148,55 @@ TEST(BatchCli, TwoShardsAsTwoProcessesCoverEveryClipOnce) {
   ASSERT_EQ(seen.size(), static_cast<size_t>(kClips));
   for (const auto& [name, count] : seen) EXPECT_EQ(count, 1) << name;
   EXPECT_EQ(finished_clips(out).size(), static_cast<size_t>(kClips));
+}
+
+namespace {
+
+// Every file, folder and link under `root` with a checksum of its content (a link: its target).
+std::map<std::string, std::string> tree_checksums(const fs::path& root) {
+  std::map<std::string, std::string> sums;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
+    const std::string key = fs::relative(it->path(), root).string();
+    if (it->is_symlink()) sums[key] = "link to " + fs::read_symlink(it->path()).string();
+    else if (it->is_directory()) sums[key] = "folder";
+    else {
+      std::ifstream in(it->path(), std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      sums[key] = std::to_string(bytes.size()) + " bytes, hash " + std::to_string(std::hash<std::string>{}(bytes));
+    }
+  }
+  return sums;
+}
+
+}  // namespace
+
+// Issue 32 (data loss): with --out the folder that held the clips, clip.mp4 and gt.npz were replaced
+// by outputs, exit 0; a symlinked entry was replaced by an output folder; --out inside a clip filled
+// the clip. Each is now refused before anything is written (usage, exit 2, one line naming --out),
+// and every byte under the inputs' folder is as it was.
+TEST(BatchCli, AnOutputAmongItsInputsIsRefusedAndEveryInputKept) {
+  const fs::path dir = test::scratch_dir("batch_cli_out_among_inputs");
+  const fs::path clips = make_clips(dir / "clips");
+  std::ofstream(dir / "list.txt") << "clips/clip0\nclips/clip1\n";
+  fs::create_directories(dir / "linked");
+  fs::create_directory_symlink(clips / "clip2", dir / "linked" / "a");
+  const auto before = tree_checksums(dir);
+  const std::string bin = test::lfg4d_binary().string() + " batch ";
+  for (const auto& [manifest, out] : std::vector<std::pair<fs::path, fs::path>>{
+           {clips, clips},                       // the folder manifest itself
+           {clips, clips / "clip0"},             // one of its clips
+           {clips, clips / "clip0" / "out"},     // inside a clip
+           {clips, dir},                         // holding every clip
+           {dir / "list.txt", dir},              // holding the list and its clips
+           {dir / "list.txt", clips / "clip1"},  // a listed clip
+           {dir / "linked", dir / "linked"},     // a folder of links to clips
+           {dir / "linked", dir / "linked" / "a"},
+           {dir / "linked", clips / "clip2" / "x"}}) {  // inside the clip a link points to
+    SCOPED_TRACE(manifest.string() + " --out " + out.string());
+    std::string output;
+    EXPECT_EQ(test::run_command(bin + manifest.string() + " --out " + out.string() + " " + kRunOptions, &output), 2) << output;
+    EXPECT_EQ(output.rfind("lfg4d: error: --out " + out.string() + " ", 0), 0u) << output;
+    EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << output;
+    EXPECT_EQ(tree_checksums(dir), before) << "an input changed, or something was written among them";
+  }
 }

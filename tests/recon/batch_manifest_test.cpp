@@ -1,6 +1,8 @@
 // recon/batch/manifest.h: which clips a manifest names, their output folder names and ground truth.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
 
 #include "recon/batch/manifest.h"
@@ -92,4 +94,47 @@ TEST(BatchManifest, BadEntriesAreNamedWithTheirLine) {
   touch(dir / "two" / "a.mp4");
   touch(dir / "two" / "b.mp4");
   EXPECT_NE(message("two\n").find("holds 2 videos"), std::string::npos);
+}
+
+// Issue 32: a FIFO blocked forever, /dev/zero and a 3 GB sparse file were read into memory whole.
+TEST(BatchManifest, AFifoADeviceOrAHugeListIsRefusedUnread) {
+  const fs::path dir = test::scratch_dir("manifest_unreadable");
+  const fs::path fifo = dir / "fifo.txt";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  test::expect_file_error([&] { read_manifest(fifo); }, fifo.string());
+  test::expect_file_error([] { read_manifest("/dev/zero"); }, "/dev/zero");
+  const fs::path sparse = dir / "huge.txt";
+  std::ofstream(sparse) << "";
+  fs::resize_file(sparse, 3ull << 30);  // sparse: no disk used
+  const std::string m = test::expect_file_error([&] { read_manifest(sparse); }, sparse.string());
+  EXPECT_NE(m.find("larger than"), std::string::npos) << m;
+}
+
+// Issue 32: a NUL byte cut the line's path short (a different file ran); control bytes reached the terminal.
+TEST(BatchManifest, ANulByteIsRefusedAndControlBytesAreEscaped) {
+  const fs::path dir = make_clips("manifest_bytes");
+  const fs::path list = dir / "list.txt";
+  std::ofstream(list, std::ios::binary) << std::string("bare.mp4\0.extra\n", 16);
+  std::string m = test::expect_file_error([&] { read_manifest(list); }, list.string() + ":1");
+  EXPECT_NE(m.find("NUL byte"), std::string::npos) << m;
+  std::ofstream(list, std::ios::binary) << "bare.mp4\nmissing\x1b[2J\x07.mp4\n";
+  m = test::expect_file_error([&] { read_manifest(list); }, list.string() + ":2");
+  EXPECT_EQ(m.find('\x1b'), std::string::npos) << m;
+  EXPECT_EQ(m.find('\x07'), std::string::npos) << m;
+  EXPECT_NE(m.find("missing?[2J?.mp4"), std::string::npos) << m;
+}
+
+// Issue 32: a rerun took an earlier batch's output folder (its figure.png) for a clip of frames.
+TEST(BatchManifest, ABatchOutputIsNeverAClip) {
+  const fs::path dir = make_clips("manifest_outputs");
+  touch(dir / "old_out" / "batch_summary.json");  // an earlier --out inside the folder of clips
+  touch(dir / "old_out" / "frames" / "figure.png");
+  touch(dir / "old_out" / "frames" / "batch_clip.json");
+  EXPECT_EQ(read_manifest(dir).size(), 4u);  // the four clips of make_clips, not old_out
+  std::ofstream(dir / "list.txt") << "old_out\nbare.mp4\n";
+  std::string m = test::expect_file_error([&] { read_manifest(dir / "list.txt"); }, (dir / "list.txt").string() + ":1");
+  EXPECT_NE(m.find("output of an lfg4d batch"), std::string::npos) << m;
+  std::ofstream(dir / "list.txt") << "old_out/frames\n";
+  m = test::expect_file_error([&] { read_manifest(dir / "list.txt"); }, (dir / "list.txt").string() + ":1");
+  EXPECT_NE(m.find("output of an lfg4d batch"), std::string::npos) << m;
 }

@@ -189,3 +189,33 @@ TEST(BatchRun, SummaryJsonHoldsEveryClip) {
   EXPECT_EQ(summary_path(out, r.shard), out / "batch_summary.shard-1-of-2.json");
   EXPECT_EQ(summary_path(out, {}), out / "batch_summary.json");
 }
+
+// Issue 32: a clip's result folder replaced whatever stood at OUT/NAME (the clip itself, a link to
+// it). Only a folder a batch finished is replaced, and only a partial folder a batch marked is cleared.
+TEST(BatchRun, NothingTheBatchDidNotWriteIsReplacedOrCleared) {
+  const fs::path dir = test::scratch_dir("batch_not_ours"), out = dir / "out";
+  fs::create_directories(out / "c0");
+  std::ofstream(out / "c0" / "clip.mp4") << "the user's video";
+  fs::create_directories(dir / "elsewhere");
+  std::ofstream(dir / "elsewhere" / "gt.npz") << "the user's truth";
+  fs::create_directory_symlink(dir / "elsewhere", out / "c1");
+  fs::create_directories(out / ".partial" / "c2");
+  std::ofstream(out / ".partial" / "c2" / "notes.txt") << "the user's notes";
+  FakeRunner runner;
+  const BatchResult r = run_batch(clips(4), all(4), {}, fixed("a"), runner.factory(), options(out));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.clips[i].status, "failed") << i;
+    EXPECT_NE(r.clips[i].error.find("is in the way"), std::string::npos) << r.clips[i].error;
+  }
+  EXPECT_EQ(r.clips[3].status, "done");
+  EXPECT_EQ(runner.computed, std::vector<std::string>{"c3"}) << "a clip in the way is not computed first";
+  auto text = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(text(out / "c0" / "clip.mp4"), "the user's video");
+  EXPECT_TRUE(fs::is_symlink(out / "c1"));
+  EXPECT_EQ(text(dir / "elsewhere" / "gt.npz"), "the user's truth");
+  EXPECT_EQ(fs::directory_iterator(dir / "elsewhere")->path().filename(), "gt.npz");
+  EXPECT_EQ(text(out / ".partial" / "c2" / "notes.txt"), "the user's notes");
+}

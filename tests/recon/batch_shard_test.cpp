@@ -19,7 +19,7 @@ EnvironmentLookup table(std::map<std::string, std::string> values) {
   };
 }
 
-std::string error_of(const std::string& flag, int shards, std::map<std::string, std::string> env) {
+std::string error_of(const std::optional<std::string>& flag, int shards, std::map<std::string, std::string> env) {
   try {
     detect_shard(flag, shards, table(std::move(env)));
   } catch (const Error& e) {
@@ -38,27 +38,27 @@ TEST(BatchShard, FlagWinsOverTheEnvironment) {
 }
 
 TEST(BatchShard, SlurmArrayCountsFromItsMinimum) {
-  Shard s = detect_shard("", 0, table({{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_COUNT", "4"}}));
+  Shard s = detect_shard(std::nullopt, 0, table({{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_COUNT", "4"}}));
   EXPECT_EQ(s.index, 3);
   EXPECT_EQ(s.count, 4);
   EXPECT_EQ(s.source, "slurm");
-  s = detect_shard("", 0, table({{"SLURM_ARRAY_TASK_ID", "4"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
+  s = detect_shard(std::nullopt, 0, table({{"SLURM_ARRAY_TASK_ID", "4"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
                                  {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_STEP", "1"}}));  // --array=1-4
   EXPECT_EQ(s.index, 3);
   EXPECT_EQ(s.count, 4);
 }
 
 TEST(BatchShard, KubernetesIndexNeedsTheShardCount) {
-  const Shard s = detect_shard("", 3, table({{"JOB_COMPLETION_INDEX", "1"}}));
+  const Shard s = detect_shard(std::nullopt, 3, table({{"JOB_COMPLETION_INDEX", "1"}}));
   EXPECT_EQ(s.index, 1);
   EXPECT_EQ(s.count, 3);
   EXPECT_EQ(s.source, "kubernetes");
-  EXPECT_NE(error_of("", 0, {{"JOB_COMPLETION_INDEX", "1"}}).find("give --shards N"), std::string::npos);
-  EXPECT_NE(error_of("", 3, {{"JOB_COMPLETION_INDEX", "3"}}).find("not below the number of shards 3"), std::string::npos);
+  EXPECT_NE(error_of(std::nullopt, 0, {{"JOB_COMPLETION_INDEX", "1"}}).find("give --shards N"), std::string::npos);
+  EXPECT_NE(error_of(std::nullopt, 3, {{"JOB_COMPLETION_INDEX", "3"}}).find("not below the number of shards 3"), std::string::npos);
 }
 
 TEST(BatchShard, NoneMeansTheWholeManifest) {
-  const Shard s = detect_shard("", 0, table({}));
+  const Shard s = detect_shard(std::nullopt, 0, table({}));
   EXPECT_EQ(s.index, 0);
   EXPECT_EQ(s.count, 1);
   EXPECT_EQ(s.source, "none");
@@ -71,11 +71,11 @@ TEST(BatchShard, MalformedValuesAreNamed) {
   EXPECT_NE(error_of("-1/4", 0, {}).find("not a whole number"), std::string::npos);
   EXPECT_NE(error_of("0/0", 0, {}).find("at least 1"), std::string::npos);
   EXPECT_NE(error_of("0/2", 2, {}).find("--shard I/N already says N"), std::string::npos);
-  EXPECT_NE(error_of("", 2, {}).find("needs JOB_COMPLETION_INDEX"), std::string::npos);
-  EXPECT_NE(error_of("", 0, {{"SLURM_ARRAY_TASK_ID", "1"}}).find("SLURM_ARRAY_TASK_COUNT is not"), std::string::npos);
-  EXPECT_NE(error_of("", 0, {{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}).find("SLURM_ARRAY_TASK_ID is 'x'"),
+  EXPECT_NE(error_of(std::nullopt, 2, {}).find("needs JOB_COMPLETION_INDEX"), std::string::npos);
+  EXPECT_NE(error_of(std::nullopt, 0, {{"SLURM_ARRAY_TASK_ID", "1"}}).find("SLURM_ARRAY_TASK_COUNT is not"), std::string::npos);
+  EXPECT_NE(error_of(std::nullopt, 0, {{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}).find("SLURM_ARRAY_TASK_ID is 'x'"),
             std::string::npos);
-  EXPECT_NE(error_of("", 0, {{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_STEP", "2"}})
+  EXPECT_NE(error_of(std::nullopt, 0, {{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_STEP", "2"}})
                 .find("contiguous array"),
             std::string::npos);
 }
@@ -93,4 +93,26 @@ TEST(BatchShard, UnionOfAllShardsIsEveryClipOnce) {
       EXPECT_EQ(seen, std::vector<int>(clips, 1)) << clips << " clips in " << count << " shards";
     }
   EXPECT_EQ(shard_positions(7, parse_shard("1/3")), (std::vector<size_t>{1, 4}));
+}
+
+// Issue 32: these ran the whole manifest, or exited 1 instead of the usage status 2 (UsageError).
+TEST(BatchShard, EmptyFlagsAndHalfSetSchedulersAreUsageErrors) {
+  auto usage = [](const std::optional<std::string>& flag, int shards, std::map<std::string, std::string> env) {
+    try {
+      detect_shard(flag, shards, table(std::move(env)));
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no usage error");
+  };
+  EXPECT_NE(usage(std::string(), 0, {}).find("--shard '' is not I/N"), std::string::npos);
+  EXPECT_NE(usage(std::nullopt, 0, {{"SLURM_ARRAY_TASK_COUNT", "4"}}).find("SLURM_ARRAY_TASK_ID is not"), std::string::npos);
+  EXPECT_NE(usage(std::nullopt, 0, {{"SLURM_ARRAY_TASK_ID", "1"}}).find("SLURM_ARRAY_TASK_COUNT is not"), std::string::npos);
+  EXPECT_NE(usage(std::nullopt, 4, {{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}})
+                .find("--shards 4 is for Kubernetes"),
+            std::string::npos);
+  EXPECT_NE(usage(std::nullopt, 0, {{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}, {"JOB_COMPLETION_INDEX", "0"}})
+                .find("which scheduler"),
+            std::string::npos);
+  EXPECT_EQ(usage(std::string("1/2"), 0, {{"JOB_COMPLETION_INDEX", "0"}}), "no usage error");  // the flag wins, warned
 }
