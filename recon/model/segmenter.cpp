@@ -3,9 +3,11 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include <cctype>
 #include <sstream>
 
 #include "recon/error.h"
+#include "recon/model/net.h"
 #include "recon/semantics.h"
 
 namespace lfg {
@@ -21,15 +23,29 @@ Segmenter Segmenter::load(const std::filesystem::path& path) {
   s.impl_->path = path;
   try {
     s.impl_->module = torch::jit::load(path.string(), torch::kCPU);
-  } catch (const c10::Error&) {
+  } catch (const std::exception&) {  // c10::Error, or a JIT error from a damaged archive
     throw file_error(path.string(), "is not a TorchScript module (torch.jit.script or trace, then save)");
   }
   s.impl_->module.eval();
   return s;
 }
 
+namespace {
+
+// One line of what a module's failure says: TorchScript's JITException carries the script's
+// traceback (dozens of lines) with the error itself last; c10::Error its message first.
+std::string failure_line(const std::exception& e) {
+  if (const auto* c10_error = dynamic_cast<const c10::Error*>(&e)) return net::torch_message(*c10_error);
+  std::string text = e.what();
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  return printable_excerpt(text.substr(text.find_last_of('\n') + 1), 200);
+}
+
+}  // namespace
+
 std::vector<float> Segmenter::probabilities(const std::vector<uint8_t>& rgb, int width, int height) const {
   if (rgb.size() != static_cast<size_t>(width) * height * 3) throw Error("Segmenter: image of another size than stated");
+  const std::string where = impl_->path.string();
   torch::NoGradGuard no_grad;
   const torch::Tensor input =
       torch::from_blob(const_cast<uint8_t*>(rgb.data()), {1, height, width, 3}, torch::kUInt8)
@@ -40,17 +56,25 @@ std::vector<float> Segmenter::probabilities(const std::vector<uint8_t>& rgb, int
   torch::Tensor logits;
   try {
     const c10::IValue out = impl_->module.forward({input});
-    if (!out.isTensor()) throw file_error(impl_->path.string(), "returns no tensor; expected [1, 7, h, w] logits");
+    if (!out.isTensor()) throw file_error(where, "returns no tensor; expected [1, 7, h, w] logits");
     logits = out.toTensor().to(torch::kFloat);
-  } catch (const c10::Error& e) {
-    throw file_error(impl_->path.string(), "fails on a [1, 3, " + std::to_string(height) + ", " + std::to_string(width) +
-                                               "] frame: " + std::string(e.what_without_backtrace()).substr(0, 200));
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // c10::Error, or a JITException raised by the script
+    throw file_error(where, "fails on a [1, 3, " + std::to_string(height) + ", " + std::to_string(width) +
+                                "] frame: " + failure_line(e));
   }
-  if (logits.dim() != 4 || logits.size(0) != 1 || logits.size(1) != kNumClasses) {
+  if (logits.dim() != 4 || logits.size(0) != 1 || logits.size(1) != kNumClasses || logits.size(2) < 1 ||
+      logits.size(3) < 1) {
     std::ostringstream shape;
     shape << logits.sizes();
-    throw file_error(impl_->path.string(), "returns " + shape.str() + "; expected [1, 7, h, w] logits in LFG's class order");
+    throw file_error(where, "returns " + shape.str() + "; expected [1, 7, h, w] logits (h, w >= 1) in LFG's class order");
   }
+  // A NaN logit is a NaN probability for every class of its pixel, and NaN semantics in the teacher
+  // files would make the student NaN.
+  if (!torch::isfinite(logits).all().item<bool>())
+    throw file_error(where, "returns NaN or infinite logits on a " + std::to_string(width) + "x" + std::to_string(height) +
+                                " frame");
   if (logits.size(2) != height || logits.size(3) != width)
     logits = torch::nn::functional::interpolate(
         logits, torch::nn::functional::InterpolateFuncOptions()

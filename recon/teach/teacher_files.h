@@ -7,6 +7,8 @@
 // (recon/prediction_io.h), so every other command reads them too.
 #include <filesystem>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "recon/prediction.h"
 #include "recon/teach/motion_labels.h"
@@ -22,7 +24,13 @@ struct TeacherWindow {
 // Sets a frame's semantics from its image (a segmenter); empty: keep the teacher's own, if any.
 using AddSemantics = std::function<void(PredictedFrame&)>;
 
-// Writes window `window` of `teacher` to `file` (written aside and renamed into place).
+// Throws lfg::Error naming `where`, the frame and the map when a value a student would learn from
+// (points, pose, confidence, semantics, motion) is NaN or infinite: one such value makes every
+// weight of the student NaN at its first step.
+void check_teacher_finite(const std::vector<PredictedFrame>& frames, const std::string& where);
+
+// Writes window `window` of `teacher` to `file` (written aside and renamed into place); refuses,
+// naming the file, frames check_teacher_finite refuses.
 TeacherWindow write_teacher_window(const Prediction& teacher, int window, const AddSemantics& add_semantics,
                                    const MotionLabelOptions& motion, const std::filesystem::path& file);
 

@@ -7,6 +7,7 @@
 #include "recon/error.h"
 #include "recon/prediction_io.h"
 #include "recon/synth/world.h"
+#include "recon/teach/teacher_files.h"
 #include "recon/train/augment.h"
 #include "recon/train/real_sources.h"
 
@@ -106,6 +107,7 @@ class TeacherFileSource : public SampleSource {
       throw file_error(file.string(), "has " + std::to_string(window.size()) + " frames in its first window; training needs " +
                                           std::to_string(frames) + " (observed + future)");
     window.resize(frames);
+    teach::check_teacher_finite(window, file.string());
     const int w = c_.input_width, h = c_.input_height;
     for (PredictedFrame& f : window) {
       if (f.image.empty()) throw file_error(file.string(), "has no images; the student needs the frames");

@@ -4,6 +4,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <future>
@@ -222,14 +223,36 @@ struct Trainer::Impl {
     opt->zero_grad();
     terms.total.backward();
     if (group) group->average_gradients(net->parameters());
-    torch::nn::utils::clip_grad_norm_(net->parameters(), c.optim.grad_clip);
-    opt->step();
-    ++step;
+    const double grad_norm = torch::nn::utils::clip_grad_norm_(net->parameters(), c.optim.grad_clip);
+    // Every rank sees the same means and norm, so all stop together (none waits on a collective).
     StepLosses v = values_of(terms);
     if (group) v = group->mean(v);
+    refuse_non_finite(v, grad_norm, samples);  // before the step: the weights stay those of the last good one
+    opt->step();
+    ++step;
     log.add({step, "train", stage, lr, v.total, v.terms,
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
     return v;
+  }
+
+  // Where the last good weights are, for a message about stopping.
+  std::string kept_checkpoint() const {
+    return last_checkpoint >= 0 ? "the checkpoint of step " + std::to_string(last_checkpoint) + " in " + dir.string() + " is kept"
+                                : "no checkpoint was written yet";
+  }
+
+  // One NaN or infinite loss or gradient would make every weight NaN at this step's update.
+  void refuse_non_finite(const StepLosses& v, double grad_norm, const std::vector<TrainSample>& samples) const {
+    std::string what;
+    for (size_t i = 0; i < v.terms.size() && what.empty(); ++i)
+      if (!std::isfinite(v.terms[i])) what = "the loss term '" + LossTerms::names()[i] + "' is " + std::to_string(v.terms[i]);
+    if (what.empty() && !std::isfinite(v.total)) what = "the total loss is " + std::to_string(v.total);
+    if (what.empty() && !std::isfinite(grad_norm)) what = "the gradient norm is " + std::to_string(grad_norm);
+    if (what.empty()) return;
+    std::string sources;
+    for (const TrainSample& s : samples) sources += (sources.empty() ? "" : ", ") + s.description;
+    throw Error("training step " + std::to_string(step + 1) + ": " + what + " on the batch of " + printable_excerpt(sources, 200) +
+                (world() > 1 ? " (rank " + std::to_string(rank()) + ")" : "") + "; stopped, " + kept_checkpoint());
   }
 
   StepLosses evaluate(const std::vector<TrainSample>& samples, const std::string& stage) {
@@ -287,7 +310,13 @@ struct Trainer::Impl {
     std::future<std::vector<TrainSample>> next;
     if (step < end) next = std::async(std::launch::async, fetch, step);
     while (step < end) {
-      std::vector<TrainSample> batch = next.get();
+      std::vector<TrainSample> batch;
+      try {
+        batch = next.get();
+      } catch (const Error& e) {  // a teacher file refused (NaN, say): the step it was for is named too
+        throw Error(std::string(e.what()) + "; training stopped at step " + std::to_string(step + 1) + ", " +
+                    kept_checkpoint());
+      }
       if (step + 1 < end) next = std::async(std::launch::async, fetch, step + 1);
       const StepLosses v = train_step(batch);
       char status[96];

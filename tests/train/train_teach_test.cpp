@@ -7,12 +7,15 @@
 #include <torch/script.h>
 
 #include <fstream>
+#include <limits>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "recon/error.h"
 #include "recon/model/segmenter.h"
 #include "recon/prediction_io.h"
 #include "recon/semantics.h"
+#include "recon/teach/teacher_files.h"
 #include "tests/common/test_support.h"
 
 namespace lfg {
@@ -63,6 +66,50 @@ TEST(Segmenter, RefusesWhatIsNotASegmenterNamingTheFile) {
   const std::string message =
       test::expect_file_error([&] { s.probabilities(std::vector<uint8_t>(4 * 4 * 3, 0), 4, 4); }, three.string());
   EXPECT_NE(message.find("expected [1, 7, h, w]"), std::string::npos) << message;
+}
+
+// Issue 32: a failing script printed its 56-line TorchScript traceback naming no file, a [1,7,0,0]
+// output a LibTorch stack, and NaN logits went into the teacher files unremarked.
+TEST(Segmenter, AFailingScriptAnEmptyOutputOrNaNIsOneLineNamingTheFile) {
+  const fs::path dir = test::scratch_dir("segmenter-hostile");
+  const std::vector<uint8_t> frame(16 * 8 * 3, 100);
+  for (const auto& [name, body, expected] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"raises", "def forward(self, x):\n    assert x.size(2) < 0, 'my segmenter broke'\n    return x\n",
+            "my segmenter broke"},
+           {"empty", "def forward(self, x):\n    return torch.zeros(1, 7, 0, 0)\n", "[1, 7, 0, 0]"},
+           {"nan", "def forward(self, x):\n    return torch.full([1, 7, 4, 8], float('nan'))\n", "NaN or infinite logits"},
+           {"inf", "def forward(self, x):\n    return torch.full([1, 7, 4, 8], float('inf'))\n", "NaN or infinite logits"}}) {
+    SCOPED_TRACE(name);
+    const fs::path sub = dir / name;
+    fs::create_directories(sub);
+    const fs::path path = scripted_segmenter(sub, body);
+    const Segmenter s = Segmenter::load(path);
+    const std::string m = test::expect_file_error([&] { s.probabilities(frame, 16, 8); }, path.string());
+    EXPECT_NE(m.find(expected), std::string::npos) << m;
+    EXPECT_EQ(m.find("Traceback"), std::string::npos) << m;
+  }
+}
+
+// The teacher files are checked when written too: NaN from the teacher model itself never reaches one.
+TEST(TeacherFiles, ANaNTeacherValueIsRefusedNamingTheFileAndFrame) {
+  Prediction teacher;
+  teacher.width = 4;
+  teacher.height = 2;
+  teacher.observed = 2;
+  for (int i = 0; i < 2; ++i) {
+    PredictedFrame f;
+    f.local_points.assign(4 * 2 * 3, 1.0f);
+    f.world_points = f.local_points;
+    f.confidence.assign(4 * 2, 0.5f);
+    f.image.assign(4 * 2 * 3, 0);
+    teacher.frames.push_back(f);
+  }
+  teacher.frames[1].confidence[3] = std::numeric_limits<float>::quiet_NaN();
+  const fs::path file = test::scratch_dir("teacher-nan-write") / "w.npz";
+  const std::string m =
+      test::expect_file_error([&] { teach::write_teacher_window(teacher, 0, {}, {}, file); }, file.string());
+  EXPECT_NE(m.find("frame 1 has NaN or infinite confidence"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(file));
 }
 
 TEST(TeachCli, WritesTeacherFilesThatTrainReads) {

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -255,6 +257,73 @@ TEST(TrainTrainer, TeacherFolderErrorsNameTheFolderOrTheFile) {
     EXPECT_NE(std::string(e.what()).find("teacher0.npz"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("observed + future"), std::string::npos) << e.what();
   }
+}
+
+// Issue 32: one NaN teacher file gave exit 0, total=nan in losses.csv and NaN weights. Training stops
+// at the step that draws it, naming the file and the step, with the checkpoint before it kept.
+TEST(TrainTrainer, ATeacherFolderWithOneNaNFileStopsAtItsStepAndKeepsTheLastCheckpoint) {
+  const auto dir = write_teacher_folder("teachers-nan", 3, 4);  // teacher0 and 1 train, teacher2 validates
+  const std::string data = R"("source": "teacher_files", "validation_files": 1, "teacher_dir": ")" + dir.string() + "\"";
+  const TrainConfig config = parse_train_config(
+      tiny_config(R"(, "stages": [{"name": "all", "steps": 12}], "checkpoint_every": 1, "validation_every": 100)", data),
+      "tiny");
+  // The file that step 0 does not draw, and the first step that does: the steps before it are good.
+  const auto source = make_sample_source(config);
+  const std::string first = source->train_sample(0, 0).description;
+  const std::string poisoned = first == "teacher0.npz" ? "teacher1.npz" : "teacher0.npz";
+  int bad_step = 1;
+  while (bad_step < 12 && source->train_sample(bad_step, 0).description != poisoned) ++bad_step;
+  ASSERT_LT(bad_step, 12) << "the draw never took " << poisoned;
+  Prediction p = load_prediction(dir / poisoned);
+  p.frames[1].local_points[7] = std::numeric_limits<float>::quiet_NaN();
+  save_prediction(p, dir / poisoned);
+
+  TrainOptions options;
+  options.out = test::scratch_dir("teacher-nan-train") / "w.safetensors";
+  options.progress = false;
+  Trainer trainer(config, options);
+  try {
+    trainer.run();
+    FAIL() << "trained on a NaN teacher";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind((dir / poisoned).string() + ": frame 1 has NaN or infinite local points", 0), 0u) << m;
+    EXPECT_NE(m.find("stopped at step " + std::to_string(bad_step + 1)), std::string::npos) << m;
+    EXPECT_NE(m.find("the checkpoint of step " + std::to_string(bad_step) + " "), std::string::npos) << m;
+  }
+  EXPECT_EQ(trainer.step(), bad_step);
+  const std::filesystem::path checkpoints = options.out.string() + ".train";
+  const auto state = nlohmann::json::parse(read_file(checkpoints / "state.json"));
+  EXPECT_EQ(state["step"], bad_step);
+  EXPECT_EQ(read_file(options.out), read_file(checkpoints / state["weights"].get<std::string>()));
+  EXPECT_EQ(read_file(checkpoints / "losses.csv").find("nan"), std::string::npos);
+}
+
+// A non-finite loss that no file check catches (a teacher value that overflows in the loss, a
+// diverging run) stops the step before the optimiser moves any weight.
+TEST(TrainTrainer, ANonFiniteLossStopsTheStepBeforeTheWeightsChange) {
+  const TrainConfig config = parse_train_config(tiny_config(R"(, "stages": [{"name": "all", "steps": 4}])"), "tiny");
+  TrainOptions options;
+  options.out = test::scratch_dir("nan-loss") / "w.safetensors";
+  options.progress = false;
+  Trainer trainer(config, options);
+  TrainSample sample = make_sample_source(config)->train_sample(0, 0);
+  sample.teacher[0].local_points[5] = std::numeric_limits<float>::infinity();
+  const std::filesystem::path before = options.out.parent_path() / "before.safetensors",
+                              after = options.out.parent_path() / "after.safetensors";
+  trainer.write_weights(before);
+  try {
+    trainer.train_step({sample});
+    FAIL() << "took a step on an infinite loss";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("training step 1: ", 0), 0u) << m;
+    EXPECT_NE(m.find("on the batch of " + sample.description), std::string::npos) << m;
+    EXPECT_NE(m.find("no checkpoint was written yet"), std::string::npos) << m;
+  }
+  EXPECT_EQ(trainer.step(), 0);
+  trainer.write_weights(after);
+  EXPECT_EQ(read_file(before), read_file(after));
 }
 
 }  // namespace
