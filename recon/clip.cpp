@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -20,7 +21,11 @@ double Clip::sample_interval() const {
 
 int tick_frame(int tick, double fps, double hz) {
   if (hz <= 0 || fps <= 0 || hz >= fps) return tick;
-  return static_cast<int>(std::lround(tick * fps / hz));
+  // An extreme rate (--fps 1e308, --hz 1e-300) puts tick 1 past any int: it is past every clip,
+  // which ends the sampling instead of overflowing into an endless list of frame 0.
+  const double frame = std::round(tick * fps / hz);
+  return frame < static_cast<double>(std::numeric_limits<int>::max()) ? static_cast<int>(frame)
+                                                                       : std::numeric_limits<int>::max();
 }
 
 void Clip::add(const cv::Mat& rgb, int k) {
@@ -31,7 +36,7 @@ void Clip::add(const cv::Mat& rgb, int k) {
 }
 
 std::vector<int> sample_indices(int count, double fps, double hz) {
-  // fps/hz > 1, so consecutive ticks never round to the same frame.
+  // fps/hz > 1, so consecutive ticks never round to the same frame: at most `count` ticks.
   std::vector<int> out;
   for (int k = 0; tick_frame(k, fps, hz) < count; ++k) out.push_back(tick_frame(k, fps, hz));
   return out;
@@ -48,6 +53,10 @@ void add_frame(Clip& clip, const cv::Mat& bgr, int k, const std::string& where) 
   else if (bgr.channels() == 4) cv::cvtColor(bgr, rgb, cv::COLOR_BGRA2RGB);
   else cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   if (rgb.depth() != CV_8U) rgb.convertTo(rgb, CV_8U, rgb.depth() == CV_16U ? 1.0 / 257 : 1.0);
+  if (rgb.cols < kMinFrameSide || rgb.rows < kMinFrameSide)
+    throw file_error(where, "frame " + std::to_string(index) + " is " + std::to_string(rgb.cols) + "x" +
+                                std::to_string(rgb.rows) + " pixels; a clip's frames must be at least " +
+                                std::to_string(kMinFrameSide) + "x" + std::to_string(kMinFrameSide));
   if (!clip.frames.empty() && rgb.size() != clip.frames[0].size())
     throw file_error(where, "frame " + std::to_string(index) + " is " + std::to_string(rgb.cols) + "x" +
                                 std::to_string(rgb.rows) + ", the first frame is " + std::to_string(clip.width()) + "x" +

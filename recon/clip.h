@@ -13,6 +13,10 @@ namespace lfg {
 // Frame rate assumed for a folder of images when none is given (load_clip logs that it assumed it).
 constexpr double kDefaultFolderFps = 10;
 
+// Smallest frame width and height load_clip accepts: a folder of 1x1 images is no video, and would
+// be "reconstructed" into a scene of noise.
+constexpr int kMinFrameSide = 16;
+
 struct ClipOptions {
   double hz = 0;          // sampling rate; 0 keeps every frame
   double fps = 0;         // frame rate of a folder of images (0: kDefaultFolderFps, with a warning); for a
@@ -57,7 +61,8 @@ bool is_frame_image(const std::filesystem::path& path);
 
 // Reads a video file (anything FFmpeg decodes) or a folder of .png/.jpg frames (sorted by name, at
 // options.fps). Sampled frames lie on the grid of options.hz (clip.hz = 0 when it keeps every frame).
-// Throws lfg::Error naming the path when it cannot be read or holds no frames.
+// Throws lfg::Error naming the path when it cannot be read, holds no frames or frames below
+// kMinFrameSide.
 Clip load_clip(const std::filesystem::path& path, const ClipOptions& options = {});
 
 }  // namespace lfg

@@ -158,6 +158,12 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   report.segments = chain.segment.empty() ? 1 : *std::max_element(chain.segment.begin(), chain.segment.end()) + 1;
 
   const auto observed = observed_frames(p);
+  // Holding out frame K, 2K, ... of fewer than K frames holds out none, and `eval --photometric` would
+  // then quietly give the consistency score instead of the held-out one that was asked for.
+  if (o.hold_out_every > static_cast<int>(observed.size()))
+    throw Error("hold-out: every " + std::to_string(o.hold_out_every) + "-th frame holds out none of the " +
+                std::to_string(observed.size()) + " observed frames (--hold-out at most " +
+                std::to_string(observed.size()) + ", or 0 for none)");
   if (observed.empty()) throw Error("the prediction holds no observed frame");
   Scene4D scene;
   scene.windows = chain.alignments;

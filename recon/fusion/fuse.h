@@ -53,7 +53,8 @@ struct FuseReport {
 };
 
 // Throws lfg::Error for an empty or inconsistent prediction, a window without overlap (unless
-// options.chain.allow_gaps), a prediction without a single usable pixel and hold_out_every 1 or below 0.
+// options.chain.allow_gaps), a prediction without a single usable pixel and hold_out_every 1, below 0
+// or above the observed frame count (it would hold out none).
 Scene4D fuse_prediction(const Prediction& prediction, const FuseOptions& options, FuseReport* report = nullptr);
 
 // Checks sizes of every per-frame map against the prediction's W x H; throws naming the frame and map.

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 
 #include "recon/clip.h"
@@ -35,7 +36,7 @@ std::filesystem::path write_numbered_frames(const std::string& name, int count) 
   for (int i = 0; i < count; ++i) {
     char file[32];
     std::snprintf(file, sizeof file, "%03d.png", i);
-    cv::imwrite((dir / file).string(), cv::Mat(4, 6, CV_8UC3, cv::Scalar(i, 0, 0)));
+    cv::imwrite((dir / file).string(), cv::Mat(kMinFrameSide, kMinFrameSide, CV_8UC3, cv::Scalar(i, 0, 0)));
   }
   return dir;
 }
@@ -95,7 +96,7 @@ TEST(Clip, HandMadeClipFollowsItsGrid) {
 TEST(Clip, FolderOfFramesLoadsSortedAsRgbWithTimes) {
   const auto dir = test::scratch_dir("clip_folder");
   for (int i = 0; i < 5; ++i) {
-    cv::Mat bgr(6, 8, CV_8UC3, cv::Scalar(10 * i, 0, 200));  // B varies, R = 200
+    cv::Mat bgr(kMinFrameSide, 2 * kMinFrameSide, CV_8UC3, cv::Scalar(10 * i, 0, 200));  // B varies, R = 200
     cv::imwrite((dir / ("f" + std::to_string(i) + ".png")).string(), bgr);
   }
   ClipOptions options;
@@ -105,9 +106,27 @@ TEST(Clip, FolderOfFramesLoadsSortedAsRgbWithTimes) {
   ASSERT_EQ(clip.size(), 3u);
   EXPECT_EQ(clip.frame_index, (std::vector<int>{0, 2, 4}));
   EXPECT_DOUBLE_EQ(clip.time[2], 0.4);
-  EXPECT_EQ(clip.width(), 8);
+  EXPECT_EQ(clip.width(), 2 * kMinFrameSide);
   EXPECT_EQ(clip.frames[1].at<cv::Vec3b>(0, 0)[0], 200);  // red first
   EXPECT_EQ(clip.frames[1].at<cv::Vec3b>(0, 0)[2], 20);
+}
+
+// Issue 32: --fps 1e308 on a folder of frames and --hz 1e-300 on a video overflowed the tick's frame
+// into an endless list of frame 0 (4.4 GB, then std::bad_alloc). Tick 1 is past every clip instead.
+TEST(Clip, ExtremeRatesGiveOneTickInsteadOfEndlessOnes) {
+  EXPECT_EQ(sample_indices(10, 1e308, 10), std::vector<int>{0});
+  EXPECT_EQ(sample_indices(10, 25, 1e-300), std::vector<int>{0});
+  EXPECT_EQ(tick_frame(2, 1e308, 10), std::numeric_limits<int>::max());
+  EXPECT_EQ(tick_frame(1, 25, 1e-300), std::numeric_limits<int>::max());
+}
+
+// Issue 32: a folder of 1x1 PNGs was a clip ("done", 75 MB of scene) and training video.
+TEST(Clip, FramesBelowTheMinimumSizeAreRefusedNamingTheFile) {
+  const auto dir = test::scratch_dir("clip_tiny");
+  for (int i = 0; i < 3; ++i)
+    cv::imwrite((dir / ("f" + std::to_string(i) + ".png")).string(), cv::Mat(1, 1, CV_8UC3, cv::Scalar(1, 2, 3)));
+  const std::string m = test::expect_file_error([&] { load_clip(dir, ClipOptions{}); }, (dir / "f0.png").string());
+  EXPECT_NE(m.find("is 1x1 pixels; a clip's frames must be at least 16x16"), std::string::npos) << m;
 }
 
 TEST(Clip, MissingAndEmptyInputsNameThePath) {

@@ -62,5 +62,22 @@ TEST(FusionHoldOut, EveryFrameCannotBeHeldOut) {
   EXPECT_THROW(fuse_prediction(truth(), options), Error);
 }
 
+// Issue 32: --hold-out above the frame count held nothing out without a word, and eval --photometric
+// then gave the consistency score in place of the held-out one.
+TEST(FusionHoldOut, MoreThanTheObservedFramesIsRefused) {
+  FuseOptions options;
+  options.hold_out_every = 10;  // the clip has 9
+  try {
+    fuse_prediction(truth(), options);
+    FAIL() << "held out none of the frames without a word";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds out none of the 9 observed frames"), std::string::npos) << e.what();
+  }
+  options.hold_out_every = 9;  // the last frame
+  FuseReport report;
+  fuse_prediction(truth(), options, &report);
+  EXPECT_EQ(report.held_out_frames, 1);
+}
+
 }  // namespace
 }  // namespace lfg::fusion
