@@ -197,6 +197,18 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     o.get("warmup_start", c.optim.warmup_start);
     o.get("final_lr", c.optim.final_lr);
     o.get("grad_clip", c.optim.grad_clip);
+    // Checked here by key: LibTorch would refuse a negative rate with a stack trace, and convert one
+    // of 1e308 to float with "value cannot be converted ... without overflow", naming neither.
+    const OptimConfig& p = c.optim;
+    if (!(p.lr > 0 && p.lr <= 1)) o.fail("lr", "must be a number in (0, 1]");
+    if (!(p.weight_decay >= 0 && p.weight_decay <= 10)) o.fail("weight_decay", "must be a number in [0, 10]");
+    if (!(p.beta1 >= 0 && p.beta1 < 1)) o.fail("beta1", "must be a number in [0, 1)");
+    if (!(p.beta2 >= 0 && p.beta2 < 1)) o.fail("beta2", "must be a number in [0, 1)");
+    if (!(p.eps > 0 && p.eps <= 1)) o.fail("eps", "must be a number in (0, 1]");
+    if (p.warmup_steps < 0) o.fail("warmup_steps", "must be 0 or more");
+    if (!(p.warmup_start >= 0 && p.warmup_start <= 1)) o.fail("warmup_start", "must be a number in [0, 1]");
+    if (!(p.final_lr >= 0 && p.final_lr <= 1)) o.fail("final_lr", "must be a number in [0, 1]");
+    if (!(p.grad_clip > 0 && p.grad_clip <= 1e6)) o.fail("grad_clip", "must be a number in (0, 1e6]");
   }
   if (r.has("losses")) {
     ObjectReader l(r.child("losses"), "losses", source);

@@ -2,6 +2,10 @@
 // synthetic street be built forever. Each must be refused by key, naming the config file.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "recon/train/train_config.h"
 #include "tests/common/test_support.h"
 
@@ -46,6 +50,27 @@ TEST(TrainConfigHostile, IntegersOutOfTheirTypeAreRefused) {
     EXPECT_NE(m.find("must be a whole number"), std::string::npos) << m;
   }
   expect_file_error([] { parse_train_config(config_with(R"(, "enc_depth": 1e300)", ""), "hostile.json"); }, "hostile.json");
+}
+
+// Issue 32: lr -1 gave a LibTorch stack, lr 1e308 "value cannot be converted to type float without
+// overflow" naming no key.
+TEST(TrainConfigHostile, OptimizerValuesOutOfRangeAreRefusedByKey) {
+  for (const auto& [extra, key] : std::vector<std::pair<std::string, std::string>>{
+           {R"(, "optimizer": {"lr": -1})", "optimizer.lr"},
+           {R"(, "optimizer": {"lr": 1e308})", "optimizer.lr"},
+           {R"(, "optimizer": {"lr": 0})", "optimizer.lr"},
+           {R"(, "optimizer": {"weight_decay": -0.1})", "optimizer.weight_decay"},
+           {R"(, "optimizer": {"beta1": 1})", "optimizer.beta1"},
+           {R"(, "optimizer": {"beta2": -1})", "optimizer.beta2"},
+           {R"(, "optimizer": {"eps": 0})", "optimizer.eps"},
+           {R"(, "optimizer": {"warmup_steps": -5})", "optimizer.warmup_steps"},
+           {R"(, "optimizer": {"warmup_start": 2})", "optimizer.warmup_start"},
+           {R"(, "optimizer": {"final_lr": 1e300})", "optimizer.final_lr"},
+           {R"(, "optimizer": {"grad_clip": 0})", "optimizer.grad_clip"}}) {
+    SCOPED_TRACE(extra);
+    const std::string m = expect_file_error([&] { parse_train_config(config_with("", extra), "hostile.json"); }, "hostile.json");
+    EXPECT_NE(m.find("config " + key + " must be"), std::string::npos) << m;
+  }
 }
 
 TEST(TrainConfigHostile, ConfigFileThatIsADeviceIsRefused) {
