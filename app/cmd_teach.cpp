@@ -151,7 +151,15 @@ void add_teach(CLI::App& root) {
       "N + M - 1); each window becomes one file, the student's N observed frames first. Without --seg-model the\n"
       "files have the teacher's own semantics (none for pi3), and motion objects come from fusion's geometric\n"
       "motion check instead of vehicle and person regions.");
-  cmd->callback([opt] { run_teach(*opt); });
+  cmd->callback([opt] {
+    const bool existed = fs::exists(opt->out);
+    try {
+      run_teach(*opt);
+    } catch (...) {  // a model refused before any file was written leaves no empty --out behind
+      if (!existed) remove_if_only_folders(opt->out);
+      throw;
+    }
+  });
 }
 
 }  // namespace lfg::app

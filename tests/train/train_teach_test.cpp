@@ -166,5 +166,25 @@ TEST(TeachCli, WritesTeacherFilesThatTrainReads) {
   EXPECT_TRUE(fs::exists(dir / "student.safetensors"));
 }
 
+// Issue 32: a refusal after --out was created (here: a clip too short for the teacher's window) left an
+// empty --out folder behind.
+TEST(TeachCli, ARefusalBeforeAnyFileLeavesNoOutFolder) {
+  const fs::path pi3 = test::shared_dir() / "fixtures/pi3-tiny/model.safetensors";
+  LFG_REQUIRE_FILE(pi3);
+  const fs::path dir = test::scratch_dir("teach-refused");
+  const std::string bin = test::lfg4d_binary().string();
+  std::string out;
+  ASSERT_EQ(test::run_command(bin + " synth --seed 4 --frames 4 --size 112x56 --out " + (dir / "clip").string(), &out), 0) << out;
+  const fs::path teachers = dir / "teachers" / "run1";
+  EXPECT_EQ(test::run_command(bin + " teach " + (dir / "clip/clip.mp4").string() + " --model " + pi3.string() +
+                                  " --size 112x56 --threads 1 --hz 0 --out " + teachers.string(),
+                              &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("a teacher window needs 6"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(teachers)) << "left behind";
+  EXPECT_TRUE(test::no_library_lines(out));
+}
+
 }  // namespace
 }  // namespace lfg
