@@ -49,6 +49,8 @@ find_package(spdlog QUIET)
 lfg_require(spdlog_FOUND libspdlog-dev "spdlog")
 find_package(ZLIB QUIET)
 lfg_require(ZLIB_FOUND zlib1g-dev "zlib")
+find_package(PNG QUIET)  # recon/library_logs.cpp quiets the libpng OpenCV decodes with
+lfg_require(PNG_FOUND libpng-dev "libpng")
 find_package(nanoflann QUIET)
 lfg_require(nanoflann_FOUND libnanoflann-dev "nanoflann")
 find_package(Ceres QUIET)

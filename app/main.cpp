@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "recon/error.h"
+#include "recon/library_logs.h"
 
 namespace lfg::app {
 
@@ -32,7 +33,10 @@ int main(int argc, char** argv) {
     add(app);
   // Logs go to stderr: stdout carries what a command prints as its result (tables, `--json`).
   spdlog::set_default_logger(spdlog::stderr_color_mt("lfg4d"));
-  app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
+  app.parse_complete_callback([&] {
+    spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+    lfg::configure_library_logs(verbose);
+  });
   // A usage error is one line too, in the same shape as a failure's (CLI11 adds a second line).
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return std::string("lfg4d: error: ") + e.what() + " (see --help)\n";

@@ -6,7 +6,7 @@ file(GLOB subdir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/synth/*.c
      ${CMAKE_CURRENT_SOURCE_DIR}/batch/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/teach/*.cpp)
 target_sources(lfg_recon PRIVATE ${subdir_sources})
 target_link_libraries(lfg_recon PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog
-                      ${OpenCV_LIBS} nanoflann::nanoflann PRIVATE ZLIB::ZLIB Ceres::ceres)
+                      ${OpenCV_LIBS} nanoflann::nanoflann PRIVATE ZLIB::ZLIB Ceres::ceres PNG::PNG ${CMAKE_DL_LIBS})
 target_include_directories(lfg_recon SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(lfg_recon PUBLIC LFG_VERSION="${PROJECT_VERSION}")
 # The bundled model's source-tree location (recon/bundled_model.cpp), baked in at build time.

@@ -84,9 +84,14 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const std
     now.background = base.background;
     renderer.set_layers_keeping_splats(now);
     renderer.set_dynamic_splats(moving.splats);
-    metrics::split_rendering(
-        renderer.render_image(camera_through_frame(c.cam_to_world, c.intrinsics, c.width, c.height, c.width, c.height)),
-        drawn, covered);
+    try {
+      metrics::split_rendering(
+          renderer.render_image(camera_through_frame(c.cam_to_world, c.intrinsics, c.width, c.height, c.width, c.height)),
+          drawn, covered);
+    } catch (const Error& e) {  // the renderer's own words ("exceeds the GL limit") name no file
+      throw file_error(source, "frame " + std::to_string(c.frame_index) + " cannot be drawn at its " +
+                                   std::to_string(c.width) + "x" + std::to_string(c.height) + ": " + e.what());
+    }
   };
 
   metrics::PhotometricReport report;

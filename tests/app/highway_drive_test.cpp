@@ -25,6 +25,7 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowTheDriveGoesStraightOnAndFewThingsMov
                               &log),
             0)
       << log;
+  EXPECT_TRUE(test::no_library_lines(log));  // issue 32: Ceres's glog lines, 2-13 per real clip
   const Scene4D scene = fusion::load_scene(out / "run");
   const auto report = nlohmann::json::parse(read_text_file(out / "run" / "fusion_report.json"));
   const int windows = static_cast<int>(scene.windows.size());

@@ -25,6 +25,7 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
                               &log),
             0)
       << log;
+  EXPECT_TRUE(test::no_library_lines(log));  // issue 32: Ceres's glog lines on real clips
   std::string json;
   ASSERT_EQ(test::run_command(lfg4d + " eval --scene " + (out / "run").string() + " --gt " + (clip / "poses.txt").string() +
                                   " --json 2>/dev/null",

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <regex>
 
 namespace lfg::test {
 namespace fs = std::filesystem;
@@ -78,6 +79,18 @@ std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, in
   for (const char* internal : {"stoul", "stoll", "stoi", "_M_range_check", "max_size()", "json.exception", "Exception raised"})
     if (message.find(internal) != std::string::npos)
       return ::testing::AssertionFailure() << "leaks '" << internal << "': " << message;
+  return ::testing::AssertionSuccess();
+}
+
+::testing::AssertionResult no_library_lines(const std::string& output) {
+  // glog's "E1224 05:33:32.123456  4242 socket.cpp:860] ..." (Ceres, c10d; glog 0.6 writes the year
+  // too: "E20261224 ..."), c10's own "[W socket.cpp:601]" when built without glog, and the other
+  // libraries' own words.
+  static const std::regex glog_line("(^|\n)([IWEF][0-9]{4}([0-9]{4})? [0-9:.]+ +[0-9]+ |\\[[IWEF] )[^ ]+:[0-9]+\\] ");
+  if (std::regex_search(output, glog_line)) return ::testing::AssertionFailure() << "a glog line reached the output:\n" << output;
+  for (const char* raw : {"InitGoogleLogging", "moov atom", "libpng", "Traceback", "[OPENCV:FFMPEG", "[ WARN:", "[ERROR:"})
+    if (output.find(raw) != std::string::npos)
+      return ::testing::AssertionFailure() << "'" << raw << "' reached the output:\n" << output;
   return ::testing::AssertionSuccess();
 }
 

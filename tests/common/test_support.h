@@ -30,6 +30,9 @@ std::filesystem::path fused_synthetic_scene(const std::filesystem::path& dir, in
 // What a hostile input must get: one printable line that starts with "PATH: " and says what is
 // wrong in under 300 characters (no raw bytes, no library internals such as "stoul").
 ::testing::AssertionResult clean_file_message(const std::string& message, const std::string& path);
+// What a command prints must be lfg4d's own words: no glog line (Ceres, c10d), no FFmpeg, libpng,
+// OpenCV or TorchScript text.
+::testing::AssertionResult no_library_lines(const std::string& output);
 // Calls fn, which must throw lfg::Error with a clean_file_message naming path; returns the message.
 template <class Fn>
 std::string expect_file_error(Fn&& fn, const std::string& path);
