@@ -5,6 +5,7 @@
 #include <torch/version.h>
 
 #include <cstdlib>
+#include <optional>
 
 // The c10d headers of LibTorch 1.13 and 2.x; USE_C10D_GLOO (and USE_C10D_NCCL) come from CMake,
 // which sets them where the Gloo (NCCL) headers were found.
@@ -16,6 +17,7 @@
 
 #include "recon/error.h"
 #include "recon/model/net.h"
+#include "recon/train/listen_address.h"
 
 namespace lfg::train {
 namespace {
@@ -79,7 +81,11 @@ ProcessGroup::ProcessGroup(const DistributedEnv& env, const torch::Device& devic
     options.numWorkers = static_cast<std::size_t>(env.world_size);
     options.waitWorkers = true;
     options.timeout = timeout;
-    impl_->store = c10::make_intrusive<c10d::TCPStore>(env.master_addr, options);
+    {
+      std::optional<ScopedListenAddress> listen;  // rank 0's store: on MASTER_ADDR only, not every interface
+      if (env.is_main()) listen.emplace(env.master_addr, env.master_port);
+      impl_->store = c10::make_intrusive<c10d::TCPStore>(env.master_addr, options);
+    }
     if (device.is_cuda()) {
 #ifdef USE_C10D_NCCL
       auto nccl = c10d::ProcessGroupNCCL::Options::create();

@@ -1,6 +1,6 @@
 #pragma once
 // INTERNAL (includes torch): the trainer's process group on PyTorch's c10d. Rank 0 serves a c10d
-// TCPStore at MASTER_ADDR:MASTER_PORT, every rank joins a ProcessGroupGloo (CPU) or, on CUDA in a
+// TCPStore at MASTER_ADDR:MASTER_PORT (listening on that address only: listen_address.h), every rank joins a ProcessGroupGloo (CPU) or, on CUDA in a
 // build that has it, a ProcessGroupNCCL. What the trainer needs of it: identical starting weights,
 // gradients averaged over the ranks every step (so W ranks with b samples each take the step one
 // process takes with W·b samples: every loss is a mean over clips), and the mean of the loss values.

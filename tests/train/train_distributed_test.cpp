@@ -2,16 +2,23 @@
 // it, and two ranks on 127.0.0.1 that train a tiny student to the same weights on both ranks and to
 // the weights of one process given the whole batch, then resume in one process.
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <signal.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <thread>
 
 #include "recon/error.h"
 #include "recon/model/safetensors.h"
@@ -158,6 +165,56 @@ void expect_same_training(const WeightDifference& d, const std::string& what) {
               static_cast<long long>(d.above_1e6), static_cast<long long>(d.weights));
   EXPECT_LE(d.fraction_above(), 1e-3) << what;
   EXPECT_LE(d.max, 0.1 * kLearningRate) << what;
+}
+
+// The local address of the socket listening on `port` as /proc/net/tcp and tcp6 write it (hex, as
+// the kernel stores it), or "" when none listens.
+std::string listening_address(int port) {
+  char port_hex[8];
+  std::snprintf(port_hex, sizeof port_hex, ":%04X", port);
+  for (const char* table : {"/proc/net/tcp", "/proc/net/tcp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      std::istringstream fields(line);
+      std::string slot, local, remote, state;
+      fields >> slot >> local >> remote >> state;
+      if (state == "0A" && local.size() > 5 && local.compare(local.size() - 5, 5, port_hex) == 0)
+        return local.substr(0, local.size() - 5);
+    }
+  }
+  return "";
+}
+
+// Issue 32: rank 0's TCPStore listened on every interface ([::], 0.0.0.0) with MASTER_ADDR=127.0.0.1.
+// Rank 0 alone waits for rank 1 with its store up: it must listen on 127.0.0.1 only.
+TEST(TrainDistributed, RankZerosStoreListensOnMasterAddrOnly) {
+  const fs::path dir = test::scratch_dir("distributed-listen");
+  std::ofstream(dir / "config.json") << kConfig;
+  const int port = free_port();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int log = ::open((dir / "rank-0.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(log, STDOUT_FILENO);
+    dup2(log, STDERR_FILENO);
+    const std::string command = "exec env WORLD_SIZE=2 RANK=0 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(port) +
+                                " LFG_DIST_TIMEOUT_S=30 " + LFG_TRAIN_WORKER + " " + (dir / "config.json").string() +
+                                " " + dir.string() + " 1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::string address;
+  for (int i = 0; i < 300 && address.empty(); ++i) {  // up to 30 s for LibTorch to load and listen
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    address = listening_address(port);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  // 127.0.0.1 in /proc/net/tcp, or ::ffff:127.0.0.1 in tcp6 (each 32-bit word in host order).
+  EXPECT_TRUE(address == "0100007F" || address == "0000000000000000FFFF00000100007F")
+      << "listening on '" << address << "' (empty: not at all; all zeros: every interface)";
 }
 
 TEST(TrainDistributed, TwoRanksTakeTheStepsOfOneProcessAndResumeInOne) {
