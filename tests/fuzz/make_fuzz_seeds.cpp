@@ -83,7 +83,8 @@ ModelConfig small_model(bool lfg) {
 }
 
 void write_seeds(const fs::path& out) {
-  for (const char* t : {"npz", "npy", "prediction", "ply", "splat", "scene", "safetensors", "train_config", "trajectory"})
+  for (const char* t :
+       {"npz", "npy", "prediction", "ply", "splat", "scene", "safetensors", "train_config", "trajectory", "manifest"})
     fs::create_directories(out / t);
 
   const Prediction clip = small_clip();
@@ -137,6 +138,10 @@ void write_seeds(const fs::path& out) {
   }
 
   write_bytes(out / "train_config" / "defaults.json", train::TrainConfig{}.to_json());
+
+  // Paths of the clips fuzz_manifest puts beside its input (tests/fuzz/fuzz_manifest.cpp).
+  write_bytes(out / "manifest" / "clips.txt", "# a fleet\nbare.mp4\n  frames  \nsynth\r\nkitti/image_l\n");
+  write_bytes(out / "manifest" / "outputs.txt", "synth/clip.mp4\nout\nout/frames\n");
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Runs one libFuzzer target for a given time: tests/fuzz/run.sh TARGET SECONDS [BUILD_DIR]
-# TARGET is npz, npy, prediction, scene, ply, splat, safetensors, train_config or trajectory; BUILD_DIR (default
+# TARGET is npz, npy, prediction, scene, ply, splat, safetensors, train_config, trajectory or manifest; BUILD_DIR (default
 # build-fuzz) was configured with -DLFG_FUZZ=ON and clang (README, "Sanitizer and fuzzing builds").
 # Seeds come from make_fuzz_seeds of the normal build (SEEDS_TOOL, default build/fuzz/make_fuzz_seeds:
 # the project's writers) into BUILD_DIR/fuzz/seeds/TARGET; new inputs collect in
