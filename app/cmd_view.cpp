@@ -6,6 +6,7 @@
 #include "app/commands.h"
 #include "app/fusion_flags.h"
 #include "app/model_flags.h"
+#include "app/number_checks.h"
 #include "pipeline/cache_location.h"
 #include "recon/error.h"
 #include "recon/model/lazy_predictor.h"
@@ -58,7 +59,7 @@ void add_view(CLI::App& root) {
   auto o = std::make_shared<ViewOptions>();
   cmd->add_option("input", o->input, "Clip (video or folder of frames), scene folder or prediction .npz");
   cmd->add_option("--screenshot", o->screenshot, "Render --frames frames, write the last one here (PNG) and quit");
-  cmd->add_option("--frames", o->frames, "Frames to render for --screenshot")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--frames", o->frames, "Frames to render for --screenshot")->capture_default_str()->check(positive_number());
   cmd->add_option("--window-size", o->size, "Window size WxH")->capture_default_str();
   cmd->add_option("--time", o->time, "Start with the cursor at this time (seconds)");
   cmd->add_option("--gl", o->gl, "GL context: auto (a window when there is a display), window, osmesa, egl")

@@ -6,8 +6,10 @@
 # lfg_core (this folder): the data model and its files (clips, predictions, scenes, .npz, network view,
 # camera calibration), errors and small utilities.
 lfg_library(lfg_core)
+# library_logs.cpp quiets glog (Ceres's and c10d's), OpenCV and libpng, and finds libpng's own
+# function with dlsym.
 target_link_libraries(lfg_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog ${OpenCV_LIBS}
-                      PRIVATE ZLIB::ZLIB)
+                      PRIVATE ZLIB::ZLIB PNG::PNG glog::glog ${CMAKE_DL_LIBS})
 target_include_directories(lfg_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(lfg_core PUBLIC LFG_VERSION="${PROJECT_VERSION}")
 # The bundled model's source-tree location (recon/bundled_model.cpp), baked in at build time.
