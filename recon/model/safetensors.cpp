@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -32,6 +33,7 @@ bool parse_dtype(const std::string& text, TensorDtype& dtype) {
   if (text == "F32") dtype = TensorDtype::F32;
   else if (text == "F16") dtype = TensorDtype::F16;
   else if (text == "BF16") dtype = TensorDtype::BF16;
+  else if (text == "I64") dtype = TensorDtype::I64;
   else return false;
   return true;
 }
@@ -56,6 +58,13 @@ std::vector<uint8_t> encode(const float* values, size_t count, TensorDtype dtype
     if (count) std::memcpy(bytes.data(), values, bytes.size());
     return bytes;
   }
+  if (dtype == TensorDtype::I64) {
+    for (size_t i = 0; i < count; ++i) {
+      const int64_t v = std::llround(values[i]);
+      std::memcpy(bytes.data() + 8 * i, &v, 8);
+    }
+    return bytes;
+  }
   auto* out = reinterpret_cast<uint16_t*>(bytes.data());
   for (size_t i = 0; i < count; ++i)
     out[i] = dtype == TensorDtype::F16 ? float_to_half(values[i]) : float_to_bfloat16(values[i]);
@@ -69,11 +78,20 @@ const char* dtype_name(TensorDtype dtype) {
     case TensorDtype::F32: return "F32";
     case TensorDtype::F16: return "F16";
     case TensorDtype::BF16: return "BF16";
+    case TensorDtype::I64: return "I64";
   }
   return "?";
 }
 
-size_t dtype_size(TensorDtype dtype) { return dtype == TensorDtype::F32 ? 4 : 2; }
+size_t dtype_size(TensorDtype dtype) {
+  switch (dtype) {
+    case TensorDtype::F32: return 4;
+    case TensorDtype::I64: return 8;
+    case TensorDtype::F16:
+    case TensorDtype::BF16: return 2;
+  }
+  return 0;
+}
 
 std::string shape_string(const Shape& shape) {
   std::string s = "[";
@@ -137,7 +155,7 @@ SafetensorsFile SafetensorsFile::open(const std::filesystem::path& path) {
     const auto& dt = value["dtype"];
     if (!dt.is_string() || !parse_dtype(dt.get<std::string>(), entry.dtype))
       throw file_error(where, "unknown dtype '" + (dt.is_string() ? dt.get<std::string>() : dt.dump()) + "' of tensor '" +
-                                  name + "' (supported: F32, F16, BF16)");
+                                  name + "' (supported: F32, F16, BF16, I64)");
     if (!checked_count(value["shape"], entry.shape, uint64_t(1) << 60))
       throw file_error(where, "tensor '" + name + "' has an invalid shape " + value["shape"].dump());
     const auto& off = value["data_offsets"];
@@ -189,6 +207,14 @@ void SafetensorsFile::read_float(const TensorEntry& entry, float* out) const {
   const size_t n = static_cast<size_t>(entry.count());
   if (entry.dtype == TensorDtype::F32) {
     if (n) std::memcpy(out, src, n * 4);
+    return;
+  }
+  if (entry.dtype == TensorDtype::I64) {
+    for (size_t i = 0; i < n; ++i) {
+      int64_t v;
+      std::memcpy(&v, src + 8 * i, 8);
+      out[i] = static_cast<float>(v);
+    }
     return;
   }
   for (size_t i = 0; i < n; ++i) {

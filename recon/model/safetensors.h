@@ -19,8 +19,10 @@
 
 namespace lfg {
 
-enum class TensorDtype { F32, F16, BF16 };
-const char* dtype_name(TensorDtype dtype);  // "F32", "F16", "BF16"
+// I64 holds counters such as BatchNorm's num_batches_tracked in PyTorch state_dicts (read as float
+// like the rest; exact up to 2^24).
+enum class TensorDtype { F32, F16, BF16, I64 };
+const char* dtype_name(TensorDtype dtype);  // "F32", "F16", "BF16", "I64"
 size_t dtype_size(TensorDtype dtype);
 
 using Shape = std::vector<int64_t>;

@@ -1,6 +1,7 @@
 // safetensors reader/writer and the strict loader: every malformed file gives its named error.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 
 #include "recon/error.h"
@@ -68,6 +69,25 @@ TEST(ModelSafetensors, RoundTripsF32F16Bf16AndMetadata) {
   EXPECT_EQ(b[3], 3.140625f);
   EXPECT_EQ(h[4], 65504.0f);
   EXPECT_EQ(f.at("b.f16").dtype, TensorDtype::F16);
+}
+
+// PyTorch state_dicts carry BatchNorm's num_batches_tracked as a 0-d int64 (the ESPNetv2 teacher's).
+TEST(ModelSafetensors, ReadsI64ScalarsAsFloat) {
+  const fs::path dir = test::scratch_dir("st_i64");
+  SafetensorsWriter w;
+  w.add("bn.num_batches_tracked", {}, std::vector<float>{123456.0f}, TensorDtype::I64);
+  w.add("counts", {3}, std::vector<float>{-7.0f, 0.0f, 16777216.0f}, TensorDtype::I64);
+  w.write(dir / "i.safetensors");
+  const auto f = SafetensorsFile::open(dir / "i.safetensors");
+  const TensorEntry& scalar = f.at("bn.num_batches_tracked");
+  EXPECT_EQ(scalar.dtype, TensorDtype::I64);
+  EXPECT_EQ(scalar.shape, Shape{});
+  EXPECT_EQ(scalar.bytes, 8u);
+  int64_t raw = 0;
+  std::memcpy(&raw, f.data(scalar), 8);
+  EXPECT_EQ(raw, 123456);
+  EXPECT_EQ(f.read_float(scalar), std::vector<float>{123456.0f});
+  EXPECT_EQ(f.read_float(f.at("counts")), (std::vector<float>{-7.0f, 0.0f, 16777216.0f}));
 }
 
 TEST(ModelSafetensors, TruncatedFileIsNamed) {
