@@ -22,6 +22,7 @@ void add_train(CLI::App& root);
 void add_bench(CLI::App& root);
 void add_doctor(CLI::App& root);
 void add_teach(CLI::App& root);
+void add_segment(CLI::App& root);
 
 // Throws lfg::Error when the output path (out_option's value) is one of the inputs (option name,
 // path) by any spelling or link: a command must never overwrite what it reads.

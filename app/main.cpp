@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Log debugging detail");
   using namespace lfg::app;
   for (auto add : {add_synth, add_predict, add_fuse, add_run, add_batch, add_render, add_figure, add_view, add_eval, add_validate,
-                   add_train, add_teach, add_bench, add_doctor})
+                   add_train, add_teach, add_segment, add_bench, add_doctor})
     add(app);
   // Logs go to stderr: stdout carries what a command prints as its result (tables, `--json`).
   spdlog::set_default_logger(spdlog::stderr_color_mt("lfg4d"));

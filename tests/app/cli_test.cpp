@@ -13,7 +13,7 @@ using lfg::test::run_command;
 TEST(Cli, HelpListsEveryVerb) {
   std::string out;
   ASSERT_EQ(run_command(lfg4d_binary().string() + " --help", &out), 0) << out;
-  for (const char* verb : {"synth", "predict", "fuse", "run", "batch", "render", "figure", "view", "eval", "validate", "train", "bench", "doctor"})
+  for (const char* verb : {"synth", "predict", "fuse", "run", "batch", "render", "figure", "view", "eval", "validate", "train", "segment", "bench", "doctor"})
     EXPECT_NE(out.find(std::string("  ") + verb + " "), std::string::npos) << verb << "\n" << out;
 }
 
