@@ -41,6 +41,7 @@ struct SegmentCommand {
   std::vector<std::string> inputs;
   bool logits = false;
   int threads = 0;
+  ClipOptions clip;  // --hz, --fps, --max-frames; a clip is decoded whole into memory, as in run and view
 };
 
 // One name per input: its stem, or with the input's position when two inputs share a stem.
@@ -70,7 +71,7 @@ struct Frames {
   bool single_image = false;
 };
 
-Frames read_frames(const std::string& input) {
+Frames read_frames(const std::string& input, ClipOptions options) {
   Frames f;
   if (fs::is_regular_file(input) && is_frame_image(input)) {
     const cv::Mat bgr = cv::imread(input, cv::IMREAD_COLOR);
@@ -82,8 +83,8 @@ Frames read_frames(const std::string& input) {
     f.single_image = true;
     return f;
   }
-  ClipOptions options;
-  options.fps = kDefaultFolderFps;  // every frame is kept: the rate only numbers them
+  // A folder's rate only matters with --hz: assume the default without load_clip's warning.
+  if (fs::is_directory(input) && options.fps <= 0) options.fps = kDefaultFolderFps;
   Clip clip = load_clip(input, options);
   f.rgb = std::move(clip.frames);
   f.index = std::move(clip.frame_index);
@@ -160,7 +161,7 @@ void run_segment(const SegmentCommand& opt) {
   int frames = 0;
   double seconds = 0;
   for (size_t i = 0; i < opt.inputs.size(); ++i) {
-    const Frames input = read_frames(opt.inputs[i]);
+    const Frames input = read_frames(opt.inputs[i], opt.clip);
     fs::path dir = opt.out;
     if (!input.single_image) {
       dir /= stems[i];
@@ -196,6 +197,14 @@ void add_segment(CLI::App& root) {
                   std::string("Network input WxH, multiples of 16; the whole frame is resized to it (default ") +
                       kDefaultSize + ", with --camvid " + kCamvidSize + ")");
   cmd->add_flag("--logits", opt->logits, "Also write the raw 20 Cityscapes logits at the network size as .npy");
+  cmd->add_option("--hz", opt->clip.hz, "Sample clips at this rate (0 = every frame)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--fps", opt->clip.fps, "Frame rate of a folder of frames, for --hz (default 10; a video states its own)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-frames", opt->clip.max_frames, "At most this many sampled frames per clip (0 = all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", opt->threads, "LibTorch threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--camvid", opt->camvid,
                   "Score the teacher on CamVid's val split under this folder (../shared/data/camvid) instead")
