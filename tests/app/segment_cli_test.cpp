@@ -26,7 +26,21 @@ std::string segment(const std::string& args) {
   return lfg4d_binary().string() + " segment --threads 1 " + args + " 2>&1";
 }
 
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 }  // namespace
+
+// The weights are committed under assets/: they must be found (not skipped), and be the teacher
+// handed to the project byte for byte.
+TEST(SegmentCli, TheBundledTeacherIsFoundAndIsTheSharedTeacher) {
+  ASSERT_TRUE(fs::exists(lfg::bundled_teacher_path())) << lfg::bundled_teacher_path();
+  EXPECT_TRUE(fs::exists(lfg::bundled_teacher_path().parent_path() / "NOTICE.md"));
+  LFG_REQUIRE_FILE(teacher());
+  EXPECT_TRUE(bytes(lfg::bundled_teacher_path()) == bytes(teacher()));
+}
 
 // The CamVid fixture frame at its own size (320x240, so nothing is resized): the logits file is the
 // reference forward's within the parity tolerance, and the class map's share of each LFG class is
