@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
+#include "app/segment_camvid.h"
 #include "recon/atomic_file.h"
 #include "recon/bundled_model.h"
 #include "recon/clip.h"
@@ -20,7 +21,6 @@
 #include "recon/metrics/evaluate.h"
 #include "recon/model/runtime_info.h"
 #include "recon/model/street_segmenter.h"
-#include "recon/model/street_validation.h"
 #include "recon/npz.h"
 #include "recon/semantics.h"
 #include "render/color_maps.h"
@@ -57,7 +57,7 @@ std::vector<std::string> unique_stems(const std::vector<std::string>& inputs) {
 }
 
 InputSize segment_size(const std::string& text) {
-  const Size s = parse_size(text);
+  const Size s = parse_size(text, "--size");
   if (s.width % 16 || s.height % 16)
     throw CLI::ValidationError("--size", "'" + text + "' is not a multiple of 16 in both axes (ESPNetv2 halves it four times)");
   return {s.width, s.height};

@@ -1,4 +1,4 @@
-#include "recon/model/street_validation.h"
+#include "app/segment_camvid.h"
 
 #include <chrono>
 
@@ -6,7 +6,7 @@
 #include "recon/metrics/camvid_scores.h"
 #include "recon/metrics/evaluate.h"
 
-namespace lfg {
+namespace lfg::app {
 
 nlohmann::json validate_camvid_segmenter(const StreetSegmenter& segmenter, InputSize size,
                                          const std::filesystem::path& dir) {
@@ -31,4 +31,4 @@ nlohmann::json validate_camvid_segmenter(const StreetSegmenter& segmenter, Input
           {"seconds", seconds}};
 }
 
-}  // namespace lfg
+}  // namespace lfg::app
