@@ -10,11 +10,12 @@ namespace lfg::app {
 batch::RunnerFactory run_clip_factory(const RunOptions& options) {
   return [options](int) -> batch::ClipRunner {
     auto predictor = std::make_shared<Predictor>(load_predictor(options.model));
-    return [options, predictor](const batch::ClipEntry& clip, const std::filesystem::path& out, int threads,
-                                std::FILE* log) {
+    const pipeline::LoadSegmenter segmenter = options.semantics.loader();  // each job its own, loaded on first use
+    return [options, predictor, segmenter](const batch::ClipEntry& clip, const std::filesystem::path& out, int threads,
+                                           std::FILE* log) {
       RunOptions o = options;
       o.model.threads = threads;
-      const RunSummary s = run_clip(*predictor, clip.source, o, out, log);
+      const RunSummary s = run_clip({pipeline::given(*predictor), segmenter}, clip.source, o, out, log);
       return batch::ClipFigures{s.frames, s.windows};
     };
   };

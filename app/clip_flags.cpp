@@ -23,13 +23,17 @@ void add_fps_flag(CLI::App& cmd, ClipFlags& flags) {
       ->check(positive_number());
 }
 
-void add_model_clip_flags(CLI::App& cmd, ClipFlags& flags) {
+void add_sampling_flags(CLI::App& cmd, ClipFlags& flags) {
   cmd.add_option("--hz", flags.hz, "Sampling rate: the source frame nearest each tick k/hz (0 = every frame)")
       ->capture_default_str()
       ->check(non_negative_number());
   add_fps_flag(cmd, flags);
   cmd.add_option("--max-frames", flags.max_frames, "Use at most this many sampled frames (0 = all)")
       ->check(non_negative_number());
+}
+
+void add_model_clip_flags(CLI::App& cmd, ClipFlags& flags) {
+  add_sampling_flags(cmd, flags);
   cmd.add_option("--aspect", flags.aspect,
                  "Frames of another aspect than a fixed-size network input: centre-crop or pad them to it (never "
                  "squashed; pi3's size rule keeps the frames' aspect)")

@@ -23,7 +23,9 @@ struct ClipFlags {
 
 // --fps, on every command that reads a clip.
 void add_fps_flag(CLI::App& cmd, ClipFlags& flags);
-// --hz (default flags.hz), --fps, --max-frames and --aspect, on the commands that run the model over a clip.
+// --hz (default flags.hz), --fps and --max-frames: how a clip is sampled (also `segment`).
+void add_sampling_flags(CLI::App& cmd, ClipFlags& flags);
+// The sampling flags, --aspect and --intrinsics, on the commands that run the model over a clip.
 void add_model_clip_flags(CLI::App& cmd, ClipFlags& flags);
 // How to read the clip a prediction came from: at the sampling rate recorded in its options, and at
 // its recorded frame rate unless --fps was given.

@@ -14,6 +14,7 @@
 #include "app/model_flags.h"
 #include "app/fusion_flags.h"
 #include "app/run_clip.h"
+#include "app/semantics_flags.h"
 #include "pipeline/pipeline.h"
 #include "recon/model/predictor.h"
 
@@ -23,6 +24,7 @@ namespace fs = std::filesystem;
 
 struct PredictCommand {
   ModelFlags model;
+  SemanticsFlags semantics;
   std::string input, out, cache;
   ClipFlags clip;
   bool no_cache = false, half = false;
@@ -60,6 +62,7 @@ void run_predict(const PredictCommand& opt) {
   options.predict.aspect = opt.clip.aspect_mode();
   if (!opt.no_cache) options.predict.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
   options.refine = opt.pose_refine.options();
+  options.semantics = opt.semantics.semantics();
   options.last = pipeline::Stage::Refine;
   options.prediction_file = opt.out;
   options.half = opt.half;
@@ -67,7 +70,8 @@ void run_predict(const PredictCommand& opt) {
   ProgressBar bar(opt.model.observed);
   pipeline::Callbacks callbacks;
   callbacks.on_window = [&](int done, int total) { bar.update(done, total); };
-  const pipeline::Result r = pipeline::run(pipeline::Input::clip_file(opt.input), options, pipeline::given(predictor), callbacks);
+  const pipeline::Result r = pipeline::run(pipeline::Input::clip_file(opt.input), options,
+                                            {pipeline::given(predictor), opt.semantics.loader()}, callbacks);
   const Prediction& prediction = r.prediction;
   const PredictStats& stats = r.predict_stats;
   std::cout << "wrote " << opt.out << ": " << prediction.frames.size() << " frames (" << stats.windows << " windows of "
@@ -90,6 +94,7 @@ void add_predict(CLI::App& root) {
   cmd->add_option("--input", opt->input, "Video file or folder of frames")->required();
   cmd->add_option("--out", opt->out, "Output prediction .npz")->required();
   add_model_flags(*cmd, opt->model);
+  add_semantics_flags(*cmd, opt->semantics);
   add_model_clip_flags(*cmd, opt->clip);
   add_half_flag(*cmd, opt->half);
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");

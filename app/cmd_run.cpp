@@ -26,7 +26,7 @@ void add_run(CLI::App& root) {
   cmd->footer("Writes OUT/prediction.npz, then the same scene folder and exports as lfg4d fuse (docs/fusion-and-outputs.md, \"Output folder\").");
   cmd->callback([c] {
     Predictor predictor = load_predictor(c->options.model);
-    run_clip(predictor, c->clip, c->options, c->out);
+    run_clip({pipeline::given(predictor), c->options.semantics.loader()}, c->clip, c->options, c->out);
   });
 }
 

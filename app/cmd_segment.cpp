@@ -12,7 +12,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/number_checks.h"
+#include "app/semantics_flags.h"
 #include "app/segment_camvid.h"
 #include "recon/atomic_file.h"
 #include "recon/bundled_model.h"
@@ -41,7 +44,7 @@ struct SegmentCommand {
   std::vector<std::string> inputs;
   bool logits = false;
   int threads = 0;
-  ClipOptions clip;  // --hz, --fps, --max-frames; a clip is decoded whole into memory, as in run and view
+  ClipFlags clip;  // --hz, --fps, --max-frames; a clip is decoded whole into memory, as in run and view
 };
 
 // One name per input: its stem, or with the input's position when two inputs share a stem.
@@ -141,7 +144,7 @@ void run_camvid(const SegmentCommand& opt, const StreetSegmenter& segmenter) {
 }
 
 void run_segment(const SegmentCommand& opt) {
-  const fs::path teacher = opt.teacher.empty() ? bundled_teacher_path() : fs::path(opt.teacher);
+  const fs::path teacher = teacher_path(opt.teacher);
   if (opt.inputs.empty() == opt.camvid.empty())
     throw CLI::ValidationError("segment", "give images or clips, or --camvid DIR (not both)");
   if (opt.camvid.empty() && opt.out.empty()) throw CLI::RequiredError("--out");
@@ -161,7 +164,7 @@ void run_segment(const SegmentCommand& opt) {
   int frames = 0;
   double seconds = 0;
   for (size_t i = 0; i < opt.inputs.size(); ++i) {
-    const Frames input = read_frames(opt.inputs[i], opt.clip);
+    const Frames input = read_frames(opt.inputs[i], opt.clip.clip_options());
     fs::path dir = opt.out;
     if (!input.single_image) {
       dir /= stems[i];
@@ -189,23 +192,14 @@ void add_segment(CLI::App& root) {
       "segment", "Street-scene semantics with the bundled teacher (ESPNetv2, Cityscapes): LFG class maps and overlays");
   auto opt = std::make_shared<SegmentCommand>();
   cmd->add_option("inputs", opt->inputs, "Images (.png, .jpg, .jpeg, .bmp), videos or folders of frames");
-  cmd->add_option("--teacher", opt->teacher,
-                  "ESPNetv2 Cityscapes weights (.safetensors, the authors' state_dict keys; default: the bundled "
-                  "assets/teachers/espnetv2-s2.0-cityscapes.safetensors)");
+  add_teacher_flag(*cmd, opt->teacher);
   cmd->add_option("--out", opt->out, "Folder for the outputs (with --camvid: for camvid.json, optional)");
   cmd->add_option("--size", opt->size,
                   std::string("Network input WxH, multiples of 16; the whole frame is resized to it (default ") +
                       kDefaultSize + ", with --camvid " + kCamvidSize + ")");
   cmd->add_flag("--logits", opt->logits, "Also write the raw 20 Cityscapes logits at the network size as .npy");
-  cmd->add_option("--hz", opt->clip.hz, "Sample clips at this rate (0 = every frame)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--fps", opt->clip.fps, "Frame rate of a folder of frames, for --hz (default 10; a video states its own)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-frames", opt->clip.max_frames, "At most this many sampled frames per clip (0 = all)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", opt->threads, "LibTorch threads (0 = all cores)")->capture_default_str();
+  add_sampling_flags(*cmd, opt->clip);
+  cmd->add_option("--threads", opt->threads, "LibTorch threads (0 = all cores)")->capture_default_str()->check(non_negative_number());
   cmd->add_option("--camvid", opt->camvid,
                   "Score the teacher on CamVid's val split under this folder (../shared/data/camvid) instead")
       ->check(CLI::ExistingDirectory);

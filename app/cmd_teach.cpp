@@ -12,6 +12,7 @@
 #include "app/clip_flags.h"
 #include "app/commands.h"
 #include "app/model_flags.h"
+#include "app/semantics_flags.h"
 #include "pipeline/pipeline.h"
 #include "app/number_checks.h"
 #include "recon/atomic_file.h"
@@ -31,6 +32,7 @@ struct TeachCommand {
     c.hz = 10;  // as run and view sample
     return c;
   }();
+  SemanticsFlags semantics;  // the street teacher's by default; --seg-model: a TorchScript segmenter's
   std::vector<std::string> clips;
   std::string out, seg_model;
   int student_observed = 3, student_future = 3;
@@ -60,13 +62,21 @@ void run_teach(TeachCommand opt) {
   PredictOptions options = to_predict_options(opt.model);
   options.aspect = opt.clip.aspect_mode();
   Predictor teacher = load_predictor(opt.model);
-  std::unique_ptr<Segmenter> segmenter;
-  if (!opt.seg_model.empty()) segmenter = std::make_unique<Segmenter>(Segmenter::load(opt.seg_model));
+  // Every frame a teacher file holds is an observed frame of the teacher's window, so all of them get
+  // the segmenter's semantics.
+  pipeline::LoadSegmenter segmenter = opt.semantics.loader();
+  std::unique_ptr<Segmenter> script;
+  if (!opt.seg_model.empty()) {
+    script = std::make_unique<Segmenter>(Segmenter::load(opt.seg_model));
+    segmenter = pipeline::given(*script);
+  }
+  const pipeline::Semantics semantics = script ? pipeline::Semantics::Teacher : opt.semantics.semantics();
   ensure_writable_dir(opt.out);
   const std::vector<std::string> stems = file_stems(opt.clips);
 
   nlohmann::json manifest = {{"model", model_path(opt.model).string()},
-                             {"seg_model", opt.seg_model},
+                             {"semantics", pipeline::semantics_name(semantics)},
+                             {"seg_model", script ? opt.seg_model : opt.semantics.teacher_path().string()},
                              {"student_observed", opt.student_observed},
                              {"student_future", opt.student_future},
                              {"motion",
@@ -88,17 +98,15 @@ void run_teach(TeachCommand opt) {
     stages.predict = options;
     stages.predict.cache_dir = fs::path(opt.out) / ".cache" / stems[c];
     stages.last = pipeline::Stage::Predict;
+    stages.semantics = semantics;
     const Prediction prediction =
-        pipeline::run(pipeline::Input::decoded(std::move(clip)), stages, pipeline::given(teacher)).prediction;
-    teach::AddSemantics add_semantics;
-    if (segmenter)
-      add_semantics = [&](PredictedFrame& f) { f.semantics = segmenter->probabilities(f.image, prediction.width, prediction.height); };
+        pipeline::run(pipeline::Input::decoded(std::move(clip)), stages, {pipeline::given(teacher), segmenter}).prediction;
     nlohmann::json clip_json = {{"clip", opt.clips[c]}, {"windows", nlohmann::json::array()}};
     for (int w = 0; w < prediction.num_windows(); ++w) {
       char name[32];
       std::snprintf(name, sizeof name, "-w%04d.npz", w);
       const teach::TeacherWindow t =
-          teach::write_teacher_window(prediction, w, add_semantics, opt.motion, fs::path(opt.out) / (stems[c] + name));
+          teach::write_teacher_window(prediction, w, opt.motion, fs::path(opt.out) / (stems[c] + name));
       clip_json["windows"].push_back({{"file", t.file.filename().string()},
                                       {"frames", t.frames},
                                       {"instances", t.motion.instances},
@@ -140,10 +148,12 @@ void add_teach(CLI::App& root) {
   cmd->add_option("--student-future", opt->student_future, "The student's future frames per window (M)")
       ->capture_default_str()
       ->check(non_negative_number());
+  add_semantics_flags(*cmd, opt->semantics);
   cmd->add_option("--seg-model", opt->seg_model,
-                  "TorchScript segmenter for the semantic targets: input [1,3,H,W] RGB in [0,1], output [1,7,h,w] "
-                  "logits in LFG's class order (recon/model/segmenter.h)")
-      ->check(CLI::ExistingFile);
+                  "Instead of the street teacher: a TorchScript segmenter for the semantic targets: input [1,3,H,W] "
+                  "RGB in [0,1], output [1,7,h,w] logits in LFG's class order (recon/model/segmenter.h)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--teacher");
   cmd->add_option("--motion-threshold", opt->motion.threshold,
                   "An object moves on a step when its tracks' median 3D step exceeds this times the window's mean point distance")
       ->capture_default_str()
@@ -153,9 +163,10 @@ void add_teach(CLI::App& root) {
       ->check(positive_number());
   cmd->footer(
       "The teacher runs on windows of N + M frames (--stride: sampled frames between window starts, default\n"
-      "N + M - 1); each window becomes one file, the student's N observed frames first. Without --seg-model the\n"
-      "files have the teacher's own semantics (none for pi3), and motion objects come from fusion's geometric\n"
-      "motion check instead of vehicle and person regions.");
+      "N + M - 1); each window becomes one file, the student's N observed frames first. Every frame's semantics\n"
+      "come from the street teacher (ESPNetv2 on Cityscapes, bundled), or --seg-model's TorchScript segmenter;\n"
+      "--semantics model keeps the checkpoint's own (none for pi3), and motion objects then come from fusion's\n"
+      "geometric motion check instead of vehicle and person regions.");
   cmd->callback([opt] {
     const bool existed = fs::exists(opt->out);
     try {

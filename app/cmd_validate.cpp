@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "app/model_flags.h"
+#include "app/semantics_flags.h"
 #include "app/number_checks.h"
 #include "pipeline/validation.h"
 #include "recon/atomic_file.h"
@@ -22,6 +23,7 @@ namespace {
 
 struct ValidateCommand {
   ModelFlags model;
+  SemanticsFlags semantics;
   std::string out, camvid;
   int clips = 12;
   uint64_t seed = 2000000;
@@ -51,7 +53,10 @@ void run_validate(const ValidateCommand& opt) {
   Predictor predictor = Predictor::load(model_path);
   nlohmann::json camvid;
   if (!opt.camvid.empty()) {
-    camvid = pipeline::validate_camvid(predictor, po, opt.camvid);
+    std::unique_ptr<StreetSegmenter> teacher;
+    if (opt.semantics.semantics() == pipeline::Semantics::Teacher)
+      teacher = std::make_unique<StreetSegmenter>(StreetSegmenter::load(opt.semantics.teacher_path()));
+    camvid = pipeline::validate_camvid(predictor, po, opt.camvid, teacher.get());
     spdlog::info("validate: CamVid val scored ({} frames)", camvid["frames"].get<int>());
   }
   nlohmann::json mean = pipeline::validate_synthetic(predictor, po, model_path, {opt.clips, opt.seed});
@@ -86,6 +91,8 @@ void add_validate(CLI::App& root) {
   ModelFlagSet model_flags;
   model_flags.stride = false;  // one window per clip
   add_model_flags(*cmd, opt->model, model_flags);
+  opt->semantics.source = "model";  // validate scores the model; --semantics teacher scores the teacher in its place
+  add_semantics_flags(*cmd, opt->semantics);
   cmd->add_option("--clips", opt->clips, "Held-out clips to render and score")->check(positive_number());
   cmd->add_option("--seed", opt->seed, "Seed of the first clip (the trainer never uses seeds >= 1000000 for training)");
   cmd->add_option("--out", opt->out, "Also write the mean report as JSON to this file");

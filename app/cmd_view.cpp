@@ -7,9 +7,11 @@
 #include "app/fusion_flags.h"
 #include "app/model_flags.h"
 #include "app/number_checks.h"
+#include "app/semantics_flags.h"
 #include "pipeline/cache_location.h"
 #include "recon/error.h"
-#include "recon/model/lazy_predictor.h"
+#include "recon/model/lazy_loaded.h"
+#include "recon/model/predictor.h"
 #include "ui/viewer_app.h"
 #include "ui/viewer_settings.h"
 
@@ -21,6 +23,7 @@ struct ViewOptions {
   int frames = 3;
   double time = -1;
   ModelFlags model;
+  SemanticsFlags semantics;
   ClipFlags clip{10};
   FuseCommandOptions fuse;
 };
@@ -36,13 +39,14 @@ void run_view(const ViewOptions& o) {
   run.time = o.time;
   run.context = render::parse_context_kind(o.gl);
   // The weights load when a clip is first opened (a scene folder needs none), then stay.
-  auto model = std::make_shared<LazyPredictor>(model_path(o.model));
-  run.load.model = [model]() -> WindowPredictor& { return model->get(); };
+  auto model = std::make_shared<LazyLoaded<Predictor>>(model_path(o.model));
+  run.load.models = {[model]() -> WindowPredictor& { return model->get(); }, o.semantics.loader()};
   run.load.cache_root = pipeline::default_predict_cache_root();
   run.load.pipeline = to_pipeline_options(o.fuse, {});
   run.load.pipeline.decode = o.clip.clip_options();
   run.load.pipeline.predict = to_predict_options(o.model);
   run.load.pipeline.predict.aspect = o.clip.aspect_mode();
+  run.load.pipeline.semantics = o.semantics.semantics();
   if (o.screenshot.empty()) run.settings_file = ui::default_settings_file();  // automation reads none
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())
@@ -68,6 +72,7 @@ void add_view(CLI::App& root) {
   model_flags.size = false;  // the network runs at the checkpoint's size
   model_flags.model_help = "Weights for clips (.safetensors; default: the bundled model)";
   add_model_flags(*cmd, o->model, model_flags);
+  add_semantics_flags(*cmd, o->semantics);
   add_model_clip_flags(*cmd, o->clip);
   add_fusion_options(*cmd, o->fuse);  // the same fusion as `lfg4d fuse` and `lfg4d run`
   cmd->callback([o] { run_view(*o); });

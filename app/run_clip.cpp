@@ -22,6 +22,7 @@ void add_half_flag(CLI::App& cmd, bool& half) {
 
 void add_run_options(CLI::App& cmd, RunOptions& o) {
   add_model_flags(cmd, o.model);
+  add_semantics_flags(cmd, o.semantics);
   add_model_clip_flags(cmd, o.clip_flags);
   add_half_flag(cmd, o.half);
   add_fuse_options(cmd, o.fuse);
@@ -47,18 +48,19 @@ uint64_t report_sizes(const fs::path& out, std::FILE* log) {
 
 }  // namespace
 
-RunSummary run_clip(WindowPredictor& model, const fs::path& clip_path, const RunOptions& o, const fs::path& out,
+RunSummary run_clip(const pipeline::Models& models, const fs::path& clip_path, const RunOptions& o, const fs::path& out,
                     std::FILE* log) {
   pipeline::Options options = to_pipeline_options(o.fuse, out);
   options.decode = o.clip_flags.clip_options();
   options.predict = to_predict_options(o.model);
   options.predict.aspect = o.clip_flags.aspect_mode();
+  options.semantics = o.semantics.semantics();
   options.predict.cache_dir = out / "prediction.cache";
   options.prediction_file = out / "prediction.npz";
   options.half = o.half;
   options.remove_cache_when_done = true;
   ensure_writable_dir(out);
-  const pipeline::Result r = pipeline::run(pipeline::Input::clip_file(clip_path), options, pipeline::given(model));
+  const pipeline::Result r = pipeline::run(pipeline::Input::clip_file(clip_path), options, models);
   const PredictStats& stats = r.predict_stats;
   std::fprintf(log, "predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
                stats.computed, stats.seconds, stats.reused, r.clip.size(), r.clip.source.c_str());

@@ -10,12 +10,14 @@
 #include "app/clip_flags.h"
 #include "app/fusion_flags.h"
 #include "app/model_flags.h"
+#include "app/semantics_flags.h"
 #include "recon/model/window_predictor.h"
 
 namespace lfg::app {
 
 struct RunOptions {
   ModelFlags model;
+  SemanticsFlags semantics;
   ClipFlags clip_flags{10};
   bool half = false;
   FuseCommandOptions fuse;
@@ -36,7 +38,7 @@ struct RunSummary {
 // and removing it once everything is written (OUT/prediction.npz holds the same frames, with the
 // refined poses the scene was fused with); then OUT/figure.png, the paper-style grid of the first
 // window. Reports each stage and each output's size, and the total, to `log`.
-RunSummary run_clip(WindowPredictor& model, const std::filesystem::path& clip, const RunOptions& options,
+RunSummary run_clip(const pipeline::Models& models, const std::filesystem::path& clip, const RunOptions& options,
                     const std::filesystem::path& out, std::FILE* log = stdout);
 
 }  // namespace lfg::app

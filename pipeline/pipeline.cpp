@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <map>
 #include <opencv2/core/utility.hpp>
 
 #include "pipeline/fusion_report.h"
@@ -30,6 +31,14 @@ const char* stage_name(Stage stage) {
     case Stage::Export: return "export";
   }
   return "?";
+}
+
+const char* semantics_name(Semantics semantics) { return semantics == Semantics::Teacher ? "teacher" : "model"; }
+
+Semantics parse_semantics(const std::string& text) {
+  if (text == "model") return Semantics::Model;
+  if (text == "teacher") return Semantics::Teacher;
+  throw Error("unknown semantics source '" + text + "' (expected model or teacher)");
 }
 
 Input Input::clip_file(const fs::path& path) {
@@ -97,8 +106,8 @@ Stage first_stage(Input::Kind kind) {
 // One run's state: what it was given, what its stages made so far.
 class Run {
  public:
-  Run(Input input, const Options& options, const LoadModel& load_model, const Callbacks& callbacks)
-      : in_(std::move(input)), o_(options), load_model_(load_model), cb_(callbacks) {
+  Run(Input input, const Options& options, const Models& models, const Callbacks& callbacks)
+      : in_(std::move(input)), o_(options), load_model_(models.predictor), load_segmenter_(models.segmenter), cb_(callbacks) {
     result_.source = in_.source;
   }
 
@@ -234,6 +243,44 @@ class Run {
         &cancel, &result_.predict_stats, so_far);
     if (result_.predict_stats.cancelled) throw Cancelled();
     result_.has_prediction = true;
+    if (o_.semantics == Semantics::Teacher) teacher_semantics();
+  }
+
+  // The observed frames' semantics from the teacher segmenter, once per source frame (windows share
+  // frames), on the network's view of the source frame at the segmenter's own size.
+  void teacher_semantics() {
+    if (!load_segmenter_) throw file_error(in_.source, "--semantics teacher needs a segmenter, and none is available");
+    FrameSegmenter& segmenter = load_segmenter_();
+    NetworkView view = result_.network_view;
+    const InputSize size = segmenter.input_size();
+    if (size.width > 0) {
+      view.width = size.width;
+      view.height = size.height;
+    }
+    Prediction& p = result_.prediction;
+    std::map<int, std::vector<PredictedFrame*>> by_index;
+    for (PredictedFrame& f : p.frames)
+      if (!f.is_future) by_index[f.frame_index].push_back(&f);
+    std::map<int, size_t> clip_index;
+    for (size_t k = 0; k < result_.clip.size(); ++k) clip_index[result_.clip.frame_index[k]] = k;
+    int done = 0;
+    for (auto& [index, frames] : by_index) {
+      check_cancel();
+      if (cb_.progress)
+        cb_.progress->set(0.75, "teacher semantics, frame " + std::to_string(++done) + " of " + std::to_string(by_index.size()));
+      const auto source = clip_index.find(index);
+      const PredictedFrame& first = *frames.front();
+      const cv::Mat image = size.width > 0 && source != clip_index.end()
+                                ? view.apply(result_.clip.frames[source->second])
+                                : cv::Mat(p.height, p.width, CV_8UC3, const_cast<uint8_t*>(first.image.data()));
+      std::vector<float> semantics = segmenter.probabilities(image, p.width, p.height);
+      for (size_t k = 1; k < frames.size(); ++k) frames[k]->semantics = semantics;
+      frames.front()->semantics = std::move(semantics);
+    }
+    nlohmann::json options = nlohmann::json::parse(p.options.empty() ? "{}" : p.options, nullptr, false);
+    if (!options.is_object()) options = nlohmann::json::object();
+    options["semantics"] = semantics_name(o_.semantics);  // the observed frames'; the predicted keep the model's
+    p.options = options.dump();
   }
 
   // Streams the windows finished so far (see Callbacks::on_partial), paced by PartialPace.
@@ -286,6 +333,7 @@ class Run {
   Input in_;
   const Options& o_;
   const LoadModel& load_model_;
+  const LoadSegmenter& load_segmenter_;
   const Callbacks& cb_;
   std::future<WindowPredictor*> model_;
   PartialPace pace_{kPartialSeconds};
@@ -294,8 +342,8 @@ class Run {
 
 }  // namespace
 
-Result run(Input input, const Options& options, const LoadModel& load_model, const Callbacks& callbacks) {
-  return Run(std::move(input), options, load_model, callbacks).execute();
+Result run(Input input, const Options& options, const Models& models, const Callbacks& callbacks) {
+  return Run(std::move(input), options, models, callbacks).execute();
 }
 
 }  // namespace lfg::pipeline

@@ -24,6 +24,7 @@
 #include "recon/clip.h"
 #include "recon/fusion/fuse.h"
 #include "recon/fusion/prediction_error.h"
+#include "recon/model/frame_segmenter.h"
 #include "recon/model/window_predictor.h"
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction.h"
@@ -64,9 +65,16 @@ struct Input {
                      std::shared_ptr<const splat::GaussianScene> splats = nullptr);
 };
 
+// Where the observed frames' semantics come from: the model's own head, or the teacher segmenter (the
+// street segmenter trained on real streets) run on each observed frame. Predicted frames keep the model's.
+enum class Semantics { Model, Teacher };
+const char* semantics_name(Semantics semantics);  // "model" | "teacher"
+Semantics parse_semantics(const std::string& text);  // throws lfg::Error for anything else
+
 struct Options {
   ClipOptions decode;           // how the clip is read (sampling, frame rate, intrinsics)
   PredictOptions predict;       // window, size, threads, device; cache_dir keeps finished windows
+  Semantics semantics = Semantics::Model;  // of the observed frames, set in the predict stage
   pose::RefineOptions refine;   // a prediction that records a refinement already is not refined again
   fusion::FuseOptions fuse;
   splat::InitOptions splats;
@@ -123,17 +131,29 @@ struct Result {
   Timings seconds;
 };
 
-// Runs INPUT through the stages it needs up to options.last. The predict stage asks LOAD_MODEL for the
-// model, beside the decoding (on a long clip both take seconds); it is not called when no stage needs
-// a model, and may be empty then. Throws lfg::Error naming the input or file at fault, and Cancelled
-// when callbacks.progress is cancelled (a prediction's finished windows stay in its cache). Nothing
-// is written for a stage that fails.
+// The networks a run may need, each asked for only when a stage needs it: the model for the predict
+// stage (loaded beside the decoding: on a long clip both take seconds), and the segmenter for
+// Semantics::Teacher. Either may be empty when no stage needs it.
 using LoadModel = std::function<WindowPredictor&()>;
-Result run(Input input, const Options& options, const LoadModel& load_model = {}, const Callbacks& callbacks = {});
+using LoadSegmenter = std::function<FrameSegmenter&()>;
+struct Models {
+  Models(LoadModel predictor = {}, LoadSegmenter segmenter = {})
+      : predictor(std::move(predictor)), segmenter(std::move(segmenter)) {}
+  LoadModel predictor;
+  LoadSegmenter segmenter;
+};
 
-// A model already loaded.
+// Runs INPUT through the stages it needs up to options.last. Throws lfg::Error naming the input or
+// file at fault, and Cancelled when callbacks.progress is cancelled (a prediction's finished windows
+// stay in its cache). Nothing is written for a stage that fails.
+Result run(Input input, const Options& options, const Models& models = {}, const Callbacks& callbacks = {});
+
+// A model (and segmenter) already loaded.
 inline LoadModel given(WindowPredictor& model) {
   return [&model]() -> WindowPredictor& { return model; };
+}
+inline LoadSegmenter given(FrameSegmenter& segmenter) {
+  return [&segmenter]() -> FrameSegmenter& { return segmenter; };
 }
 
 }  // namespace lfg::pipeline

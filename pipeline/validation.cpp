@@ -28,9 +28,15 @@ Clip observed_frames(const SynthClip& synth, double hz, int observed) {
 
 }  // namespace
 
-nlohmann::json validate_camvid(WindowPredictor& model, PredictOptions po, const std::filesystem::path& dir) {
+nlohmann::json validate_camvid(WindowPredictor& model, PredictOptions po, const std::filesystem::path& dir,
+                               FrameSegmenter* teacher) {
   po.size = {};  // the checkpoint's own size; CamVid's 4:3 frames get its centre crop, as in predict
   const NetworkView view = model.network_view(camvid::kWidth, camvid::kHeight, po);
+  NetworkView teacher_view = view;  // the same crop, at the teacher's size (as the pipeline's predict stage)
+  if (teacher && teacher->input_size().width > 0) {
+    teacher_view.width = teacher->input_size().width;
+    teacher_view.height = teacher->input_size().height;
+  }
   metrics::CamvidScorer observed, future;
   int windows = 0;
   for (const camvid::Run& run : camvid::load_split(dir, "val")) {
@@ -40,10 +46,12 @@ nlohmann::json validate_camvid(WindowPredictor& model, PredictOptions po, const 
       const int first = std::min(start, n - po.observed);  // the last window ends at the run's end
       std::vector<cv::Mat> frames;
       for (int i = 0; i < po.observed; ++i) frames.push_back(camvid::read_image(run.frames[first + i].image));
-      const std::vector<PredictedFrame> out = model.predict_window(frames, po);
+      std::vector<PredictedFrame> out = model.predict_window(frames, po);
       for (size_t k = 0; k < out.size(); ++k) {
         const int index = first + static_cast<int>(k);
         if (index >= n || (!out[k].is_future && index < start)) continue;  // scored by the window before
+        if (teacher && !out[k].is_future)
+          out[k].semantics = teacher->probabilities(teacher_view.apply(frames[k]), view.width, view.height);
         const cv::Mat labels = view.apply_labels(camvid::read_allowed(run.frames[index].label));
         (out[k].is_future ? future : observed).add(labels, out[k], view.width, view.height);
       }

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "recon/model/frame_segmenter.h"
 #include "recon/model/window_predictor.h"
 
 namespace lfg::pipeline {
@@ -28,6 +29,8 @@ nlohmann::json validate_synthetic(WindowPredictor& model, PredictOptions options
                                   const SyntheticValidation& protocol);
 
 // {"observed": segmentation json, "future": ..., "frames", "future_frames", "windows", "dir", "view"}.
-nlohmann::json validate_camvid(WindowPredictor& model, PredictOptions options, const std::filesystem::path& dir);
+// TEACHER (may be null): the observed frames' semantics come from it, as with `--semantics teacher`.
+nlohmann::json validate_camvid(WindowPredictor& model, PredictOptions options, const std::filesystem::path& dir,
+                               FrameSegmenter* teacher = nullptr);
 
 }  // namespace lfg::pipeline

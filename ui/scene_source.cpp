@@ -61,7 +61,7 @@ LoadedScene load_input(const fs::path& path, const SceneLoadOptions& options, Pr
       return loaded(pipeline::run(std::move(input), o, {}, callbacks));
     }
     case InputKind::Clip: {
-      if (!options.model) throw file_error(path.string(), "a clip needs a model to run, and none is available");
+      if (!options.models.predictor) throw file_error(path.string(), "a clip needs a model to run, and none is available");
       if (!options.cache_root.empty()) o.predict.cache_dir = pipeline::predict_cache_dir(path, options.cache_root);
       callbacks.on_decoded = options.on_decoded;
       if (options.on_partial)
@@ -72,7 +72,7 @@ LoadedScene load_input(const fs::path& path, const SceneLoadOptions& options, Pr
           partial->splats = p->splats;
           options.on_partial(std::move(partial));
         };
-      pipeline::Result r = pipeline::run(pipeline::Input::clip_file(path), o, options.model, callbacks);
+      pipeline::Result r = pipeline::run(pipeline::Input::clip_file(path), o, options.models, callbacks);
       spdlog::info("view: {} windows ({} from the cache at {})", r.predict_stats.windows, r.predict_stats.reused,
                    o.predict.cache_dir.string());
       return loaded(std::move(r));

@@ -32,8 +32,9 @@ struct LoadedScene {
 // `lfg4d fuse` and `run`, declared once in app/), the model for clips, and where streaming goes.
 struct SceneLoadOptions {
   pipeline::Options pipeline;  // its `last` and output paths are the viewer's: splats, nothing written
-  // The model for clips (the app wires a Predictor, so lfg_ui needs no LibTorch). Empty: a clip is an error.
-  pipeline::LoadModel model;
+  // The model for clips, and the teacher segmenter for `--semantics teacher` (the app wires them, so
+  // lfg_ui needs no LibTorch). No model: a clip is an error.
+  pipeline::Models models;
   // Where each clip's finished windows are kept (pipeline/cache_location.h), so reopening a clip does
   // not run the model again. Empty: no cache.
   std::filesystem::path cache_root;

@@ -43,12 +43,13 @@ std::string failure_line(const std::exception& e) {
 
 }  // namespace
 
-std::vector<float> Segmenter::probabilities(const std::vector<uint8_t>& rgb, int width, int height) const {
-  if (rgb.size() != static_cast<size_t>(width) * height * 3) throw Error("Segmenter: image of another size than stated");
+std::vector<float> Segmenter::probabilities(const cv::Mat& image, int width, int height) {
   const std::string where = impl_->path.string();
+  if (image.empty() || image.type() != CV_8UC3) throw file_error(where, "segments 8-bit RGB frames only");
+  const cv::Mat rgb = image.isContinuous() ? image : image.clone();
   torch::NoGradGuard no_grad;
   const torch::Tensor input =
-      torch::from_blob(const_cast<uint8_t*>(rgb.data()), {1, height, width, 3}, torch::kUInt8)
+      torch::from_blob(rgb.data, {1, rgb.rows, rgb.cols, 3}, torch::kUInt8)
           .permute({0, 3, 1, 2})
           .to(torch::kFloat)
           .div(255.0)
@@ -61,7 +62,7 @@ std::vector<float> Segmenter::probabilities(const std::vector<uint8_t>& rgb, int
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {  // c10::Error, or a JITException raised by the script
-    throw file_error(where, "fails on a [1, 3, " + std::to_string(height) + ", " + std::to_string(width) +
+    throw file_error(where, "fails on a [1, 3, " + std::to_string(rgb.rows) + ", " + std::to_string(rgb.cols) +
                                 "] frame: " + failure_line(e));
   }
   if (logits.dim() != 4 || logits.size(0) != 1 || logits.size(1) != kNumClasses || logits.size(2) < 1 ||
@@ -73,8 +74,8 @@ std::vector<float> Segmenter::probabilities(const std::vector<uint8_t>& rgb, int
   // A NaN logit is a NaN probability for every class of its pixel, and NaN semantics in the teacher
   // files would make the student NaN.
   if (!torch::isfinite(logits).all().item<bool>())
-    throw file_error(where, "returns NaN or infinite logits on a " + std::to_string(width) + "x" + std::to_string(height) +
-                                " frame");
+    throw file_error(where, "returns NaN or infinite logits on a " + std::to_string(rgb.cols) + "x" +
+                                std::to_string(rgb.rows) + " frame");
   if (logits.size(2) != height || logits.size(3) != width)
     logits = torch::nn::functional::interpolate(
         logits, torch::nn::functional::InterpolateFuncOptions()

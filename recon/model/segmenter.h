@@ -14,16 +14,20 @@
 #include <memory>
 #include <vector>
 
+#include "recon/model/frame_segmenter.h"
+
 namespace lfg {
 
-class Segmenter {
+class Segmenter final : public FrameSegmenter {
  public:
   // Throws lfg::Error naming the file when it is not a TorchScript module.
   static Segmenter load(const std::filesystem::path& path);
 
-  // H*W*7 class probabilities of an RGB8 image (H*W*3). Throws lfg::Error naming the module when
-  // its output breaks the contract above.
-  std::vector<float> probabilities(const std::vector<uint8_t>& rgb, int width, int height) const;
+  // Any size: the script takes the prediction's frame images as they are.
+  InputSize input_size() const override { return {}; }
+  // H*W*7 class probabilities of an RGB8 image, its logits resized to width x height. Throws
+  // lfg::Error naming the module when its output breaks the contract above.
+  std::vector<float> probabilities(const cv::Mat& rgb, int width, int height) override;
 
  private:
   struct Impl;

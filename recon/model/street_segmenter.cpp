@@ -84,6 +84,28 @@ StreetSegmentation StreetSegmenter::segment(const cv::Mat& rgb, InputSize size) 
   return out;
 }
 
+std::vector<float> StreetSegmenter::probabilities(const cv::Mat& rgb, int width, int height) {
+  if (rgb.empty() || rgb.type() != CV_8UC3) throw file_error(impl_->path, "segment takes an 8-bit RGB frame");
+  const cv::Mat input = resize_for_network(rgb, kStreetTeacherSize).clone();  // continuous rows for from_blob
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::from_blob(input.data, {1, input.rows, input.cols, 3}, torch::kUInt8)
+                              .permute({0, 3, 1, 2})
+                              .to(torch::kFloat)
+                              .div(255.0);
+  const torch::Tensor p20 = torch::softmax(impl_->forward(x).logits, 1);  // [1, 20, h, w]
+  // Merging probabilities (not logits) keeps a merged class as likely as its parts together.
+  torch::Tensor merge = torch::zeros({kNumClasses, kCityscapesClasses});
+  for (int id = 0; id < kCityscapesClasses; ++id) merge[static_cast<int>(cityscapes_to_lfg(id))][id] = 1;
+  torch::Tensor p7 = torch::einsum("kc,bchw->bkhw", {merge, p20});
+  if (p7.size(2) != height || p7.size(3) != width)
+    p7 = F::interpolate(p7, F::InterpolateFuncOptions()
+                                .size(std::vector<int64_t>{height, width})
+                                .mode(torch::kBilinear)
+                                .align_corners(false));
+  const torch::Tensor hwc = p7[0].permute({1, 2, 0}).contiguous();  // H, W, 7
+  return std::vector<float>(hwc.data_ptr<float>(), hwc.data_ptr<float>() + hwc.numel());
+}
+
 std::map<std::string, NpyArray> StreetSegmenter::run_arrays(const NpyArray& images) const {
   if (images.shape.size() != 4 || images.shape[1] != 3)
     throw file_error(impl_->path, "run_arrays takes images [B, 3, H, W]");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "recon/model/cityscapes_classes.h"
+#include "recon/model/frame_segmenter.h"
 #include "recon/network_view.h"
 #include "recon/npz.h"
 
@@ -23,7 +24,11 @@ struct StreetSegmentation {
   cv::Mat classes;            // CV_8U at the frame's own size: LFG class ids (lfg_class_map)
 };
 
-class StreetSegmenter {
+// The teacher's input size in the pipeline (`--semantics teacher`): near the student's 16:9 view, in
+// multiples of 16; 60 ms a frame on one core.
+inline constexpr InputSize kStreetTeacherSize{448, 256};
+
+class StreetSegmenter final : public FrameSegmenter {
  public:
   // Reads the authors' state_dict strictly (every key used, shapes checked); throws lfg::Error
   // naming the file.
@@ -33,6 +38,11 @@ class StreetSegmenter {
   ~StreetSegmenter();
 
   const std::string& path() const;
+
+  // FrameSegmenter: frames at kStreetTeacherSize; the softmax of the 20 trainIds' logits summed into
+  // LFG's 7 classes (cityscapes_to_lfg), resized bilinearly to width x height.
+  InputSize input_size() const override { return kStreetTeacherSize; }
+  std::vector<float> probabilities(const cv::Mat& rgb, int width, int height) override;
 
   // An 8-bit RGB frame of any size: the whole frame resized to `size` (resize_for_network; both
   // multiples of 16, else lfg::Error), the network's logits there, and the class map of those logits

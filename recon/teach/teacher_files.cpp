@@ -26,8 +26,8 @@ void check_teacher_finite(const std::vector<PredictedFrame>& frames, const std::
   }
 }
 
-TeacherWindow write_teacher_window(const Prediction& teacher, int window, const AddSemantics& add_semantics,
-                                   const MotionLabelOptions& motion, const std::filesystem::path& file) {
+TeacherWindow write_teacher_window(const Prediction& teacher, int window, const MotionLabelOptions& motion,
+                                   const std::filesystem::path& file) {
   Prediction out;
   out.kind = teacher.kind;
   out.width = teacher.width;
@@ -41,8 +41,6 @@ TeacherWindow write_teacher_window(const Prediction& teacher, int window, const 
     out.frames.back().window = 0;
   }
   if (out.frames.empty()) throw Error("write_teacher_window: the teacher has no window " + std::to_string(window));
-  if (add_semantics)
-    for (PredictedFrame& f : out.frames) add_semantics(f);
   check_teacher_finite(out.frames, file.string());  // before the motion labels are lifted with these points
   TeacherWindow written;
   written.motion = label_motion(out.frames, out.width, out.height, motion);

@@ -21,9 +21,6 @@ struct TeacherWindow {
   MotionLabelReport motion;
 };
 
-// Sets a frame's semantics from its image (a segmenter); empty: keep the teacher's own, if any.
-using AddSemantics = std::function<void(PredictedFrame&)>;
-
 // Throws lfg::Error naming `where`, the frame and the map when a value a student would learn from
 // (points, pose, confidence, semantics, motion) is NaN or infinite: one such value makes every
 // weight of the student NaN at its first step.
@@ -31,7 +28,8 @@ void check_teacher_finite(const std::vector<PredictedFrame>& frames, const std::
 
 // Writes window `window` of `teacher` to `file` (written aside and renamed into place); refuses,
 // naming the file, frames check_teacher_finite refuses.
-TeacherWindow write_teacher_window(const Prediction& teacher, int window, const AddSemantics& add_semantics,
-                                   const MotionLabelOptions& motion, const std::filesystem::path& file);
+// The frames carry the semantics the pipeline gave them (the segmenter's, `lfg4d teach --semantics`).
+TeacherWindow write_teacher_window(const Prediction& teacher, int window, const MotionLabelOptions& motion,
+                                   const std::filesystem::path& file);
 
 }  // namespace lfg::teach

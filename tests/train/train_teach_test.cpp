@@ -45,9 +45,9 @@ def forward(self, x):
 
 TEST(Segmenter, RunsAScriptedModuleAndResizesItsLogits) {
   const fs::path dir = test::scratch_dir("segmenter");
-  const Segmenter s = Segmenter::load(scripted_segmenter(dir, kRowSegmenter));
+  Segmenter s = Segmenter::load(scripted_segmenter(dir, kRowSegmenter));
   const int w = 8, h = 6;
-  const std::vector<float> p = s.probabilities(std::vector<uint8_t>(w * h * 3, 128), w, h);
+  const std::vector<float> p = s.probabilities(cv::Mat(h, w, CV_8UC3, cv::Scalar::all(128)), w, h);
   ASSERT_EQ(p.size(), size_t(w * h * kNumClasses));
   EXPECT_GT(p[(0 * w + 3) * kNumClasses + kSky], 0.99f);   // top row
   EXPECT_GT(p[(5 * w + 3) * kNumClasses + kRoad], 0.99f);  // bottom row
@@ -62,9 +62,9 @@ TEST(Segmenter, RefusesWhatIsNotASegmenterNamingTheFile) {
   std::ofstream(junk) << "not a TorchScript archive";
   test::expect_file_error([&] { Segmenter::load(junk); }, junk.string());
   const fs::path three = scripted_segmenter(dir, "def forward(self, x):\n    return x\n");  // 3 channels, not 7
-  const Segmenter s = Segmenter::load(three);
+  Segmenter s = Segmenter::load(three);
   const std::string message =
-      test::expect_file_error([&] { s.probabilities(std::vector<uint8_t>(4 * 4 * 3, 0), 4, 4); }, three.string());
+      test::expect_file_error([&] { s.probabilities(cv::Mat(4, 4, CV_8UC3, cv::Scalar::all(0)), 4, 4); }, three.string());
   EXPECT_NE(message.find("expected [1, 7, h, w]"), std::string::npos) << message;
 }
 
@@ -72,7 +72,7 @@ TEST(Segmenter, RefusesWhatIsNotASegmenterNamingTheFile) {
 // output a LibTorch stack, and NaN logits went into the teacher files unremarked.
 TEST(Segmenter, AFailingScriptAnEmptyOutputOrNaNIsOneLineNamingTheFile) {
   const fs::path dir = test::scratch_dir("segmenter-hostile");
-  const std::vector<uint8_t> frame(16 * 8 * 3, 100);
+  const cv::Mat frame(8, 16, CV_8UC3, cv::Scalar::all(100));
   for (const auto& [name, body, expected] : std::vector<std::tuple<std::string, std::string, std::string>>{
            {"raises", "def forward(self, x):\n    assert x.size(2) < 0, 'my segmenter broke'\n    return x\n",
             "my segmenter broke"},
@@ -83,7 +83,7 @@ TEST(Segmenter, AFailingScriptAnEmptyOutputOrNaNIsOneLineNamingTheFile) {
     const fs::path sub = dir / name;
     fs::create_directories(sub);
     const fs::path path = scripted_segmenter(sub, body);
-    const Segmenter s = Segmenter::load(path);
+    Segmenter s = Segmenter::load(path);
     const std::string m = test::expect_file_error([&] { s.probabilities(frame, 16, 8); }, path.string());
     EXPECT_NE(m.find(expected), std::string::npos) << m;
     EXPECT_EQ(m.find("Traceback"), std::string::npos) << m;
@@ -107,7 +107,7 @@ TEST(TeacherFiles, ANaNTeacherValueIsRefusedNamingTheFileAndFrame) {
   teacher.frames[1].confidence[3] = std::numeric_limits<float>::quiet_NaN();
   const fs::path file = test::scratch_dir("teacher-nan-write") / "w.npz";
   const std::string m =
-      test::expect_file_error([&] { teach::write_teacher_window(teacher, 0, {}, {}, file); }, file.string());
+      test::expect_file_error([&] { teach::write_teacher_window(teacher, 0, {}, file); }, file.string());
   EXPECT_NE(m.find("frame 1 has NaN or infinite confidence"), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(file));
 }

@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "pipeline/pipeline.h"
-#include "recon/model/lazy_predictor.h"
+#include "recon/model/lazy_loaded.h"
+#include "recon/model/predictor.h"
 
 namespace lfg::test {
 
@@ -59,7 +60,7 @@ class RecordingModel final : public WindowPredictor {
   }
 
  private:
-  mutable LazyPredictor model_;
+  mutable LazyLoaded<Predictor> model_;
   Hold hold_;
   std::mutex mutex_;
   std::vector<PredictStats> runs_;

@@ -35,7 +35,7 @@ struct InferenceFixture {
     options.load.pipeline.decode.fps = 10;  // the folder's frame rate (not assumed)
     options.load.pipeline.predict.threads = 1;  // the tests share the machine
     options.load.cache_root = cache_root;
-    options.load.model = log->loader();
+    options.load.models = log->loader();
   }
   fs::path model() const { return fs::path(LFG_SOURCE_DIR) / "assets" / "lfg-small.safetensors"; }
   fs::path cache() const { return pipeline::predict_cache_dir(clip, cache_root); }
@@ -295,7 +295,7 @@ TEST(UiGlInference, ARealClipShowsItsFirstPictureWithinSeconds) {
   ViewerOptions options;
   options.load.pipeline.decode.hz = 10;  // lfg4d view's default
   options.load.cache_root = test::scratch_dir("ui_gl_first_picture_real") / "cache";
-  options.load.model = model.loader();
+  options.load.models = model.loader();
   auto h = test::make_headless_viewer(options);
   if (!h) GTEST_SKIP() << "no OSMesa context";
   Viewer& v = h->viewer();
