@@ -12,6 +12,7 @@
 #include "recon/fusion/scene_io.h"
 #include "recon/metrics/clip_trajectory.h"
 #include "recon/metrics/evaluate.h"
+#include "recon/metrics/lidar_depth.h"
 #include "recon/metrics/scene_eval.h"
 #include "recon/prediction_io.h"
 #include "render/gl_context.h"
@@ -22,7 +23,7 @@ namespace lfg::app {
 namespace {
 
 struct EvalCommand {
-  std::string pred, scene, gt;
+  std::string pred, scene, gt, lidar;
   bool whole_clip = false, photometric = false, json = false;
   std::string gl = "auto", figure;
   FuseCommandOptions fuse;  // --whole-clip chains as `lfg4d fuse` does: its defaults and its --pose-refine
@@ -62,6 +63,12 @@ void whole_clip(const EvalCommand& c) {
   }
   if (c.json) std::cout << metrics::scene_report_json(report).dump(2) << "\n";
   else std::cout << metrics::scene_report_table(report);
+}
+
+void lidar(const EvalCommand& c) {
+  const metrics::LidarDepthReport report = metrics::evaluate_lidar_depth(load_prediction(c.pred), c.lidar);
+  if (c.json) std::cout << metrics::lidar_report_json(report).dump(2) << "\n";
+  else std::cout << metrics::lidar_report_table(report, c.pred, c.lidar);
 }
 
 void photometric(const EvalCommand& c) {
@@ -104,6 +111,13 @@ void add_eval(CLI::App& root) {
                   "With --photometric: a PNG of the five worst frames, each row the frame, the scene drawn through its "
                   "camera (holes black) and their difference")
       ->needs(photometric_flag);
+  cmd->add_option("--lidar", opt->lidar,
+                  "Score the prediction's observed-frame depth against LiDAR depth PNGs of its source frames (KITTI's "
+                  "depth format, sorted by name: ../shared/clips/kitti-raw-lidar/depth_lidar), one median scale for the clip")
+      ->check(CLI::ExistingDirectory)
+      ->needs(pred)
+      ->excludes(gt)
+      ->excludes(photometric_flag);
   cmd->add_flag("--whole-clip", opt->whole_clip,
                 "Refine and chain the prediction's windows as lfg4d fuse does (--pose-refine) and score the whole clip")
       ->needs(pred);
@@ -116,6 +130,7 @@ void add_eval(CLI::App& root) {
     if (cmd->count("--pose-refine") > 0 && !opt->whole_clip)
       throw CLI::ValidationError("--pose-refine", "applies to --whole-clip only (a scene folder is already fused)");
     if (opt->photometric) return photometric(*opt);
+    if (!opt->lidar.empty()) return lidar(*opt);
     if (opt->gt.empty()) throw CLI::RequiredError("--gt (or --photometric with --scene)");
     if (opt->scene.empty() && !opt->whole_clip) per_window(*opt);
     else whole_clip(*opt);
