@@ -14,6 +14,7 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/unique_stems.h"
 #include "app/number_checks.h"
 #include "app/semantics_flags.h"
 #include "app/segment_camvid.h"
@@ -46,18 +47,6 @@ struct SegmentCommand {
   int threads = 0;
   ClipFlags clip;  // --hz, --fps, --max-frames; a clip is decoded whole into memory, as in run and view
 };
-
-// One name per input: its stem, or with the input's position when two inputs share a stem.
-std::vector<std::string> unique_stems(const std::vector<std::string>& inputs) {
-  std::map<std::string, int> uses;
-  for (const std::string& i : inputs) ++uses[fs::path(i).stem().string()];
-  std::vector<std::string> out;
-  for (size_t i = 0; i < inputs.size(); ++i) {
-    const std::string stem = fs::path(inputs[i]).stem().string();
-    out.push_back(uses[stem] > 1 ? stem + "-" + std::to_string(i) : stem);
-  }
-  return out;
-}
 
 InputSize segment_size(const std::string& text) {
   const Size s = parse_size(text, "--size");

@@ -11,6 +11,7 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/unique_stems.h"
 #include "app/model_flags.h"
 #include "app/semantics_flags.h"
 #include "pipeline/pipeline.h"
@@ -39,18 +40,6 @@ struct TeachCommand {
   teach::MotionLabelOptions motion;
 };
 
-// One file name stem per clip: its own, or with the clip's position when two clips share a name.
-std::vector<std::string> file_stems(const std::vector<std::string>& clips) {
-  std::map<std::string, int> uses;
-  for (const std::string& c : clips) ++uses[fs::path(c).stem().string()];
-  std::vector<std::string> out;
-  for (size_t i = 0; i < clips.size(); ++i) {
-    const std::string stem = fs::path(clips[i]).stem().string();
-    out.push_back(uses[stem] > 1 ? stem + "-" + std::to_string(i) : stem);
-  }
-  return out;
-}
-
 void run_teach(TeachCommand opt) {
   std::vector<std::pair<std::string, std::string>> inputs{{"--model", model_path(opt.model).string()}};
   for (const std::string& c : opt.clips) inputs.push_back({"clip", c});
@@ -72,7 +61,7 @@ void run_teach(TeachCommand opt) {
   }
   const pipeline::Semantics semantics = script ? pipeline::Semantics::Teacher : opt.semantics.semantics();
   ensure_writable_dir(opt.out);
-  const std::vector<std::string> stems = file_stems(opt.clips);
+  const std::vector<std::string> stems = unique_stems(opt.clips);
 
   nlohmann::json manifest = {{"model", model_path(opt.model).string()},
                              {"semantics", pipeline::semantics_name(semantics)},

@@ -13,6 +13,7 @@
 #include "pipeline/pipeline.h"
 #include "recon/error.h"
 #include "recon/model/preprocess.h"
+#include "recon/semantics.h"
 #include "recon/synth/world.h"
 #include "tests/common/test_support.h"
 
@@ -190,6 +191,41 @@ TEST(Pipeline, WindowsReachTheCallerInOrderWhileTheClipIsPredicted) {
   EXPECT_EQ(partial_cameras.front(), 3u);
   EXPECT_TRUE(std::is_sorted(partial_cameras.begin(), partial_cameras.end()));
   EXPECT_EQ(r.scene.cameras.size(), 11u);
+}
+
+// A segmenter that calls everything road, and counts what it was shown.
+class RoadSegmenter final : public FrameSegmenter {
+ public:
+  InputSize input_size() const override { return {64, 32}; }
+  std::vector<float> probabilities(const cv::Mat& rgb, int width, int height) override {
+    shown.push_back({rgb.cols, rgb.rows});
+    std::vector<float> p(static_cast<size_t>(width) * height * kNumClasses, 0.0f);
+    for (size_t i = 0; i < p.size(); i += kNumClasses) p[i + static_cast<int>(SemanticClass::Road)] = 1;
+    return p;
+  }
+  std::vector<InputSize> shown;
+};
+
+TEST(Pipeline, TeacherSemanticsReplaceTheObservedFramesOncePerSourceFrame) {
+  SyntheticClip clip("pipeline_teacher", 7);  // windows of frames 0-2, 2-4, 4-6: 9 observed frames, 7 source frames
+  GroundTruthModel model(clip.synth.gt);
+  RoadSegmenter teacher;
+  Options o = clip.options();
+  o.last = Stage::Predict;
+  o.semantics = Semantics::Teacher;
+  const Result r = run(Input::clip_file(clip.frames), o, {given(model), given(teacher)});
+  ASSERT_EQ(teacher.shown.size(), 7u) << "once per source frame, whichever windows share it";
+  for (const InputSize& s : teacher.shown) EXPECT_EQ(s, (InputSize{64, 32})) << "the network's view at the teacher's size";
+  ASSERT_EQ(r.prediction.frames.size(), 9u);
+  for (const PredictedFrame& f : r.prediction.frames)
+    for (size_t i = 0; i < r.prediction.pixels(); i += 97) EXPECT_EQ(f.label(i), static_cast<uint8_t>(SemanticClass::Road));
+  EXPECT_EQ(nlohmann::json::parse(r.prediction.options)["semantics"], "teacher");
+  // The model's own semantics stay with Semantics::Model, and a teacher run without a segmenter is named.
+  o.semantics = Semantics::Model;
+  EXPECT_NE(run(Input::clip_file(clip.frames), o, given(model)).prediction.frames[0].label(0),
+            static_cast<uint8_t>(SemanticClass::Road));
+  o.semantics = Semantics::Teacher;
+  test::expect_file_error([&] { run(Input::clip_file(clip.frames), o, given(model)); }, clip.frames.string());
 }
 
 TEST(PartialPace, TheFirstAtOnceThenEveryGapOrFourFusionTimes) {

@@ -166,6 +166,38 @@ TEST(TeachCli, WritesTeacherFilesThatTrainReads) {
   EXPECT_TRUE(fs::exists(dir / "student.safetensors"));
 }
 
+// Issue 29: without --seg-model the street teacher (ESPNetv2 on Cityscapes, bundled) gives every frame its
+// semantics natively; pi3 has no semantic head, so the classes can only be the teacher's, and they agree
+// with the synthetic street's truth for most pixels (a teacher of real streets on rendered ones).
+TEST(TeachCli, TheStreetTeacherGivesTheSemanticsWithoutTorchScript) {
+  const fs::path pi3 = test::shared_dir() / "fixtures/pi3-tiny/model.safetensors";
+  LFG_REQUIRE_FILE(pi3);
+  const fs::path dir = test::scratch_dir("teach-street");
+  const std::string bin = test::lfg4d_binary().string();
+  std::string out;
+  ASSERT_EQ(test::run_command(bin + " synth --seed 4 --frames 6 --frame-size 224x126 --out " + (dir / "clip").string(), &out), 0) << out;
+  const fs::path teachers = dir / "teachers";
+  ASSERT_EQ(test::run_command(bin + " teach " + (dir / "clip/clip.mp4").string() + " --model " + pi3.string() +
+                                  " --size 224x126 --threads 1 --hz 0 --out " + teachers.string(),
+                              &out),
+            0)
+      << out;
+  const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(teachers / "teach.json"));
+  EXPECT_EQ(manifest["semantics"], "teacher");
+  const Prediction p = load_prediction(teachers / "clip-w0000.npz");
+  const Prediction gt = load_prediction(dir / "clip" / "gt.npz");
+  ASSERT_EQ(p.frames.size(), 6u);
+  size_t agree = 0, pixels = 0;
+  for (const PredictedFrame& f : p.frames) {
+    ASSERT_EQ(f.semantics.size(), 224u * 126u * kNumClasses);
+    const PredictedFrame& truth = gt.frames.at(static_cast<size_t>(f.frame_index));
+    for (size_t i = 0; i < p.pixels(); i += 7, ++pixels) agree += f.label(i) == truth.label(i);
+  }
+  const double accuracy = static_cast<double>(agree) / pixels;
+  std::printf("[ teach, street teacher ] pixel accuracy against the synthetic truth %.3f\n", accuracy);
+  EXPECT_GT(accuracy, 0.6);
+}
+
 // Issue 32: a refusal after --out was created (here: a clip too short for the teacher's window) left an
 // empty --out folder behind.
 TEST(TeachCli, ARefusalBeforeAnyFileLeavesNoOutFolder) {
