@@ -66,6 +66,11 @@ void add_fusion_options(CLI::App& cmd, FuseCommandOptions& o) {
       ->capture_default_str()->check(CLI::IsMember({"ground", "overlap"}))->group(group);
   cmd.add_flag("--allow-gaps", o.allow_gaps, "A window without overlap starts a new segment instead of failing")->group(group);
   cmd.add_flag("--no-future", o.no_future, "Do not fuse the predicted (future) frames")->group(group);
+  cmd.add_option("--camera-height", o.camera_height,
+                 "The camera's height above the road in metres: the scene is scaled to metres by the road plane "
+                 "(default: a KITTI calib.txt beside the frames, 1.65; else 1.5, recorded as an assumption)")
+      ->check(number_in(0.1, 10.0))
+      ->group(group);
   cmd.add_option("--hold-out", o.hold_out,
                  "Keep every K-th observed frame out of the clouds (its camera and image stay), so `lfg4d eval --scene DIR "
                  "--photometric` scores the scene on frames it was not built from (0 = none)")
@@ -111,6 +116,8 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
   o.chain.scale = fusion::parse_chain_scale(c.chain_scale);
   o.fuse_future = !c.no_future;
   o.hold_out_every = c.hold_out;
+  o.camera_height = c.camera_height;
+  if (c.camera_height > 0) o.camera_height_from = "--camera-height";
   o.motion = c.motion == "head" ? fusion::MotionSource::Head
              : c.motion == "geometry" ? fusion::MotionSource::Geometry
              : c.motion == "none" ? fusion::MotionSource::None

@@ -37,6 +37,7 @@ struct FuseCommandOptions {
   PoseRefineFlags pose_refine;
   int sh_degree = 3;
   int hold_out = 0;  // FuseOptions::hold_out_every
+  double camera_height = 0;  // FuseOptions::camera_height; 0: the clip's calib.txt, else assumed (pipeline.h)
 };
 
 void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags);

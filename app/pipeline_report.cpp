@@ -24,6 +24,7 @@ void print_fusion(const pipeline::Result& r, const pipeline::Options& options, s
   if (report.held_out_frames > 0)
     std::fprintf(log, "  held out of the clouds: %d observed frames (every %d-th)\n", report.held_out_frames,
                  options.fuse.hold_out_every);
+  std::fprintf(log, "  units: %s\n", scene.metric() ? ("metres (" + scene.scale_from + ")").c_str() : "the model's own (no road plane found)");
   std::fprintf(log, "  observed pixels: %s\n", report.observed.summary().c_str());
   std::fprintf(log, "  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
                scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),

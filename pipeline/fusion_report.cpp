@@ -44,6 +44,8 @@ nlohmann::json fusion_report_json(const Result& f, double fusion_seconds) {
   r["chain_scale"] = {{"from", f.fuse_report.chain_scale}, {"ground_scaled_windows", f.fuse_report.ground_scaled_windows}};
   r["filter"] = {{"frames", f.fuse_report.filtered_frames}, {"requests", f.fuse_report.filter_requests}};
   r["voxel_size"] = f.scene.voxel_size;
+  r["units"] = {{"name", f.scene.metric() ? "metres" : "model units"}, {"from", f.scene.scale_from},
+                {"road_height_model_units", f.fuse_report.road_height}};
   r["observed_pixels"] = counts_json(f.fuse_report.observed);
   r["future_pixels"] = counts_json(f.fuse_report.future);
   r["moving_pixels"] = f.fuse_report.moving_pixels;

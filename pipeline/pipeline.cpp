@@ -283,13 +283,32 @@ class Run {
     p.options = options.dump();
   }
 
+  // The camera height a fusion scales by: the one given, else the prediction's (a calib.txt), else the
+  // assumed one.
+  static fusion::FuseOptions with_camera_height(fusion::FuseOptions o, const Prediction& p) {
+    if (o.camera_height > 0) {
+      if (o.camera_height_from.empty()) o.camera_height_from = "given";
+      return o;
+    }
+    const nlohmann::json recorded = nlohmann::json::parse(p.options.empty() ? "{}" : p.options, nullptr, false);
+    if (recorded.is_object() && recorded.contains("camera_height") && recorded["camera_height"].is_number() &&
+        recorded["camera_height"].get<double>() > 0) {
+      o.camera_height = recorded["camera_height"].get<double>();
+      o.camera_height_from = "the clip's KITTI calib.txt";
+    } else {
+      o.camera_height = kAssumedCameraHeight;
+      o.camera_height_from = "assumed (a dash camera; --camera-height gives the real one)";
+    }
+    return o;
+  }
+
   // Streams the windows finished so far (see Callbacks::on_partial), paced by PartialPace.
   void stream_partial(const Prediction& so_far) {
     if (!pace_.due()) return;
     const auto start = Clock::now();
     try {
       auto partial = std::make_shared<PartialScene>();
-      partial->scene = fusion::fuse_prediction(so_far, o_.fuse);
+      partial->scene = fusion::fuse_prediction(so_far, with_camera_height(o_.fuse, so_far));
       partial->splats = splat::init_from_scene(partial->scene, o_.splats);
       cb_.on_partial(std::move(partial));
     } catch (const Error& e) {  // windows that do not chain yet: the next call may
@@ -306,8 +325,9 @@ class Run {
 
   void fuse() {
     if (!result_.has_prediction) throw Error(in_.source + ": nothing to fuse (no prediction)");
+    const fusion::FuseOptions options = with_camera_height(o_.fuse, result_.prediction);
     const auto start = Clock::now();
-    result_.scene = fusion::fuse_prediction(result_.prediction, o_.fuse, &result_.fuse_report);
+    result_.scene = fusion::fuse_prediction(result_.prediction, options, &result_.fuse_report);
     const double fusion_seconds = seconds_since(start);
     for (const auto& w : result_.fuse_report.warnings) spdlog::warn("{}", w);
     result_.prediction_error = fusion::instance_prediction_errors(result_.scene);

@@ -36,6 +36,9 @@
 namespace lfg::pipeline {
 
 enum class Stage { Decode, Predict, Refine, Fuse, Splats, Export };
+
+// Metres above the road of a dash camera whose height nobody gave: the scene is scaled by it, and says so.
+inline constexpr double kAssumedCameraHeight = 1.5;
 const char* stage_name(Stage stage);
 
 // Where a run starts. A clip file (or folder of frames) is decoded; frames in memory go straight to
@@ -76,6 +79,8 @@ struct Options {
   PredictOptions predict;       // window, size, threads, device; cache_dir keeps finished windows
   Semantics semantics = Semantics::Model;  // of the observed frames, set in the predict stage
   pose::RefineOptions refine;   // a prediction that records a refinement already is not refined again
+  // fuse.camera_height 0: the height the prediction records (a KITTI calib.txt beside the frames: 1.65
+  // m), else kAssumedCameraHeight, recorded as an assumption (Scene4D::scale_from).
   fusion::FuseOptions fuse;
   splat::InitOptions splats;
   splat::ExportOptions exports;

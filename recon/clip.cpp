@@ -105,8 +105,10 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
     clip.intrinsics = options.intrinsics;
     if (const fs::path calib = find_calib_beside(path); !clip.intrinsics.valid() && !calib.empty()) {
       clip.intrinsics = read_projection_calib(calib);
-      spdlog::info("{}: camera intrinsics from {}: fx {} fy {} cx {} cy {}", clip.source, calib.string(),
-                   clip.intrinsics.fx, clip.intrinsics.fy, clip.intrinsics.cx, clip.intrinsics.cy);
+      clip.camera_height = kKittiCameraHeight;
+      spdlog::info("{}: camera intrinsics from {}: fx {} fy {} cx {} cy {}; KITTI's camera height, {} m", clip.source,
+                   calib.string(), clip.intrinsics.fx, clip.intrinsics.fy, clip.intrinsics.cx, clip.intrinsics.cy,
+                   kKittiCameraHeight);
     }
     return clip;
   }

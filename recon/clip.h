@@ -10,6 +10,9 @@
 
 namespace lfg {
 
+// The height of KITTI's cameras above the road (Geiger et al., "Vision meets robotics", 2013: 1.65 m).
+constexpr double kKittiCameraHeight = 1.65;
+
 // Frame rate assumed for a folder of images when none is given (load_clip logs that it assumed it).
 constexpr double kDefaultFolderFps = 10;
 
@@ -40,6 +43,9 @@ struct Clip {
   std::vector<int> tick;            // grid tick of each sampled frame: frame_index = tick_frame(tick)
   std::vector<double> time;         // seconds of each sampled frame: frame_index / fps
   Intrinsics intrinsics;            // when known (synthetic clips); invalid otherwise
+  // The camera's height above the road in metres when the clip says it: a KITTI calib.txt beside its
+  // frames means KITTI's rig (kKittiCameraHeight); 0 = unknown. Fusion scales scenes to metres by it.
+  double camera_height = 0;
 
   int width() const { return frames.empty() ? 0 : frames[0].cols; }
   int height() const { return frames.empty() ? 0 : frames[0].rows; }

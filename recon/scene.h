@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "recon/prediction.h"
@@ -96,6 +97,12 @@ struct Scene4D {
   std::vector<WindowAlignment> windows;
   float voxel_size = 0;
   bool has_semantics = false, has_motion = false;
+  // Units of every position (points, cameras, objects, voxel size): metres when metres_per_unit is 1
+  // (the scene was scaled by the camera's height above the road, or is ground truth), the model's own
+  // when it is 0 (unknown). scale_from says where the metres came from.
+  double metres_per_unit = 0;
+  std::string scale_from;
+  bool metric() const { return metres_per_unit > 0; }
 };
 
 }  // namespace lfg

@@ -1,6 +1,8 @@
 #include "recon/fusion/fuse.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <future>
 #include <map>
 #include <optional>
@@ -8,6 +10,7 @@
 #include "recon/error.h"
 #include "recon/fusion/aligned_frame.h"
 #include "recon/fusion/filtered_frames.h"
+#include "recon/fusion/metric_scale.h"
 #include "recon/fusion/voxel_grid.h"
 #include "recon/semantics.h"
 
@@ -314,6 +317,22 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   std::stable_sort(scene.dynamic_frames.begin(), scene.dynamic_frames.end(), [&](const DynamicFrame& a, const DynamicFrame& b) {
     return order(a.time, a.is_future, a.predicted_from) < order(b.time, b.is_future, b.predicted_from);
   });
+  if (p.kind == Prediction::Kind::GroundTruth) {
+    scene.metres_per_unit = 1;
+    scene.scale_from = "ground truth";
+  } else if (o.camera_height > 0) {
+    const double h = camera_road_height(p, observed, chain, filtered, o.chain.ground);
+    if (std::isfinite(h) && h > 0) {
+      report.road_height = h;
+      scale_scene(scene, o.camera_height / h);
+      scene.metres_per_unit = 1;
+      char from[160];
+      std::snprintf(from, sizeof from, "%s: the camera %.3g m above the road", o.camera_height_from.c_str(), o.camera_height);
+      scene.scale_from = from;
+    } else {
+      report.warnings.push_back("no road plane in the sampled frames: the scene stays in the model's units, not metres");
+    }
+  }
   report.filtered_frames = filtered.filtered();
   report.filter_requests = filtered.requests();
   if (report.out_of_grid > 0)

@@ -36,6 +36,11 @@ struct FuseOptions {
   // 0 holds out nothing.
   int hold_out_every = 0;
   MotionSource motion = MotionSource::Auto;
+  // Metres: the scene is scaled so that the camera rides this far above the road (metric_scale.h);
+  // camera_height_from says why (recorded as Scene4D::scale_from). 0 keeps the model's units. Ground
+  // truth is in metres already and is never scaled.
+  double camera_height = 0;
+  std::string camera_height_from;
   ClusterOptions clusters;
   ObjectTrackOptions tracking;
   MotionFallbackOptions fallback;
@@ -49,6 +54,7 @@ struct FuseReport {
   std::string motion_source;        // "motion head", "geometry (no motion head)", "none"
   std::string chain_scale;          // "ground" or "overlap" (window_chain.h)
   int ground_scaled_windows = 0;    // windows whose scale came from the road plane
+  double road_height = 0;           // the camera's height above the road in the model's units (0: not fitted)
   int filtered_frames = 0;          // frames the filter ran on (each once: filtered_frames.h)
   int filter_requests = 0;          // masks the steps asked for (chaining, road planes, voxel size, fusion)
   std::vector<std::string> warnings;

@@ -191,6 +191,10 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   j["format"] = "lfg4d-scene";
   j["version"] = kSceneFormatVersion;
   j["voxel_size"] = s.voxel_size;
+  // Which units every position is in, and where the metres came from (optional when read: older scenes
+  // are in the model's units).
+  j["units"] = s.metric() ? json{{"name", "metres"}, {"from", s.scale_from}}
+                          : json{{"name", "model units"}, {"from", "the model's own scale (no camera height)"}};
   j["has_semantics"] = s.has_semantics;
   j["has_motion"] = s.has_motion;
   j["arrays"] = "scene.npz";
@@ -247,6 +251,10 @@ Scene4D load_scene(const std::filesystem::path& dir) {
   Scene4D s;
   try {
     s.voxel_size = j.at("voxel_size").get<float>();
+    if (j.contains("units") && j["units"].is_object() && j["units"].value("name", "") == "metres") {
+      s.metres_per_unit = 1;
+      s.scale_from = j["units"].value("from", "");
+    }
     s.has_semantics = j.at("has_semantics").get<bool>();
     s.has_motion = j.at("has_motion").get<bool>();
     s.static_cloud = read_cloud(npz, "static_", file);

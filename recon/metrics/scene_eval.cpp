@@ -58,6 +58,13 @@ WholeClipScores score_whole_clip(const std::vector<Eigen::Matrix4d>& estimate, c
   }
   s.trajectory = acc.scores();
   s.motion = summarise_motion(aligned, up);
+  const Sim3 rigid = umeyama_sim3(estimated_centres, true_centres, false);
+  double squared = 0;
+  for (size_t i = 0; i < estimated_centres.size(); ++i) {
+    squared += (rigid.apply(estimated_centres[i]) - true_centres[i]).squaredNorm();
+    if (i > 0) s.path_length_unscaled += (estimated_centres[i] - estimated_centres[i - 1]).norm();
+  }
+  s.ate_unscaled = estimated_centres.empty() ? 0 : std::sqrt(squared / estimated_centres.size());
   return s;
 }
 

@@ -46,6 +46,9 @@ Eigen::Vector3d up_axis(const std::vector<Eigen::Matrix4d>& cam_to_world);
 struct WholeClipScores {
   TrajectoryScores trajectory;  // ATE, mean RPE, frames, pairs
   Sim3 alignment;               // estimate -> truth
+  // Without the scale: ATE after the rigid fit alone, and the path in the estimate's own units, which
+  // are the truth's when the scene is metric (Scene4D::metres_per_unit) and the truth is in metres.
+  double ate_unscaled = 0, path_length_unscaled = 0;
   MotionSummary motion;         // of the aligned estimate
 };
 WholeClipScores score_whole_clip(const std::vector<Eigen::Matrix4d>& estimate, const std::vector<Eigen::Matrix4d>& truth,

@@ -19,6 +19,9 @@ const char* const kSceneEvalJsonKeys = R"(Whole-clip JSON keys (lfg4d eval --sce
     ate                             RMSE of camera centres after one Sim(3) Umeyama fit over all frames
     rpe_rot_deg, rpe_trans, pairs   mean RPE over consecutive frames (degrees; truth units after the scale)
     sim3_scale                      scale of that fit (estimate -> truth units)
+    ate_unscaled                    RMSE of camera centres after a rigid fit alone (no scale): the estimate's
+                                    own units against the truth's (metres against metres for a metric scene)
+    path_length_unscaled, path_ratio_unscaled   the estimate's own path, and its ratio to the truth's
     path_length, path_ratio         path of the aligned centres, and its ratio to the truth's
     heading_abs_deg, heading_net_deg   sum of |yaw steps| and signed sum, about up (aligned cameras)
     end_rotation_deg                rotation angle between the first and the last camera
@@ -48,6 +51,9 @@ json scores_json(const WholeClipScores& s, double truth_path) {
   j["rpe_trans"] = number_or_null(t.pairs > 0, t.rpe_trans);
   j["pairs"] = t.pairs;
   j["sim3_scale"] = s.alignment.scale;
+  j["ate_unscaled"] = number_or_null(t.valid, s.ate_unscaled);
+  j["path_length_unscaled"] = s.path_length_unscaled;
+  j["path_ratio_unscaled"] = number_or_null(truth_path > 0, s.path_length_unscaled / truth_path);
   return j;
 }
 
@@ -128,6 +134,8 @@ std::string scene_report_table(const SceneEvalReport& r) {
   row("RPE rotation deg (mean)", "/rpe_rot_deg", 3);
   row("RPE translation (mean, truth units)", "/rpe_trans", 3);
   row("Sim(3) scale", "/sim3_scale", 4);
+  row("ATE without the scale (rigid fit)", "/ate_unscaled", 3);
+  row("own path length / truth's", "/path_ratio_unscaled", 3);
   row("path length (truth units)", "/path_length", 3);
   row("path length / truth's", "/path_ratio", 3);
   row("heading change deg (sum |yaw steps|)", "/heading_abs_deg", 2);

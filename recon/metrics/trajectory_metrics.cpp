@@ -14,7 +14,7 @@ Eigen::Matrix4d Sim3::apply(const Eigen::Matrix4d& pose) const {
   return out;
 }
 
-Sim3 umeyama_sim3(const std::vector<Eigen::Vector3d>& pred, const std::vector<Eigen::Vector3d>& gt) {
+Sim3 umeyama_sim3(const std::vector<Eigen::Vector3d>& pred, const std::vector<Eigen::Vector3d>& gt, bool with_scale) {
   Sim3 sim;
   const size_t n = std::min(pred.size(), gt.size());
   if (n == 0) return sim;
@@ -29,7 +29,7 @@ Sim3 umeyama_sim3(const std::vector<Eigen::Vector3d>& pred, const std::vector<Ei
     sim.translation = mg - mp;
     return sim;
   }
-  const Eigen::Matrix4d t = Eigen::umeyama(p, g, true);
+  const Eigen::Matrix4d t = Eigen::umeyama(p, g, with_scale);
   sim.rotation = t.topLeftCorner<3, 3>();
   sim.scale = std::cbrt(sim.rotation.determinant());  // umeyama returns s R in the top-left block
   sim.rotation /= sim.scale;

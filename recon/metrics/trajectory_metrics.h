@@ -16,9 +16,10 @@ struct Sim3 {
   Eigen::Matrix4d apply(const Eigen::Matrix4d& pose) const;
 };
 
-// Least-squares similarity mapping `pred` points onto `gt` (Umeyama 1991). With fewer than 3
+// Least-squares similarity mapping `pred` points onto `gt` (Umeyama 1991); with WITH_SCALE false, the
+// rigid motion alone (scale 1: the estimate's own units must be the truth's). With fewer than 3
 // points, or all predicted points equal, it falls back to a translation of the means.
-Sim3 umeyama_sim3(const std::vector<Eigen::Vector3d>& pred, const std::vector<Eigen::Vector3d>& gt);
+Sim3 umeyama_sim3(const std::vector<Eigen::Vector3d>& pred, const std::vector<Eigen::Vector3d>& gt, bool with_scale = true);
 
 // Rotation angle of a 3x3 rotation in degrees, atan2(sin, cos) with sin from the skew part and cos from
 // the trace: exact for small angles, where acos of the trace alone loses half the digits (float poses

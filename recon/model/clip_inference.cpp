@@ -68,6 +68,7 @@ Prediction Predictor::predict(const Clip& clip, const PredictOptions& options, c
     const Intrinsics k = view.to_network(clip.intrinsics);
     run_options["clip_intrinsics"] = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}};
   }
+  if (clip.camera_height > 0) run_options["camera_height"] = clip.camera_height;  // metres: fusion's scale
   result.options = run_options.dump();
 
   if (!options.cache_dir.empty()) ensure_writable_dir(options.cache_dir);

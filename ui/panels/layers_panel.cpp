@@ -44,6 +44,8 @@ void LayersPanel::draw(PanelContext& context) {
     ImGui::Text("%zu frames, %zu instances, %zu splats", s.cameras.size(), s.instances.size(),
                 context.scene->splats.static_gaussians.size() + context.scene->splats.dynamic_count());
     ImGui::Text("sort %.1f ms", context.view.last_sort_ms());
+    // Which units the scene's distances are in, and why (the viewer's measurements read in them).
+    ImGui::TextWrapped("units: %s", s.metric() ? ("metres, " + s.scale_from).c_str() : "the model's own (no metric scale)");
   }
 }
 
