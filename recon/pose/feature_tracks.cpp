@@ -7,13 +7,6 @@
 
 namespace lfg::pose {
 
-cv::Mat gray_image(const PredictedFrame& frame, int width, int height) {
-  const cv::Mat rgb(height, width, CV_8UC3, const_cast<uint8_t*>(frame.image.data()));
-  cv::Mat gray;
-  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
-  return gray;
-}
-
 int Track::length() const {
   int n = 0;
   for (bool s : seen) n += s;

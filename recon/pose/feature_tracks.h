@@ -7,12 +7,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "recon/prediction.h"
-
 namespace lfg::pose {
-
-// A frame's image (RGB8, width x height) as the 8-bit grey that tracking and optical flow take.
-cv::Mat gray_image(const PredictedFrame& frame, int width, int height);
 
 struct TrackOptions {
   int max_corners = 500;

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "recon/error.h"
+#include "recon/gray_image.h"
 
 namespace lfg::pose {
 namespace {
@@ -91,7 +92,7 @@ WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>
   std::vector<Eigen::Isometry3d> initial;
   const Eigen::Isometry3d ref_to_world = rigid(observed[0]->cam_to_world);
   for (const PredictedFrame* f : observed) {
-    gray.push_back(gray_image(*f, p.width, p.height));
+    gray.push_back(lfg::gray_image(*f, p.width, p.height));
     depth.push_back({f->local_points.data() + 2, p.width, p.height, 3});
     initial.push_back(ref_to_world.inverse() * rigid(f->cam_to_world));
   }

@@ -3,15 +3,12 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <utility>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 #include "recon/error.h"
-#include "recon/fusion/aligned_frame.h"
-#include "recon/fusion/motion_fallback.h"
-#include "recon/pose/feature_tracks.h"
+#include "recon/fusion/object_regions.h"
+#include "recon/gray_image.h"
 #include "recon/semantics.h"
 
 namespace lfg::teach {
@@ -23,59 +20,6 @@ cv::Mat movable_pixels(const PredictedFrame& f, int w, int h) {
   for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
     if (can_move(static_cast<SemanticClass>(f.label(p)))) mask.data[p] = 255;
   return mask;
-}
-
-// The first frame's candidates without semantics: what fusion's geometric motion check flags.
-cv::Mat geometric_candidates(const std::vector<PredictedFrame>& window, int w, int h) {
-  cv::Mat mask = cv::Mat::zeros(h, w, CV_8U);
-  std::vector<double> times;
-  for (const PredictedFrame& f : window) times.push_back(f.time);
-  std::vector<std::vector<uint8_t>> keep(window.size());  // each frame filtered once, as in fusion
-  fusion::FilterCounts ignored;
-  for (size_t k = 0; k < window.size(); ++k) fusion::filter_frame(window[k], w, h, fusion::FilterOptions{}, keep[k], ignored);
-  const fusion::MotionFallbackResult moving = fusion::geometric_motion(
-      static_cast<int>(window.size()), [&](int k) { return fusion::align_frame(window[k], w, h, fusion::Sim3{}, keep[k]); },
-      times, fusion::MotionFallbackOptions{});
-  for (uint32_t p : moving.moving_pixels.front()) mask.data[p] = 255;
-  return mask;
-}
-
-// Connected regions of a candidate mask, cut where the depth jumps (a parked car behind a driving
-// one is another object even where they touch in the image). Labels CV_32S, 0 = none; returns the
-// label count (including 0).
-int object_regions(const cv::Mat& candidates, const PredictedFrame& f, int w, int h, cv::Mat& labels) {
-  constexpr float kDepthJump = 0.05f;
-  cv::Mat cut = candidates.clone();
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const float d = f.depth(static_cast<size_t>(y) * w + x);
-      auto jumps = [&](int xn, int yn) {
-        if (xn >= w || yn >= h) return false;
-        const float dn = f.depth(static_cast<size_t>(yn) * w + xn);
-        return std::abs(dn - d) > kDepthJump * std::min(dn, d);
-      };
-      if (jumps(x + 1, y) || jumps(x, y + 1)) cut.at<uint8_t>(y, x) = 0;
-    }
-  const int count = cv::connectedComponents(cut, labels, 4, CV_32S);
-  // The cut pixels themselves join the neighbouring region nearest in depth (else every object
-  // would lose its outline).
-  const cv::Mat cut_labels = labels.clone();
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!candidates.at<uint8_t>(y, x) || cut_labels.at<int>(y, x)) continue;
-      const float d = f.depth(static_cast<size_t>(y) * w + x);
-      float best = std::numeric_limits<float>::max();
-      for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-        const int xn = x + dx, yn = y + dy;
-        if (xn < 0 || yn < 0 || xn >= w || yn >= h || !cut_labels.at<int>(yn, xn)) continue;
-        const float gap = std::abs(f.depth(static_cast<size_t>(yn) * w + xn) - d);
-        if (gap < best) {
-          best = gap;
-          labels.at<int>(y, x) = cut_labels.at<int>(yn, xn);
-        }
-      }
-    }
-  return count;
 }
 
 // Mean distance of the window's points from their cameras (pi3's normalisation of a window).
@@ -127,10 +71,11 @@ MotionLabelReport label_motion(std::vector<PredictedFrame>& window, int w, int h
       throw Error("label_motion: every frame needs its image and points at the window's size, and all or none semantics");
   for (PredictedFrame& f : window) f.motion.assign(pixels, 0.0f);
   MotionLabelReport report;
-  if (n < 2) return report;
+  // The instances are the segmentation's vehicle and person regions: without semantics there are none.
+  if (n < 2 || !window.front().has_semantics()) return report;
 
   std::vector<cv::Mat> gray;
-  for (const PredictedFrame& f : window) gray.push_back(pose::gray_image(f, w, h));
+  for (const PredictedFrame& f : window) gray.push_back(gray_image(f, w, h));
   const cv::Ptr<cv::DISOpticalFlow> flow = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
   std::vector<cv::Mat> forward(n - 1), backward(n - 1);
   for (size_t t = 0; t + 1 < n; ++t) {
@@ -140,13 +85,10 @@ MotionLabelReport label_motion(std::vector<PredictedFrame>& window, int w, int h
   const double scale = mean_distance(window);
   if (!(scale > 0)) return report;
 
-  const bool semantic = window.front().has_semantics();
-  std::vector<cv::Mat> labels(n);  // per frame, its object regions (with semantics)
+  std::vector<cv::Mat> labels(n);  // per frame, its object regions
   std::vector<int> label_count(n, 0);
-  if (semantic)
-    for (size_t t = 0; t < n; ++t) label_count[t] = object_regions(movable_pixels(window[t], w, h), window[t], w, h, labels[t]);
-  else
-    label_count[0] = object_regions(geometric_candidates(window, w, h), window[0], w, h, labels[0]);
+  for (size_t t = 0; t < n; ++t)
+    label_count[t] = fusion::object_regions(movable_pixels(window[t], w, h), &window[t].local_points[2], 3, labels[t]);
   const cv::Mat& regions = labels[0];
   std::vector<int> area(label_count[0], 0);
   for (size_t p = 0; p < pixels; ++p) ++area[regions.at<int>(static_cast<int>(p))];
@@ -198,27 +140,18 @@ MotionLabelReport label_motion(std::vector<PredictedFrame>& window, int w, int h
           const int p = pixel_at(k.x, k.y, w, h);
           if (p >= 0) hits.data[p] = 255;
         }
-      std::vector<uint8_t> in_object(pixels, 0);
-      if (semantic) {
-        // The frame's own object regions that the tracks land in make the mask: the segmenter's
-        // outline, not the flow's spread of the first frame's pixels.
-        std::vector<int> landed(label_count[t], 0), size(label_count[t], 0);
-        for (size_t p = 0; p < pixels; ++p) {
-          const int l = labels[t].at<int>(static_cast<int>(p));
-          ++size[l];
-          if (hits.data[p]) ++landed[l];
-        }
-        for (size_t p = 0; p < pixels; ++p) {
-          const int l = labels[t].at<int>(static_cast<int>(p));
-          in_object[p] = l > 0 && landed[l] * 4 >= size[l];
-        }
-      } else {
-        // Flow spreads a region's pixels apart as it comes closer: close the gaps between them.
-        cv::morphologyEx(hits, hits, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-        for (size_t p = 0; p < pixels; ++p) in_object[p] = hits.data[p] != 0;
+      // The frame's own object regions that the tracks land in make the mask: the segmenter's outline,
+      // not the flow's spread of the first frame's pixels.
+      std::vector<int> landed(label_count[t], 0), size(label_count[t], 0);
+      for (size_t p = 0; p < pixels; ++p) {
+        const int l = labels[t].at<int>(static_cast<int>(p));
+        ++size[l];
+        if (hits.data[p]) ++landed[l];
       }
-      for (size_t p = 0; p < pixels; ++p)
-        if (in_object[p]) window[t].motion[p] = 1.0f;
+      for (size_t p = 0; p < pixels; ++p) {
+        const int l = labels[t].at<int>(static_cast<int>(p));
+        if (l > 0 && landed[l] * 4 >= size[l]) window[t].motion[p] = 1.0f;
+      }
     }
   }
   return report;

@@ -1,10 +1,10 @@
 #pragma once
 // Motion pseudo-labels for teacher files (`lfg4d teach`), the rule of the LFG paper (Sec. 3.4) with
 // tools this project has in place of its teachers:
-//  - instances in the window's first frame: connected regions of vehicle and person pixels when the
-//    frames have semantics (a segmenter's, in place of Grounded SAM2), else the regions that fusion's
-//    geometric motion check flags (recon/fusion/motion_fallback.h); regions are cut where the depth
-//    jumps by more than 5 %, so a parked car touching a driving one in the image is another object;
+//  - instances in the window's first frame: connected regions of vehicle and person pixels (a
+//    segmenter's, in place of Grounded SAM2; without semantics there are none), cut where the depth
+//    jumps by more than 5 %, so a parked car touching a driving one in the image is another object
+//    (recon/fusion/object_regions.h);
 //  - 2D tracks: every pixel of an instance is carried frame to frame by dense optical flow (OpenCV's
 //    DIS, in place of CoTracker3), and dropped where the forward and backward flow disagree;
 //  - 3D displacement: tracked pixels are lifted with the teacher's world points; d_t is the median
@@ -15,9 +15,8 @@
 //    `min_moving_steps` steps;
 //  - forward-backward check: a track is dropped where the backward flow misses its start by more
 //    than `max_flow_error` px plus a tenth of the flow (fast objects' flow is less exact);
-//  - masks, in every frame: with semantics, that frame's own object regions that a quarter or more of
-//    a dynamic instance's tracks land in (the segmenter's outline, not the flow's spread); without,
-//    the tracked pixels closed over small gaps.
+//  - masks, in every frame: that frame's own object regions that a quarter or more of a dynamic
+//    instance's tracks land in (the segmenter's outline, not the flow's spread).
 // World points are the teacher's own world frame, which already compensates the ego-motion.
 #include <vector>
 
@@ -39,7 +38,7 @@ struct MotionLabelReport {
 };
 
 // Fills `motion` (0 or 1 per pixel) of every frame of one window, given in time order with its
-// images and world points (semantics optional: all frames or none).
+// images and world points (semantics: all frames or none; without, nothing is labelled).
 MotionLabelReport label_motion(std::vector<PredictedFrame>& window, int width, int height,
                                const MotionLabelOptions& options = {});
 
