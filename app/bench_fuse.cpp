@@ -299,7 +299,7 @@ void run_bench_fuse(const BenchFuseOptions& o) {
     fuse_report = std::move(fused.fuse_report);
   }
   report("fuse_prediction (whole window)", points, fusing, read_pass, "read pass");
-  std::printf("    (%zu moving pixels tracked as objects, motion from the %s)\n", fuse_report.moving_pixels,
+  std::printf("    (%zu moving pixels tracked as objects, motion: %s)\n", fuse_report.moving_pixels,
               fuse_report.motion_source.c_str());
   splat_figures::run(o.repeats);
   (void)sink;

@@ -56,8 +56,11 @@ void add_fusion_options(CLI::App& cmd, FuseCommandOptions& o) {
       ->capture_default_str()->check(non_negative_number())->group(group);
   cmd.add_option("--normal-edge", o.normal_edge, "Drop pixels whose normal turns by more than this many degrees (0 = off)")
       ->capture_default_str()->check(number_in(0.0, 180.0))->group(group);
-  cmd.add_option("--motion", o.motion, "Moving pixels from: auto (head if present, else geometry), head, geometry, none")
-      ->capture_default_str()->check(CLI::IsMember({"auto", "head", "geometry", "none"}))->group(group);
+  cmd.add_option("--motion", o.motion,
+                 "Moving pixels from: model (the motion head, if any), geometric (optical flow against the static world's, on the "
+                 "vehicle and person regions), both (their union; either alone where the prediction lacks what the other "
+                 "needs), none (see docs/fusion-and-outputs.md)")
+      ->capture_default_str()->check(CLI::IsMember({"model", "geometric", "both", "none"}))->group(group);
   cmd.add_option("--max-motion", o.max_motion, "Motion probability above which a pixel is moving")
       ->capture_default_str()->check(number_in(0.0, 1.0))->group(group);
   cmd.add_option("--chain-scale", o.chain_scale,
@@ -111,10 +114,7 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
   o.chain.scale = fusion::parse_chain_scale(c.chain_scale);
   o.fuse_future = !c.no_future;
   o.hold_out_every = c.hold_out;
-  o.motion = c.motion == "head" ? fusion::MotionSource::Head
-             : c.motion == "geometry" ? fusion::MotionSource::Geometry
-             : c.motion == "none" ? fusion::MotionSource::None
-                                  : fusion::MotionSource::Auto;
+  o.motion = fusion::parse_motion_source(c.motion);
   return o;
 }
 

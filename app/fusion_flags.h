@@ -32,7 +32,7 @@ struct FuseCommandOptions {
   float depth_edge = fusion::FilterOptions{}.depth_edge_rtol, normal_edge = fusion::FilterOptions{}.normal_edge_degrees;
   float max_motion = fusion::ChainOptions{}.max_motion;
   bool keep_sky = false, allow_gaps = false, no_future = false, no_export = false, full_sequence = false;
-  std::string motion = "auto";
+  std::string motion = fusion::to_string(fusion::FuseOptions{}.motion);
   std::string chain_scale = "ground";
   PoseRefineFlags pose_refine;
   int sh_degree = 3;

@@ -1,5 +1,6 @@
 #include "app/pipeline_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -10,7 +11,7 @@ namespace lfg::app {
 void print_fusion(const pipeline::Result& r, const pipeline::Options& options, std::FILE* log) {
   const Scene4D& scene = r.scene;
   const fusion::FuseReport& report = r.fuse_report;
-  std::fprintf(log, "fused %d observed + %d predicted frames from %zu windows in %.2f s (moving pixels from the %s)\n",
+  std::fprintf(log, "fused %d observed + %d predicted frames from %zu windows in %.2f s (motion: %s)\n",
                report.observed_frames, report.future_frames, scene.windows.size(), r.seconds.fuse,
                report.motion_source.c_str());
   for (const auto& w : scene.windows)
@@ -28,6 +29,13 @@ void print_fusion(const pipeline::Result& r, const pipeline::Options& options, s
   std::fprintf(log, "  static cloud %zu points (voxel %.4g), predicted cloud %zu points, %zu moving objects, %zu dynamic frames\n",
                scene.static_cloud.size(), scene.voxel_size, scene.predicted_cloud.size(), scene.instances.size(),
                scene.dynamic_frames.size());
+  int moving_tracks = 0;
+  for (const auto& t : report.motion_tracks) moving_tracks += t.moving;
+  if (!report.motion_tracks.empty())
+    std::fprintf(log, "  geometric motion: %d of %zu vehicle and person tracks moving\n", moving_tracks, report.motion_tracks.size());
+  if (report.moving_vehicle_share >= 0)
+    std::fprintf(log, "  moving: %.1f %% of the vehicle pixels, %.1f %% of the others\n", 100 * report.moving_vehicle_share,
+                 100 * std::max(report.moving_other_share, 0.0));
   const auto& error = r.prediction_error.all;
   if (error.pairs > 0)
     std::fprintf(log, "  predicted object poses vs later observed: %d pairs, mean %.3g (max %.3g) world units, %.2f deg\n",

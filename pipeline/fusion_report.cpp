@@ -32,6 +32,18 @@ nlohmann::json counts_json(const fusion::FilterCounts& c) {
           {"low_confidence", c.low_confidence}, {"sky", c.sky}, {"depth_edge", c.depth_edge}, {"normal_edge", c.normal_edge}};
 }
 
+// The geometric method's candidates (fusion/geometric_motion.h) and how much of the frames moves.
+nlohmann::json motion_json(const fusion::FuseReport& f) {
+  auto share = [](double s) { return s >= 0 ? nlohmann::json(s) : nlohmann::json(); };
+  nlohmann::json j = {{"vehicle_pixels_moving", share(f.moving_vehicle_share)}, {"other_pixels_moving", share(f.moving_other_share)}};
+  j["tracks"] = nlohmann::json::array();
+  for (const auto& t : f.motion_tracks)
+    j["tracks"].push_back({{"id", t.id}, {"label", t.label}, {"first_frame", t.first_frame}, {"last_frame", t.last_frame},
+                           {"frames", t.frames}, {"steps", t.steps}, {"contact_steps", t.contact_steps},
+                           {"residual_px", t.residual_px}, {"speed_mps", t.speed_mps}, {"moving", t.moving}});
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json fusion_report_json(const Result& f, double fusion_seconds) {
@@ -47,6 +59,7 @@ nlohmann::json fusion_report_json(const Result& f, double fusion_seconds) {
   r["observed_pixels"] = counts_json(f.fuse_report.observed);
   r["future_pixels"] = counts_json(f.fuse_report.future);
   r["moving_pixels"] = f.fuse_report.moving_pixels;
+  r["motion"] = motion_json(f.fuse_report);
   r["instance_prediction_error"] = prediction_error_json(f.prediction_error);
   r["pose_refinement"] = f.refinement;
   r["warnings"] = f.fuse_report.warnings;

@@ -86,20 +86,23 @@ std::vector<Cluster> cluster_pixels(const FrameGeometry& f, const std::vector<ui
     auto& px = out[cluster_of[root]].pixels;
     px.insert(px.end(), regions[r].begin(), regions[r].end());
   }
-  for (auto& c : out) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    std::array<uint32_t, kNumClasses> votes{};
-    for (uint32_t i : c.pixels) {
-      sum += point(i).cast<double>();
-      if (f.labels && f.labels[i] < kNumClasses) ++votes[f.labels[i]];
-    }
-    c.centroid = (sum / static_cast<double>(c.pixels.size())).cast<float>();
-    double r2 = 0;
-    for (uint32_t i : c.pixels) r2 += (point(i) - c.centroid).squaredNorm();
-    c.radius = static_cast<float>(std::sqrt(r2 / c.pixels.size()));
-    if (f.labels) c.label = static_cast<uint8_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
-  }
+  for (auto& c : out) describe_cluster(f, c);
   return out;
+}
+
+void describe_cluster(const FrameGeometry& f, Cluster& c) {
+  auto point = [&](size_t i) { return Eigen::Map<const Eigen::Vector3f>(f.world + 3 * i); };
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::array<uint32_t, kNumClasses> votes{};
+  for (uint32_t i : c.pixels) {
+    sum += point(i).cast<double>();
+    if (f.labels && f.labels[i] < kNumClasses) ++votes[f.labels[i]];
+  }
+  c.centroid = (sum / static_cast<double>(c.pixels.size())).cast<float>();
+  double r2 = 0;
+  for (uint32_t i : c.pixels) r2 += (point(i) - c.centroid).squaredNorm();
+  c.radius = static_cast<float>(std::sqrt(r2 / c.pixels.size()));
+  if (f.labels) c.label = static_cast<uint8_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
 }
 
 }  // namespace lfg::fusion

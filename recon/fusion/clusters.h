@@ -31,4 +31,7 @@ struct FrameGeometry {
 std::vector<Cluster> cluster_pixels(const FrameGeometry& frame, const std::vector<uint8_t>& mask,
                                     const ClusterOptions& options);
 
+// Fills a cluster's centroid, radius and label from its pixels (non-empty).
+void describe_cluster(const FrameGeometry& frame, Cluster& cluster);
+
 }  // namespace lfg::fusion

@@ -7,8 +7,10 @@
 
 #include "recon/error.h"
 #include "recon/fusion/aligned_frame.h"
+#include "recon/fusion/dense_flow.h"
 #include "recon/fusion/filtered_frames.h"
 #include "recon/fusion/voxel_grid.h"
+#include "recon/gray_image.h"
 #include "recon/semantics.h"
 
 namespace lfg::fusion {
@@ -80,17 +82,39 @@ struct MovingPart {
   std::vector<PointCloud> clouds;  // per object, voxel-downsampled, then the unclustered rest
 };
 
-MovingPart moving_part(const AlignedFrame& a, const std::vector<uint8_t>& moving, float voxel, const ClusterOptions& co) {
+// KNOWN: the geometric method's moving regions of the frame (or null), each an object already, with its
+// identity over the clip; the rest of the moving pixels (the motion head's) are clustered.
+MovingPart moving_part(const AlignedFrame& a, const std::vector<uint8_t>& moving, float voxel, const ClusterOptions& co,
+                       const std::vector<GeometricMotionResult::Region>* known) {
   const PredictedFrame& f = *a.source;
   FrameGeometry g{a.width, a.height, a.world.data(), a.depth.data(), a.labels.empty() ? nullptr : a.labels.data()};
-  auto clusters = cluster_pixels(g, moving, co);
-  MovingPart part;
   std::vector<uint8_t> clustered(a.pixels(), 0);
-  for (auto& c : clusters) {
+  std::vector<Cluster> clusters;
+  std::vector<int> identity;
+  for (const auto& region : known ? *known : std::vector<GeometricMotionResult::Region>{}) {
+    Cluster c;
+    for (uint32_t i : region.pixels)
+      if (moving[i] && !clustered[i]) c.pixels.push_back(i), clustered[i] = 1;
+    if (c.pixels.empty()) continue;
+    describe_cluster(g, c);
+    clusters.push_back(std::move(c));
+    identity.push_back(region.track);
+  }
+  std::vector<uint8_t> rest(moving);
+  for (size_t i = 0; i < rest.size(); ++i) rest[i] = rest[i] && !clustered[i];
+  for (auto& c : cluster_pixels(g, rest, co)) {
+    for (uint32_t i : c.pixels) clustered[i] = 1;
+    clusters.push_back(std::move(c));
+    identity.push_back(-1);
+  }
+  MovingPart part;
+  for (size_t k = 0; k < clusters.size(); ++k) {
+    const Cluster& c = clusters[k];
     ObservedObject o;
     o.centroid = c.centroid;
     o.radius = c.radius;
     o.label = c.label;
+    o.identity = identity[k];
     o.points.reserve(c.pixels.size());
     VoxelGrid grid(voxel);
     for (uint32_t i : c.pixels) {
@@ -99,15 +123,14 @@ MovingPart moving_part(const AlignedFrame& a, const std::vector<uint8_t>& moving
       std::copy_n(rgb_of(f, i), 3, rgb.begin());
       o.points.push_back(p, rgb, label_of(a, i), confidence_of(f, i));
       grid.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i));
-      clustered[i] = 1;
     }
     part.objects.push_back(std::move(o));
     part.clouds.push_back(grid.to_cloud());
   }
-  VoxelGrid rest(voxel);
+  VoxelGrid rest_grid(voxel);
   for (size_t i = 0; i < a.pixels(); ++i)
-    if (moving[i] && !clustered[i]) rest.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i));
-  part.clouds.push_back(rest.to_cloud());
+    if (moving[i] && !clustered[i]) rest_grid.add(&a.world[3 * i], rgb_of(f, i), label_of(a, i), confidence_of(f, i));
+  part.clouds.push_back(rest_grid.to_cloud());
   return part;
 }
 
@@ -127,6 +150,23 @@ DynamicFrame dynamic_frame(const PredictedFrame& f, const MovingPart& part, cons
   }
   return d;
 }
+
+// The share of the observed frames' kept vehicle pixels that are moving, and of the other kept pixels.
+struct MovingShares {
+  size_t vehicle = 0, vehicle_moving = 0, other = 0, other_moving = 0;
+  void add(const AlignedFrame& a, const std::vector<uint8_t>& moving) {
+    for (size_t i = 0; i < a.pixels(); ++i) {
+      if (!a.keep[i]) continue;
+      const bool v = a.labels[i] == static_cast<uint8_t>(SemanticClass::Vehicle);
+      (v ? vehicle : other)++;
+      (v ? vehicle_moving : other_moving) += moving[i];
+    }
+  }
+  void report(FuseReport& r) const {
+    if (vehicle) r.moving_vehicle_share = static_cast<double>(vehicle_moving) / static_cast<double>(vehicle);
+    if (other) r.moving_other_share = static_cast<double>(other_moving) / static_cast<double>(other);
+  }
+};
 
 }  // namespace
 
@@ -181,34 +221,39 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   }
   scene.has_semantics = std::all_of(observed.begin(), observed.end(), [](auto* f) { return f->has_semantics(); });
   const bool head = std::all_of(observed.begin(), observed.end(), [](auto* f) { return f->has_motion(); });
+  const bool images = std::all_of(observed.begin(), observed.end(), [](auto* f) { return !f->image.empty(); });
+  const bool geometry_possible = scene.has_semantics && images;
   MotionSource source = o.motion;
-  if (source == MotionSource::Auto) source = head ? MotionSource::Head : MotionSource::Geometry;
-  if (source == MotionSource::Head && !head) throw Error("the prediction has no motion maps (choose the geometric motion fallback)");
+  if (source == MotionSource::Geometric && !geometry_possible)
+    throw Error(std::string("geometric motion needs every observed frame's ") + (scene.has_semantics ? "image" : "semantics") +
+                " (its vehicle and person regions are the candidates; --motion model or none)");
+  // Model and both take what the prediction has: a plain pi3 (no motion head, no semantics) fuses as static.
+  if (source == MotionSource::Both && !(head && geometry_possible))
+    source = head ? MotionSource::Model : geometry_possible ? MotionSource::Geometric : MotionSource::None;
+  if (source == MotionSource::Model && !head) source = MotionSource::None;
+  if (source == MotionSource::None && o.motion != MotionSource::None)
+    report.warnings.push_back("nothing moves: the prediction has no motion maps" +
+                              std::string(o.motion == MotionSource::Both ? ", nor the semantics and images geometric motion needs" : ""));
+  const bool use_head = source == MotionSource::Model || source == MotionSource::Both;
+  const bool use_geometry = source == MotionSource::Geometric || source == MotionSource::Both;
   scene.has_motion = source != MotionSource::None;
-  report.motion_source = source == MotionSource::Head ? "motion head" : source == MotionSource::Geometry ? "geometry (no motion head)" : "none";
+  report.motion_source = to_string(source);
 
   auto align = [&](const PredictedFrame& f) {
     return align_frame(f, p.width, p.height, chain.window_to_world[f.window], filtered.keep(f));
   };
-  std::vector<std::vector<uint32_t>> fallback;
-  if (source == MotionSource::Geometry) {
-    std::vector<double> times;
-    for (auto* f : observed) times.push_back(f->time);
-    auto result = geometric_motion(static_cast<int>(observed.size()), [&](int k) { return align(*observed[k]); },
-                                   times, o.fallback);
-    fallback = std::move(result.moving_pixels);
-  }
-
   const size_t n = p.pixels();
-  // Which of a frame's pixels are moving, into MOVING (each loop below has its own).
-  auto moving_mask = [&](const AlignedFrame& a, const std::vector<uint32_t>* list, std::vector<uint8_t>& moving) {
+  using Regions = std::vector<GeometricMotionResult::Region>;
+  // Which of a frame's pixels are moving, into MOVING (each loop below has its own): the head's, and
+  // REGIONS (the geometric method's moving objects in the frame, or null).
+  auto moving_mask = [&](const AlignedFrame& a, const Regions* regions, std::vector<uint8_t>& moving) {
     moving.assign(n, 0);
     const PredictedFrame& f = *a.source;
-    if (list) {
-      for (uint32_t i : *list) moving[i] = a.keep[i];
-    } else if (source == MotionSource::Head && f.has_motion()) {
+    if (use_head && f.has_motion())
       for (size_t i = 0; i < n; ++i) moving[i] = a.keep[i] && f.motion[i] > o.chain.max_motion;
-    }
+    if (regions)
+      for (const auto& r : *regions)
+        for (uint32_t i : r.pixels) moving[i] = moving[i] || a.keep[i];
   };
   // A frame's kept, still pixels into GRID; returns how many lay beyond the grid's range.
   auto fuse_static = [&](VoxelGrid& grid, const AlignedFrame& a, const std::vector<uint8_t>& moving) {
@@ -244,20 +289,36 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
         if (!f.is_future) continue;
         const AlignedFrame a = align(f);
         out.counts += filtered.counts(f);
-        moving_mask(a, nullptr, moving);  // the geometric fallback needs observed neighbours: predicted frames stay static
+        moving_mask(a, nullptr, moving);  // the flow of predicted frames is not observed: only the head's
         out.out_of_grid += fuse_static(predicted, a, moving);
         FuturePart entry{&f, camera_of(p, a), std::nullopt};
-        if (std::count(moving.begin(), moving.end(), 1) > 0) entry.part = moving_part(a, moving, scene.voxel_size, o.clusters);
+        if (std::count(moving.begin(), moving.end(), 1) > 0)
+          entry.part = moving_part(a, moving, scene.voxel_size, o.clusters, nullptr);
         out.frames.push_back(std::move(entry));
       }
       out.cloud = predicted.to_cloud();
       return out;
     });
 
+  // The geometric method beside the predicted frames' fusion: flow between every two observed frames.
+  GeometricMotionResult geometric;
+  if (use_geometry) {
+    std::vector<double> times;
+    for (auto* f : observed) times.push_back(f->time);
+    auto flow = [&](int k) {
+      return dense_flow(gray_image(*observed[k], p.width, p.height), gray_image(*observed[k + 1], p.width, p.height),
+                        o.geometric.max_flow_error);
+    };
+    geometric = geometric_motion(static_cast<int>(observed.size()), [&](int k) { return align(*observed[k]); }, flow,
+                                 times, o.geometric);
+    report.motion_tracks = geometric.tracks;
+  }
+
   VoxelGrid statics(scene.voxel_size);
   statics.reserve(n);  // about one frame's pixels: the first frame alone makes nearly that many voxels
   ObjectTracker tracker(scene.voxel_size, o.tracking);
   std::vector<uint8_t> moving;
+  MovingShares shares;
   for (size_t k = 0; k < observed.size(); ++k) {
     const FilterCounts& counts = filtered.counts(*observed[k]);
     const AlignedFrame a = align(*observed[k]);
@@ -269,16 +330,19 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       ++report.held_out_frames;
       continue;
     }
-    moving_mask(a, fallback.empty() ? nullptr : &fallback[k], moving);
+    const Regions* regions = use_geometry ? &geometric.moving[k] : nullptr;
+    moving_mask(a, regions, moving);
     report.out_of_grid += fuse_static(statics, a, moving);
     const size_t moving_count = static_cast<size_t>(std::count(moving.begin(), moving.end(), 1));
     report.moving_pixels += moving_count;
+    if (!a.labels.empty()) shares.add(a, moving);
     if (moving_count == 0) continue;
-    const MovingPart part = moving_part(a, moving, scene.voxel_size, o.clusters);
+    const MovingPart part = moving_part(a, moving, scene.voxel_size, o.clusters, regions);
     const auto track_of = tracker.add_frame(observed[k]->frame_index, observed[k]->time, part.objects);
     scene.dynamic_frames.push_back(dynamic_frame(*observed[k], part, track_of));
   }
   report.observed_frames = static_cast<int>(observed.size());
+  shares.report(report);
   // (On a throw, future_fusion's destructor waits for the predicted frames' thread.)
   if (report.observed.kept == 0) throw Error("the prediction holds no usable pixel: " + report.observed.summary());
 

@@ -6,22 +6,22 @@
 // predictions can be compared with what was later observed.
 //
 // Observed frames that several windows share are fused once, from the earliest window that has them
-// (its camera is the trajectory's). Moving pixels come from the motion head (motion > max_motion) or,
-// when the prediction has none, from the geometric fallback (motion_fallback.h).
+// (its camera is the trajectory's). Moving pixels come from FuseOptions::motion (motion_source.h): the
+// motion head, the geometric method (geometric_motion.h), both or none. The geometric method's tracks
+// are the moving objects' identities over the whole clip (the object tracker follows them).
 #include <string>
 #include <vector>
 
 #include "recon/fusion/clusters.h"
 #include "recon/fusion/filters.h"
-#include "recon/fusion/motion_fallback.h"
+#include "recon/fusion/geometric_motion.h"
+#include "recon/fusion/motion_source.h"
 #include "recon/fusion/object_tracker.h"
 #include "recon/fusion/window_chain.h"
 #include "recon/prediction.h"
 #include "recon/scene.h"
 
 namespace lfg::fusion {
-
-enum class MotionSource { Auto, Head, Geometry, None };  // Auto: the head when every frame has it, else geometry
 
 struct FuseOptions {
   FilterOptions filter;
@@ -35,10 +35,10 @@ struct FuseOptions {
   // The chain still uses every frame: held out is what the scene shows, not what the model saw.
   // 0 holds out nothing.
   int hold_out_every = 0;
-  MotionSource motion = MotionSource::Auto;
+  MotionSource motion = MotionSource::Model;  // measured: docs/fusion-and-outputs.md, "Moving objects"
   ClusterOptions clusters;
   ObjectTrackOptions tracking;
-  MotionFallbackOptions fallback;
+  GeometricMotionOptions geometric;
 };
 
 struct FuseReport {
@@ -46,7 +46,12 @@ struct FuseReport {
   size_t moving_pixels = 0, out_of_grid = 0;
   int observed_frames = 0, future_frames = 0, segments = 1;
   int held_out_frames = 0;          // observed frames kept out of the clouds (FuseOptions::hold_out_every)
-  std::string motion_source;        // "motion head", "geometry (no motion head)", "none"
+  std::string motion_source;        // "model", "geometric", "both", "none": what was used (`both` without a
+                                    // motion head is "geometric", and so on)
+  std::vector<MotionTrack> motion_tracks;  // the geometric method's candidates, moving or not
+  // Of the observed frames' kept pixels (with semantics), the share of the vehicle pixels that are
+  // moving, and of all the others; -1 when unknown.
+  double moving_vehicle_share = -1, moving_other_share = -1;
   std::string chain_scale;          // "ground" or "overlap" (window_chain.h)
   int ground_scaled_windows = 0;    // windows whose scale came from the road plane
   int filtered_frames = 0;          // frames the filter ran on (each once: filtered_frames.h)
@@ -56,7 +61,9 @@ struct FuseReport {
 
 // Throws lfg::Error for an empty or inconsistent prediction, a window without overlap (unless
 // options.chain.allow_gaps), a prediction without a single usable pixel and hold_out_every 1, below 0
-// or above the observed frame count (it would hold out none).
+// or above the observed frame count (it would hold out none), and motion "geometric" without the
+// observed frames' semantics and images ("model" and "both" take what there is, and warn when that is
+// nothing).
 Scene4D fuse_prediction(const Prediction& prediction, const FuseOptions& options, FuseReport* report = nullptr);
 
 // Checks sizes of every per-frame map against the prediction's W x H; throws naming the frame and map.

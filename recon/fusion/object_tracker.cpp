@@ -24,6 +24,7 @@ struct ObjectTracker::Track {
   double last_time = 0;
   float radius = 0;
   int missed = 0;
+  int identity = -1;  // ObservedObject::identity of its clusters; -1: matched by the gate
   std::array<int, 7> votes{};
 
   Eigen::Vector3f predicted(double t) const { return last_centroid + velocity * static_cast<float>(t - last_time); }
@@ -89,10 +90,20 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
   // Greedy assignment by distance to each live track's predicted centroid.
   struct Pair { float cost; int track, object; };
   std::vector<Pair> pairs;
+  std::vector<int> track_of(objects.size(), -1);
+  std::vector<bool> taken(tracks_.size(), false);
+  for (size_t o = 0; o < objects.size(); ++o)
+    for (size_t t = 0; t < tracks_.size() && objects[o].identity >= 0; ++t)
+      if (tracks_[t]->identity == objects[o].identity && !taken[t]) {
+        track_of[o] = static_cast<int>(t);
+        taken[t] = true;
+        break;
+      }
   for (size_t t = 0; t < tracks_.size(); ++t) {
     const Track& tr = *tracks_[t];
-    if (tr.missed > options_.max_missed) continue;
+    if (tr.missed > options_.max_missed || tr.identity >= 0) continue;
     for (size_t o = 0; o < objects.size(); ++o) {
+      if (objects[o].identity >= 0) continue;
       const float d = (tr.predicted(time) - objects[o].centroid).norm();
       const float reach = tr.times.size() < 2 ? options_.first_step_voxels * voxel_size_ : 0.0f;
       if (d < options_.gate_radii * std::max(tr.radius, objects[o].radius) + voxel_size_ + reach)
@@ -100,8 +111,6 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
     }
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
-  std::vector<int> track_of(objects.size(), -1);
-  std::vector<bool> taken(tracks_.size(), false);
   for (const Pair& p : pairs)
     if (!taken[p.track] && track_of[p.object] < 0) {
       taken[p.track] = true;
@@ -116,6 +125,7 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
     if (track_of[o] < 0) {  // a new object: its frame is world-aligned at the first centroid
       track_of[o] = static_cast<int>(tracks_.size());
       tracks_.push_back(std::make_unique<Track>(voxel_size_));
+      tracks_.back()->identity = obj.identity;
       pose.topRightCorner<3, 1>() = obj.centroid;
     } else {
       // Two starts, the better fit wins: the shift of the visible centroid (misleading while an

@@ -3,7 +3,10 @@
 // centroid (constant velocity, gated by the objects' size), and each matched cluster's rigid pose is
 // fitted by ICP (nanoflann nearest neighbours + Kabsch/Procrustes) against the object's model, which
 // then grows by the cluster's points taken into the object frame. So a car seen over 30 frames is one
-// instance with one point set (object frame) and one pose per frame, not 30 blobs.
+// instance with one point set (object frame) and one pose per frame, not 30 blobs. A cluster that
+// knows its object already (ObservedObject::identity: the geometric motion's track, followed by
+// optical flow through every frame) joins that object's track whatever the gate says: flow sees the
+// same car across a window boundary where the chained 3D positions jump.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -31,6 +34,7 @@ struct ObservedObject {
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   float radius = 0;
   uint8_t label = 6;
+  int identity = -1;  // >= 0: the object it is (the same number in every frame), so no gate is asked
 };
 
 class ObjectTracker {

@@ -1,5 +1,5 @@
-// Moving objects: separation on ground-truth motion masks, rigid tracks, and the geometric fallback
-// for a prediction without a motion head, against the analytic street.
+// Moving objects: separation on ground-truth motion masks, rigid tracks, and geometric motion for a
+// prediction without a motion head, against the analytic street.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -7,7 +7,6 @@
 #include "recon/fusion/aligned_frame.h"
 #include "recon/fusion/filtered_frames.h"
 #include "recon/fusion/fuse.h"
-#include "recon/fusion/motion_fallback.h"
 #include "recon/semantics.h"
 #include "tests/recon/fusion_fixture.h"
 
@@ -61,8 +60,10 @@ TEST(FusionDynamic, GroundTruthMasksGiveOneTrackedInstancePerMovingObject) {
   std::vector<Eigen::Matrix4f> truth;
   const Prediction windows = test::cut_into_windows(gt, {6, 4, 0, 0, 0, 21}, &truth);
   FuseReport report;
-  const Scene4D scene = fuse_prediction(windows, {}, &report);
-  EXPECT_EQ(report.motion_source, "motion head");
+  FuseOptions options;
+  options.motion = MotionSource::Model;  // the ground truth's motion masks
+  const Scene4D scene = fuse_prediction(windows, options, &report);
+  EXPECT_EQ(report.motion_source, "model");
   const Sim3 to_truth = test::scene_to_truth(scene, truth);
   ASSERT_EQ(scene.instances.size(), 2u);
   const int car = instance_near(scene, to_truth, box(world, 4));
@@ -105,81 +106,33 @@ TEST(FusionDynamic, GroundTruthMasksGiveOneTrackedInstancePerMovingObject) {
               "%zu parked-car static points\n", car_err, walker_err, walker_visible_err, on_parked);
 }
 
-struct FallbackScore {
-  double iou = 0, car_recall = 0, walker_recall = 0;
-  size_t parked_flagged = 0, parked = 0;
-};
-
-// The geometric fallback on exact geometry without motion maps (and without semantics if asked).
-FallbackScore score_fallback(bool semantics) {
-  FixtureScene world;  // twice the default resolution, so the 0.8 m wide pedestrian is 10 pixels wide at 20 m
-  world.width = 320;
-  world.height = 192;
-  world.K = {240, 240, 159.5f, 95.5f};
-  Prediction gt = world.render();
-  std::vector<uint8_t> truth_moving;
-  for (auto& f : gt.frames) {
-    for (float m : f.motion) truth_moving.push_back(m > 0.5f);
-    f.motion.clear();  // plain pi3: no motion head
-    if (!semantics) f.semantics.clear();
-  }
-  const FilterOptions filter;
-  std::vector<double> times;
-  for (const auto& f : gt.frames) times.push_back(f.time);
-  FilteredFrames filtered(gt, filter);
-  auto frame = [&](int k) { return align_frame(gt.frames[k], gt.width, gt.height, Sim3{}, filtered.keep(gt.frames[k])); };
-  const auto result = geometric_motion(static_cast<int>(gt.frames.size()), frame, times, {});
-  FallbackScore s;
-  size_t inter = 0, uni = 0, object_pixels[2] = {0, 0}, object_found[2] = {0, 0};
-  const size_t n = gt.pixels();
-  for (size_t k = 0; k < gt.frames.size(); ++k) {
-    const AlignedFrame a = frame(static_cast<int>(k));
-    std::vector<uint8_t> pred(n, 0);
-    for (uint32_t i : result.moving_pixels[k]) pred[i] = 1;
-    for (size_t i = 0; i < n; ++i) {
-      if (!a.keep[i]) continue;
-      const bool t = truth_moving[k * n + i];
-      inter += t && pred[i];
-      uni += t || pred[i];
-      const int id = gt.frames[k].instance[i];
-      s.parked += id == 1;
-      s.parked_flagged += id == 1 && pred[i];
-      if (id == 4 || id == 5) {
-        ++object_pixels[id == 5];
-        object_found[id == 5] += pred[i];
-      }
-    }
-  }
-  s.iou = static_cast<double>(inter) / std::max<size_t>(uni, 1);
-  s.car_recall = static_cast<double>(object_found[0]) / std::max<size_t>(object_pixels[0], 1);
-  s.walker_recall = static_cast<double>(object_found[1]) / std::max<size_t>(object_pixels[1], 1);
-  std::printf("[ fallback%s ] IoU %.3f with the true moving masks (recall car %.3f, pedestrian %.3f), %zu of %zu parked-car pixels flagged\n",
-              semantics ? " with semantics" : ", geometry only", s.iou, s.car_recall, s.walker_recall, s.parked_flagged, s.parked);
-  return s;
-}
-
-TEST(FusionDynamic, GeometricFallbackFindsMovingObjectsAndKeepsParkedCarsStatic) {
-  const FallbackScore with = score_fallback(true);
-  EXPECT_GT(with.iou, 0.85);
-  EXPECT_GT(with.walker_recall, 0.8);
-  ASSERT_GT(with.parked, 1000u);
-  EXPECT_EQ(with.parked_flagged, 0u);
-  const FallbackScore without = score_fallback(false);
-  EXPECT_GT(without.iou, 0.6);
-  EXPECT_LT(without.parked_flagged, without.parked / 100);
-}
-
-TEST(FusionDynamic, FuseUsesTheFallbackWithoutAMotionHead) {
+TEST(FusionDynamic, BothMeansGeometricMotionWithoutAMotionHead) {
   FixtureScene world;
   world.width = 320;
   world.height = 192;
   world.K = {240, 240, 159.5f, 95.5f};
-  Prediction windows = test::cut_into_windows(world.render(), {6, 4, 0, 0, 0, 23});
+  std::vector<Eigen::Matrix4f> truth;
+  Prediction windows = test::cut_into_windows(world.render(), {6, 4, 0, 0, 0, 23}, &truth);
   for (auto& f : windows.frames) f.motion.clear();
   FuseReport report;
-  const Scene4D scene = fuse_prediction(windows, {}, &report);
-  EXPECT_EQ(report.motion_source, "geometry (no motion head)");
-  EXPECT_EQ(scene.instances.size(), 2u);
+  FuseOptions options;
+  options.motion = MotionSource::Both;
+  const Scene4D scene = fuse_prediction(windows, options, &report);
+  EXPECT_EQ(report.motion_source, "geometric");
+  const Sim3 to_truth = test::scene_to_truth(scene, truth);
+  for (const auto& t : report.motion_tracks)
+    std::printf("[ dynamic ] geometric track %d: %s, frames %d-%d, residual %.2f px, %.2f m/s, %s\n", t.id,
+                kClassNames[t.label], t.first_frame, t.last_frame, t.residual_px, t.speed_mps, t.moving ? "moving" : "still");
+  // OpenCV's flow of the flat-coloured boxes: the crossing pedestrian is found, the parked car is not.
+  // The car ahead pulls away along the line of sight (0.7 m/s across it, under the 1 m/s floor: what
+  // the rule cannot see, geometric_motion.h), so it stays static.
+  const int walker = instance_near(scene, to_truth, box(world, 5));
+  ASSERT_GE(walker, 0);
+  EXPECT_EQ(scene.instances[walker].label, static_cast<uint8_t>(SemanticClass::Person));
+  for (const auto& inst : scene.instances) {
+    const Eigen::Vector3d c = to_truth(inst.object_to_world[0].topRightCorner<3, 1>().cast<double>());
+    EXPECT_GT((c - box(world, 1).center0.cast<double>()).norm(), 2.0) << "an instance on the parked car";
+  }
 }
 
 }  // namespace

@@ -48,8 +48,9 @@ FixtureScene::FixtureScene() {
 
 Eigen::Matrix4f FixtureScene::camera(double t) const {
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-  m.topLeftCorner<3, 3>() = Eigen::AngleAxisf(static_cast<float>(0.08 * t), Eigen::Vector3f::UnitY()).toRotationMatrix();
-  m.topRightCorner<3, 1>() = Eigen::Vector3f(1.5f * static_cast<float>(t * t), -1.5f, 5.0f * static_cast<float>(t));
+  const float s = static_cast<float>(t);
+  m.topLeftCorner<3, 3>() = Eigen::AngleAxisf(turn_rate * s, Eigen::Vector3f::UnitY()).toRotationMatrix();
+  m.topRightCorner<3, 1>() = Eigen::Vector3f(drift * s * s, -1.5f, speed * s);
   return m;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // A tiny analytic street for fusion tests: a ground plane (y = 0, OpenCV axes, y down), a parked
 // box car, a building block and two moving boxes (one driving ahead, one crossing), seen by a
-// forward-moving, slowly turning pinhole camera on a curved path. Every pixel is ray cast exactly, so the ground
+// forward-moving, slowly turning pinhole camera on a curved path (or a straight one: FixtureScene's
+// path parameters). Every pixel is ray cast exactly, so the ground
 // truth is known: points, class, instance, motion. Helpers cut the clip into windows and move each
 // window by a random similarity, as a model's output would be, with optional noise and outliers.
 #include <Eigen/Core>
@@ -28,6 +29,8 @@ struct FixtureScene {
   double hz = 10;
   Intrinsics K{120, 120, 79.5f, 47.5f};
   std::vector<FixtureBox> boxes;
+  // The camera's path: x = drift t^2, z = speed t, 1.5 m above the ground, turning at turn_rate rad/s.
+  float speed = 5, drift = 1.5f, turn_rate = 0.08f;
   FixtureScene();
   Eigen::Matrix4f camera(double t) const;  // camera to world
   // Exact ground truth, one window, every frame observed.

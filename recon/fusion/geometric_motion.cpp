@@ -1,0 +1,194 @@
+#include "recon/fusion/geometric_motion.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "recon/fusion/object_regions.h"
+#include "recon/fusion/rigid_flow.h"
+#include "recon/fusion/road_contact_depth.h"
+#include "recon/fusion/static_motion.h"
+#include "recon/semantics.h"
+
+namespace lfg::fusion {
+namespace {
+
+// One frame's candidate objects.
+struct FrameRegions {
+  cv::Mat labels;                             // CV_32S: 1 + region index, 0 = none
+  std::vector<std::vector<uint32_t>> pixels;  // per region, sorted
+  std::vector<std::vector<float>> depth;      // per region pixel: the depth the residual uses
+  std::vector<uint8_t> contact;               // per region: that depth is the road's
+  std::vector<uint8_t> label;                 // per region: majority class
+  float metres_per_unit = 0;                  // 0 without a road plane
+};
+
+constexpr float kFar = 1e4f;  // times a pixel's depth: as good as infinitely far, where only rotation moves it
+
+bool movable(uint8_t label) { return can_move(static_cast<SemanticClass>(label)); }
+
+FrameRegions regions_of(const AlignedFrame& a, const RoadPlane& plane, const GeometricMotionOptions& o) {
+  FrameRegions r;
+  const size_t n = a.pixels();
+  r.labels = cv::Mat::zeros(a.height, a.width, CV_32S);
+  if (a.labels.empty()) return r;
+  cv::Mat candidates = cv::Mat::zeros(a.height, a.width, CV_8U);
+  for (size_t i = 0; i < n; ++i)
+    if (movable(a.labels[i]) && std::isfinite(a.depth[i]) && a.depth[i] > 0) candidates.data[i] = 255;
+  cv::Mat raw;
+  const int count = object_regions(candidates, a.depth.data(), 1, raw, o.depth_jump);
+  std::vector<std::vector<uint32_t>> all(count);
+  for (size_t i = 0; i < n; ++i)
+    if (const int l = raw.at<int>(static_cast<int>(i)); l > 0 && candidates.data[i]) all[l].push_back(static_cast<uint32_t>(i));
+  for (auto& px : all) {
+    if (static_cast<int>(px.size()) < o.min_pixels) continue;
+    const int id = static_cast<int>(r.pixels.size()) + 1;
+    std::array<int, kNumClasses> votes{};
+    std::vector<float> depth(px.size());
+    for (size_t p = 0; p < px.size(); ++p) {
+      r.labels.at<int>(static_cast<int>(px[p])) = id;
+      ++votes[a.labels[px[p]]];
+      depth[p] = a.depth[px[p]];
+    }
+    const bool contact =
+        o.road_contact && road_contact_depth(px, a.width, a.height, a.labels.data(), plane, a.intrinsics, depth) > 0;
+    r.label.push_back(static_cast<uint8_t>(std::max_element(votes.begin(), votes.end()) - votes.begin()));
+    r.contact.push_back(contact);
+    r.depth.push_back(std::move(depth));
+    r.pixels.push_back(std::move(px));
+  }
+  if (plane.valid()) r.metres_per_unit = o.camera_height_m / plane.height;
+  return r;
+}
+
+float median(std::vector<float> v) {
+  if (v.empty()) return 0;
+  auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+struct TrackSteps {
+  std::vector<float> residual, speed;
+  std::array<int, kNumClasses> votes{};
+};
+
+}  // namespace
+
+GeometricMotionResult geometric_motion(int count, const std::function<AlignedFrame(int)>& frame,
+                                       const std::function<FlowField(int)>& flow, const std::vector<double>& times,
+                                       const GeometricMotionOptions& o) {
+  GeometricMotionResult result;
+  result.moving.resize(count);
+  if (count == 0) return result;
+  RoadPlane last_plane;  // a frame without a road plane of its own takes the last one (one camera, one height)
+  auto load = [&](int k, AlignedFrame& a, FrameRegions& r) {
+    a = frame(k);
+    const GroundFit fit = fit_ground(*a.source, a.width, a.height, a.keep, o.ground);
+    if (fit.ok)
+      last_plane = {fit.normal.cast<float>(), static_cast<float>(fit.height * a.scale)};
+    else
+      ++result.frames_without_road;
+    r = regions_of(a, last_plane, o);
+  };
+  std::vector<std::vector<std::vector<uint32_t>>> pixels(count);  // per frame, per region
+  std::vector<std::vector<int>> track_of(count);                  // per frame, per region
+  std::vector<TrackSteps> steps;
+  // Frame K's regions that no region of the frame before followed into start tracks of their own.
+  auto add_frame = [&](int k, const AlignedFrame& a, const FrameRegions& r) {
+    for (size_t i = 0; i < r.pixels.size(); ++i) {
+      int& t = track_of[k][i];
+      if (t < 0) {
+        t = static_cast<int>(result.tracks.size());
+        result.tracks.emplace_back();
+        result.tracks.back().id = t;
+        result.tracks.back().first_frame = a.source->frame_index;
+        steps.emplace_back();
+      }
+      result.tracks[t].last_frame = a.source->frame_index;
+      ++result.tracks[t].frames;
+      steps[t].votes[r.label[i]] += static_cast<int>(r.pixels[i].size());
+    }
+  };
+
+  AlignedFrame cur, next;
+  FrameRegions cur_r, next_r;
+  load(0, cur, cur_r);
+  track_of[0].assign(cur_r.pixels.size(), -1);
+  add_frame(0, cur, cur_r);
+  for (int k = 0; k + 1 < count; ++k) {
+    load(k + 1, next, next_r);
+    track_of[k + 1].assign(next_r.pixels.size(), -1);
+    const FlowField f = flow(k);
+    Eigen::Matrix4f motion = RigidFlow::motion(cur, next);
+    if (o.static_motion) solve_static_motion(cur, next.intrinsics, f, last_plane, motion);
+    const RigidFlow rigid(motion, cur.intrinsics, next.intrinsics);
+    const float dt = static_cast<float>(times[k + 1] - times[k]);
+    struct Link { int landed, from, to; };
+    std::vector<Link> links;
+    for (size_t r = 0; r < cur_r.pixels.size(); ++r) {
+      std::vector<float> residual, speed;
+      std::map<int, int> landed;  // next frame's region -> flowed pixels that land in it
+      const std::vector<uint32_t>& px = cur_r.pixels[r];
+      for (size_t p = 0; p < px.size(); ++p) {
+        const int x = static_cast<int>(px[p] % cur.width), y = static_cast<int>(px[p] / cur.width);
+        if (!f.valid.at<uint8_t>(y, x)) continue;
+        const cv::Vec2f d = f.flow.at<cv::Vec2f>(y, x);
+        const Eigen::Vector2f seen(x + d[0], y + d[1]);
+        const int xi = static_cast<int>(std::lround(seen.x())), yi = static_cast<int>(std::lround(seen.y()));
+        if (xi >= 0 && yi >= 0 && xi < next.width && yi < next.height)
+          if (const int l = next_r.labels.at<int>(yi, xi); l > 0) ++landed[l - 1];
+        const float z = cur_r.depth[r][p];
+        Eigen::Vector2f still, far;
+        if (!rigid.target(static_cast<float>(x), static_cast<float>(y), z, still) ||
+            !rigid.target(static_cast<float>(x), static_cast<float>(y), kFar * z, far))
+          continue;
+        // What no depth error within depth_tolerance explains: the residual less its part along the
+        // flow that the camera's travel makes (a nearer or farther point streams faster or slower).
+        const Eigen::Vector2f travel = still - far, off = seen - still;
+        const float along = travel.squaredNorm() > 0 ? off.dot(travel) / travel.squaredNorm() : 0.0f;
+        const float e = (off - std::clamp(along, -o.depth_tolerance, o.depth_tolerance) * travel).norm();
+        residual.push_back(e);
+        speed.push_back(e * z / (cur.intrinsics.fx * dt) * cur_r.metres_per_unit);
+      }
+      const int t = track_of[k][r];
+      // Too few pixels with usable flow say nothing about the step (a region sliding out of view).
+      if (residual.size() * 4 >= px.size() && dt > 0) {
+        steps[t].residual.push_back(median(residual));
+        steps[t].speed.push_back(median(speed));
+        result.tracks[t].contact_steps += cur_r.contact[r];
+      }
+      for (const auto& [to, hits] : landed)
+        if (hits >= o.link_share * static_cast<float>(residual.size())) links.push_back({hits, static_cast<int>(r), to});
+    }
+    // One region follows into one: the links that most pixels agree on first.
+    std::sort(links.begin(), links.end(), [](const Link& a, const Link& b) { return a.landed > b.landed; });
+    std::vector<uint8_t> followed(cur_r.pixels.size(), 0);
+    for (const Link& l : links)
+      if (!followed[l.from] && track_of[k + 1][l.to] < 0) {
+        followed[l.from] = 1;
+        track_of[k + 1][l.to] = track_of[k][l.from];
+      }
+    add_frame(k + 1, next, next_r);
+    pixels[k] = std::move(cur_r.pixels);
+    std::swap(cur, next);
+    std::swap(cur_r, next_r);
+  }
+  pixels[count - 1] = std::move(cur_r.pixels);
+
+  for (size_t t = 0; t < result.tracks.size(); ++t) {
+    MotionTrack& track = result.tracks[t];
+    track.steps = static_cast<int>(steps[t].residual.size());
+    track.label = static_cast<uint8_t>(std::max_element(steps[t].votes.begin(), steps[t].votes.end()) - steps[t].votes.begin());
+    track.residual_px = median(steps[t].residual);
+    track.speed_mps = median(steps[t].speed);
+    track.moving = track.steps > 0 && track.residual_px > o.min_residual_px && track.speed_mps > o.min_speed_mps;
+  }
+  for (int k = 0; k < count; ++k)
+    for (size_t r = 0; r < pixels[k].size(); ++r)
+      if (result.tracks[track_of[k][r]].moving) result.moving[k].push_back({track_of[k][r], std::move(pixels[k][r])});
+  return result;
+}
+
+}  // namespace lfg::fusion
