@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "recon/instance_track.h"
 #include "recon/semantics.h"
 
 namespace lfg::ui {
@@ -20,7 +21,7 @@ bool PointHover::Key::operator==(const Key& o) const {
          options.frames == o.options.frames;
 }
 
-std::string hover_text(const render::PickedPoint& p) {
+std::string hover_text(const render::PickedPoint& p, const Scene4D* scene) {
   char line[256];
   std::snprintf(line, sizeof line, "%s, confidence %.2f, %.3g from the camera\n",
                 p.label < kNumClasses ? kClassNames[p.label] : "unlabelled", p.confidence, p.distance);
@@ -42,6 +43,14 @@ std::string hover_text(const render::PickedPoint& p) {
   }
   text += line;
   if (p.set == render::PointSet::Moving && p.instance >= 0) text += ", object " + std::to_string(p.instance);
+  if (p.set == render::PointSet::Moving && scene && p.instance >= 0 && p.instance < static_cast<int>(scene->instances.size())) {
+    const DynamicInstance& inst = scene->instances[p.instance];
+    const InstanceTrack t = instance_track(inst);
+    std::snprintf(line, sizeof line, "\nobject %d: %s, %.3g/s over %.3g (frames %d-%d)", p.instance,
+                  inst.label < kNumClasses ? kClassNames[inst.label] : "unlabelled", t.speed, t.length, t.first_frame,
+                  t.last_frame);
+    text += line;
+  }
   return text;
 }
 
@@ -56,7 +65,7 @@ void PointHover::show(const Scene4D& scene, const render::LayerOptions& options,
   }
   if (!picked_) return;
   ImGui::BeginTooltip();
-  ImGui::TextUnformatted(hover_text(*picked_).c_str());
+  ImGui::TextUnformatted(hover_text(*picked_, &scene).c_str());
   ImGui::EndTooltip();
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The 3D view's hover read-out: what the point under the mouse is (class, confidence, distance from
 // the view's camera) and where it came from (fused from how many frames, or the moving thing of which
-// frame and object, observed or predicted). The search is render/point_pick.h's; this caches it (a
+// frame and object, observed or predicted, with the object's class, speed and track length). The search is render/point_pick.h's; this caches it (a
 // still mouse over a still picture searches once) and shows it as a tooltip.
 #include <optional>
 #include <string>
@@ -11,8 +11,10 @@
 
 namespace lfg::ui {
 
-// The tooltip's text, e.g. "vehicle, confidence 0.82, 12.3 from the camera\nfused from 5 frames (12 pixels)".
-std::string hover_text(const render::PickedPoint& point);
+// The tooltip's text, e.g. "vehicle, confidence 0.82, 12.3 from the camera\nfused from 5 frames (12 pixels)";
+// a moving object's point also says what the object is and how it went (SCENE: the point's scene, for
+// its instances; null: not said), e.g. "\nobject 3: vehicle, 2.1/s over 8.4 (frames 12-40)" (world units).
+std::string hover_text(const render::PickedPoint& point, const Scene4D* scene = nullptr);
 
 class PointHover {
  public:

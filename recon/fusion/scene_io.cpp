@@ -5,6 +5,7 @@
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
+#include "recon/instance_track.h"
 #include "recon/file_read.h"
 #include "recon/json_integer.h"
 #include "recon/npz.h"
@@ -213,8 +214,15 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
     j["dynamic_frames"].push_back({{"frame_index", d.frame_index}, {"time", d.time}, {"is_future", d.is_future},
                                    {"predicted_from", d.predicted_from}, {"points", d.points.size()}});
   j["instances"] = json::array();
-  for (const auto& inst : s.instances)
-    j["instances"].push_back({{"id", inst.id}, {"label", inst.label}, {"points", inst.points.size()}, {"poses", inst.times.size()}});
+  for (const auto& inst : s.instances) {
+    // The track, for people and other tools (what is read back is the poses in scene.npz).
+    const InstanceTrack t = instance_track(inst);
+    json path = json::array();
+    for (const auto& p : t.path) path.push_back({p.x(), p.y(), p.z()});
+    j["instances"].push_back({{"id", inst.id}, {"label", inst.label}, {"points", inst.points.size()}, {"poses", inst.times.size()},
+                              {"first_frame", t.first_frame}, {"last_frame", t.last_frame}, {"track_length", t.length},
+                              {"duration", t.duration}, {"speed", t.speed}, {"track", path}});
+  }
 
   // scene.json is the folder's commit record: it goes first and comes back last, so a run killed
   // between the two files leaves no scene.json beside a new scene.npz (an old description paired

@@ -4,7 +4,9 @@
 //   DIR/scene.json  format name and version, voxel size, flags, windows (placement, scale, fit
 //                   residual, correspondences, segment), cameras (held_out: an observed frame kept
 //                   out of the clouds; optional when loading), instances and dynamic frames (their
-//                   metadata; counts index the arrays)
+//                   metadata; counts index the arrays; each instance's track, recon/instance_track.h:
+//                   first_frame, last_frame, track_length, duration, speed in world units and seconds,
+//                   track [[x,y,z] per observed pose], written for readers and not read back)
 //   DIR/scene.npz   the arrays (numpy.load opens it):
 //     static_* and predicted_*: position [N,3] f4, color [N,3] u1, label [N] u1, confidence [N] f4,
 //                               observations [N] u2, frame_count [N] u2

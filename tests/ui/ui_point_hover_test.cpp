@@ -18,6 +18,20 @@ TEST(UiPointHover, SaysWhatThePointIsAndWhereItCameFrom) {
   p.frame_index = 37;
   p.instance = 3;
   EXPECT_EQ(hover_text(p), "vehicle, confidence 0.82, 12.3 from the camera\nmoving, in observed frame 37, object 3");
+  // With its scene: object 3 drove 4 units in 2 s (3 m, then 1 m; a predicted pose is no part of it).
+  Scene4D scene;
+  scene.instances.resize(4);
+  DynamicInstance& car = scene.instances[3];
+  car.label = 1;
+  car.times = {1.0, 2.0, 3.0, 2.5};
+  car.frame_index = {10, 20, 30, 25};
+  car.is_future = {false, false, false, true};
+  car.object_to_world.assign(4, Eigen::Matrix4f::Identity());
+  car.object_to_world[1](2, 3) = 3;
+  car.object_to_world[2](2, 3) = 4;
+  car.object_to_world[3](2, 3) = 9;
+  EXPECT_EQ(hover_text(p, &scene), "vehicle, confidence 0.82, 12.3 from the camera\nmoving, in observed frame 37, object 3"
+                                   "\nobject 3: vehicle, 2/s over 4 (frames 10-30)");
   p.is_future = true;
   p.predicted_from = 35;
   p.instance = -1;
