@@ -46,9 +46,13 @@ std::string hover_text(const render::PickedPoint& p, const Scene4D* scene) {
   if (p.set == render::PointSet::Moving && scene && p.instance >= 0 && p.instance < static_cast<int>(scene->instances.size())) {
     const DynamicInstance& inst = scene->instances[p.instance];
     const InstanceTrack t = instance_track(inst);
-    std::snprintf(line, sizeof line, "\nobject %d: %s, %.3g/s over %.3g (frames %d-%d)", p.instance,
-                  inst.label < kNumClasses ? kClassNames[inst.label] : "unlabelled", t.speed, t.length, t.first_frame,
-                  t.last_frame);
+    const char* name = inst.label < kNumClasses ? kClassNames[inst.label] : "unlabelled";
+    if (scene->metric())  // metres: the speed a driver reads
+      std::snprintf(line, sizeof line, "\nobject %d: %s, %.3g km/h over %.3g m (frames %d-%d)", p.instance, name,
+                    3.6 * t.speed, t.length, t.first_frame, t.last_frame);
+    else
+      std::snprintf(line, sizeof line, "\nobject %d: %s, %.3g units/s over %.3g units (frames %d-%d)", p.instance, name,
+                    t.speed, t.length, t.first_frame, t.last_frame);
     text += line;
   }
   return text;

@@ -11,7 +11,7 @@ FilteredFrames::FilteredFrames(const Prediction& prediction, const FilterOptions
       options_(options),
       keep_(prediction.frames.size()),
       counts_(prediction.frames.size()),
-      done_(prediction.frames.size(), 0) {}
+      done_(std::make_unique<std::once_flag[]>(prediction.frames.size())) {}
 
 size_t FilteredFrames::index_of(const PredictedFrame& frame) const {
   const PredictedFrame* first = prediction_.frames.data();
@@ -23,22 +23,17 @@ size_t FilteredFrames::index_of(const PredictedFrame& frame) const {
 void FilteredFrames::filter_all(bool with_future) {
   std::vector<size_t> todo;
   for (size_t i = 0; i < prediction_.frames.size(); ++i)
-    if (!done_[i] && (with_future || !prediction_.frames[i].is_future)) todo.push_back(i);
+    if (with_future || !prediction_.frames[i].is_future) todo.push_back(i);
   cv::parallel_for_(cv::Range(0, static_cast<int>(todo.size())), [&](const cv::Range& range) {
-    for (int k = range.start; k < range.end; ++k) {
-      const size_t i = todo[k];
-      filter_frame(prediction_.frames[i], prediction_.width, prediction_.height, options_, keep_[i], counts_[i]);
-      done_[i] = 1;  // distinct elements per thread
-    }
+    for (int k = range.start; k < range.end; ++k) ensure(todo[k]);
   });
-  filtered_ += static_cast<int>(todo.size());
 }
 
 void FilteredFrames::ensure(size_t i) {
-  if (done_[i]) return;
-  filter_frame(prediction_.frames[i], prediction_.width, prediction_.height, options_, keep_[i], counts_[i]);
-  done_[i] = 1;
-  ++filtered_;
+  std::call_once(done_[i], [&] {
+    filter_frame(prediction_.frames[i], prediction_.width, prediction_.height, options_, keep_[i], counts_[i]);
+    ++filtered_;
+  });
 }
 
 const std::vector<uint8_t>& FilteredFrames::keep(const PredictedFrame& frame) {

@@ -6,6 +6,8 @@
 // byte per pixel of each frame).
 #include <atomic>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "recon/fusion/filters.h"
@@ -18,17 +20,17 @@ class FilteredFrames {
   // PREDICTION must outlive this object and keep its frames where they are.
   FilteredFrames(const Prediction& prediction, const FilterOptions& options);
 
-  // Filters every observed frame, and the predicted ones too with WITH_FUTURE, on all cores. Afterwards
-  // keep() and counts() of those frames only read, so several threads may ask at once.
+  // Filters every observed frame, and the predicted ones too with WITH_FUTURE, on all cores.
   void filter_all(bool with_future);
 
-  // FRAME's mask (W*H, 1 = usable); FRAME is one of the prediction's frames.
+  // FRAME's mask (W*H, 1 = usable); FRAME is one of the prediction's frames. Any thread may ask: each
+  // frame is filtered once, by whichever asks first.
   const std::vector<uint8_t>& keep(const PredictedFrame& frame);
   // How many of FRAME's pixels each rule dropped.
   const FilterCounts& counts(const PredictedFrame& frame);
   // Frames filtered so far (each once), and how often a step asked for a mask: what filtering on every
   // request would have cost.
-  int filtered() const { return filtered_; }
+  int filtered() const { return filtered_.load(); }
   int requests() const { return requests_.load(); }
 
  private:
@@ -39,9 +41,8 @@ class FilteredFrames {
   FilterOptions options_;
   std::vector<std::vector<uint8_t>> keep_;
   std::vector<FilterCounts> counts_;
-  std::vector<uint8_t> done_;
-  int filtered_ = 0;
-  std::atomic<int> requests_{0};
+  std::unique_ptr<std::once_flag[]> done_;
+  std::atomic<int> filtered_{0}, requests_{0};
 };
 
 }  // namespace lfg::fusion

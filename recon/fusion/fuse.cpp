@@ -385,7 +385,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
     scene.metres_per_unit = 1;
     scene.scale_from = "ground truth";
   } else if (o.camera_height > 0) {
-    const double h = camera_road_height(p, observed, chain, filtered, o.chain.ground);
+    const double h = camera_road_height(chain);
     if (std::isfinite(h) && h > 0) {
       report.road_height = h;
       scale_scene(scene, o.camera_height / h);
@@ -394,7 +394,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       std::snprintf(from, sizeof from, "%s: the camera %.3g m above the road", o.camera_height_from.c_str(), o.camera_height);
       scene.scale_from = from;
     } else {
-      report.warnings.push_back("no road plane in the sampled frames: the scene stays in the model's units, not metres");
+      report.warnings.push_back("no road plane in any window: the scene stays in the model's units, not metres");
     }
   }
   report.filtered_frames = filtered.filtered();

@@ -15,15 +15,10 @@ void scale_translation(Eigen::Matrix4f& pose, float s) { pose.topRightCorner<3, 
 
 }  // namespace
 
-double camera_road_height(const Prediction& p, const std::vector<const PredictedFrame*>& observed, const ChainResult& chain,
-                          FilteredFrames& filtered, const GroundOptions& o, int samples) {
+double camera_road_height(const ChainResult& chain) {
   std::vector<double> heights;
-  const size_t n = observed.size(), count = std::min<size_t>(n, static_cast<size_t>(std::max(1, samples)));
-  for (size_t k = 0; k < count; ++k) {
-    const PredictedFrame& f = *observed[count > 1 ? k * (n - 1) / (count - 1) : 0];
-    const GroundFit g = fit_ground(f, p.width, p.height, filtered.keep(f), o);
-    if (g.ok) heights.push_back(g.height * chain.window_to_world[f.window].scale);
-  }
+  for (double h : chain.road_heights)
+    if (std::isfinite(h) && h > 0) heights.push_back(h);
   if (heights.empty()) return std::numeric_limits<double>::quiet_NaN();
   auto mid = heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2);
   std::nth_element(heights.begin(), mid, heights.end());

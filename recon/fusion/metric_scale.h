@@ -5,19 +5,14 @@
 // scale from the model's units to metres.
 #include <vector>
 
-#include "recon/fusion/filtered_frames.h"
-#include "recon/fusion/ground_height.h"
 #include "recon/fusion/window_chain.h"
-#include "recon/prediction.h"
 #include "recon/scene.h"
 
 namespace lfg::fusion {
 
-// The camera's height above the road in world units: the median over up to SAMPLES observed frames,
-// spread evenly over the clip, of each frame's road plane height (its window's units) times its window's
-// scale. NaN when no sampled frame shows a road plane.
-double camera_road_height(const Prediction& prediction, const std::vector<const PredictedFrame*>& observed,
-                          const ChainResult& chain, FilteredFrames& filtered, const GroundOptions& options, int samples = 15);
+// The camera's height above the road in world units: the median over the windows of the heights the
+// chain measured (ChainResult::road_heights). NaN when no window found a road plane.
+double camera_road_height(const ChainResult& chain);
 
 // Multiplies every position of SCENE by S: points, cameras, moving objects (their points and poses),
 // window placements, the voxel size. Rotations and intrinsics stay.

@@ -6,6 +6,8 @@
 #include <limits>
 #include <map>
 
+#include <opencv2/core/utility.hpp>
+
 #include "recon/error.h"
 
 
@@ -122,18 +124,38 @@ Sim3 lock_to_shared_camera(const Sim3& fit, const PredictedFrame& in_prev, const
   return out;
 }
 
-// The camera's height above the road in a frame, in its window's units; NaN where no plane is found.
-double ground_height(const Prediction& p, const PredictedFrame& f, FilteredFrames& filtered, const GroundOptions& o) {
-  const GroundFit g = fit_ground(f, p.width, p.height, filtered.keep(f), o);
-  return g.ok ? g.height : std::numeric_limits<double>::quiet_NaN();
+// The camera's height above the road in each frame the chain asks about, in its window's units (NaN
+// where no plane is found): the first window's first observed frame and every observed frame a window
+// shares with the one before. Each fit is the frame's own, so they all run at once, on every core.
+using RoadPlanes = std::map<const PredictedFrame*, double>;
+RoadPlanes fit_road_planes(const Prediction& p, FilteredFrames& filtered, const GroundOptions& o) {
+  std::vector<const PredictedFrame*> asked;
+  std::vector<const PredictedFrame*> prev;
+  for (int w = 0; w < p.num_windows(); ++w) {
+    const auto frames = p.window_frames(w);
+    if (frames.empty() || !first_observed(frames, false)) continue;
+    if (prev.empty()) asked.push_back(first_observed(frames, false));
+    for (const auto& pair : shared_frames(prev, frames, false)) asked.push_back(pair.second);
+    prev = frames;
+  }
+  std::vector<double> heights(asked.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(asked.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const GroundFit g = fit_ground(*asked[k], p.width, p.height, filtered.keep(*asked[k]), o);
+      heights[k] = g.ok ? g.height : std::numeric_limits<double>::quiet_NaN();
+    }
+  });
+  RoadPlanes out;
+  for (size_t k = 0; k < asked.size(); ++k) out[asked[k]] = heights[k];
+  return out;
 }
 
 // The median road height of the later window's shared frames (NaN when none has a road plane).
-double shared_ground_height(const Prediction& p, const std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>>& pairs,
-                            FilteredFrames& filtered, const GroundOptions& o) {
+double shared_ground_height(const std::vector<std::pair<const PredictedFrame*, const PredictedFrame*>>& pairs,
+                            const RoadPlanes& road) {
   std::vector<double> heights;
   for (const auto& pair : pairs)
-    if (const double h = ground_height(p, *pair.second, filtered, o); std::isfinite(h)) heights.push_back(h);
+    if (const double h = road.at(pair.second); std::isfinite(h)) heights.push_back(h);
   if (heights.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(heights.begin(), heights.end());
   return heights[heights.size() / 2];
@@ -182,6 +204,8 @@ ChainResult chain_windows(const Prediction& p, FilteredFrames& filtered, const C
   std::vector<const PredictedFrame*> prev;
   int prev_window = -1;
   const bool by_ground = o.scale == ChainScale::Ground;
+  const RoadPlanes road = fit_road_planes(p, filtered, o.ground);
+  std::vector<double> road_in_window(windows, std::numeric_limits<double>::quiet_NaN());  // window units
   double road_height = std::numeric_limits<double>::quiet_NaN();  // of the clip's camera, in world units
   for (int w = 0; w < windows; ++w) {
     auto frames = p.window_frames(w);
@@ -193,7 +217,8 @@ ChainResult chain_windows(const Prediction& p, FilteredFrames& filtered, const C
     }
     if (!first_observed(frames, false)) throw Error("window " + std::to_string(w) + " holds no observed frame");
     if (prev_window < 0) {  // the first window defines the world frame
-      if (by_ground) road_height = ground_height(p, *first_observed(frames, false), filtered, o.ground);
+      road_in_window[w] = road.at(first_observed(frames, false));
+      if (by_ground) road_height = road_in_window[w];
       prev = frames;
       prev_window = w;
       continue;
@@ -201,6 +226,7 @@ ChainResult chain_windows(const Prediction& p, FilteredFrames& filtered, const C
     const std::string who = "window " + std::to_string(w) + " (" + frame_range(frames) + ")";
     const Sim3& prev_to_world = r.window_to_world[prev_window];
     auto pairs = shared_frames(prev, frames, false);
+    road_in_window[w] = shared_ground_height(pairs, road);
     Correspondences c;
     if (!pairs.empty()) c = collect(p, pairs, prev_to_world, filtered, o);
     bool on_observed = static_cast<int>(c.src.size()) >= o.min_correspondences;
@@ -224,7 +250,7 @@ ChainResult chain_windows(const Prediction& p, FilteredFrames& filtered, const C
       if (fit.ok && on_observed) {
         bool road_scaled = false;
         if (by_ground) {
-          const double h = shared_ground_height(p, pairs, filtered, o.ground);
+          const double h = road_in_window[w];
           if (!std::isfinite(h))
             r.warnings.push_back(who + ": no road plane in its shared frames; its scale comes from the overlap");
           else if (!std::isfinite(road_height))
@@ -274,6 +300,8 @@ ChainResult chain_windows(const Prediction& p, FilteredFrames& filtered, const C
     prev_window = w;
   }
   to_first_camera_frame(p, r);
+  r.road_heights.resize(windows);
+  for (int w = 0; w < windows; ++w) r.road_heights[w] = road_in_window[w] * r.window_to_world[w].scale;
   return r;
 }
 

@@ -53,6 +53,9 @@ struct ChainResult {
   std::vector<WindowAlignment> alignments;    // per window index, for Scene4D::windows
   std::vector<int> segment;                   // per window: 0, 1, ... increasing at each gap
   int ground_scaled = 0;                      // windows whose scale came from the road plane
+  // Per window, the camera's height above the road in world units (its shared frames' median road
+  // plane, times its scale); NaN where no plane was found. Metric scale reads them (metric_scale.h).
+  std::vector<double> road_heights;
   std::vector<std::string> warnings;
 };
 

@@ -31,7 +31,10 @@ TEST(UiPointHover, SaysWhatThePointIsAndWhereItCameFrom) {
   car.object_to_world[2](2, 3) = 4;
   car.object_to_world[3](2, 3) = 9;
   EXPECT_EQ(hover_text(p, &scene), "vehicle, confidence 0.82, 12.3 from the camera\nmoving, in observed frame 37, object 3"
-                                   "\nobject 3: vehicle, 2/s over 4 (frames 10-30)");
+                                   "\nobject 3: vehicle, 2 units/s over 4 units (frames 10-30)");
+  scene.metres_per_unit = 1;  // a metric scene: km/h and metres
+  EXPECT_EQ(hover_text(p, &scene), "vehicle, confidence 0.82, 12.3 from the camera\nmoving, in observed frame 37, object 3"
+                                   "\nobject 3: vehicle, 7.2 km/h over 4 m (frames 10-30)");
   p.is_future = true;
   p.predicted_from = 35;
   p.instance = -1;
