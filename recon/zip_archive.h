@@ -1,0 +1,38 @@
+#pragma once
+// ZIP archives of stored members, the container of NumPy's .npz (recon/npz.h) and PlayCanvas's
+// .sog (splat/sog_file.h). The writer stores members (no compression: their bytes are already
+// compressed or must stay memory-mappable) with CRC-32 and ZIP64 records where needed; the reader
+// takes stored and deflated members and checks every size, offset and CRC against the file.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace lfg {
+
+class ZipWriter {
+ public:
+  // ZIP64 records where a size or offset needs them, or everywhere with Always (so small files
+  // exercise that form).
+  enum class Zip64 { WhenNeeded, Always };
+  explicit ZipWriter(std::ostream& out, Zip64 zip64 = Zip64::WhenNeeded) : out_(out), zip64_(zip64) {}
+  // Appends one stored member.
+  void add(const std::string& name, const void* data, size_t size);
+  // Writes the central directory; the stream then holds a complete archive.
+  void finish();
+
+ private:
+  std::ostream& out_;
+  Zip64 zip64_;
+  std::string central_;
+  uint64_t offset_ = 0, members_ = 0;
+};
+
+// Calls MEMBER with each member's name and bytes, in directory order. Throws lfg::Error naming PATH
+// ("not KIND (...)" when there is no ZIP directory, e.g. KIND = "an .npz archive").
+void read_zip(const std::filesystem::path& path, const std::string& kind,
+              const std::function<void(const std::string& name, std::vector<uint8_t>&& bytes)>& member);
+
+}  // namespace lfg
