@@ -4,6 +4,8 @@
 #include <string>
 
 #include "app/number_checks.h"
+#include "recon/error.h"
+#include "splat/export_all.h"
 
 namespace lfg::app {
 
@@ -95,6 +97,22 @@ void add_fuse_options(CLI::App& cmd, FuseCommandOptions& o) {
       ->group(group);
   cmd.add_option("--sh-degree", o.sh_degree, "SH degree of the 3DGS PLY (3 = exact INRIA layout, 0 = DC only)")
       ->capture_default_str()->check(CLI::IsMember({0, 3}))->group(group);
+  std::string names;
+  for (const splat::SplatFormat& f : splat::splat_formats()) names += std::string(names.empty() ? "" : ", ") + f.name;
+  cmd.add_option("--format", o.formats,
+                 "Files of the static splats, a comma-separated list of " + names +
+                     " (docs/fusion-and-outputs.md, \"Exported files\")")
+      ->capture_default_str()
+      ->check([](const std::string& list) {
+        splat::ExportOptions scratch;
+        try {
+          splat::set_splat_formats(scratch, list);
+        } catch (const Error& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      })
+      ->group(group);
 }
 
 fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
@@ -124,6 +142,7 @@ pipeline::Options to_pipeline_options(const FuseCommandOptions& c, const std::fi
   o.fuse = to_fuse_options(c);
   o.exports.sh_degree = c.sh_degree;
   o.exports.sequence_with_static = c.full_sequence;
+  splat::set_splat_formats(o.exports, c.formats);
   o.last = c.no_export ? pipeline::Stage::Fuse : pipeline::Stage::Export;
   o.scene_dir = out;
   return o;

@@ -11,6 +11,7 @@
 #include "recon/fusion/fuse.h"
 #include "recon/pose/pose_refine.h"
 #include "recon/prediction.h"
+#include "splat/export_all.h"
 
 namespace lfg::app {
 
@@ -36,6 +37,7 @@ struct FuseCommandOptions {
   std::string chain_scale = "ground";
   PoseRefineFlags pose_refine;
   int sh_degree = 3;
+  std::string formats = splat::splat_format_list({});  // --format: the static splats' files
   int hold_out = 0;  // FuseOptions::hold_out_every
 };
 
@@ -44,7 +46,7 @@ void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags);
 void add_untrained_size_flag(CLI::App& cmd, bool& allow);
 // The fusion options (with --pose-refine), declared once for fuse, run and view.
 void add_fusion_options(CLI::App& cmd, FuseCommandOptions& options);
-// The fusion options and what is exported (--no-export, --full-sequence, --sh-degree): fuse and run.
+// The fusion options and what is exported (--no-export, --full-sequence, --sh-degree, --format): fuse and run.
 void add_fuse_options(CLI::App& cmd, FuseCommandOptions& options);
 fusion::FuseOptions to_fuse_options(const FuseCommandOptions& options);
 // Refinement, fusion and exports as the flags say, up to the exports (or the scene folder with

@@ -1,11 +1,17 @@
 #include "splat/export_all.h"
 
+#include <algorithm>
+
 #include "recon/atomic_file.h"
+#include "recon/error.h"
 #include "splat/camera_poses.h"
+#include "splat/gltf_splats.h"
 #include "splat/ply_3dgs.h"
 #include "splat/ply_sequence.h"
 #include "splat/point_cloud_ply.h"
+#include "splat/sog_file.h"
 #include "splat/splat_file.h"
+#include "splat/spz_file.h"
 #include "splat/tum_export.h"
 
 namespace lfg::splat {
@@ -42,6 +48,40 @@ std::vector<SequenceFrame> observed_frames(const Scene4D& scene) {
 
 }  // namespace
 
+const std::vector<SplatFormat>& splat_formats() {
+  static const std::vector<SplatFormat> formats = {
+      {"ply", "3DGS PLY (splats_static.ply)", &ExportOptions::splat_ply},
+      {"splat", ".splat (splats_static.splat)", &ExportOptions::splat_binary},
+      {"spz", "SPZ, Niantic (splats_static.spz)", &ExportOptions::splat_spz},
+      {"sog", "SOG, PlayCanvas (splats_static.sog)", &ExportOptions::splat_sog},
+      {"gltf", "glTF KHR_gaussian_splatting (splats_static.glb)", &ExportOptions::splat_gltf},
+      {"lod", "level-of-detail SOG set (splats_lod/lod-meta.json)", &ExportOptions::splat_lod}};
+  return formats;
+}
+
+void set_splat_formats(ExportOptions& options, const std::string& list) {
+  for (const SplatFormat& f : splat_formats()) options.*f.enabled = false;
+  std::string known;
+  for (const SplatFormat& f : splat_formats()) known += std::string(known.empty() ? "" : ", ") + f.name;
+  size_t begin = 0;
+  while (begin <= list.size()) {
+    const size_t end = std::min(list.find(',', begin), list.size());
+    const std::string name = list.substr(begin, end - begin);
+    const auto f = std::find_if(splat_formats().begin(), splat_formats().end(),
+                                [&](const SplatFormat& format) { return name == format.name; });
+    if (f == splat_formats().end()) throw Error("--format: unknown splat format '" + name + "' (known: " + known + ")");
+    options.*f->enabled = true;
+    begin = end + 1;
+  }
+}
+
+std::string splat_format_list(const ExportOptions& options) {
+  std::string list;
+  for (const SplatFormat& f : splat_formats())
+    if (options.*f.enabled) list += std::string(list.empty() ? "" : ",") + f.name;
+  return list;
+}
+
 uint64_t sequence_bytes(const Scene4D& scene, const GaussianScene& splats, const ExportOptions& options) {
   if (!options.sequence || splats.objects.empty()) return 0;
   uint64_t bytes = 0;
@@ -65,6 +105,26 @@ std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& 
   if (options.splat_binary) {
     write_splat_file(dir / "splats_static.splat", splats.static_gaussians);
     out.push_back({dir / "splats_static.splat", ".splat, " + count(splats.static_gaussians.size(), "static splats")});
+  }
+  const std::vector<Gaussian>& stat = splats.static_gaussians;
+  if (options.splat_spz) {
+    write_spz(dir / "splats_static.spz", stat);
+    out.push_back({dir / "splats_static.spz", "SPZ, " + count(stat.size(), "static splats")});
+  }
+  if (options.splat_sog) {
+    write_sog(dir / "splats_static.sog", stat);
+    out.push_back({dir / "splats_static.sog", "SOG, " + count(stat.size(), "static splats")});
+  }
+  if (options.splat_gltf) {
+    write_gltf_splats(dir / "splats_static.glb", stat);
+    out.push_back({dir / "splats_static.glb", "glTF KHR_gaussian_splatting, " + count(stat.size(), "static splats")});
+  }
+  if (options.splat_lod && !stat.empty()) {
+    const LodSummary lod = write_lod_set(dir / "splats_lod", stat, options.lod_options);
+    std::string levels;
+    for (size_t n : lod.counts) levels += (levels.empty() ? "" : " / ") + std::to_string(n);
+    out.push_back({dir / "splats_lod", "SOG level-of-detail set, " + count(lod.counts.size(), "levels") + " (" + levels +
+                                           " splats), " + count(lod.files, "files")});
   }
   if (options.sequence && !splats.objects.empty()) {
     const std::vector<SequenceFrame> frames = observed_frames(scene);

@@ -48,4 +48,8 @@ struct GaussianScene {
 // Applies a rigid transform to a Gaussian (position and orientation).
 Gaussian transformed(const Gaussian& g, const Eigen::Matrix4f& rigid);
 
+// The fused world's OpenCV axes (right, down, forward) turned 180 degrees about x into right, up,
+// back: the axes of glTF and of SPZ files. The turn is its own inverse.
+inline Eigen::Matrix4f opencv_to_right_up_back() { return Eigen::Vector4f(1, -1, -1, 1).asDiagonal(); }
+
 }  // namespace lfg::splat

@@ -152,5 +152,29 @@ TEST(SplatExportAll, OutputPathThatIsAFileIsANamedError) {
   }
 }
 
+TEST(SplatExportAll, FormatListChoosesTheStaticSplatFilesAndNamesAnUnknownOne) {
+  ExportOptions options;
+  EXPECT_EQ(splat_format_list(options), "ply,splat");  // the defaults of every earlier run
+  set_splat_formats(options, "spz,sog,gltf,lod");
+  EXPECT_FALSE(options.splat_ply);
+  EXPECT_TRUE(options.splat_spz && options.splat_sog && options.splat_gltf && options.splat_lod);
+  EXPECT_TRUE(options.glb && options.colmap);  // --format is about the splats only
+  try {
+    set_splat_formats(options, "ply,ksplat");
+    ADD_FAILURE() << "no error for ksplat";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "--format: unknown splat format 'ksplat' (known: ply, splat, spz, sog, gltf, lod)");
+  }
+  const Scene4D scene = test::small_scene();
+  const fs::path dir = test::scratch_dir("export_formats");
+  set_splat_formats(options, "spz,sog,gltf,lod");
+  std::set<std::string> names;
+  for (const ExportedFile& f : export_all(scene, init_from_scene(scene), dir, options)) names.insert(f.path.filename());
+  for (const char* name : {"splats_static.spz", "splats_static.sog", "splats_static.glb", "splats_lod"})
+    EXPECT_TRUE(names.count(name)) << name;
+  EXPECT_FALSE(names.count("splats_static.ply"));
+  EXPECT_TRUE(fs::exists(dir / "splats_lod" / "lod-meta.json"));
+}
+
 }  // namespace
 }  // namespace lfg::splat

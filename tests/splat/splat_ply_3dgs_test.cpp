@@ -8,6 +8,7 @@
 
 #include "recon/error.h"
 #include "splat/ply_3dgs.h"
+#include "tests/splat/random_gaussians.h"
 #include "tests/common/test_support.h"
 
 namespace lfg::splat {
@@ -84,20 +85,7 @@ const char* const kInriaHeader3 =
     "property float rot_3\n"
     "end_header\n";
 
-std::vector<Gaussian> random_gaussians(size_t n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> pos(-50, 50), unit(0, 1), log_scale(-7, 1);
-  std::normal_distribution<float> normal;
-  std::vector<Gaussian> out(n);
-  for (Gaussian& g : out) {
-    g.position = {pos(rng), pos(rng), pos(rng)};
-    g.scale = {std::exp(log_scale(rng)), std::exp(log_scale(rng)), std::exp(log_scale(rng))};
-    g.rotation = Eigen::Quaternionf(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
-    g.opacity = 0.01f + 0.98f * unit(rng);
-    g.color = {unit(rng), unit(rng), unit(rng)};
-  }
-  return out;
-}
+using test::random_gaussians;
 
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include <vector>
+
 namespace lfg::ui {
 
 ExportDialog::ExportDialog(const std::filesystem::path& folder) : folder_(folder.string()) {
@@ -21,13 +23,14 @@ void ExportDialog::draw(PanelContext& context) {
   ImGui::TextDisabled("= %s", ec ? folder_.c_str() : where.c_str());
   context.remember_item("export folder");
   auto& o = options_;
-  const std::pair<const char*, bool*> formats[] = {{"3DGS PLY (splats_static.ply)", &o.splat_ply},
-                                                   {".splat (splats_static.splat)", &o.splat_binary},
-                                                   {"PLY sequence of moving splats (splats_sequence/)", &o.sequence},
-                                                   {"point-cloud PLY (cloud_*.ply)", &o.point_clouds},
-                                                   {"GLB with frustums (scene.glb)", &o.glb},
-                                                   {"TUM trajectories (trajectory_*.txt)", &o.tum},
-                                                   {"COLMAP text model (colmap/)", &o.colmap}};
+  // The static splats' formats are the table --format reads (splat/export_all.h), then the rest.
+  std::vector<std::pair<const char*, bool*>> formats;
+  for (const splat::SplatFormat& f : splat::splat_formats()) formats.emplace_back(f.label, &(o.*f.enabled));
+  formats.insert(formats.end(), {{"PLY sequence of moving splats (splats_sequence/)", &o.sequence},
+                                 {"point-cloud PLY (cloud_*.ply)", &o.point_clouds},
+                                 {"GLB with frustums (scene.glb)", &o.glb},
+                                 {"TUM trajectories (trajectory_*.txt)", &o.tum},
+                                 {"COLMAP text model (colmap/)", &o.colmap}});
   for (const auto& [label, enabled] : formats) {
     ImGui::Checkbox(label, enabled);
     context.remember_item(label);
