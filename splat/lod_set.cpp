@@ -154,12 +154,20 @@ std::vector<Gaussian> merge_in_voxels(const std::vector<Gaussian>& gaussians, fl
   return out;
 }
 
+std::vector<LodLevel> lod_levels(const std::vector<Gaussian>& gaussians, int count) {
+  std::vector<LodLevel> levels = {{gaussians, 0}};
+  float voxel = 2 * median_scale(gaussians);
+  for (int level = 1; level < count && levels.back().splats.size() > 1; ++level) {
+    std::vector<Gaussian> coarser = coarser_level(levels.back().splats, std::max<size_t>(1, levels.back().splats.size() / 4), voxel);
+    levels.push_back({std::move(coarser), voxel});
+  }
+  return levels;
+}
+
 LodSummary write_lod_set(const fs::path& dir, const std::vector<Gaussian>& gaussians, const LodOptions& options) {
   ensure_writable_dir(dir);
-  std::vector<std::vector<Gaussian>> levels = {gaussians};
-  float voxel = 2 * median_scale(gaussians);
-  for (int level = 1; level < options.levels && levels.back().size() > 1; ++level)
-    levels.push_back(coarser_level(levels.back(), std::max<size_t>(1, levels.back().size() / 4), voxel));
+  std::vector<std::vector<Gaussian>> levels;
+  for (LodLevel& level : lod_levels(gaussians, options.levels)) levels.push_back(std::move(level.splats));
   std::vector<Item> items;
   for (size_t level = 0; level < levels.size(); ++level)
     for (uint32_t i = 0; i < levels[level].size(); ++i) items.push_back({static_cast<int>(level), i});

@@ -36,4 +36,12 @@ LodSummary write_lod_set(const std::filesystem::path& dir, const std::vector<Gau
 // One coarser level: GAUSSIANS merged in cubic voxels of side VOXEL (as described above).
 std::vector<Gaussian> merge_in_voxels(const std::vector<Gaussian>& gaussians, float voxel);
 
+// The levels themselves (also what `lfg4d render --video` draws far from the camera): level 0 is
+// GAUSSIANS with voxel 0, each next one merged in voxels of the side given.
+struct LodLevel {
+  std::vector<Gaussian> splats;
+  float voxel = 0;
+};
+std::vector<LodLevel> lod_levels(const std::vector<Gaussian>& gaussians, int levels);
+
 }  // namespace lfg::splat
