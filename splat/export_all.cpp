@@ -115,7 +115,7 @@ std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& 
     write_sog(dir / "splats_static.sog", stat);
     out.push_back({dir / "splats_static.sog", "SOG, " + count(stat.size(), "static splats")});
   }
-  if (options.splat_gltf) {
+  if (options.splat_gltf && !stat.empty()) {  // a glTF accessor holds at least one element
     write_gltf_splats(dir / "splats_static.glb", stat);
     out.push_back({dir / "splats_static.glb", "glTF KHR_gaussian_splatting, " + count(stat.size(), "static splats")});
   }

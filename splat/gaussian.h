@@ -49,7 +49,7 @@ struct GaussianScene {
 Gaussian transformed(const Gaussian& g, const Eigen::Matrix4f& rigid);
 
 // The fused world's OpenCV axes (right, down, forward) turned 180 degrees about x into right, up,
-// back: the axes of glTF and of SPZ files. The turn is its own inverse.
+// back: glTF's y-up axes, as scene.glb has them. The turn is its own inverse.
 inline Eigen::Matrix4f opencv_to_right_up_back() { return Eigen::Vector4f(1, -1, -1, 1).asDiagonal(); }
 
 }  // namespace lfg::splat

@@ -132,10 +132,8 @@ std::vector<uint8_t> gunzip(const std::vector<uint8_t>& in, const std::string& w
 
 }  // namespace
 
-void write_spz(const fs::path& path, const std::vector<Gaussian>& world) {
+void write_spz(const fs::path& path, const std::vector<Gaussian>& gaussians) {
   const std::string where = path.string();
-  std::vector<Gaussian> gaussians(world.size());
-  for (size_t i = 0; i < world.size(); ++i) gaussians[i] = transformed(world[i], opencv_to_right_up_back());
   const size_t n = gaussians.size();
   const int bits = fractional_bits(gaussians, where);
   std::string raw;
@@ -207,7 +205,6 @@ std::vector<Gaussian> read_spz(const fs::path& path) {
     } else {
       g.rotation = unpack_rotation(get_u32(rotations + 4 * i));
     }
-    g = transformed(g, opencv_to_right_up_back());
   }
   return out;
 }

@@ -3,9 +3,11 @@
 // (magic "NGSP", version, count, SH degree, fractional bits, flags) and the attributes in blocks:
 // positions as 24-bit fixed point, opacity u8, colour u8 (SH DC x 0.15 + 0.5), log scale u8
 // ((ln s + 10) x 16), rotation as the smallest three quaternion components (10 bits each, 2 bits for
-// which is largest). Coordinates are SPZ's default axes, right, up, back: the fused world (OpenCV's
-// right, down, forward, as in splats_static.ply) turned 180 degrees about x, which readers that
-// follow the spec (splat-transform 2.7 converting to PLY axes, Niantic's loader) turn back.
+// which is largest). Coordinates are stored as they are: the fused world (OpenCV's right, down,
+// forward), as in splats_static.ply. SPZ's README names right-up-back its default, but Niantic's own
+// ply_to_spz stores PLY axes unconverted, and so do splat-transform 3 and SuperSplat
+// (nianticlabs/spz#84, playcanvas/splat-transform#230); splat-transform 2.x still turned SPZ files
+// 180 degrees about x on reading.
 // About 20 bytes a splat before gzip; no higher SH bands (lfg4d's splats carry none).
 #include <filesystem>
 #include <vector>

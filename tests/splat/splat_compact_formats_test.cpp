@@ -46,7 +46,7 @@ std::vector<uint8_t> gunzip_all(const fs::path& path) {
   return out;
 }
 
-TEST(SplatSpz, HeaderAndFirstSplatAreSpzVersion3InRightUpBackAxes) {
+TEST(SplatSpz, HeaderAndFirstSplatAreSpzVersion3InThePlyAxes) {
   Gaussian g;
   g.position = {1, 2, -3};
   g.scale = {std::exp(-2.0f), std::exp(0.0f), std::exp(1.0f)};
@@ -69,9 +69,9 @@ TEST(SplatSpz, HeaderAndFirstSplatAreSpzVersion3InRightUpBackAxes) {
     int32_t v = raw[16 + 3 * axis] | (raw[17 + 3 * axis] << 8) | (raw[18 + 3 * axis] << 16);
     return (v & 0x800000 ? v - (1 << 24) : v) / double(1 << 21);
   };
-  EXPECT_EQ(fixed(0), 1);  // (x, -y, -z): OpenCV's right, down, forward as right, up, back
-  EXPECT_EQ(fixed(1), -2);
-  EXPECT_EQ(fixed(2), 3);
+  EXPECT_EQ(fixed(0), 1);  // as in splats_static.ply, unturned
+  EXPECT_EQ(fixed(1), 2);
+  EXPECT_EQ(fixed(2), -3);
   EXPECT_EQ(raw[25], 153);                           // alpha: 0.6 * 255
   EXPECT_EQ(raw[26], 128);                           // colour: (0 * 0.15 + 0.5) * 255, rounded
   EXPECT_EQ(raw[27], std::lround(0.65 * 255));       // (1 * 0.15 + 0.5) * 255
@@ -80,7 +80,7 @@ TEST(SplatSpz, HeaderAndFirstSplatAreSpzVersion3InRightUpBackAxes) {
   EXPECT_EQ(raw[31], 176);                           // (1 + 10) * 16
   uint32_t rotation;
   std::memcpy(&rotation, &raw[32], 4);
-  EXPECT_EQ(rotation >> 30, 0u);  // the identity turned about x is (x, y, z, w) = (1, 0, 0, 0): x largest
+  EXPECT_EQ(rotation >> 30, 3u);  // the identity, (x, y, z, w) = (0, 0, 0, 1): w largest, the rest 0
   EXPECT_EQ(rotation & 0x3fffffffu, 0u);
 }
 

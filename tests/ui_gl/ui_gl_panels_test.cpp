@@ -20,6 +20,7 @@
 #include "splat/ply_3dgs.h"
 #include "splat/ply_header.h"
 #include "splat/splat_file.h"
+#include "splat/spz_file.h"
 #include "tests/common/test_support.h"
 #include "tests/ui/ui_synthetic_scene.h"
 #include "tests/ui_gl/headless_viewer.h"
@@ -143,21 +144,25 @@ TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
   h->idle();
   h->click("Export...");
   h->idle();
-  // The PLY sequence starts unticked (the slowest export): tick it, then export.
+  // The PLY sequence starts unticked (the slowest export), and so do the compact splat files: tick
+  // the sequence and SPZ (the dialog's formats are --format's, splat/export_all.h), then export.
   h->click("PLY sequence of moving splats (splats_sequence/)");
+  h->click("SPZ, Niantic (splats_static.spz)");
   h->click("Export");
   ASSERT_TRUE(h->step_until([&] { return !v.exporting() && !v.exported().empty(); }, 60)) << v.last_error();
   EXPECT_EQ(v.last_error(), "");
   std::set<std::string> names;
   for (const auto& f : v.exported()) names.insert(f.path.filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"splats_static.ply", "splats_static.splat", "splats_sequence",
-                                          "cloud_static.ply", "cloud_predicted.ply", "cloud_dynamic.ply", "scene.glb",
-                                          "trajectory_observed.txt", "trajectory_predicted.txt", "colmap"}));
+  EXPECT_EQ(names, (std::set<std::string>{"splats_static.ply", "splats_static.splat", "splats_static.spz",
+                                          "splats_sequence", "cloud_static.ply", "cloud_predicted.ply",
+                                          "cloud_dynamic.ply", "scene.glb", "trajectory_observed.txt",
+                                          "trajectory_predicted.txt", "colmap"}));
   for (const auto& entry : fs::recursive_directory_iterator(dir))
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
 
   const Scene4D& scene = loaded->scene;
   const size_t n_static = loaded->splats.static_gaussians.size();
+  EXPECT_EQ(splat::read_spz(dir / "splats_static.spz").size(), n_static);
   ASSERT_EQ(n_static, scene.static_cloud.size());
   EXPECT_EQ(splat::read_3dgs_ply(dir / "splats_static.ply").gaussians.size(), n_static);
   EXPECT_EQ(splat::read_splat_file(dir / "splats_static.splat").size(), n_static);
