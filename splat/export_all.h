@@ -44,7 +44,7 @@ struct ExportOptions {
 // checkbox (the viewer's Export): one table for both.
 struct SplatFormat {
   const char* name;   // in --format
-  const char* label;  // in the Export dialog
+  const char* label;  // what and which file, for the Export dialog's tooltip
   bool ExportOptions::*enabled;
 };
 const std::vector<SplatFormat>& splat_formats();

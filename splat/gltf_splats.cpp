@@ -141,7 +141,7 @@ std::vector<Gaussian> read_gltf_splats(const fs::path& path) {
       const uint64_t offset = view.value("byteOffset", 0ull) + accessor.value("byteOffset", 0ull);
       if (accessor.at("componentType").get<int>() != kFloat || view.value("byteStride", 0) != 0)
         throw file_error(where, std::string(name) + " is not tightly packed float");
-      if (offset > bin_size || count * components * 4 > bin_size - offset)
+      if (offset > bin_size || count > (bin_size - offset) / (4 * components))  // no product to overflow
         throw file_error(where, std::string(name) + " reaches past the BIN chunk");
       std::vector<float> out(count * components);
       std::memcpy(out.data(), &file[bin_at + offset], out.size() * 4);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "recon/atomic_file.h"
@@ -170,6 +171,7 @@ std::vector<Gaussian> read_spz(const fs::path& path) {
   if (file.size() >= 4 && get_u32(file.data()) == kMagic)
     throw file_error(where, "SPZ version 4 (zstd) is not supported; write version 3 (gzip)");
   if (file.size() < 2 || file[0] != 0x1f || file[1] != 0x8b) throw file_error(where, "not an SPZ file (no gzip stream)");
+  if (file.size() > UINT32_MAX) throw file_error(where, "SPZ file over 4 GB (zlib takes its input in 32-bit lengths here)");
   const std::vector<uint8_t> raw = gunzip(file, where);
   if (raw.size() < kHeaderBytes || get_u32(raw.data()) != kMagic) throw file_error(where, "not an SPZ file (no NGSP header)");
   const uint32_t version = get_u32(&raw[4]), n = get_u32(&raw[8]);

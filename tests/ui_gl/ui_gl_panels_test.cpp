@@ -147,7 +147,7 @@ TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
   // The PLY sequence starts unticked (the slowest export), and so do the compact splat files: tick
   // the sequence and SPZ (the dialog's formats are --format's, splat/export_all.h), then export.
   h->click("PLY sequence of moving splats (splats_sequence/)");
-  h->click("SPZ, Niantic (splats_static.spz)");
+  h->click("spz");
   h->click("Export");
   ASSERT_TRUE(h->step_until([&] { return !v.exporting() && !v.exported().empty(); }, 60)) << v.last_error();
   EXPECT_EQ(v.last_error(), "");
@@ -202,7 +202,7 @@ TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
   EXPECT_EQ(lines_of(sparse / "images.txt").size() % 2, 0u);
   EXPECT_GE(lines_of(sparse / "images.txt").size(), 2u);
   EXPECT_TRUE(fs::exists(sparse / "points3D.txt"));
-  EXPECT_NE(v.status().find("exported 10 files"), std::string::npos) << v.status();
+  EXPECT_NE(v.status().find("exported 11 files"), std::string::npos) << v.status();
 }
 
 TEST(UiGlExportDialog, AFolderThatCannotBeWrittenIsAnErrorNamingIt) {

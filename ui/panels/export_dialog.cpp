@@ -2,8 +2,6 @@
 
 #include <imgui.h>
 
-#include <vector>
-
 namespace lfg::ui {
 
 ExportDialog::ExportDialog(const std::filesystem::path& folder) : folder_(folder.string()) {
@@ -23,15 +21,21 @@ void ExportDialog::draw(PanelContext& context) {
   ImGui::TextDisabled("= %s", ec ? folder_.c_str() : where.c_str());
   context.remember_item("export folder");
   auto& o = options_;
-  // The static splats' formats are the table --format reads (splat/export_all.h), then the rest.
-  std::vector<std::pair<const char*, bool*>> formats;
-  for (const splat::SplatFormat& f : splat::splat_formats()) formats.emplace_back(f.label, &(o.*f.enabled));
-  formats.insert(formats.end(), {{"PLY sequence of moving splats (splats_sequence/)", &o.sequence},
-                                 {"point-cloud PLY (cloud_*.ply)", &o.point_clouds},
-                                 {"GLB with frustums (scene.glb)", &o.glb},
-                                 {"TUM trajectories (trajectory_*.txt)", &o.tum},
-                                 {"COLMAP text model (colmap/)", &o.colmap}});
-  for (const auto& [label, enabled] : formats) {
+  // The static splats' formats are the table --format reads (splat/export_all.h), on one row by the
+  // names --format takes (the file each writes in its tooltip), so the dialog stays short.
+  ImGui::TextUnformatted("static splats:");
+  for (const splat::SplatFormat& f : splat::splat_formats()) {
+    ImGui::SameLine();
+    ImGui::Checkbox(f.name, &(o.*f.enabled));
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.label);
+    context.remember_item(f.name);
+  }
+  const std::pair<const char*, bool*> others[] = {{"PLY sequence of moving splats (splats_sequence/)", &o.sequence},
+                                                  {"point-cloud PLY (cloud_*.ply)", &o.point_clouds},
+                                                  {"GLB with frustums (scene.glb)", &o.glb},
+                                                  {"TUM trajectories (trajectory_*.txt)", &o.tum},
+                                                  {"COLMAP text model (colmap/)", &o.colmap}};
+  for (const auto& [label, enabled] : others) {
     ImGui::Checkbox(label, enabled);
     context.remember_item(label);
   }
