@@ -13,7 +13,8 @@ add_library(lfg_fuzz_parsers STATIC
   ${src}/splat/gaussian.cpp ${src}/splat/ply_header.cpp ${src}/splat/ply_3dgs.cpp ${src}/splat/splat_file.cpp
   ${src}/recon/model/safetensors.cpp ${src}/recon/model/model_config.cpp ${src}/recon/train/train_config.cpp
   ${src}/recon/batch/manifest.cpp ${src}/recon/batch/output_layout.cpp ${src}/recon/clip.cpp
-  ${src}/recon/camera_calibration.cpp ${src}/recon/network_view.cpp ${src}/recon/thread_count.cpp)
+  ${src}/recon/camera_calibration.cpp ${src}/recon/network_view.cpp ${src}/recon/thread_count.cpp
+  ${src}/recon/zip_archive.cpp ${src}/recon/instance_track.cpp)
 target_include_directories(lfg_fuzz_parsers PUBLIC ${src})
 target_include_directories(lfg_fuzz_parsers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lfg_fuzz_parsers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog ${OpenCV_LIBS}
@@ -45,10 +46,14 @@ target_compile_definitions(test_parsers PRIVATE LFG_SHARED_DIR="${LFG_SHARED_DIR
 set_target_properties(test_parsers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 
 # The fusion library's tests over the same instrumented build: fusion, the synthetic world its fixtures
+# render, and the core files they use beyond the readers (the flow's grey images, the synthetic clip's
+# video writer), compiled here (not all of recon, which takes three times longer under
+# the sanitizers) on top of the readers above. `./setup.sh test` runs it after test_parsers.
 file(GLOB fusion_sources CONFIGURE_DEPENDS ${src}/recon/fusion/*.cpp ${src}/recon/synth/*.cpp)
 list(REMOVE_ITEM fusion_sources ${src}/recon/fusion/scene_io.cpp)  # already in lfg_fuzz_parsers
 file(GLOB fusion_tests CONFIGURE_DEPENDS ${src}/tests/recon/fusion_*.cpp)
 add_executable(test_fusion_sanitized ${src}/tests/common/test_support.cpp ${fusion_tests} ${fusion_sources}
+  ${src}/recon/gray_image.cpp ${src}/recon/video_writer.cpp)
 target_link_libraries(test_fusion_sanitized PRIVATE lfg_fuzz_parsers nanoflann::nanoflann GTest::gtest_main)
 target_compile_definitions(test_fusion_sanitized PRIVATE LFG_SHARED_DIR="${LFG_SHARED_DIR}"
                            LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LFG_BINARY_DIR="${CMAKE_BINARY_DIR}")
