@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/utility.hpp>
 #include <random>
 
 namespace lfg::fusion {
@@ -94,7 +95,9 @@ double median_of(std::vector<double> v) {
   return *mid;
 }
 
-// Best minimal-sample hypothesis by confidence-weighted inlier count on a subsample.
+// Best minimal-sample hypothesis by confidence-weighted inlier count on a subsample. The hypotheses are
+// drawn in order, scored on every core (each score is its own sum, in the subset's order), and the first
+// best in drawing order wins: the same answer as scoring them one by one.
 bool ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
             const std::vector<double>& weights, const std::vector<double>& depth, const RobustFitOptions& o,
             Sim3& best) {
@@ -105,24 +108,35 @@ bool ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Ve
   const size_t step = std::max<size_t>(1, n / m);
   for (size_t i = 0; i < n && subset.size() < m; i += step) subset.push_back(i);
   std::uniform_int_distribution<size_t> pick(0, subset.size() - 1);
-  double best_score = -1;
+  const int iterations = std::max(0, o.ransac_iterations);
+  std::vector<Sim3> hypotheses(iterations);
+  std::vector<uint8_t> valid(iterations, 0);
   std::vector<Eigen::Vector3d> a(3), b(3);
-  for (int it = 0; it < o.ransac_iterations; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     for (int k = 0; k < 3; ++k) {
       const size_t i = subset[pick(rng)];
       a[k] = src[i];
       b[k] = dst[i];
     }
-    Sim3 h;
-    if (!umeyama(a, b, nullptr, o.with_scale, h)) continue;
-    double score = 0;
-    for (size_t i : subset)
-      if ((h(src[i]) - dst[i]).norm() < o.inlier_rtol * depth[i]) score += weights[i];
-    if (score > best_score) {
-      best_score = score;
-      best = h;
-    }
+    valid[it] = umeyama(a, b, nullptr, o.with_scale, hypotheses[it]);
   }
+  std::vector<double> scores(iterations, -1);
+  cv::parallel_for_(cv::Range(0, iterations), [&](const cv::Range& range) {
+    for (int it = range.start; it < range.end; ++it) {
+      if (!valid[it]) continue;
+      const Sim3& h = hypotheses[it];
+      double score = 0;
+      for (size_t i : subset)
+        if ((h(src[i]) - dst[i]).norm() < o.inlier_rtol * depth[i]) score += weights[i];
+      scores[it] = score;
+    }
+  });
+  double best_score = -1;
+  for (int it = 0; it < iterations; ++it)
+    if (valid[it] && scores[it] > best_score) {
+      best_score = scores[it];
+      best = hypotheses[it];
+    }
   return best_score > 0;
 }
 
