@@ -55,6 +55,9 @@ find_package(nanoflann QUIET)
 lfg_require(nanoflann_FOUND libnanoflann-dev "nanoflann")
 find_package(Ceres QUIET)
 lfg_require(Ceres_FOUND libceres-dev "Ceres Solver")
+# glog (Ceres's and c10d's logger): lfg_core quiets it (recon/library_logs.cpp).
+find_package(glog QUIET)
+lfg_require(glog_FOUND libgoogle-glog-dev "glog")
 # Debian's Ceres (and the BLAS::BLAS its FindSuiteSparse finds) link ATLAS's libf77blas and libatlas, a
 # generic, untuned build. In the process, ATLAS's sgemm_ then comes before libblas.so.3's, and LibTorch's
 # every float matmul ran on it: 40 GFLOP/s where OpenBLAS gives 110 on one core (docs/performance.md). Both

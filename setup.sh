@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 PACKAGES=(build-essential cmake pkg-config git ffmpeg zlib1g-dev libpng-dev libwebp-dev
   libtorch-dev libgloo-dev libopenblas0-pthread libeigen3-dev libopencv-dev libassimp-dev
   libimgui-dev libglfw3-dev libosmesa6-dev libegl-dev libgl-dev libgl1-mesa-dri libstb-dev
-  nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev libceres-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev libceres-dev libgoogle-glog-dev
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth python3-numpy)
 
 install_missing() {

@@ -25,7 +25,7 @@ struct StreetSegmentation {
 };
 
 // The teacher's input size in the pipeline (`--semantics teacher`): near the student's 16:9 view, in
-// multiples of 16; 60 ms a frame on one core.
+// multiples of 16; 68-75 ms a frame on one core, 47 ms on two (docs/segment.md).
 inline constexpr InputSize kStreetTeacherSize{448, 256};
 
 class StreetSegmenter final : public FrameSegmenter {

@@ -6,7 +6,6 @@
 // and the motion pseudo-labels of recon/teach/motion_labels.h. The files are prediction .npz
 // (recon/prediction_io.h), so every other command reads them too.
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
