@@ -56,7 +56,7 @@ endif()
 # Seed corpora for the fuzz targets of tests/fuzz, written by the project's own writers.
 add_executable(make_fuzz_seeds fuzz/make_fuzz_seeds.cpp ${CMAKE_SOURCE_DIR}/recon/train/train_config.cpp
                ${CMAKE_SOURCE_DIR}/recon/model/random_weights.cpp ${CMAKE_SOURCE_DIR}/recon/model/safetensors.cpp
-               ${CMAKE_SOURCE_DIR}/recon/model/model_config.cpp)
+               ${CMAKE_SOURCE_DIR}/recon/model/model_config.cpp ${CMAKE_SOURCE_DIR}/recon/model/espnet_layout.cpp)
 target_include_directories(make_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(make_fuzz_seeds PRIVATE lfg_splat lfg_synth lfg_fusion ZLIB::ZLIB)
 set_target_properties(make_fuzz_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)

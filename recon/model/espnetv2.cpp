@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "recon/error.h"
+#include "recon/model/espnet_layout.h"
 #include "recon/model/safetensors.h"
 
 namespace lfg::espnet {
@@ -14,13 +15,6 @@ namespace F = torch::nn::functional;
 
 namespace {
 
-// Width s = 2.0 (model/classification/espnetv2_config.py): channels per level, EESP units after each
-// level's downsampler, the receptive-field limit per level, and 4 parallel branches everywhere.
-constexpr int64_t kLevelChannels[4] = {32, 128, 256, 512};
-constexpr int kLevel3Units = 3, kLevel4Units = 7;
-constexpr int64_t kReceptiveLimit[4] = {13, 11, 9, 7};
-constexpr int64_t kBranches = 4;
-constexpr int64_t kImageChannels = 3;
 // The Cityscapes decoder: base width 16, so 64, 48, 32 channels, then the classes; the pyramid
 // pools project to min(classes / 2, 16) = 10 channels.
 constexpr int64_t kDecoderChannels[3] = {64, 48, 32};

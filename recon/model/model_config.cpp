@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "recon/error.h"
+#include "recon/model/espnet_layout.h"
 
 namespace lfg {
 namespace {
@@ -76,6 +77,23 @@ void add_block(Tensors& t, const std::string& p, const TransformerDims& d, bool 
   if (layer_scale) t.push_back({p + "ls2.gamma", {d.dim}});
 }
 
+void add_conv(Tensors& t, const std::string& name, int64_t out, int64_t in, int64_t kernel) {
+  t.push_back({name + ".weight", {out, in, kernel, kernel}});
+  t.push_back({name + ".bias", {out}});
+}
+
+// recon/model/fine_head.h: the token features to fine_width channels, refined at 1/16, 1/8 (width w)
+// and 1/4 (width w / 2) with the encoder's levels added, then a 1x1 to the output channels.
+void add_fine_head(Tensors& t, const std::string& name, const ModelConfig& c, int64_t out) {
+  const int64_t w = c.fine_width, half = w / 2;
+  add_linear(t, name + ".proj", w, c.point_out);
+  add_conv(t, name + ".refine16", w, w, 3);
+  add_conv(t, name + ".refine8", w, w, 3);
+  add_conv(t, name + ".narrow", half, w, 1);
+  add_conv(t, name + ".refine4", half, half, 3);
+  add_conv(t, name + ".out", out, half, 1);
+}
+
 void add_head_decoder(Tensors& t, const std::string& name, const ModelConfig& c, int out) {
   add_linear(t, name + ".projects", c.head_decoder.dim, 2 * c.decoder.dim);
   for (int i = 0; i < c.head_decoder.depth; ++i)
@@ -86,8 +104,9 @@ void add_head_decoder(Tensors& t, const std::string& name, const ModelConfig& c,
 }  // namespace
 
 std::string ModelConfig::summary() const {
-  std::string s = kind() + ": encoder " + std::to_string(encoder.dim) + "x" + std::to_string(encoder.depth) +
-                  ", decoder " + std::to_string(decoder.dim) + "x" + std::to_string(decoder.depth) + ", head decoders " +
+  const std::string eyes = street_encoder() ? "ESPNetv2 encoder (patch " + std::to_string(patch) + ")"
+                                           : "encoder " + std::to_string(encoder.dim) + "x" + std::to_string(encoder.depth);
+  std::string s = kind() + ": " + eyes + ", decoder " + std::to_string(decoder.dim) + "x" + std::to_string(decoder.depth) + ", head decoders " +
                   std::to_string(head_decoder.dim) + "x" + std::to_string(head_decoder.depth);
   if (autoregressive())
     s += ", AR " + std::to_string(ar.dim) + "x" + std::to_string(ar.depth) + " (default " +
@@ -103,14 +122,19 @@ std::string ModelConfig::summary() const {
 }
 
 std::string ModelConfig::to_json() const {
-  nlohmann::ordered_json j{{"patch_size", patch},
-                           {"enc_img_size", pos_grid * patch},
-                           {"enc_embed_dim", encoder.dim},
-                           {"enc_depth", encoder.depth},
-                           {"enc_num_heads", encoder.heads},
-                           {"enc_mlp_ratio", encoder.dim ? double(encoder.mlp) / encoder.dim : 0.0},
-                           {"enc_num_register_tokens", encoder_registers},
-                           {"dec_embed_dim", decoder.dim},
+  nlohmann::ordered_json j{{"patch_size", patch}};
+  if (street_encoder()) {
+    j["image_encoder"] = "espnetv2";
+    j["fine_width"] = fine_width;
+  } else {
+    j["enc_img_size"] = pos_grid * patch;
+    j["enc_embed_dim"] = encoder.dim;
+    j["enc_depth"] = encoder.depth;
+    j["enc_num_heads"] = encoder.heads;
+    j["enc_mlp_ratio"] = encoder.dim ? double(encoder.mlp) / encoder.dim : 0.0;
+    j["enc_num_register_tokens"] = encoder_registers;
+  }
+  const nlohmann::ordered_json rest{{"dec_embed_dim", decoder.dim},
                            {"dec_depth", decoder.depth},
                            {"dec_num_heads", decoder.heads},
                            {"dec_mlp_ratio", decoder.dim ? double(decoder.mlp) / decoder.dim : 0.0},
@@ -124,6 +148,7 @@ std::string ModelConfig::to_json() const {
                            {"rope_freq", rope_freq},
                            {"layernorm_eps", layernorm_eps},
                            {"qk_norm_eps", qk_norm_eps}};
+  j.update(rest);
   if (autoregressive()) {
     j["n_future_frames"] = future_frames;
     j["ar_n_layers"] = ar.depth;
@@ -177,18 +202,32 @@ ModelConfig infer_model_config(const SafetensorsFile& f) {
 
   ModelConfig c;
   const std::string fc1 = ".mlp.fc1.weight";
-  c.encoder.dim = size_of(dim(f, "encoder.patch_embed.proj.weight", 0));
-  c.patch = size_of(dim(f, "encoder.patch_embed.proj.weight", 2));
-  const int64_t pos_rows = dim(f, "encoder.pos_embed", 1) - 1;
-  if (pos_rows < 1 || pos_rows > kMaxSize * int64_t(kMaxSize))
-    throw file_error(f.path(), "encoder.pos_embed has " + std::to_string(pos_rows) + " grid rows");
-  c.pos_grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(pos_rows))));
-  if (static_cast<int64_t>(c.pos_grid) * c.pos_grid != pos_rows)
-    throw file_error(f.path(), "encoder.pos_embed has " + std::to_string(pos_rows) + " grid rows, not a square grid");
-  c.encoder_registers = f.find("encoder.register_tokens") ? size_of(dim(f, "encoder.register_tokens", 1)) : 0;
-  c.encoder.depth = count_indexed(f, "encoder.blocks.", ".norm1.weight");
-  c.encoder.mlp = size_of(dim(f, "encoder.blocks.0" + fc1, 0));
-  c.encoder.heads = heads_from(cfg, "enc_num_heads", c.encoder.dim, 64);
+  if (f.find("encoder.level1.conv.weight")) {
+    // The street student: the patch from the token embedding's input, 512 channels of each 1/16
+    // cell of a patch x patch square.
+    c.image_encoder = ModelConfig::ImageEncoder::EspNetV2;
+    const int64_t cells = dim(f, "token_embed.weight", 1) / espnet::kLevelChannels[3];
+    const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(std::max<int64_t>(cells, 0)))));
+    if (side < 1 || static_cast<int64_t>(side) * side * espnet::kLevelChannels[3] != dim(f, "token_embed.weight", 1))
+      throw file_error(f.path(), "token_embed.weight does not fold a square of 1/16 cells of 512 channels");
+    c.patch = side * static_cast<int>(espnet::kEncoderStride);
+    c.pos_grid = 1;
+    c.encoder_registers = 0;
+    c.fine_width = size_of(dim(f, "point_head.proj.weight", 0));
+  } else {
+    c.encoder.dim = size_of(dim(f, "encoder.patch_embed.proj.weight", 0));
+    c.patch = size_of(dim(f, "encoder.patch_embed.proj.weight", 2));
+    const int64_t pos_rows = dim(f, "encoder.pos_embed", 1) - 1;
+    if (pos_rows < 1 || pos_rows > kMaxSize * int64_t(kMaxSize))
+      throw file_error(f.path(), "encoder.pos_embed has " + std::to_string(pos_rows) + " grid rows");
+    c.pos_grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(pos_rows))));
+    if (static_cast<int64_t>(c.pos_grid) * c.pos_grid != pos_rows)
+      throw file_error(f.path(), "encoder.pos_embed has " + std::to_string(pos_rows) + " grid rows, not a square grid");
+    c.encoder_registers = f.find("encoder.register_tokens") ? size_of(dim(f, "encoder.register_tokens", 1)) : 0;
+    c.encoder.depth = count_indexed(f, "encoder.blocks.", ".norm1.weight");
+    c.encoder.mlp = size_of(dim(f, "encoder.blocks.0" + fc1, 0));
+    c.encoder.heads = heads_from(cfg, "enc_num_heads", c.encoder.dim, 64);
+  }
 
   c.decoder.dim = size_of(dim(f, "decoder.0.norm1.weight", 0));
   c.decoder.depth = count_indexed(f, "decoder.", ".norm1.weight");
@@ -220,11 +259,17 @@ ModelConfig infer_model_config(const SafetensorsFile& f) {
     c.ar_layernorm_eps = number("ar_layernorm_eps", c.ar_layernorm_eps);
     c.future_frames = count("n_future_frames", 3);
   }
-  const int64_t patch_area = std::max<int64_t>(1, static_cast<int64_t>(c.patch) * c.patch);  // 0: refused below
-  if (f.find("segmentation_head.proj.weight"))
-    c.segmentation_classes = size_of(dim(f, "segmentation_head.proj.weight", 0) / patch_area);
-  if (f.find("motion_head.proj.weight"))
-    c.motion_channels = size_of(dim(f, "motion_head.proj.weight", 0) / patch_area);
+  if (c.street_encoder()) {  // fine heads: one output channel per class of their last 1x1
+    if (f.find("segmentation_head.out.weight"))
+      c.segmentation_classes = size_of(dim(f, "segmentation_head.out.weight", 0));
+    if (f.find("motion_head.out.weight")) c.motion_channels = size_of(dim(f, "motion_head.out.weight", 0));
+  } else {
+    const int64_t patch_area = std::max<int64_t>(1, static_cast<int64_t>(c.patch) * c.patch);  // 0: refused below
+    if (f.find("segmentation_head.proj.weight"))
+      c.segmentation_classes = size_of(dim(f, "segmentation_head.proj.weight", 0) / patch_area);
+    if (f.find("motion_head.proj.weight"))
+      c.motion_channels = size_of(dim(f, "motion_head.proj.weight", 0) / patch_area);
+  }
   c.modality_decoder = f.find("modality_decoder.projects.weight") != nullptr;
   c.input_width = count("input_width", 0);
   c.input_height = count("input_height", 0);
@@ -239,11 +284,19 @@ std::string model_config_problem(const ModelConfig& c) {
   auto positive_finite = [](double v) { return std::isfinite(v) && v > 0; };
   if (!in_range(c.patch, 1, 1024)) return "patch size " + std::to_string(c.patch) + " is not in 1..1024";
   if (!in_range(c.pos_grid, 1, 4096)) return "position grid side " + std::to_string(c.pos_grid) + " is not in 1..4096";
-  for (const auto& [d, name] : {std::pair{&c.encoder, "encoder"}, {&c.decoder, "decoder"}, {&c.head_decoder, "head decoder"}})
+  for (const auto& [d, name] : {std::pair{&c.decoder, "decoder"}, {&c.head_decoder, "head decoder"}})
     if (std::string p = dims_problem(*d, name); !p.empty()) return p;
   if (c.decoder.depth < 2) return "the decoder needs at least 2 blocks (frame and global)";
-  if (c.encoder.dim != c.decoder.dim)
-    return "encoder width " + std::to_string(c.encoder.dim) + " differs from decoder width " + std::to_string(c.decoder.dim);
+  if (c.street_encoder()) {
+    if (c.patch % espnet::kEncoderStride)
+      return "an ESPNetv2 student's patch " + std::to_string(c.patch) + " is not a multiple of 16";
+    if (!in_range(c.fine_width, 2, 1024) || c.fine_width % 2)
+      return "fine head width " + std::to_string(c.fine_width) + " is not an even number in 2..1024";
+  } else {
+    if (std::string p = dims_problem(c.encoder, "encoder"); !p.empty()) return p;
+    if (c.encoder.dim != c.decoder.dim)
+      return "encoder width " + std::to_string(c.encoder.dim) + " differs from decoder width " + std::to_string(c.decoder.dim);
+  }
   if (c.decoder.head_dim() % 4 || c.head_decoder.head_dim() % 4) return "RoPE-2D needs head dims divisible by 4";
   if (!in_range(c.encoder_registers, 0, kMaxSize) || !in_range(c.registers, 0, kMaxSize))
     return "register token counts must be in 0.." + std::to_string(kMaxSize);
@@ -279,8 +332,10 @@ double estimate_forward_macs(const ModelConfig& c, int observed, int future, int
     return tokens * (4.0 * d.dim * d.dim + 2.0 * d.dim * d.mlp);
   };
   const double te = 1 + c.encoder_registers + p;
-  double macs = n * (p * c.encoder.dim * 3.0 * c.patch * c.patch +
-                     c.encoder.depth * (linears(te, c.encoder) + 2.0 * te * te * c.encoder.dim));
+  // The ESPNetv2 encoder of a street student is not counted (a convolutional net of its own).
+  double macs = c.street_encoder() ? 0.0
+                                   : n * (p * c.encoder.dim * 3.0 * c.patch * c.patch +
+                                          c.encoder.depth * (linears(te, c.encoder) + 2.0 * te * te * c.encoder.dim));
   const double t = c.registers + p;
   const int global_blocks = c.decoder.depth / 2, frame_blocks = c.decoder.depth - global_blocks;
   macs += n * c.decoder.depth * linears(t, c.decoder) + n * frame_blocks * 2.0 * t * t * c.decoder.dim +
@@ -296,7 +351,17 @@ double estimate_forward_macs(const ModelConfig& c, int observed, int future, int
   const double per_decoder = t * 2.0 * c.decoder.dim * h.dim + h.depth * (linears(t, h) + 2.0 * t * t * h.dim);
   macs += frames * (decoders * per_decoder + t * h.dim * (decoders - 1.0) * c.point_out + t * h.dim * c.camera_out);
   const double pixels = p * c.patch * c.patch;
-  macs += frames * pixels * c.point_out * (4.0 + c.segmentation_classes + c.motion_channels);
+  if (c.street_encoder()) {  // fine heads (points, classes, motion) and the per-patch confidence
+    const double w = c.fine_width, half = w / 2, at16 = pixels / 256, at8 = pixels / 64, at4 = pixels / 16;
+    auto fine = [&](double out) {
+      return p * c.point_out * w + (at16 + at8) * 9 * w * w + at4 * (w * half + 9 * half * half + half * out);
+    };
+    macs += frames * (fine(3) + (c.segmentation_classes ? fine(c.segmentation_classes) : 0.0) +
+                      (c.motion_channels ? fine(c.motion_channels) : 0.0) + pixels * c.point_out);
+    macs += n * (at16 * 512 * w + at8 * 256 * w + at4 * 128 * half);  // skip projections, once per observed frame
+  } else {
+    macs += frames * pixels * c.point_out * (4.0 + c.segmentation_classes + c.motion_channels);
+  }
   macs += frames * p * 6.0 * c.camera_out * c.camera_out;  // camera head residual MLPs run on every patch
   return macs;
 }
@@ -308,13 +373,22 @@ std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& c
   if (c.frame_order_rows > 0) t.push_back({"frame_order_embed", {1, c.frame_order_rows, 1, d}});
   t.push_back({"image_mean", {1, 3, 1, 1}});
   t.push_back({"image_std", {1, 3, 1, 1}});
-  t.push_back({"encoder.cls_token", {1, 1, e}});
-  t.push_back({"encoder.pos_embed", {1, 1 + static_cast<int64_t>(c.pos_grid) * c.pos_grid, e}});
-  if (c.encoder_registers > 0) t.push_back({"encoder.register_tokens", {1, c.encoder_registers, e}});
-  t.push_back({"encoder.patch_embed.proj.weight", {e, 3, c.patch, c.patch}});
-  t.push_back({"encoder.patch_embed.proj.bias", {e}});
-  for (int i = 0; i < c.encoder.depth; ++i) add_block(t, "encoder.blocks." + std::to_string(i) + ".", c.encoder, false, true);
-  add_norm(t, "encoder.norm", e);
+  if (c.street_encoder()) {
+    espnet::add_encoder_tensors(t, "encoder.");
+    const int64_t cells = static_cast<int64_t>(c.patch / espnet::kEncoderStride) * (c.patch / espnet::kEncoderStride);
+    add_linear(t, "token_embed", d, espnet::kLevelChannels[3] * cells);
+    add_conv(t, "fine_skips.level4", c.fine_width, espnet::kLevelChannels[3], 1);
+    add_conv(t, "fine_skips.level3", c.fine_width, espnet::kLevelChannels[2], 1);
+    add_conv(t, "fine_skips.level2", c.fine_width / 2, espnet::kLevelChannels[1], 1);
+  } else {
+    t.push_back({"encoder.cls_token", {1, 1, e}});
+    t.push_back({"encoder.pos_embed", {1, 1 + static_cast<int64_t>(c.pos_grid) * c.pos_grid, e}});
+    if (c.encoder_registers > 0) t.push_back({"encoder.register_tokens", {1, c.encoder_registers, e}});
+    t.push_back({"encoder.patch_embed.proj.weight", {e, 3, c.patch, c.patch}});
+    t.push_back({"encoder.patch_embed.proj.bias", {e}});
+    for (int i = 0; i < c.encoder.depth; ++i) add_block(t, "encoder.blocks." + std::to_string(i) + ".", c.encoder, false, true);
+    add_norm(t, "encoder.norm", e);
+  }
   for (int i = 0; i < c.decoder.depth; ++i) add_block(t, "decoder." + std::to_string(i) + ".", c.decoder, true, true);
   if (c.autoregressive()) {
     const std::string ar = "autoregressive_transformer.";
@@ -335,8 +409,14 @@ std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& c
     add_norm(t, ar + "norm", a);
     if (c.modality_decoder) add_head_decoder(t, "modality_decoder", c, c.point_out);
   }
+  // The dense heads: fine heads on a street student, pi3's per-patch linear heads otherwise
+  // (confidence stays per patch on both: it is smooth, and the fusion filters on it by region).
+  auto add_dense_head = [&](const std::string& name, int64_t channels) {
+    if (c.street_encoder()) add_fine_head(t, name, c, channels);
+    else add_linear(t, name + ".proj", channels * p2, c.point_out);
+  };
   add_head_decoder(t, "point_decoder", c, c.point_out);
-  add_linear(t, "point_head.proj", 3 * p2, c.point_out);
+  add_dense_head("point_head", 3);
   add_head_decoder(t, "conf_decoder", c, c.point_out);
   add_linear(t, "conf_head.proj", p2, c.point_out);
   add_head_decoder(t, "camera_decoder", c, c.camera_out);
@@ -350,11 +430,11 @@ std::vector<std::pair<std::string, Shape>> expected_tensors(const ModelConfig& c
   add_linear(t, "camera_head.fc_rot", 9, k);
   if (c.segmentation_classes > 0) {
     add_head_decoder(t, "segmentation_decoder", c, c.point_out);
-    add_linear(t, "segmentation_head.proj", c.segmentation_classes * p2, c.point_out);
+    add_dense_head("segmentation_head", c.segmentation_classes);
   }
   if (c.motion_channels > 0) {
     add_head_decoder(t, "motion_decoder", c, c.point_out);
-    add_linear(t, "motion_head.proj", c.motion_channels * p2, c.point_out);
+    add_dense_head("motion_head", c.motion_channels);
   }
   return t;
 }

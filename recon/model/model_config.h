@@ -17,6 +17,15 @@ struct TransformerDims {
 };
 
 struct ModelConfig {
+  // The image encoder. DINOv2 (pi3, LFG): a ViT on patch x patch pixels. EspNetV2: the street
+  // student's eyes, ESPNetv2's encoder pretrained on Cityscapes (recon/model/espnetv2.h); its 1/16
+  // level is folded into one token per patch x patch pixels (`token_embed`, patch a multiple of 16)
+  // and the dense heads add its 1/4, 1/8 and 1/16 levels back (recon/model/fine_head.h), so depth and
+  // classes follow image edges instead of patch blocks. Its `encoder` fields stay zero.
+  enum class ImageEncoder { Dino, EspNetV2 };
+  ImageEncoder image_encoder = ImageEncoder::Dino;
+  bool street_encoder() const { return image_encoder == ImageEncoder::EspNetV2; }
+  int fine_width = 32;              // EspNetV2: channels of the fine heads at 1/32 .. 1/8 (half at 1/4)
   int patch = 14;
   int pos_grid = 37;                // encoder pos-embed grid side: 1 + pos_grid² rows
   TransformerDims encoder;          // DINOv2 ViT (no RoPE, no QK-norm)

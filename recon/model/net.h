@@ -20,6 +20,8 @@
 #include <string>
 
 #include "recon/model/device.h"
+#include "recon/model/espnetv2.h"
+#include "recon/model/fine_head.h"
 #include "recon/model/model_config.h"
 
 namespace lfg::net {
@@ -180,17 +182,30 @@ struct NetOutputs {
 // The outputs in float32 (what autocast made bfloat16 comes back; float32 ones are returned as they are).
 NetOutputs in_float32(NetOutputs outputs);
 
+// What the image encoder gives the decoder: patch tokens [B·N, P, C], and on a street student the
+// encoder levels for the fine heads (undefined tensors otherwise).
+struct Encoded {
+  Tensor tokens;
+  FineSkips skips;
+};
+
 class Pi3NetImpl : public torch::nn::Module {
  public:
   explicit Pi3NetImpl(const ModelConfig& config);
   NetOutputs forward(const Tensor& images, int64_t future, bool kv_cache = true, Trace* trace = nullptr);
-  Tensor encode(const Tensor& images, Trace* trace = nullptr);
+  Encoded encode(const Tensor& images, Trace* trace = nullptr);
   Tensor decode(const Tensor& patch_tokens, int64_t batch, int64_t frames, int64_t rows, int64_t cols,
                 Trace* trace = nullptr);
   Tensor rollout(const Tensor& hidden, int64_t batch, int64_t frames, int64_t future, bool kv_cache = true,
                  Trace* trace = nullptr);
+  // skips: the encoder levels of all `frames` frames (FineSkips::extended); street students only.
   NetOutputs heads(const Tensor& hidden, int64_t batch, int64_t frames, int64_t height, int64_t width,
-                   Trace* trace = nullptr);
+                   const FineSkips& skips = {}, Trace* trace = nullptr);
+  // BatchNorm in a street student's ESPNetv2 encoder always uses the running statistics its authors
+  // trained on Cityscapes: a batch of 2 clips x 3 frames cannot estimate them.
+  void train(bool on = true) override;
+  // Whether the street encoder learns (TrainConfig::freeze_encoder off); frozen, it runs without autograd.
+  bool encoder_learns() const;
   // Runs the transformer trunk (encoder, decoders, AR) in `dtype` (kBFloat16 for speed) while the
   // dense and camera heads stay float32.
   void set_compute_dtype(torch::ScalarType dtype);
@@ -198,6 +213,12 @@ class Pi3NetImpl : public torch::nn::Module {
 
   Tensor register_token, frame_order_embed, image_mean, image_std;  // frame_order_embed: see ModelConfig
   DinoEncoder encoder{nullptr};
+  // A street student's encoder and its additions, registered as "encoder", "token_embed",
+  // "fine_skips" and "point_head" / "segmentation_head" / "motion_head" (see ModelConfig::ImageEncoder).
+  espnet::EspEncoder street_encoder{nullptr};
+  torch::nn::Linear token_embed{nullptr};
+  FineSkipProjection fine_skips{nullptr};
+  FineHead point_fine{nullptr}, segmentation_fine{nullptr}, motion_fine{nullptr};
   torch::nn::ModuleList decoder;
   ARTransformer autoregressive_transformer{nullptr};
   TransformerDecoder point_decoder{nullptr}, conf_decoder{nullptr}, camera_decoder{nullptr},
@@ -232,6 +253,11 @@ class CudaAutocast {
  private:
   bool active_ = false, previous_ = false;
 };
+
+// Copies the authors' ESPNetv2 encoder (base_net.* of `teacher`, espnetv2-s2.0-cityscapes.safetensors)
+// into a street student's "encoder", every tensor checked by name and shape. Throws lfg::Error naming
+// the file.
+void transplant_street_encoder(Pi3Net& net, const std::filesystem::path& teacher);
 
 // Writes every parameter and buffer (float32, from any device) with the config in __metadata__.
 void save_net(Pi3Net& net, const std::filesystem::path& path);

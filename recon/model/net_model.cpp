@@ -3,8 +3,10 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 
 #include "recon/error.h"
+#include "recon/model/espnet_layout.h"
 #include "recon/model/net.h"
 #include "recon/model/safetensors.h"
 
@@ -18,7 +20,14 @@ Pi3NetImpl::Pi3NetImpl(const ModelConfig& c) : config_(c) {
     frame_order_embed = register_parameter("frame_order_embed", torch::zeros({1, c.frame_order_rows, 1, c.decoder.dim}));
   image_mean = register_buffer("image_mean", torch::tensor({0.485f, 0.456f, 0.406f}).view({1, 3, 1, 1}));
   image_std = register_buffer("image_std", torch::tensor({0.229f, 0.224f, 0.225f}).view({1, 3, 1, 1}));
-  encoder = register_module("encoder", DinoEncoder(c));
+  if (c.street_encoder()) {
+    street_encoder = register_module("encoder", espnet::EspEncoder());
+    const int64_t fold = c.patch / espnet::kEncoderStride;
+    token_embed = register_module("token_embed", torch::nn::Linear(espnet::kLevelChannels[3] * fold * fold, c.decoder.dim));
+    fine_skips = register_module("fine_skips", FineSkipProjection(c.fine_width));
+  } else {
+    encoder = register_module("encoder", DinoEncoder(c));
+  }
   decoder = register_module("decoder", torch::nn::ModuleList());
   for (int i = 0; i < c.decoder.depth; ++i) decoder->push_back(Block(c.decoder, true, true, c.layernorm_eps, c.qk_norm_eps));
   if (c.autoregressive()) {
@@ -26,19 +35,23 @@ Pi3NetImpl::Pi3NetImpl(const ModelConfig& c) : config_(c) {
     if (c.modality_decoder) modality_decoder = register_module("modality_decoder", TransformerDecoder(c, c.point_out));
   }
   const int64_t p = c.patch;
+  const bool fine = c.street_encoder();
   point_decoder = register_module("point_decoder", TransformerDecoder(c, c.point_out));
-  point_head = register_module("point_head", LinearPts3d(c.point_out, 3, p));
+  if (fine) point_fine = register_module("point_head", FineHead(c.point_out, c.fine_width, 3));
+  else point_head = register_module("point_head", LinearPts3d(c.point_out, 3, p));
   conf_decoder = register_module("conf_decoder", TransformerDecoder(c, c.point_out));
   conf_head = register_module("conf_head", LinearPts3d(c.point_out, 1, p));
   camera_decoder = register_module("camera_decoder", TransformerDecoder(c, c.camera_out));
   camera_head = register_module("camera_head", CameraHead(c.camera_out));
   if (c.segmentation_classes > 0) {
     segmentation_decoder = register_module("segmentation_decoder", TransformerDecoder(c, c.point_out));
-    segmentation_head = register_module("segmentation_head", LinearPts3d(c.point_out, c.segmentation_classes, p));
+    if (fine) segmentation_fine = register_module("segmentation_head", FineHead(c.point_out, c.fine_width, c.segmentation_classes));
+    else segmentation_head = register_module("segmentation_head", LinearPts3d(c.point_out, c.segmentation_classes, p));
   }
   if (c.motion_channels > 0) {
     motion_decoder = register_module("motion_decoder", TransformerDecoder(c, c.point_out));
-    motion_head = register_module("motion_head", LinearPts3d(c.point_out, c.motion_channels, p));
+    if (fine) motion_fine = register_module("motion_head", FineHead(c.point_out, c.fine_width, c.motion_channels));
+    else motion_head = register_module("motion_head", LinearPts3d(c.point_out, c.motion_channels, p));
   }
 }
 
@@ -46,19 +59,42 @@ void Pi3NetImpl::set_compute_dtype(torch::ScalarType dtype) {
   dtype_ = dtype;
   register_token.set_data(register_token.to(dtype));
   if (frame_order_embed.defined()) frame_order_embed.set_data(frame_order_embed.to(dtype));
-  encoder->to(dtype);
+  if (!encoder.is_empty()) encoder->to(dtype);  // a street encoder stays float32, as its heads do
   decoder->to(dtype);
   for (auto* m : {&point_decoder, &conf_decoder, &camera_decoder, &segmentation_decoder, &motion_decoder})
     if (!m->is_empty()) (*m)->to(dtype);
   if (!autoregressive_transformer.is_empty()) autoregressive_transformer->to(dtype);
 }
 
-Tensor Pi3NetImpl::encode(const Tensor& images, Trace* trace) {
+void Pi3NetImpl::train(bool on) {
+  torch::nn::Module::train(on);
+  if (!street_encoder.is_empty()) street_encoder->eval();
+}
+
+bool Pi3NetImpl::encoder_learns() const {
+  return !street_encoder.is_empty() && street_encoder->parameters().front().requires_grad();
+}
+
+Encoded Pi3NetImpl::encode(const Tensor& images, Trace* trace) {
   const int64_t b = images.size(0), n = images.size(1), h = images.size(3), w = images.size(4);
-  const Tensor normalised = ((images - image_mean) / image_std).reshape({b * n, 3, h, w}).to(dtype_);
-  Tensor tokens = encoder(normalised, trace);
-  if (trace) (*trace)["encoder_patch_tokens"] = tokens;
-  return tokens;
+  const Tensor normalised = ((images - image_mean) / image_std).reshape({b * n, 3, h, w});
+  Encoded e;
+  if (!street_encoder.is_empty()) {
+    espnet::EncoderLevels levels;
+    {
+      std::optional<torch::NoGradGuard> frozen;
+      if (!encoder_learns()) frozen.emplace();
+      levels = street_encoder(normalised);
+    }
+    // Each token is its patch's square of 1/16 cells, all their channels side by side.
+    const Tensor cells = torch::pixel_unshuffle(levels.level4, config_.patch / espnet::kEncoderStride);
+    e.tokens = token_embed(cells.flatten(2).transpose(1, 2)).to(dtype_);
+    e.skips = fine_skips(levels);
+  } else {
+    e.tokens = encoder(normalised.to(dtype_), trace);
+  }
+  if (trace) (*trace)["encoder_patch_tokens"] = e.tokens;
+  return e;
 }
 
 Tensor Pi3NetImpl::decode(const Tensor& patch_tokens, int64_t b, int64_t n, int64_t rows, int64_t cols, Trace* trace) {
@@ -105,7 +141,8 @@ Tensor Pi3NetImpl::rollout(const Tensor& hidden, int64_t b, int64_t n, int64_t f
   return all;
 }
 
-NetOutputs Pi3NetImpl::heads(const Tensor& hidden, int64_t b, int64_t f, int64_t h, int64_t w, Trace* trace) {
+NetOutputs Pi3NetImpl::heads(const Tensor& hidden, int64_t b, int64_t f, int64_t h, int64_t w, const FineSkips& skips,
+                             Trace* trace) {
   const int64_t p = config_.patch, rows = h / p, cols = w / p, regs = config_.registers;
   const Rope rope = make_rope(config_.registers, rows, cols, config_.head_decoder.head_dim(), config_.rope_freq,
                               register_token.options());
@@ -116,7 +153,9 @@ NetOutputs Pi3NetImpl::heads(const Tensor& hidden, int64_t b, int64_t f, int64_t
   };
   NetOutputs o;
   {
-    const Tensor raw = point_head(run(point_decoder, "point_decoder_out"), rows, cols).reshape({b, f, h, w, -1});
+    const Tensor tokens = run(point_decoder, "point_decoder_out");
+    const Tensor raw = (point_fine.is_empty() ? point_head(tokens, rows, cols) : point_fine(tokens, rows, cols, skips, h, w))
+                           .reshape({b, f, h, w, -1});
     const auto xy_z = raw.split_with_sizes({2, 1}, -1);
     const Tensor z = torch::exp(xy_z[1]);
     o.local_points = torch::cat({xy_z[0] * z, z}, -1);
@@ -125,10 +164,14 @@ NetOutputs Pi3NetImpl::heads(const Tensor& hidden, int64_t b, int64_t f, int64_t
   o.camera_poses = camera_head(run(camera_decoder, "camera_decoder_out"), rows, cols, trace).reshape({b, f, 4, 4});
   const Tensor homogeneous = torch::cat({o.local_points, torch::ones_like(o.local_points.narrow(-1, 0, 1))}, -1);
   o.points = torch::einsum("bnij,bnhwj->bnhwi", {o.camera_poses, homogeneous}).narrow(-1, 0, 3);
+  auto dense = [&](TransformerDecoder& dec, LinearPts3d& patch_head, FineHead& fine_head, const char* name) {
+    const Tensor tokens = run(dec, name);
+    return (fine_head.is_empty() ? patch_head(tokens, rows, cols) : fine_head(tokens, rows, cols, skips, h, w))
+        .reshape({b, f, h, w, -1});
+  };
   if (!segmentation_decoder.is_empty())
-    o.segmentation = segmentation_head(run(segmentation_decoder, "segmentation_decoder_out"), rows, cols).reshape({b, f, h, w, -1});
-  if (!motion_decoder.is_empty())
-    o.motion = motion_head(run(motion_decoder, "motion_decoder_out"), rows, cols).reshape({b, f, h, w, -1});
+    o.segmentation = dense(segmentation_decoder, segmentation_head, segmentation_fine, "segmentation_decoder_out");
+  if (!motion_decoder.is_empty()) o.motion = dense(motion_decoder, motion_head, motion_fine, "motion_decoder_out");
   return o;
 }
 
@@ -136,9 +179,12 @@ NetOutputs Pi3NetImpl::forward(const Tensor& images, int64_t future, bool kv_cac
   TORCH_CHECK(images.dim() == 5 && images.size(2) == 3, "images must be [B, N, 3, H, W]");
   const int64_t b = images.size(0), n = images.size(1), h = images.size(3), w = images.size(4), p = config_.patch;
   TORCH_CHECK(h % p == 0 && w % p == 0, "image size must be a multiple of the patch size");
-  Tensor hidden = decode(encode(images, trace), b, n, h / p, w / p, trace);
+  const Encoded encoded = encode(images, trace);
+  Tensor hidden = decode(encoded.tokens, b, n, h / p, w / p, trace);
   hidden = rollout(hidden, b, n, future, kv_cache, trace);
-  return heads(hidden, b, n + std::max<int64_t>(future, 0), h, w, trace);
+  const int64_t frames = n + std::max<int64_t>(future, 0);
+  const FineSkips skips = encoded.skips.at16.defined() ? encoded.skips.extended(b, n, frames) : FineSkips{};
+  return heads(hidden, b, frames, h, w, skips, trace);
 }
 
 NetOutputs in_float32(NetOutputs o) {
@@ -170,7 +216,8 @@ Pi3Net load_weights(const SafetensorsFile& file, const ModelConfig& config, Mode
     // NaN or infinite weights would fail deep inside a forward pass (an SVD that cannot converge).
     if (!torch::isfinite(value).all().item<bool>())
       throw file_error(file.path(), "tensor '" + name + "' holds NaN or infinite values");
-    target.set_data(value);
+    if (value.dtype() == target.dtype()) target.set_data(value);
+    else target.copy_(value);  // BatchNorm's int64 batch counter, stored as float32
   };
   for (auto& item : net->named_parameters()) assign(item.key(), item.value());
   for (auto& item : net->named_buffers()) assign(item.key(), item.value());

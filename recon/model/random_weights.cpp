@@ -41,6 +41,10 @@ void write_random_weights(const std::filesystem::path& path, const ModelConfig& 
                       if (name == "image_mean" || name == "image_std") {
                         const float mean[3] = {0.485f, 0.456f, 0.406f}, std[3] = {0.229f, 0.224f, 0.225f};
                         for (int k = 0; k < 3; ++k) out[k] = name == "image_mean" ? mean[k] : std[k];
+                      } else if (ends_with(name, ".running_var")) {
+                        fill_uniform(1.0, 0.0);  // BatchNorm (the street encoder): unit variance, zero mean
+                      } else if (ends_with(name, ".running_mean") || ends_with(name, ".num_batches_tracked")) {
+                        fill_uniform(0.0, 0.0);
                       } else if (ends_with(name, ".gamma")) {
                         fill_uniform(0.1, 0.0);
                       } else if (ends_with(name, "_scale")) {

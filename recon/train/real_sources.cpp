@@ -1,12 +1,14 @@
 #include "recon/train/real_sources.h"
 
 #include <algorithm>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <random>
 
 #include "recon/clip.h"
 #include "recon/datasets/camvid.h"
 #include "recon/error.h"
+#include "recon/model/street_segmenter.h"
 #include "recon/network_view.h"
 #include "recon/train/augment.h"
 
@@ -140,6 +142,8 @@ class VideoSource : public SampleSource {
                                             std::to_string(c.data.video_max_stride) + " spans " + std::to_string(span));
       videos_.push_back(std::move(v));
     }
+    if (!c.data.video_teacher.empty())
+      teacher_ = std::make_unique<StreetSegmenter>(StreetSegmenter::load(c.data.video_teacher));
     const int frames = c.observed + c.future, stride = std::min(2, c.data.video_max_stride);
     for (size_t v = 0; v < videos_.size(); ++v) {
       const int last_start = static_cast<int>(videos_[v].frames.size()) - (frames - 1) * stride - 1;
@@ -184,6 +188,10 @@ class VideoSource : public SampleSource {
     for (int i = 0; i < c_.observed + c_.future; ++i)
       rgb.push_back(view_image(view, videos_[w.video].frames[w.start + i * w.stride]));
     for (const cv::Mat& m : rgb) s.teacher.push_back(image_frame(m));
+    if (teacher_) {  // the street teacher's classes of what each frame shows, as the student sees it
+      const std::lock_guard<std::mutex> lock(teacher_mutex_);
+      for (size_t i = 0; i < rgb.size(); ++i) s.teacher[i].semantics = teacher_->probabilities(rgb[i], rgb[i].cols, rgb[i].rows);
+    }
     s.student = student_of(rgb, c_.observed, augment);
     s.photometric = true;
     s.description = videos_[w.video].name + " from frame " + std::to_string(w.start) + " every " +
@@ -194,6 +202,8 @@ class VideoSource : public SampleSource {
   const TrainConfig c_;
   std::vector<Video> videos_;
   std::vector<Window> validation_;
+  std::unique_ptr<StreetSegmenter> teacher_;
+  mutable std::mutex teacher_mutex_;  // one forward at a time: the segmenter keeps its buffers
 };
 
 }  // namespace

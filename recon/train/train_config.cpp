@@ -90,13 +90,23 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
   if (j.is_discarded()) throw file_error(source, "model config is not valid JSON");
   ModelConfig c;
   ObjectReader r(j, "model", source);
+  std::string encoder = "dino";
+  r.get("image_encoder", encoder);
+  if (encoder != "dino" && encoder != "espnetv2") r.fail("image_encoder", "'" + encoder + "' is not dino or espnetv2");
   r.get("patch_size", c.patch);
   if (c.patch < 1 || c.patch > 1024) r.fail("patch_size", "must be in 1..1024");
-  int img = c.pos_grid * c.patch;
-  r.get("enc_img_size", img);
-  c.pos_grid = img / c.patch;
-  read_dims(r, "enc", c.encoder, "enc_embed_dim", "enc_depth", "enc_num_heads", "enc_mlp_ratio", 64);
-  r.get("enc_num_register_tokens", c.encoder_registers);
+  if (encoder == "espnetv2") {  // ESPNetv2's own layout: no ViT keys
+    c.image_encoder = ModelConfig::ImageEncoder::EspNetV2;
+    c.pos_grid = 1;
+    c.encoder_registers = 0;
+    r.get("fine_width", c.fine_width);
+  } else {
+    int img = c.pos_grid * c.patch;
+    r.get("enc_img_size", img);
+    c.pos_grid = img / c.patch;
+    read_dims(r, "enc", c.encoder, "enc_embed_dim", "enc_depth", "enc_num_heads", "enc_mlp_ratio", 64);
+    r.get("enc_num_register_tokens", c.encoder_registers);
+  }
   read_dims(r, "dec", c.decoder, "dec_embed_dim", "dec_depth", "dec_num_heads", "dec_mlp_ratio", 64);
   r.get("num_register_tokens", c.registers);
   r.get("frame_order_embedding", c.frame_order_rows);
@@ -130,7 +140,7 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
   r.get("input_height", c.input_height);
   r.get("segmentation_num_classes", c.segmentation_classes);
   r.get("motion_channels", c.motion_channels);
-  if (c.decoder.dim != c.encoder.dim) r.fail("dec_embed_dim", "must equal enc_embed_dim");
+  if (!c.street_encoder() && c.decoder.dim != c.encoder.dim) r.fail("dec_embed_dim", "must equal enc_embed_dim");
   if (c.decoder.head_dim() % 4 || c.head_decoder.head_dim() % 4)
     r.fail("dec_num_heads", "must leave head dims divisible by 4 (RoPE-2D)");
   if (const std::string problem = model_config_problem(c); !problem.empty()) r.fail("", problem);
@@ -164,6 +174,10 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
   r.get("input_width", c.input_width);
   r.get("input_height", c.input_height);
   r.path("init", c.init);
+  r.path("encoder_init", c.encoder_init);
+  r.get("freeze_encoder", c.freeze_encoder);
+  if (!c.encoder_init.empty() && !c.model.street_encoder())
+    r.fail("encoder_init", "needs a street student (model.image_encoder \"espnetv2\")");
   r.get("init_seed", c.init_seed);
   r.get("observed", c.observed);
   r.get("future", c.future);
@@ -247,6 +261,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     d.path("camvid_dir", c.data.camvid_dir);
     std::vector<std::string> videos;
     d.get("videos", videos);
+    d.path("video_teacher", c.data.video_teacher);
     c.data.videos.assign(videos.begin(), videos.end());
     if (d.has("mix")) {
       ObjectReader m(d.child("mix"), "data.mix", source);
@@ -331,6 +346,8 @@ std::string TrainConfig::to_json() const {
             {"input_width", input_width},
             {"input_height", input_height},
             {"init", init.string()},
+            {"encoder_init", encoder_init.string()},
+            {"freeze_encoder", freeze_encoder},
             {"init_seed", init_seed},
             {"observed", observed},
             {"future", future},
@@ -359,7 +376,8 @@ std::string TrainConfig::to_json() const {
               {"camvid_validation_windows", data.camvid_validation_windows},
               {"video_max_stride", data.video_max_stride},
               {"video_validation_fraction", data.video_validation_fraction},
-              {"video_validation_windows", data.video_validation_windows}}},
+              {"video_validation_windows", data.video_validation_windows},
+              {"video_teacher", data.video_teacher.string()}}},
             {"augment",
              {{"enabled", augment.enabled}, {"brightness", augment.brightness}, {"contrast", augment.contrast},
               {"saturation", augment.saturation}, {"hue", augment.hue}, {"grayscale_p", augment.grayscale_p},

@@ -52,6 +52,9 @@ struct DataConfig {
   int video_max_stride = 3;                  // video: a window takes every k-th frame, k in 1..this
   double video_validation_fraction = 0.15;   // video: the last part of each clip is held out
   int video_validation_windows = 2;          // per clip
+  // video: a street segmenter (ESPNetv2 checkpoint) whose classes of every frame are the semantic
+  // targets of the video windows, future frames included; "" = the windows train geometry only.
+  std::filesystem::path video_teacher;
 };
 
 struct OptimConfig {
@@ -74,6 +77,11 @@ struct TrainConfig {
   ModelConfig model;           // "model": the checkpoint config keys (as in a checkpoint's metadata)
   int input_width = 224, input_height = 126;  // multiples of the patch size; stored in the checkpoint
   std::filesystem::path init;  // optional weights to start from (a previous stage's output)
+  // A street student (model.image_encoder "espnetv2"): the authors' ESPNetv2 checkpoint whose
+  // encoder it starts from (after init), and whether that encoder stays as it is (no gradients,
+  // BatchNorm always on its Cityscapes statistics) or is fine-tuned with the rest.
+  std::filesystem::path encoder_init;
+  bool freeze_encoder = true;
   uint64_t init_seed = 1;      // random initialisation when there is no init
   int observed = 3, future = 3;
   int batch = 2;

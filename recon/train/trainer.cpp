@@ -66,24 +66,35 @@ StudentOutputs student_of(const net::NetOutputs& out) {
   return s;
 }
 
-// Copies every parameter and buffer of `from` into the same-named tensor of `to`.
+// Copies every parameter and buffer of `from` into the same-named tensor of `to`. An init with another
+// image encoder than the student's (a pi3-style model starting a street student) gives what the two
+// share, the tensors of equal name and shape (decoder, AR transformer, camera head, head decoders);
+// the rest keep their fresh values, and the log says how many of each.
 void copy_weights(net::Pi3Net& from, net::Pi3Net& to, const std::string& source) {
   torch::NoGradGuard no_grad;
+  const bool shared_only = from->config().street_encoder() != to->config().street_encoder();
+  int copied = 0, fresh = 0;
   auto copy = [&](const torch::OrderedDict<std::string, torch::Tensor>& src,
                   torch::OrderedDict<std::string, torch::Tensor> dst) {
     for (auto& item : dst) {
       const torch::Tensor* s = src.find(item.key());
+      const bool fits = s && s->sizes() == item.value().sizes();
       // A student may add the frame-order table to an init without one: it starts at zero, so the
       // student starts as exactly the init's function.
       if (!s && item.key() == "frame_order_embed") continue;
+      if (!fits && shared_only) {
+        ++fresh;
+        continue;
+      }
       if (!s) throw file_error(source, "has no tensor '" + item.key() + "' that the student needs");
-      if (s->sizes() != item.value().sizes())
-        throw file_error(source, "tensor '" + item.key() + "' has another shape than the configured student");
+      if (!fits) throw file_error(source, "tensor '" + item.key() + "' has another shape than the configured student");
       item.value().copy_(*s);
+      ++copied;
     }
   };
   copy(from->named_parameters(), to->named_parameters());
   copy(from->named_buffers(), to->named_buffers());
+  if (shared_only) spdlog::info("{}: {} tensors shared with the student, {} start fresh", source, copied, fresh);
 }
 
 // "synthetic", or the mix: "synthetic 50 %, CamVid 30 %, video 20 %".
@@ -152,11 +163,15 @@ struct Trainer::Impl {
       copy_weights(start, net, tmp.string());
       fs::remove(tmp);
     }
+    if (!c.encoder_init.empty()) net::transplant_street_encoder(net, c.encoder_init);
+    if (c.model.street_encoder() && c.freeze_encoder)
+      for (auto& p : net->street_encoder->parameters()) p.requires_grad_(false);
     net->to(device);
     // AdamW; no weight decay on gains, biases, tokens and embeddings (1-D, or the few non-matrix
-    // tables), the usual transformer practice.
+    // tables), the usual transformer practice. A frozen encoder is not the optimiser's.
     std::vector<torch::Tensor> decay, no_decay;
     for (auto& p : net->named_parameters()) {
+      if (!p.value().requires_grad()) continue;
       const bool matrix = p.value().dim() >= 2 && p.key().find("embed") == std::string::npos &&
                           p.key().find("token") == std::string::npos;
       (matrix ? decay : no_decay).push_back(p.value());
@@ -209,6 +224,13 @@ struct Trainer::Impl {
     return lfg_loss(student_of(out), b.targets, weights_of(c.losses), active_for(stage), b.observed);
   }
 
+  std::vector<torch::Tensor> trainable() const {
+    std::vector<torch::Tensor> out;
+    for (const auto& p : net->parameters())
+      if (p.requires_grad()) out.push_back(p);
+    return out;
+  }
+
   static StepLosses values_of(const LossTerms& t) { return {t.total.item<double>(), t.values()}; }
 
   StepLosses train_step(const std::vector<TrainSample>& samples) {
@@ -222,8 +244,8 @@ struct Trainer::Impl {
     const LossTerms terms = forward(samples, stage);
     opt->zero_grad();
     terms.total.backward();
-    if (group) group->average_gradients(net->parameters());
-    const double grad_norm = torch::nn::utils::clip_grad_norm_(net->parameters(), c.optim.grad_clip);
+    if (group) group->average_gradients(trainable());
+    const double grad_norm = torch::nn::utils::clip_grad_norm_(trainable(), c.optim.grad_clip);
     // Every rank sees the same means and norm, so all stop together (none waits on a collective).
     StepLosses v = values_of(terms);
     if (group) v = group->mean(v);

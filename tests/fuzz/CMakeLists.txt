@@ -11,7 +11,8 @@ add_library(lfg_fuzz_parsers STATIC
   ${src}/recon/npz.cpp ${src}/recon/prediction.cpp ${src}/recon/prediction_io.cpp ${src}/recon/scene.cpp
   ${src}/recon/fusion/scene_io.cpp ${src}/recon/metrics/trajectory_io.cpp
   ${src}/splat/gaussian.cpp ${src}/splat/ply_header.cpp ${src}/splat/ply_3dgs.cpp ${src}/splat/splat_file.cpp
-  ${src}/recon/model/safetensors.cpp ${src}/recon/model/model_config.cpp ${src}/recon/train/train_config.cpp
+  ${src}/recon/model/safetensors.cpp ${src}/recon/model/model_config.cpp ${src}/recon/model/espnet_layout.cpp
+  ${src}/recon/train/train_config.cpp
   ${src}/recon/batch/manifest.cpp ${src}/recon/batch/output_layout.cpp ${src}/recon/clip.cpp
   ${src}/recon/camera_calibration.cpp ${src}/recon/network_view.cpp ${src}/recon/thread_count.cpp
   ${src}/recon/zip_archive.cpp ${src}/recon/instance_track.cpp)
