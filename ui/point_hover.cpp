@@ -58,14 +58,20 @@ std::string hover_text(const render::PickedPoint& p, const Scene4D* scene) {
   return text;
 }
 
+std::optional<render::PickedPoint> point_under_cursor(const Scene4D& scene, const render::LayerOptions& options,
+                                                      const VisibleAt& visible, const render::SceneScale& scale,
+                                                      const render::Camera& camera, float u, float v) {
+  const render::Ray ray = render::pixel_ray(camera, u, v);
+  const float tolerance = std::acos(std::clamp(ray.direction.dot(render::pixel_ray(camera, u + kPickRadiusPx, v).direction), -1.0f, 1.0f));
+  return render::pick_point(scene, options, visible, scale, ray, tolerance);
+}
+
 void PointHover::show(const Scene4D& scene, const render::LayerOptions& options, const VisibleAt& visible,
                       const render::SceneScale& scale, const render::Camera& camera, float u, float v, double t) {
   const Key key{&scene, u, v, t, camera.cam_to_world, options};
   if (!(key == key_)) {
     key_ = key;
-    const render::Ray ray = render::pixel_ray(camera, u, v);
-    const float tolerance = std::acos(std::clamp(ray.direction.dot(render::pixel_ray(camera, u + kPickRadiusPx, v).direction), -1.0f, 1.0f));
-    picked_ = render::pick_point(scene, options, visible, scale, ray, tolerance);
+    picked_ = point_under_cursor(scene, options, visible, scale, camera, u, v);
   }
   if (!picked_) return;
   ImGui::BeginTooltip();

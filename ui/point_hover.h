@@ -16,6 +16,12 @@ namespace lfg::ui {
 // its instances; null: not said), e.g. "\nobject 3: vehicle, 2.1/s over 8.4 (frames 12-40)" (world units).
 std::string hover_text(const render::PickedPoint& point, const Scene4D* scene = nullptr);
 
+// The drawn point under pixel (U, V) of CAMERA's image (one drawn within a few pixels of it): what the
+// hover reads out and what a click of the measuring tool picks.
+std::optional<render::PickedPoint> point_under_cursor(const Scene4D& scene, const render::LayerOptions& options,
+                                                      const VisibleAt& visible, const render::SceneScale& scale,
+                                                      const render::Camera& camera, float u, float v);
+
 class PointHover {
  public:
   // Searches (when anything changed) and shows the tooltip for pixel (U, V) of CAMERA's image.

@@ -3,6 +3,7 @@
 #include <tuple>
 
 #include "render/point_order.h"
+#include "ui/ruler.h"
 
 namespace lfg::ui {
 
@@ -27,14 +28,15 @@ struct SceneView::TimeKey {
   std::vector<int> poses;
   double t = 0;  // only when moving splats or boxes are interpolated between poses
   uint64_t static_generation = 0;
+  uint64_t rulers = 0;  // the measuring tool's generation
   bool operator==(const TimeKey& o) const {
     const auto& a = layers;
     const auto& b = o.layers;
     return std::tie(a.dynamic, a.as_splats, a.cameras, a.trajectory, a.instances, a.grid, a.color, a.point_size,
-                    a.splat_scale, camera, dynamic_frame, selected, poses, t, static_generation) ==
+                    a.splat_scale, camera, dynamic_frame, selected, poses, t, static_generation, rulers) ==
                std::tie(b.dynamic, b.as_splats, b.cameras, b.trajectory, b.instances, b.grid, b.color,
                         b.point_size, b.splat_scale, o.camera, o.dynamic_frame, o.selected, o.poses, o.t,
-                        o.static_generation) &&
+                        o.static_generation, o.rulers) &&
            a.same_filter(b);
   }
 };
@@ -59,6 +61,7 @@ void SceneView::set_scene(std::shared_ptr<const LoadedScene> scene) {
   static_job_.stop();
   scene_ = std::move(scene);
   scale_ = scene_ ? render::measure_scene(scene_->scene) : render::SceneScale{};
+  up_ = scene_ ? scene_up(scene_->scene) : Eigen::Vector3f(0, -1, 0);
   static_built_.reset();
   static_pending_.reset();
   time_built_.reset();
@@ -113,6 +116,7 @@ void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible,
   if ((state.layers.as_splats && !scene_->splats.objects.empty()) || (state.layers.instances && !visible.instances.empty()))
     key.t = t;
   key.static_generation = static_generation_;
+  key.rulers = state.measure.generation();
   if (time_built_ && *time_built_ == key) return;
   // The static splats go to the GPU once per static build and stay there; only the moving ones change
   // with t. The renderer sorts both together, so they blend in one far-to-near order.
@@ -128,6 +132,7 @@ void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible,
   render::SceneLayers layers;
   layers.points.push_back(std::move(built.points));
   layers.lines = std::move(built.lines);
+  add_rulers(state.measure, scene_->scene, up_, 0.2f * scale_.frustum_depth, layers.lines);
   layers.images = std::move(built.images);
   time_renderer_->set_layers_keeping_splats(layers);
   time_renderer_->set_dynamic_splats(built.splats);

@@ -13,6 +13,7 @@
 #include "ui/panels/frame_panel.h"
 #include "ui/panels/help_overlay.h"
 #include "ui/panels/layers_panel.h"
+#include "ui/panels/measure_panel.h"
 #include "ui/panels/progress_panel.h"
 #include "ui/panels/timeline_panel.h"
 #include "ui/panels/view_panel.h"
@@ -39,6 +40,7 @@ int glfw_key(Key key) {
     case Key::F12: return GLFW_KEY_F12;
     case Key::H: return GLFW_KEY_H;
     case Key::F1: return GLFW_KEY_F1;
+    case Key::M: return GLFW_KEY_M;
     case Key::Escape: return GLFW_KEY_ESCAPE;
     case Key::Q: return GLFW_KEY_Q;
   }
@@ -73,6 +75,7 @@ Viewer::Viewer(ViewerOptions options)
   add_panel(std::make_unique<LayersPanel>());
   add_panel(std::make_unique<FramePanel>());
   add_panel(std::make_unique<TimelinePanel>());
+  add_panel(std::make_unique<MeasurePanel>());
   add_panel(std::make_unique<ProgressPanel>());
   add_panel(std::make_unique<ExportDialog>(options_.export_dir));
   add_panel(std::make_unique<HelpOverlay>());
@@ -130,6 +133,7 @@ void Viewer::show_decoded(std::shared_ptr<const Clip> frames) {
   state_.timeline.set_timeline(current_timeline());
   state_.timeline.seek(state_.timeline.timeline().start());
   state_.selection = {};
+  state_.measure.clear();
   stream_ = Stream::Frames;
   status_ = "decoded " + std::to_string(decoded_->size()) + " frames of " + load_job_.name() +
             "; the 3D view comes with the model's first window";
@@ -157,6 +161,7 @@ void Viewer::show(std::shared_ptr<const LoadedScene> scene) {
   state_.timeline.set_timeline(current_timeline());
   state_.timeline.seek(state_.timeline.timeline().start());
   state_.selection = {};
+  state_.measure.clear();  // what was measured belongs to the scene before
   frame_pending_ = true;
   ++shown_generation_;
   status_ = "opened " + scene_->source;

@@ -1,7 +1,7 @@
 #pragma once
 // The interactive viewer as one object that draws a frame of UI per call: its panels (ui/panel.h; by
-// default the 3D view, the layers panel, the frame panel, the timeline, progress of a background load,
-// the export dialog and the help overlay), over the state, scene and background jobs they share. The
+// default the 3D view, the layers panel, the frame panel, the timeline, the measuring tool, progress of a
+// background load, the export dialog and the help overlay), over the state, scene and background jobs they share. The
 // caller owns the platform (a GLFW window, or an offscreen context in tests and `--screenshot`): it starts
 // the ImGui frame (ui/imgui_session.h), calls frame(), then renders ImGui.
 #include <filesystem>

@@ -17,6 +17,7 @@ const std::vector<Shortcut>& shortcuts() {
       {Key::F12, "F12", Action::Screenshot, "screenshot of the 3D view (PNG in the current folder)"},
       {Key::H, "H", Action::ToggleHelp, "this help"},
       {Key::F1, "F1", Action::ToggleHelp, "this help"},
+      {Key::M, "M", Action::ToggleMeasure, "measure: clicks in the 3D view pick points (distance, height, speed)"},
       {Key::Escape, "Esc", Action::Quit, "close the open dialog, else quit"},
       {Key::Q, "Ctrl+Q", Action::Quit, "quit", true},
   };
@@ -58,6 +59,7 @@ void apply(Action action, ViewerState& state) {
       state.layers.color = static_cast<render::PointColoring>((static_cast<int>(state.layers.color) + 1) % render::kPointColoringLabels.size());
       break;
     case Action::ResetView: state.reset_view_requested = true; break;
+    case Action::ToggleMeasure: state.measure.active = !state.measure.active; break;
     case Action::Screenshot: state.screenshot_requested = true; break;
     case Action::ToggleHelp: state.show_help = !state.show_help; break;
   }

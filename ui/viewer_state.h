@@ -1,10 +1,11 @@
 #pragma once
-// The viewer's state apart from GL objects: timeline, layer settings, camera mode, selection, and
-// the keyboard shortcuts that act on them. One table of shortcuts feeds both the key handling and the
-// help overlay, so the overlay cannot drift from what the keys do.
+// The viewer's state apart from GL objects: timeline, layer settings, camera mode, selection, the
+// measuring tool, and the keyboard shortcuts that act on them. One table of shortcuts feeds both the
+// key handling and the help overlay, so the overlay cannot drift from what the keys do.
 #include <vector>
 
 #include "render/layer_options.h"
+#include "ui/measure_tool.h"
 #include "ui/timeline_state.h"
 #include "ui/view_settings.h"
 
@@ -23,11 +24,12 @@ enum class Action {
   ResetView,
   Screenshot,
   ToggleHelp,
+  ToggleMeasure,
   Quit,  // closes the help overlay first when it is open
 };
 
 // Keys the viewer binds, independent of the windowing library.
-enum class Key { Space, Left, Right, F, L, Equal, Minus, P, C, R, F12, H, F1, Escape, Q };
+enum class Key { Space, Left, Right, F, L, Equal, Minus, P, C, R, F12, H, F1, M, Escape, Q };
 
 struct Shortcut {
   Key key;
@@ -51,6 +53,7 @@ struct ViewerState {
   CameraMode mode_before_follow = CameraMode::Orbit;
   FrameOverlay overlay = FrameOverlay::None;
   Selection selection;
+  MeasureTool measure;  // clicks in the 3D view that measure, and what they measured
   bool show_help = false;
   bool show_open = false;    // the open field under the layers panel's buttons
   bool show_export = false;  // the export dialog

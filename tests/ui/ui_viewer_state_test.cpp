@@ -62,6 +62,10 @@ TEST(UiShortcuts, OtherKeysAndTheTable) {
   EXPECT_TRUE(state.show_help);
   press(Key::F12, state);
   EXPECT_TRUE(state.screenshot_requested);
+  press(Key::M, state);
+  EXPECT_TRUE(state.measure.active);
+  press(Key::M, state);
+  EXPECT_FALSE(state.measure.active);
   // Every key is bound once, and every action has a key.
   std::set<Key> keys;
   std::set<Action> actions;

@@ -30,6 +30,7 @@ void draw_keys_and_gestures() {
                             {"wheel", "zoom toward the cursor (fly: move forward)"},
                             {"click a frustum", "fly through that frame's camera"},
                             {"hover a point", "its class, confidence, distance and source frames"},
+                            {"click a point (measuring, M)", "an end of a measurement (distance, height, speed)"},
                             {"W A S D Q E", "move (fly mode)"},
                             {"drag the timeline", "scrub"},
                             {"drop a file", "open it"}};

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "ui/color_legend.h"
+#include "ui/ruler.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -29,7 +30,7 @@ void ViewPanel::draw(PanelContext& c) {
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);
   handle_mouse_and_keys(c, r);
-  pick_frustum(c, r);
+  click(c, r);
 
   const int cursor_camera = c.scene ? c.visible.camera : -1;
   static const Scene4D empty_scene;
@@ -73,12 +74,30 @@ void ViewPanel::handle_mouse_and_keys(PanelContext& c, const PanelRect& r) {
   }
 }
 
-// A click (press and release without dragging) on a frustum flies through that frame's camera.
-void ViewPanel::pick_frustum(PanelContext& c, const PanelRect& r) {
+// A click (press and release without dragging): the measuring tool picks the point under it when it is
+// on, else a frustum under it is flown through.
+void ViewPanel::click(PanelContext& c, const PanelRect& r) {
   const ImGuiIO& io = ImGui::GetIO();
   const bool clicked = ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
                        io.MouseDragMaxDistanceSqr[0] < io.MouseDragThreshold * io.MouseDragThreshold;
-  if (!c.scene || !clicked || !c.state.layers.cameras) return;
+  if (!c.scene || !clicked) return;
+  if (c.state.measure.active)
+    pick_measure_point(c, r);
+  else if (c.state.layers.cameras)
+    pick_frustum(c, r);
+}
+
+// The drawn point under the cursor (the one the hover reads out) is the measuring tool's next end.
+void ViewPanel::pick_measure_point(PanelContext& c, const PanelRect& r) {
+  const ImVec2 m = ImGui::GetMousePos();
+  const auto picked = point_under_cursor(c.scene->scene, c.state.layers, c.visible, c.view.scale(), c.camera,
+                                         m.x - r.x, m.y - r.y);
+  if (!picked) return;
+  const int instance = picked->set == render::PointSet::Moving ? picked->instance : -1;
+  c.state.measure.pick(c.scene->scene, {picked->position, c.state.timeline.time(), instance});
+}
+
+void ViewPanel::pick_frustum(PanelContext& c, const PanelRect& r) {
   const Scene4D& scene = c.scene->scene;
   // Only the frustums on screen can be picked.
   const std::vector<int> drawn = render::drawn_cameras(scene, c.state.layers, c.state.timeline.time());
@@ -129,15 +148,27 @@ void ViewPanel::draw_picture(PanelContext& c, const PanelRect& r, int cursor_cam
     const ImVec2 size = ImGui::CalcTextSize(hint);
     draw->AddText(ImVec2(x + (w - size.x) / 2, y + h / 2), IM_COL32(200, 200, 200, 255), hint);
   }
-  char info[160];
-  std::snprintf(info, sizeof info, "%s  |  %.0f fps  |  %zu points, %zu splats%s",
+  if (c.scene) draw_ruler_labels(c, r);
+  char info[192];
+  std::snprintf(info, sizeof info, "%s  |  %.0f fps  |  %zu points, %zu splats%s%s",
                 kCameraModeNames[static_cast<int>(c.state.camera_mode)], fps_, c.view.points_drawn(),
-                c.view.splats_drawn(), c.view.busy() ? "  |  updating layers" : "");
+                c.view.splats_drawn(), c.view.busy() ? "  |  updating layers" : "",
+                c.state.measure.active ? "  |  measuring: click a point" : "");
   // On a dark band of its own, so it reads over white points and bright sky.
   const ImVec2 at(x + 8, y + 6), size = ImGui::CalcTextSize(info);
   draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2), IM_COL32(0, 0, 0, 160), 3);
   draw->AddText(at, IM_COL32(230, 230, 230, 230), info);
   if (c.scene) draw_color_legend(draw, ImVec2(x, y + h), c.state.layers.color, 2 * c.view.scale().extent);
+}
+
+// Each ruler's value beside its middle, on a dark band like the status line's.
+void ViewPanel::draw_ruler_labels(PanelContext& c, const PanelRect& r) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  for (const RulerLabel& label : ruler_labels(c.state.measure, c.scene->scene, c.camera)) {
+    const ImVec2 at(r.x + label.pixel.x() + 6, r.y + label.pixel.y() - 6), size = ImGui::CalcTextSize(label.text.c_str());
+    draw->AddRectFilled(ImVec2(at.x - 3, at.y - 1), ImVec2(at.x + size.x + 3, at.y + size.y + 1), IM_COL32(0, 0, 0, 170), 3);
+    draw->AddText(at, IM_COL32(kRulerColor[0], kRulerColor[1], kRulerColor[2], 255), label.text.c_str());
+  }
 }
 
 }  // namespace lfg::ui

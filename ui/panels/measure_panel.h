@@ -1,0 +1,16 @@
+#pragma once
+// The measuring tool's window, at the top right of the 3D view while a scene is open: the pick mode
+// (M: clicks in the view pick points instead of frustums), what a click measures (two points, or a point
+// and the road under it), the measurements made, each removable, and Clear. The values are in the
+// scene's units (metres and km/h when it has a metric scale); the rulers are drawn in the view.
+#include "ui/panel.h"
+
+namespace lfg::ui {
+
+class MeasurePanel final : public Panel {
+ public:
+  const char* name() const override { return "Measure"; }
+  void draw(PanelContext& context) override;
+};
+
+}  // namespace lfg::ui
