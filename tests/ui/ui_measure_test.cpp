@@ -1,5 +1,6 @@
-// The measuring tool against a hand-made metric street with known answers: a road rising 5 % ahead,
-// cameras riding level along it, a sign post beside it and a car that speeds up from 36 to 72 km/h.
+// The measuring tool against a hand-made metric street with known answers (tests/ui/ui_metric_street.h):
+// a road rising 5 % ahead, cameras riding level along it, a sign post beside it and a car that speeds
+// up from 36 to 72 km/h.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,60 +9,17 @@
 #include "ui/measure.h"
 #include "ui/measure_tool.h"
 #include "ui/ruler.h"
+#include "tests/ui/ui_metric_street.h"
 
 namespace lfg::ui {
 namespace {
 
-constexpr float kGrade = 0.05f;        // the road rises 5 cm per metre ahead (+z)
-constexpr float kCameraHeight = 1.5f;  // above the road, straight up
+using test::kCameraHeight;
+using test::kGrade;
+using test::kSlope;
+using test::metric_street;
+using test::road_y;
 
-// World y of the road at depth Z (OpenCV axes: y down, so a rising road has a falling y).
-float road_y(float z) { return kCameraHeight - kGrade * z; }
-
-// Metres (metres_per_unit 1). Road points (class 0) every 0.5 m over x in [-8, 8], z in [0, 40], with a
-// few points of a car mislabelled road 1 m above it near z = 20 (the fit must shrug them off); cameras
-// every 5 m along x = 0, z = 0..40, their axes the world's; a 2 m sign post (class 4) at x = 4, z = 20;
-// object 0 drives along +z at 10 m/s for 0.5 s, then at 20 m/s, observed every 0.1 s.
-Scene4D metric_street() {
-  Scene4D scene;
-  scene.metres_per_unit = 1;
-  scene.scale_from = "camera height 1.5 m (given)";
-  for (int i = 0; i <= 32; ++i)
-    for (int j = 0; j <= 80; ++j) {
-      const float x = -8 + 0.5f * i, z = 0.5f * j;
-      scene.static_cloud.push_back({x, road_y(z), z}, {90, 90, 90}, 0, 0.9f);
-    }
-  for (int k = 0; k < 6; ++k) scene.static_cloud.push_back({0.3f * k, road_y(20) - 1, 20}, {200, 0, 0}, 0, 0.9f);
-  for (int k = 0; k <= 20; ++k) scene.static_cloud.push_back({4, road_y(20) - 0.1f * k, 20}, {220, 220, 220}, 4, 0.9f);
-  for (int k = 0; k <= 8; ++k) {
-    SceneCamera cam;
-    cam.frame_index = k;
-    cam.time = 0.1 * k;
-    cam.cam_to_world(1, 3) = road_y(5.0f * k) - kCameraHeight;
-    cam.cam_to_world(2, 3) = 5.0f * k;
-    scene.cameras.push_back(cam);
-  }
-  DynamicInstance car;
-  float z = 2;
-  for (int k = 0; k <= 10; ++k) {
-    Eigen::Matrix4f pose = Eigen::Matrix4f::Identity();
-    pose(0, 3) = -1.75f;
-    pose(1, 3) = road_y(z);
-    pose(2, 3) = z;
-    car.times.push_back(0.1 * k);
-    car.frame_index.push_back(k);
-    car.object_to_world.push_back(pose);
-    car.is_future.push_back(false);
-    z += k < 5 ? 1.0f : 2.0f;  // 10 m/s, then 20 m/s (along z; the road's slope adds 0.125 %)
-  }
-  scene.instances.push_back(car);
-  scene.has_semantics = scene.has_motion = true;
-  return scene;
-}
-
-// Along the slope the road is longer than its run by this factor, and heights straight up are longer
-// than heights across the road by it.
-const double kSlope = std::sqrt(1.0 + kGrade * kGrade);
 
 TEST(UiMeasure, TheSceneIsUpWhereItsCamerasAreUp) {
   const Scene4D scene = metric_street();
@@ -155,7 +113,7 @@ TEST(UiMeasure, TheCarsSpeedWhereItWasPickedAndBetweenTwoPicks) {
   EXPECT_FALSE(speed_at(instance_track(parked), 0)) << "one pose: no speed";
 
   // The car's roof clicked at 0.2 s and again at 0.4 s (its origin then at z = 4 and 6): 2 m in 0.2 s.
-  const Eigen::Vector3f roof(0, -1.4f, 0);
+  const Eigen::Vector3f roof(0, -test::kRoofHeight, 0);
   const MeasureEnd early{scene.instances[0].object_to_world[2].topRightCorner<3, 1>() + roof, 0.2, 0};
   const MeasureEnd late{scene.instances[0].object_to_world[4].topRightCorner<3, 1>() + roof, 0.4, 0};
   const Measurement m = measure_between(scene, early, late);

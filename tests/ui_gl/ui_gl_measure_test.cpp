@@ -1,0 +1,115 @@
+// The measuring tool driven headless: M turns it on, clicks on the drawn points of a known metric street
+// (tests/ui/ui_metric_street.h) measure between them and to the road, the ruler is drawn in the 3D view
+// in its colour, and Clear takes it away.
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <opencv2/core.hpp>
+
+#include "tests/ui/ui_metric_street.h"
+#include "tests/ui_gl/headless_viewer.h"
+#include "ui/ruler.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+namespace lfg::ui {
+namespace {
+
+using test::road_y;
+
+// Pixels of the whole window's picture (RGBA, rows top to bottom) in the ruler's colour.
+int ruler_pixels(const cv::Mat& picture) {
+  int n = 0;
+  for (int y = 0; y < picture.rows; ++y)
+    for (int x = 0; x < picture.cols; ++x) {
+      const cv::Vec4b p = picture.at<cv::Vec4b>(y, x);
+      if (std::abs(p[0] - kRulerColor[0]) < 12 && std::abs(p[1] - kRulerColor[1]) < 12 && std::abs(p[2] - kRulerColor[2]) < 12) ++n;
+    }
+  return n;
+}
+
+class Clicker {
+ public:
+  explicit Clicker(test::HeadlessViewer& h) : h_(h) {}
+  // Clicks (press, release) where the world point P is on screen in the last frame's 3D view.
+  void click(const Eigen::Vector3f& p) {
+    const render::Camera cam = h_.viewer().last_camera();
+    const auto pixel = cam.project(p);
+    ASSERT_TRUE(pixel.has_value());
+    ASSERT_TRUE(pixel->x() > 0 && pixel->x() < cam.width && pixel->y() > 0 && pixel->y() < cam.height)
+        << "off the view: " << pixel->transpose();
+    const float x = h_.viewer().layout().left + pixel->x(), y = pixel->y();
+    h_.step(x, y, false);
+    h_.step(x, y, true);
+    h_.step(x, y, false);
+  }
+
+ private:
+  test::HeadlessViewer& h_;
+};
+
+TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
+  auto h = test::make_headless_viewer();
+  if (!h) GTEST_SKIP() << "no OSMesa context";
+  Viewer& v = h->viewer();
+  // A 2 m grid of road points: far enough apart on screen that a click picks the one under it.
+  v.show(from_scene(test::metric_street(2.0f), "metric street"));
+  v.state().camera_mode = CameraMode::Orbit;  // the whole street in view
+  h->idle();
+  h->idle();
+  const int before = ruler_pixels(h->picture());
+  h->step(0, 0, false, GLFW_KEY_M);
+  ASSERT_TRUE(v.state().measure.active) << "M turns the measuring tool on";
+  ASSERT_NE(v.item_rect("two points"), nullptr) << "the measure panel shows its modes";
+
+  // Two road points 12 m apart along the street.
+  Clicker clicker(*h);
+  const Eigen::Vector3f a(0, road_y(10), 10), b(0, road_y(22), 22);
+  clicker.click(a);
+  ASSERT_TRUE(v.state().measure.pending()) << "the first click picked no point";
+  EXPECT_TRUE(v.state().measure.pending()->position.isApprox(a, 1e-4f)) << v.state().measure.pending()->position.transpose();
+  EXPECT_EQ(v.state().camera_mode, CameraMode::Orbit) << "a click while measuring flies through no frustum";
+  clicker.click(b);
+  ASSERT_EQ(v.state().measure.measurements().size(), 1u);
+  const Measurement& m = v.state().measure.measurements()[0];
+  EXPECT_TRUE(m.b.position.isApprox(b, 1e-4f)) << m.b.position.transpose();
+  EXPECT_NEAR(m.distance, 12 * test::kSlope, 1e-3);
+  EXPECT_EQ(v.state().measure.note(), "12.0 m");
+  h->idle();
+  const int with_ruler = ruler_pixels(h->picture());
+  EXPECT_GT(with_ruler, before + 20) << "the ruler (and its label) are drawn in the ruler's colour";
+  ASSERT_NE(v.item_rect("remove measurement 0"), nullptr) << "the panel lists it";
+
+  // The top of the sign post, 2 m straight above the road, to the road.
+  ASSERT_NE(v.item_rect("point to road"), nullptr);
+  h->click("point to road");
+  ASSERT_EQ(v.state().measure.kind, MeasureKind::PointToRoad);
+  clicker.click({4, road_y(20) - 2, 20});
+  ASSERT_EQ(v.state().measure.measurements().size(), 2u);
+  EXPECT_NEAR(v.state().measure.measurements()[1].rise, 2 / test::kSlope, 1e-3);
+  EXPECT_EQ(v.state().measure.note(), "2.00 m above the road");
+
+  // The car at 0.2 s, where it drives at 36 km/h: its roof 1.4 m above the road.
+  v.state().timeline.seek(0.2);
+  h->idle();
+  clicker.click({-1.75f, road_y(4) - test::kRoofHeight, 4});
+  ASSERT_EQ(v.state().measure.measurements().size(), 3u);
+  const Measurement& car = v.state().measure.measurements()[2];
+  EXPECT_EQ(car.a.instance, 0) << "the click picked the moving car's point";
+  EXPECT_EQ(measurement_text(car, v.scene()->scene), "1.40 m above the road; object 0 at 36.0 km/h");
+
+  // Clear takes the rulers away.
+  h->idle();
+  h->click("Clear measurements");
+  EXPECT_TRUE(v.state().measure.measurements().empty());
+  h->idle();
+  EXPECT_LE(ruler_pixels(h->picture()), before);
+  // Off again, a click on a point measures nothing.
+  h->step(0, 0, false, GLFW_KEY_M);
+  EXPECT_FALSE(v.state().measure.active);
+  clicker.click(a);
+  EXPECT_FALSE(v.state().measure.pending());
+}
+
+}  // namespace
+}  // namespace lfg::ui
