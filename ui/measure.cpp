@@ -145,10 +145,15 @@ std::string measurement_text(const Measurement& m, const Scene4D& scene) {
   std::string text = measurement_label(m, scene);
   if (m.kind == MeasureKind::TwoPoints)
     text += ": " + length_text(m.along_ground, scene) + " along the ground, rise " + length_text(m.rise, scene);
-  // Each moving object once, with its speed where it was picked.
-  if (m.speed_a) text += "; object " + std::to_string(m.a.instance) + " at " + speed_text(*m.speed_a, scene);
-  if (m.speed_b && m.b.instance != m.a.instance)
-    text += "; object " + std::to_string(m.b.instance) + " at " + speed_text(*m.speed_b, scene);
+  // The moving objects at the ends, each with its speed where it was picked (and when, if the ends were
+  // picked at different times; one object picked twice at one time is said once).
+  const bool apart = m.a.time != m.b.time;
+  const auto object = [&](const MeasureEnd& end, double speed) {
+    return "; object " + std::to_string(end.instance) + " at " + speed_text(speed, scene) +
+           (apart ? " (" + number(end.time) + " s)" : "");
+  };
+  if (m.speed_a) text += object(m.a, *m.speed_a);
+  if (m.speed_b && (m.b.instance != m.a.instance || apart)) text += object(m.b, *m.speed_b);
   if (m.pace) text += "; " + number(std::abs(m.b.time - m.a.time)) + " s apart: " + speed_text(*m.pace, scene);
   return text;
 }

@@ -77,7 +77,8 @@ std::string speed_text(double units_per_second, const Scene4D& scene);
 // The short words by the ruler in the 3D view: "12.0 m" or "1.50 m above the road".
 std::string measurement_label(const Measurement& m, const Scene4D& scene);
 // The measure panel's line: the label, then the parts and speeds, e.g.
-// "12.0 m: 12.0 m along the ground, rise 0.00 m; object 3 at 36.0 km/h".
+// "12.0 m: 12.0 m along the ground, rise 0.00 m; object 3 at 36.0 km/h" (with each end's time when the
+// ends were picked at different times, then the pace between them).
 std::string measurement_text(const Measurement& m, const Scene4D& scene);
 
 }  // namespace lfg::ui

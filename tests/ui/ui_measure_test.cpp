@@ -122,7 +122,13 @@ TEST(UiMeasure, TheCarsSpeedWhereItWasPickedAndBetweenTwoPicks) {
   EXPECT_NEAR(*m.speed_a, 10 * kSlope, 1e-3);
   EXPECT_NEAR(*m.pace, 10 * kSlope, 1e-3);
   EXPECT_EQ(measurement_text(m, scene),
-            "2.00 m: 2.00 m along the ground, rise 0.10 m; object 0 at 36.0 km/h; 0.20 s apart: 36.0 km/h");
+            "2.00 m: 2.00 m along the ground, rise 0.10 m; object 0 at 36.0 km/h (0.20 s); object 0 at 36.0 km/h "
+            "(0.40 s); 0.20 s apart: 36.0 km/h");
+  // From before the speed-up to after it: each end says its own speed.
+  const MeasureEnd after{scene.instances[0].object_to_world[8].topRightCorner<3, 1>() + roof, 0.8, 0};
+  const Measurement across = measure_between(scene, early, after);
+  EXPECT_NEAR(*across.speed_b, 20 * kSlope, 1e-3);
+  EXPECT_NEAR(*across.pace, (13 - 4) * kSlope / 0.6, 1e-3);
   // Later, at 72 km/h; and its height above the road from its roof.
   const MeasureEnd fast{scene.instances[0].object_to_world[7].topRightCorner<3, 1>() + roof, 0.7, 0};
   const auto height = measure_to_road(scene, fast);

@@ -61,10 +61,19 @@ TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
   h->step(0, 0, false, GLFW_KEY_M);
   ASSERT_TRUE(v.state().measure.active) << "M turns the measuring tool on";
   ASSERT_NE(v.item_rect("two points"), nullptr) << "the measure panel shows its modes";
+  // In this small window it covers the far street: drag it by its title bar over the frame panel, as a
+  // user would (once it has its place: an auto-sized window knows its size a frame after it opens).
+  h->idle();
+  const ItemRect box = *v.item_rect("measure (M)");
+  const float grab_x = box.x0 + 40, grab_y = box.y0 - 16, shift = 650 - box.x0;
+  h->step(grab_x, grab_y, false);
+  for (int i = 0; i <= 10; ++i) h->step(grab_x + shift * i / 10, grab_y, true);
+  h->step(grab_x + shift, grab_y, false);
+  ASSERT_GT(v.item_rect("measure (M)")->x0, v.layout().left + v.last_camera().width) << "the window moved off the view";
 
-  // Two road points 12 m apart along the street.
+  // Two road points 12 m apart along the street (clear of the car points mislabelled road at x = 0..1.5).
   Clicker clicker(*h);
-  const Eigen::Vector3f a(0, road_y(10), 10), b(0, road_y(22), 22);
+  const Eigen::Vector3f a(-4, road_y(10), 10), b(-4, road_y(22), 22);
   clicker.click(a);
   ASSERT_TRUE(v.state().measure.pending()) << "the first click picked no point";
   EXPECT_TRUE(v.state().measure.pending()->position.isApprox(a, 1e-4f)) << v.state().measure.pending()->position.transpose();

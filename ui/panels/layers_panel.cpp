@@ -37,6 +37,9 @@ void LayersPanel::draw(PanelContext& context) {
   int camera = static_cast<int>(state.camera_mode);
   if (combo("camera", &camera, kCameraModeNames)) state.camera_mode = static_cast<CameraMode>(camera);
   if (ImGui::Button("Reset view (R)")) state.reset_view_requested = true;
+  ImGui::SameLine();
+  ImGui::Checkbox("measure (M)", &state.measure.active);
+  context.remember_item("Measure in the layers panel");
   if (context.scene) {
     ImGui::Separator();
     const Scene4D& s = context.scene->scene;

@@ -1,7 +1,7 @@
 #pragma once
 // The layers panel on the left: open, export, screenshot and help buttons, the open field with the recent
 // files, the status line; which layers are drawn, their colours and filters, the classes shown; the
-// camera mode; and what the scene holds.
+// camera mode and the measuring tool on or off; and what the scene holds.
 #include <string>
 
 #include "ui/panel.h"

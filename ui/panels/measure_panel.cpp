@@ -9,11 +9,12 @@
 namespace lfg::ui {
 
 void MeasurePanel::draw(PanelContext& context) {
-  if (!context.scene) return;
-  const Scene4D& scene = context.scene->scene;
   MeasureTool& tool = context.state.measure;
+  // Only while it is wanted: it covers a corner of the view.
+  if (!context.scene || (!tool.active && tool.measurements().empty() && !tool.pending())) return;
+  const Scene4D& scene = context.scene->scene;
   const PanelRect view = context.slot(Dock::Center);
-  const float width = std::min(320.0f, view.w - 40);
+  const float width = std::min(230.0f, view.w - 20);
   // Top right of the view, clear of the status band; the user may move it.
   ImGui::SetNextWindowPos(ImVec2(view.x + view.w - 10, view.y + 30), ImGuiCond_FirstUseEver, ImVec2(1, 0));
   ImGui::SetNextWindowSizeConstraints(ImVec2(width, 0), ImVec2(width, FLT_MAX));
@@ -29,14 +30,14 @@ void MeasurePanel::draw(PanelContext& context) {
     ImGui::RadioButton("point to road", &kind, static_cast<int>(MeasureKind::PointToRoad));
     context.remember_item("point to road");
     tool.kind = static_cast<MeasureKind>(kind);
-    ImGui::TextDisabled("%s", tool.kind == MeasureKind::TwoPoints ? "click two points in the view"
-                                                                  : "click a point: its height above the road");
   }
   if (!tool.note().empty()) ImGui::TextWrapped("%s", tool.note().c_str());
   const std::string units = !scene.metric()            ? "the model's units (no metric scale)"
                             : scene.scale_from.empty() ? "metres"
                                                        : "metres (" + scene.scale_from + ")";
-  ImGui::TextDisabled("in %s", units.c_str());
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("in %s", units.c_str());
+  ImGui::PopStyleColor();
   const std::vector<Measurement>& list = tool.measurements();
   int removed = -1;
   for (size_t i = 0; i < list.size(); ++i) {
