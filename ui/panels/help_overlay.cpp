@@ -30,7 +30,6 @@ void draw_keys_and_gestures() {
                             {"wheel", "zoom toward the cursor (fly: move forward)"},
                             {"click a frustum", "fly through that frame's camera"},
                             {"hover a point", "its class, confidence, distance and source frames"},
-                            {"click a point (measuring, M)", "an end of a measurement (distance, height, speed)"},
                             {"W A S D Q E", "move (fly mode)"},
                             {"drag the timeline", "scrub"},
                             {"drop a file", "open it"}};
@@ -48,10 +47,11 @@ void draw_keys_and_gestures() {
 void HelpOverlay::draw(PanelContext& context) {
   bool& shown = context.state.show_help;
   if (!shown) return;
-  ImGui::SetNextWindowPos(ImVec2(context.display_w / 2, context.display_h / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  // Across the middle, from near the top: on a display shorter than the overlay the buttons, which come
+  // first, stay on screen and only the last rows of the table are cut.
+  ImGui::SetNextWindowPos(ImVec2(context.display_w / 2, 10), ImGuiCond_Always, ImVec2(0.5f, 0));
   ImGui::SetNextWindowBgAlpha(0.92f);
   ImGui::Begin(name(), &shown, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
-  draw_keys_and_gestures();
   // Centred on the display, the overlay can cover the "?" that opened it: it closes itself too.
   if (ImGui::Button("Close")) shown = false;
   context.remember_item("Close help");
@@ -61,6 +61,7 @@ void HelpOverlay::draw(PanelContext& context) {
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Panels move by their title bar and resize by an edge or corner, and stay where they\n"
                       "are put, in later runs too; this puts every one back where it started.");
+  draw_keys_and_gestures();
   ImGui::End();
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The help overlay (H, F1 or the layers panel's "?"): every shortcut and mouse gesture, in the middle of
-// the display, with Close and Reset layout (puts every panel the user moved back in its slot).
+// The help overlay (H, F1 or the layers panel's "?"): Close and Reset layout (puts every panel the user
+// moved back in its slot), then every shortcut and mouse gesture, across the middle of the display from near its top.
 #include "ui/panel.h"
 
 namespace lfg::ui {
