@@ -1,11 +1,16 @@
 // The measuring tool driven headless: M turns it on, clicks on the drawn points of a known metric street
 // (tests/ui/ui_metric_street.h) measure between them and to the road, the ruler is drawn in the 3D view
-// in its colour, and Clear takes it away.
+// in its colour, and Clear takes it away. And its measures on the synthetic world's ground truth fused
+// by `lfg4d fuse` (metres), against the world's own numbers.
 #include <gtest/gtest.h>
 #include <imgui.h>
 
 #include <opencv2/core.hpp>
 
+#include "recon/fusion/scene_io.h"
+#include "recon/instance_track.h"
+#include "recon/synth/street.h"
+#include "tests/common/test_support.h"
 #include "tests/ui/ui_metric_street.h"
 #include "tests/ui_gl/headless_viewer.h"
 #include "ui/ruler.h"
@@ -118,6 +123,51 @@ TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
   EXPECT_FALSE(v.state().measure.active);
   clicker.click(a);
   EXPECT_FALSE(v.state().measure.pending());
+}
+
+// The ground truth of synthetic clip 7 (20 frames at 10 Hz) fused into metres: every camera rides 1.55 m
+// above the road (the world's camera, SynthOptions without vary_camera) by the road the tool fits to the
+// fused road points; the ego drove, from its first frame to its last, the distance its closed-form path
+// says; and each well-tracked moving object goes at the speed of one of the world's moving cars.
+TEST(UiGlMeasure, TheSyntheticStreetsCameraHeightEgoDistanceAndCarSpeeds) {
+  const auto dir = test::scratch_dir("ui_gl_measure_street");
+  const int frames = 20;
+  ASSERT_TRUE(std::filesystem::exists(test::fused_synthetic_scene(dir, 7, frames, "224x126") / "scene.json"));
+  const Scene4D scene = fusion::load_scene(dir / "scene");
+  ASSERT_TRUE(scene.metric());
+  ASSERT_EQ(scene.cameras.size(), static_cast<size_t>(frames));
+  const synth::Street street = synth::build_street(7, frames / 10.0);
+  for (const SceneCamera& cam : scene.cameras) {
+    const auto m = measure_to_road(scene, {cam.cam_to_world.topRightCorner<3, 1>(), cam.time, -1});
+    ASSERT_TRUE(m) << "no road under camera " << cam.frame_index;
+    EXPECT_NEAR(m->rise, street.ego.camera_height, 0.02) << "camera " << cam.frame_index;
+  }
+  const SceneCamera &first = scene.cameras.front(), &last = scene.cameras.back();
+  const Measurement drive = measure_between(scene, {first.cam_to_world.topRightCorner<3, 1>(), first.time, -1},
+                                            {last.cam_to_world.topRightCorner<3, 1>(), last.time, -1});
+  const double truth = std::hypot(street.ego.x(last.time) - street.ego.x(first.time),
+                                  street.ego.y(last.time) - street.ego.y(first.time));
+  EXPECT_NEAR(drive.distance, truth, 0.01);
+  EXPECT_NEAR(*drive.pace, truth / (last.time - first.time), 0.01);
+  // The world's cars drive at a few speeds about 8 % apart (11.8, 13.0, 15.3, 16.3 m/s for this seed):
+  // within 3 % of one is that car's.
+  std::vector<float> car_speeds;
+  for (const synth::Object& o : street.objects)
+    if (o.info.moving && o.info.semantic == SemanticClass::Vehicle && o.speed > 0) car_speeds.push_back(o.speed);
+  ASSERT_FALSE(car_speeds.empty());
+  int tracked = 0;
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const InstanceTrack track = instance_track(scene.instances[i]);
+    if (scene.instances[i].label != static_cast<uint8_t>(SemanticClass::Vehicle) || track.path.size() < 10) continue;
+    ++tracked;
+    const double t = track.times[track.times.size() / 2];  // the measuring tool's speed at mid-track
+    const double speed = *speed_at(track, t);
+    float nearest = car_speeds[0];
+    for (const float v : car_speeds)
+      if (std::abs(v - speed) < std::abs(nearest - speed)) nearest = v;
+    EXPECT_NEAR(speed, nearest, 0.03 * nearest) << "object " << i << " at " << t << " s";
+  }
+  EXPECT_GT(tracked, 0);
 }
 
 }  // namespace
