@@ -65,10 +65,11 @@ std::optional<RoadPatch> road_under(const Scene4D& scene, const Eigen::Vector3f&
     const Eigen::Vector3d d = cloud.position[i].cast<double>() - at;
     road.push_back({(d - d.dot(u) * u).norm(), i});
   }
-  const size_t keep = std::min(road.size(), static_cast<size_t>(std::max(options.neighbours, 1)));
-  if (keep < static_cast<size_t>(options.min_support) || keep == 0) return std::nullopt;
-  std::nth_element(road.begin(), road.begin() + (keep - 1), road.end());
-  road.resize(keep);
+  const size_t nearest = std::min(road.size(), static_cast<size_t>(std::max(options.neighbours, 1)));
+  if (nearest < static_cast<size_t>(options.min_support) || nearest == 0) return std::nullopt;
+  std::nth_element(road.begin(), road.begin() + (nearest - 1), road.end());
+  const double reach = std::max(road[nearest - 1].first, static_cast<double>(options.radius_voxels) * scene.voxel_size);
+  road.erase(std::partition(road.begin(), road.end(), [reach](const auto& r) { return r.first <= reach; }), road.end());
 
   std::vector<Eigen::Vector3d> points;
   for (const auto& r : road) points.push_back(cloud.position[r.second].cast<double>());

@@ -26,13 +26,18 @@ struct RoadPatch {
 };
 
 struct RoadFitOptions {
-  int neighbours = 200;     // the road points nearest along the ground that the plane is fitted to
+  int neighbours = 200;     // at least the road points this many nearest along the ground are fitted
+  // ... and at least those within this many voxels (Scene4D::voxel_size): a fused real road is a few
+  // layers of points from frames whose depths disagree a little, so a patch as small as 200 points
+  // (0.3 m across on the highway) tilts with their noise; 2 m across it does not.
+  float radius_voxels = 50;
   int min_support = 20;     // fewer road points (or inliers): no road there
   float max_tilt_deg = 25;  // a plane steeper than this against UP is not a road (a curb, a ramp of noise)
 };
 
 // The road under P: the least-squares plane of the static cloud's road-class points nearest P along the
-// ground (their height ignored), fitted again to those within 3 robust deviations of the first plane,
+// ground (their height ignored; RoadFitOptions says how many), fitted again to those within 3 robust
+// deviations of the first plane,
 // so a stray point of a car labelled road does not tilt it. None when there are too few road points or
 // the plane tilts too far from UP (scene_up).
 std::optional<RoadPatch> road_under(const Scene4D& scene, const Eigen::Vector3f& p, const Eigen::Vector3f& up,

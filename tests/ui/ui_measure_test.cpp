@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "recon/instance_track.h"
 #include "ui/measure.h"
@@ -52,6 +53,32 @@ TEST(UiMeasure, TheRoadUnderAPointIsItsSlopedPlane) {
     ASSERT_TRUE(under);
     EXPECT_NEAR(height_above(*under, c), kCameraHeight / kSlope, 1e-3) << "camera " << cam.frame_index;
   }
+}
+
+// A fused real road is layers of points from frames whose depths disagree: here a dense 5 cm grid whose
+// heights scatter by up to 30 cm. Over its 200 nearest points (a disc 0.4 m across) the plane tilts with
+// that noise (on the highway's fused road such patches tilted 24-88 degrees); over the 50 voxels (2.5 m)
+// the fit reaches it is level and 1.5 m below the camera.
+TEST(UiMeasure, ANoisyRoadIsFittedOverMetresNotOverItsNearestPoints) {
+  Scene4D scene;
+  scene.metres_per_unit = 1;
+  scene.voxel_size = 0.05f;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> noise(-0.3f, 0.3f);
+  for (int i = 0; i <= 200; ++i)
+    for (int j = 0; j <= 200; ++j) scene.static_cloud.push_back({-5 + 0.05f * i, 1.5f + noise(random), 0.05f * j}, {9, 9, 9}, 0, 1);
+  const Eigen::Vector3f up(0, -1, 0), camera(0, 0, 5);
+  const auto tilt_deg = [&](const RoadPatch& r) { return std::acos(std::min(1.0f, r.normal.dot(up))) * 180 / 3.14159f; };
+  const auto road = road_under(scene, camera, up);
+  ASSERT_TRUE(road);
+  EXPECT_LT(tilt_deg(*road), 1);
+  EXPECT_NEAR(height_above(*road, camera), 1.5, 0.01);
+  EXPECT_GT(road->radius, 2.4f);
+  RoadFitOptions nearest_only;
+  nearest_only.radius_voxels = 0;
+  const auto small = road_under(scene, camera, up, nearest_only);
+  ASSERT_TRUE(small);
+  EXPECT_GT(tilt_deg(*small), 10);
 }
 
 TEST(UiMeasure, NoRoadWithoutRoadPointsOrWhenTheyStandUpright) {
