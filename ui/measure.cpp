@@ -110,7 +110,7 @@ Measurement measure_between(const Scene4D& scene, const MeasureEnd& a, const Mea
   m.along_ground = (d - m.rise * up).norm();
   m.speed_a = object_speed(scene, a);
   m.speed_b = object_speed(scene, b);
-  if (a.time != b.time) m.pace = m.distance / std::abs(b.time - a.time);
+  if (a.time != b.time && (a.moving || b.moving)) m.pace = m.distance / std::abs(b.time - a.time);
   return m;
 }
 
@@ -120,7 +120,7 @@ std::optional<Measurement> measure_to_road(const Scene4D& scene, const MeasureEn
   Measurement m;
   m.kind = MeasureKind::PointToRoad;
   m.a = a;
-  m.b = {foot_on(*road, a.position), a.time, -1};
+  m.b = {foot_on(*road, a.position), a.time, -1, false};
   m.rise = height_above(*road, a.position);
   m.distance = std::abs(m.rise);
   m.speed_a = object_speed(scene, a);

@@ -51,7 +51,8 @@ Eigen::Vector3f foot_on(const RoadPatch& road, const Eigen::Vector3f& p);
 struct MeasureEnd {
   Eigen::Vector3f position{0, 0, 0};
   double time = 0;
-  int instance = -1;  // the moving object it lies on (Scene4D::instances), -1 for none
+  int instance = -1;    // the moving object it lies on (Scene4D::instances), -1 for none
+  bool moving = false;  // a moving thing's point (of a dynamic frame), its object known or not
 };
 
 enum class MeasureKind { TwoPoints, PointToRoad };
@@ -65,8 +66,9 @@ struct Measurement {
   double rise = 0;            // TwoPoints: B above A along up; PointToRoad: A above the road (signed)
   // The moving objects at the ends: their speeds at the times they were picked (instance_track.h).
   std::optional<double> speed_a, speed_b;
-  // Two ends picked at different times (a car clicked, the cursor moved, the car clicked again): the
-  // distance over the time between them.
+  // Two ends picked at different times, one of them moving (a car clicked, the cursor moved, the car
+  // clicked again): the distance over the time between them. Static points stay where they are, so
+  // between two of them a time says nothing.
   std::optional<double> pace;
 };
 

@@ -102,6 +102,8 @@ TEST(UiMeasure, TwoPointsOnTheRoadTwelveMetresApart) {
   EXPECT_FALSE(m.speed_a);
   EXPECT_FALSE(m.speed_b);
   EXPECT_FALSE(m.pace) << "picked at one time: no pace";
+  const Measurement later = measure_between(scene, {{0, road_y(10), 10}, 0.2, -1}, {{0, road_y(22), 22}, 0.7, -1});
+  EXPECT_FALSE(later.pace) << "two static points picked at different times: no pace either";
   EXPECT_EQ(measurement_label(m, scene), "12.0 m");
   EXPECT_EQ(measurement_text(m, scene), "12.0 m: 12.0 m along the ground, rise 0.60 m");
   // The model's own units: the same numbers, said in units.
@@ -141,8 +143,8 @@ TEST(UiMeasure, TheCarsSpeedWhereItWasPickedAndBetweenTwoPicks) {
 
   // The car's roof clicked at 0.2 s and again at 0.4 s (its origin then at z = 4 and 6): 2 m in 0.2 s.
   const Eigen::Vector3f roof(0, -test::kRoofHeight, 0);
-  const MeasureEnd early{scene.instances[0].object_to_world[2].topRightCorner<3, 1>() + roof, 0.2, 0};
-  const MeasureEnd late{scene.instances[0].object_to_world[4].topRightCorner<3, 1>() + roof, 0.4, 0};
+  const MeasureEnd early{scene.instances[0].object_to_world[2].topRightCorner<3, 1>() + roof, 0.2, 0, true};
+  const MeasureEnd late{scene.instances[0].object_to_world[4].topRightCorner<3, 1>() + roof, 0.4, 0, true};
   const Measurement m = measure_between(scene, early, late);
   ASSERT_TRUE(m.speed_a);
   ASSERT_TRUE(m.pace);
@@ -152,12 +154,12 @@ TEST(UiMeasure, TheCarsSpeedWhereItWasPickedAndBetweenTwoPicks) {
             "2.00 m: 2.00 m along the ground, rise 0.10 m; object 0 at 36.0 km/h (0.20 s); object 0 at 36.0 km/h "
             "(0.40 s); 0.20 s apart: 36.0 km/h");
   // From before the speed-up to after it: each end says its own speed.
-  const MeasureEnd after{scene.instances[0].object_to_world[8].topRightCorner<3, 1>() + roof, 0.8, 0};
+  const MeasureEnd after{scene.instances[0].object_to_world[8].topRightCorner<3, 1>() + roof, 0.8, 0, true};
   const Measurement across = measure_between(scene, early, after);
   EXPECT_NEAR(*across.speed_b, 20 * kSlope, 1e-3);
   EXPECT_NEAR(*across.pace, (13 - 4) * kSlope / 0.6, 1e-3);
   // Later, at 72 km/h; and its height above the road from its roof.
-  const MeasureEnd fast{scene.instances[0].object_to_world[7].topRightCorner<3, 1>() + roof, 0.7, 0};
+  const MeasureEnd fast{scene.instances[0].object_to_world[7].topRightCorner<3, 1>() + roof, 0.7, 0, true};
   const auto height = measure_to_road(scene, fast);
   ASSERT_TRUE(height);
   EXPECT_NEAR(*height->speed_a, 20 * kSlope, 1e-3);

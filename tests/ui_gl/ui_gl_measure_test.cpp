@@ -110,6 +110,7 @@ TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
   ASSERT_EQ(v.state().measure.measurements().size(), 3u);
   const Measurement& car = v.state().measure.measurements()[2];
   EXPECT_EQ(car.a.instance, 0) << "the click picked the moving car's point";
+  EXPECT_TRUE(car.a.moving);
   EXPECT_EQ(measurement_text(car, v.scene()->scene), "1.40 m above the road; object 0 at 36.0 km/h");
 
   // Clear takes the rulers away.
@@ -148,7 +149,6 @@ TEST(UiGlMeasure, TheSyntheticStreetsCameraHeightEgoDistanceAndCarSpeeds) {
   const double truth = std::hypot(street.ego.x(last.time) - street.ego.x(first.time),
                                   street.ego.y(last.time) - street.ego.y(first.time));
   EXPECT_NEAR(drive.distance, truth, 0.01);
-  EXPECT_NEAR(*drive.pace, truth / (last.time - first.time), 0.01);
   // The world's cars drive at a few speeds about 8 % apart (11.8, 13.0, 15.3, 16.3 m/s for this seed):
   // within 3 % of one is that car's.
   std::vector<float> car_speeds;

@@ -93,8 +93,8 @@ void ViewPanel::pick_measure_point(PanelContext& c, const PanelRect& r) {
   const auto picked = point_under_cursor(c.scene->scene, c.state.layers, c.visible, c.view.scale(), c.camera,
                                          m.x - r.x, m.y - r.y);
   if (!picked) return;
-  const int instance = picked->set == render::PointSet::Moving ? picked->instance : -1;
-  c.state.measure.pick(c.scene->scene, {picked->position, c.state.timeline.time(), instance});
+  const bool moving = picked->set == render::PointSet::Moving;
+  c.state.measure.pick(c.scene->scene, {picked->position, c.state.timeline.time(), moving ? picked->instance : -1, moving});
 }
 
 void ViewPanel::pick_frustum(PanelContext& c, const PanelRect& r) {
