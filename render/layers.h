@@ -42,6 +42,9 @@ struct SceneLayers {
   std::vector<PointLayer> points;
   std::vector<splat::Gaussian> splats;
   LineLayer lines;
+  // Drawn last, over everything (no depth test): annotations that must not hide in the scene, such as
+  // the viewer's rulers, which lie on the road its points or splats also cover.
+  LineLayer overlay;
   std::vector<ImageQuad> images;
   Eigen::Vector4f background{0.08f, 0.08f, 0.1f, 1.0f};  // straight RGBA in [0,1]
 };

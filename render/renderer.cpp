@@ -10,6 +10,7 @@ Renderer::Renderer()
     : background_(0, 0, 0, 1),
       points_(std::make_unique<PointPass>()),
       lines_(std::make_unique<LinePass>()),
+      overlay_(std::make_unique<LinePass>()),
       images_(std::make_unique<ImagePass>()),
       splats_(std::make_unique<SplatPass>()) {}
 
@@ -24,6 +25,7 @@ void Renderer::set_layers_keeping_splats(const SceneLayers& layers) {
   background_ = layers.background;
   points_->upload(layers.points);
   lines_->upload(layers.lines);
+  overlay_->upload(layers.overlay);
   images_->upload(layers.images);
   gl::check_error("uploading layers");
 }
@@ -60,8 +62,9 @@ void Renderer::draw(const Camera& camera, const Viewport& viewport, const DrawOp
   glDepthMask(GL_FALSE);  // splats are tested against opaque layers but never occlude each other by depth
   splats_->draw(frame, options.wait_for_sort, options.splat_stride);
   glDepthMask(GL_TRUE);
-  glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
+  overlay_->draw(frame);
+  glDisable(GL_BLEND);
   gl::check_error("drawing");
 }
 

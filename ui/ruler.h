@@ -1,5 +1,6 @@
 #pragma once
-// The measuring tool's rulers in the 3D view, as segments for the renderer's line pass (render/layers.h):
+// The measuring tool's rulers in the 3D view, as segments for the renderer's line pass (render/layers.h;
+// the view draws them as its overlay, over the points and splats of the road they lie on):
 // each measurement a line from end to end with a tick at every round step along it (1, 2 or 5 times a
 // power of ten, in metres when the scene has them, else in its units) and a longer one at each end; a
 // measurement to the road also a cross on the road at its foot; a first end still waiting for its

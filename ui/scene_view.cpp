@@ -132,7 +132,7 @@ void SceneView::refresh_time(const ViewerState& state, const VisibleAt& visible,
   render::SceneLayers layers;
   layers.points.push_back(std::move(built.points));
   layers.lines = std::move(built.lines);
-  add_rulers(state.measure, scene_->scene, up_, 0.2f * scale_.frustum_depth, layers.lines);
+  add_rulers(state.measure, scene_->scene, up_, 0.2f * scale_.frustum_depth, layers.overlay);
   layers.images = std::move(built.images);
   time_renderer_->set_layers_keeping_splats(layers);
   time_renderer_->set_dynamic_splats(built.splats);

@@ -2,7 +2,8 @@
 // The 3D view: draws the loaded scene at the cursor time into an offscreen framebuffer the UI shows as
 // an image. Two renderers: one holds the static cloud (rebuilt on a worker thread only when a filter or
 // the colour mode changes), the other what changes with time (moving points, cameras, trajectory,
-// instances, grid, the measuring tool's rulers) and all splats, drawn over the first without clearing. The static splats are
+// instances, grid, the measuring tool's rulers over everything) and all splats, drawn over the first
+// without clearing. The static splats are
 // uploaded to it once per static build; with t only the moving splats are replaced. The first
 // renderer's image (colour and depth) is kept and copied while neither the camera nor the static
 // layers change, so playback with a still camera does not draw the static cloud again each frame.

@@ -22,7 +22,7 @@ namespace {
 
 using test::road_y;
 
-// Pixels of the whole window's picture (RGBA, rows top to bottom) in the ruler's colour.
+// Pixels of a picture (RGBA, rows top to bottom) in the ruler's colour.
 int ruler_pixels(const cv::Mat& picture) {
   int n = 0;
   for (int y = 0; y < picture.rows; ++y)
@@ -62,7 +62,8 @@ TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
   v.state().camera_mode = CameraMode::Orbit;  // the whole street in view
   h->idle();
   h->idle();
-  const int before = ruler_pixels(h->picture());
+  // The 3D view's own image holds the rulers the renderer drew; the window's picture also their labels.
+  const int before = ruler_pixels(v.scene_view().read_rgba());
   h->step(0, 0, false, GLFW_KEY_M);
   ASSERT_TRUE(v.state().measure.active) << "M turns the measuring tool on";
   ASSERT_NE(v.item_rect("two points"), nullptr) << "the measure panel shows its modes";
@@ -90,8 +91,9 @@ TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
   EXPECT_NEAR(m.distance, 12 * test::kSlope, 1e-3);
   EXPECT_EQ(v.state().measure.note(), "12.0 m");
   h->idle();
-  const int with_ruler = ruler_pixels(h->picture());
-  EXPECT_GT(with_ruler, before + 20) << "the ruler (and its label) are drawn in the ruler's colour";
+  const int with_ruler = ruler_pixels(v.scene_view().read_rgba());
+  EXPECT_GT(with_ruler, before + 20) << "the ruler is drawn in its colour";
+  EXPECT_GT(ruler_pixels(h->picture()), with_ruler + 20) << "and so is its label";
   ASSERT_NE(v.item_rect("remove measurement 0"), nullptr) << "the panel lists it";
 
   // The top of the sign post, 2 m straight above the road, to the road.
@@ -113,12 +115,20 @@ TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
   EXPECT_TRUE(car.a.moving);
   EXPECT_EQ(measurement_text(car, v.scene()->scene), "1.40 m above the road; object 0 at 36.0 km/h");
 
+  // Over splats too: the road's splats cover the rulers lying on it, and the rulers are drawn over them.
+  v.state().layers.as_splats = true;
+  h->idle();
+  h->idle();
+  ASSERT_GT(v.scene_view().splats_drawn(), 0u);
+  EXPECT_GT(ruler_pixels(v.scene_view().read_rgba()), with_ruler) << "three rulers now, over the splats";
+  v.state().layers.as_splats = false;
+
   // Clear takes the rulers away.
   h->idle();
   h->click("Clear measurements");
   EXPECT_TRUE(v.state().measure.measurements().empty());
   h->idle();
-  EXPECT_LE(ruler_pixels(h->picture()), before);
+  EXPECT_LE(ruler_pixels(v.scene_view().read_rgba()), before);
   // Off again, a click on a point measures nothing.
   h->step(0, 0, false, GLFW_KEY_M);
   EXPECT_FALSE(v.state().measure.active);
