@@ -97,6 +97,7 @@ void ViewPanel::pick_measure_point(PanelContext& c, const PanelRect& r) {
   c.state.measure.pick(c.scene->scene, {picked->position, c.state.timeline.time(), moving ? picked->instance : -1, moving});
 }
 
+// A frustum under the cursor: the cursor moves to its frame and the view glides into its camera.
 void ViewPanel::pick_frustum(PanelContext& c, const PanelRect& r) {
   const Scene4D& scene = c.scene->scene;
   // Only the frustums on screen can be picked.
