@@ -176,6 +176,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
   r.path("init", c.init);
   r.path("encoder_init", c.encoder_init);
   r.get("freeze_encoder", c.freeze_encoder);
+  r.get("encoder_lr_scale", c.encoder_lr_scale);
+  if (!(c.encoder_lr_scale > 0 && c.encoder_lr_scale <= 10)) r.fail("encoder_lr_scale", "must be a number in (0, 10]");
   if (!c.encoder_init.empty() && !c.model.street_encoder())
     r.fail("encoder_init", "needs a street student (model.image_encoder \"espnetv2\")");
   r.get("init_seed", c.init_seed);
@@ -389,6 +391,8 @@ std::string TrainConfig::to_json() const {
             {"checkpoint_every", checkpoint_every},
             {"validation_every", validation_every},
             {"threads", threads}};
+  // Only where it acts, so the states of frozen-encoder runs read the same with or without the key.
+  if (model.street_encoder() && !freeze_encoder) j["encoder_lr_scale"] = encoder_lr_scale;
   return j.dump(1);
 }
 

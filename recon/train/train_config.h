@@ -82,6 +82,7 @@ struct TrainConfig {
   // BatchNorm always on its Cityscapes statistics) or is fine-tuned with the rest.
   std::filesystem::path encoder_init;
   bool freeze_encoder = true;
+  double encoder_lr_scale = 0.1;  // a fine-tuned encoder's rate, as a fraction of the schedule's
   uint64_t init_seed = 1;      // random initialisation when there is no init
   int observed = 3, future = 3;
   int batch = 2;

@@ -136,6 +136,7 @@ struct Trainer::Impl {
   fs::path dir;
   net::Pi3Net net{nullptr};
   std::unique_ptr<torch::optim::AdamW> opt;
+  std::vector<double> lr_scales;  // per parameter group, times the schedule's rate
   int step = 0;
   LossLog log{LossTerms::names()};
   int last_checkpoint = -1;
@@ -169,9 +170,15 @@ struct Trainer::Impl {
     net->to(device);
     // AdamW; no weight decay on gains, biases, tokens and embeddings (1-D, or the few non-matrix
     // tables), the usual transformer practice. A frozen encoder is not the optimiser's.
-    std::vector<torch::Tensor> decay, no_decay;
+    // A fine-tuned street encoder is a group of its own: at encoder_lr_scale of the rate, and without
+    // weight decay, which would pull its pretrained weights towards zero.
+    std::vector<torch::Tensor> decay, no_decay, encoder;
     for (auto& p : net->named_parameters()) {
       if (!p.value().requires_grad()) continue;
+      if (c.model.street_encoder() && p.key().rfind("encoder.", 0) == 0) {
+        encoder.push_back(p.value());
+        continue;
+      }
       const bool matrix = p.value().dim() >= 2 && p.key().find("embed") == std::string::npos &&
                           p.key().find("token") == std::string::npos;
       (matrix ? decay : no_decay).push_back(p.value());
@@ -185,6 +192,11 @@ struct Trainer::Impl {
     auto adam_no_decay = adam;
     adam_no_decay.weight_decay(0.0);
     groups.emplace_back(no_decay, std::make_unique<torch::optim::AdamWOptions>(adam_no_decay));
+    lr_scales = {1.0, 1.0};
+    if (!encoder.empty()) {
+      groups.emplace_back(encoder, std::make_unique<torch::optim::AdamWOptions>(adam_no_decay));
+      lr_scales.push_back(c.encoder_lr_scale);
+    }
     opt = std::make_unique<torch::optim::AdamW>(std::move(groups), adam);
     if (o.resume) resume();
     if (group) group->broadcast_from_main(*net);
@@ -237,7 +249,8 @@ struct Trainer::Impl {
     const auto start = std::chrono::steady_clock::now();
     const std::string stage = c.stage_at(step).name;
     const double lr = learning_rate(c.optim, step, c.total_steps());
-    for (auto& group : opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+    for (size_t g = 0; g < opt->param_groups().size(); ++g)
+      static_cast<torch::optim::AdamWOptions&>(opt->param_groups()[g].options()).lr(lr * lr_scales[g]);
     const uint64_t dropout_seed = stream_seed(c.seed ^ 0xD20Full, static_cast<uint64_t>(step));
     torch::manual_seed(rank() == 0 ? dropout_seed : stream_seed(dropout_seed, rank()));  // other masks per rank
     net->train();

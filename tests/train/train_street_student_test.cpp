@@ -165,11 +165,9 @@ TEST(StreetStudent, FutureFramesSeeTheLastObservedFramesLevels) {
   EXPECT_EQ(all.at16.sizes(), (std::vector<int64_t>{10, 2, 1, 1}));
 }
 
-// A trainer configured with encoder_init writes a student whose encoder is the teacher's; frozen,
-// training steps leave it exactly so while the rest of the network learns.
-TEST(StreetStudent, AFrozenEncoderStaysTheTeachersWhileTheRestLearns) {
-  const fs::path teacher = bundled_teacher_path();
-  LFG_REQUIRE_FILE(teacher);
+// A tiny street student trained 3 steps on one synthetic batch from the teacher's encoder; returns the
+// folder holding its weights before (start.safetensors) and after (end.safetensors).
+fs::path train_three_steps(const std::string& name, const std::string& encoder_keys) {
   const std::string json = R"({
     "model": {"image_encoder": "espnetv2", "patch_size": 32, "fine_width": 8,
               "dec_embed_dim": 32, "dec_depth": 2, "dec_num_heads": 2,
@@ -177,12 +175,13 @@ TEST(StreetStudent, AFrozenEncoderStaysTheTeachersWhileTheRestLearns) {
               "point_dec_out_dim": 32, "camera_dec_out_dim": 16,
               "ar_n_layers": 1, "ar_n_heads": 2, "ar_d_ff": 96, "ar_max_spatial_len": 16,
               "segmentation_num_classes": 7, "motion_channels": 1},
-    "encoder_init": ")" + teacher.string() + R"(",
+    "encoder_init": ")" + bundled_teacher_path().string() + "\", " + encoder_keys + R"(,
     "input_width": 96, "input_height": 64, "observed": 2, "future": 1, "batch": 1, "threads": 1,
     "stages": [{"name": "all", "steps": 3}], "augment": {"enabled": false},
+    "optimizer": {"warmup_steps": 0},
     "data": {"validation_clips": 1, "max_start_frame": 3}})";
-  const train::TrainConfig config = train::parse_train_config(json, "street");
-  const fs::path dir = test::scratch_dir("street_frozen");
+  const train::TrainConfig config = train::parse_train_config(json, name);
+  const fs::path dir = test::scratch_dir(name);
   train::TrainOptions options;
   options.out = dir / "w.safetensors";
   options.progress = false;
@@ -191,8 +190,31 @@ TEST(StreetStudent, AFrozenEncoderStaysTheTeachersWhileTheRestLearns) {
   const std::vector<train::TrainSample> batch{train::make_sample_source(config)->train_sample(0, 0)};
   for (int i = 0; i < 3; ++i) trainer.train_step(batch);
   trainer.write_weights(dir / "end.safetensors");
+  return dir;
+}
 
-  const SafetensorsFile reference = SafetensorsFile::open(teacher), start = SafetensorsFile::open(dir / "start.safetensors"),
+// Mean |change| of the encoder's convolution weights between the two files.
+double encoder_change(const fs::path& dir) {
+  const SafetensorsFile start = SafetensorsFile::open(dir / "start.safetensors"),
+                        end = SafetensorsFile::open(dir / "end.safetensors");
+  double sum = 0;
+  size_t n = 0;
+  for (const auto& e : end.tensors()) {
+    if (e.name.rfind("encoder.", 0) != 0 || e.name.find("conv.weight") == std::string::npos) continue;
+    const std::vector<float> a = file_values(start, e.name), b = file_values(end, e.name);
+    for (size_t i = 0; i < a.size(); ++i) sum += std::abs(double(b[i]) - a[i]);
+    n += a.size();
+  }
+  return sum / std::max<size_t>(n, 1);
+}
+
+// A trainer configured with encoder_init writes a student whose encoder is the teacher's; frozen,
+// training steps leave it exactly so while the rest of the network learns.
+TEST(StreetStudent, AFrozenEncoderStaysTheTeachersWhileTheRestLearns) {
+  LFG_REQUIRE_FILE(bundled_teacher_path());
+  const fs::path dir = train_three_steps("street_frozen", R"("freeze_encoder": true)");
+  const SafetensorsFile reference = SafetensorsFile::open(bundled_teacher_path()),
+                        start = SafetensorsFile::open(dir / "start.safetensors"),
                         end = SafetensorsFile::open(dir / "end.safetensors");
   int encoder = 0, learned = 0;
   for (const auto& e : end.tensors()) {
@@ -207,6 +229,16 @@ TEST(StreetStudent, AFrozenEncoderStaysTheTeachersWhileTheRestLearns) {
   }
   EXPECT_GT(encoder, 300);
   EXPECT_GT(learned, 20) << "the decoder and heads must learn";
+}
+
+// Fine-tuned, the encoder moves at its own fraction of the rate: Adam's steps are about the rate in
+// size, so a tenth of the rate moves it about a tenth as far.
+TEST(StreetStudent, AFineTunedEncoderLearnsAtItsFractionOfTheRate) {
+  LFG_REQUIRE_FILE(bundled_teacher_path());
+  const double full = encoder_change(train_three_steps("street_tuned_1", R"("freeze_encoder": false, "encoder_lr_scale": 1.0)"));
+  const double tenth = encoder_change(train_three_steps("street_tuned_01", R"("freeze_encoder": false, "encoder_lr_scale": 0.1)"));
+  EXPECT_GT(tenth, 0);
+  EXPECT_NEAR(tenth / full, 0.1, 0.05) << "full " << full << ", tenth " << tenth;
 }
 
 }  // namespace
