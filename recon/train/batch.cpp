@@ -72,7 +72,9 @@ Batch make_batch(const std::vector<TrainSample>& samples) {
   const int64_t h = first.student.front().rows, w = first.student.front().cols;
   const bool geometry = !first.teacher.front().local_points.empty();
   const bool partial = !first.allowed.empty(), photometric = first.photometric;
-  bool semantics = geometry, motion = geometry;
+  // Semantic (motion) targets when every frame of every sample has them, with or without geometry:
+  // real video has the street teacher's classes but no geometry teacher.
+  bool semantics = true, motion = true;
   std::vector<torch::Tensor> images, points, valid, poses, sem, mot, allowed, frames;
   for (const TrainSample& s : samples) {
     if (static_cast<int64_t>(s.student.size()) != n || static_cast<int64_t>(s.teacher.size()) != f)
@@ -81,29 +83,29 @@ Batch make_batch(const std::vector<TrainSample>& samples) {
       throw Error("make_batch: " + s.description + " is another kind of sample than " + first.description);
     if (partial) allowed.push_back(allowed_tensor(s, h, w));
     if (photometric) frames.push_back(image_tensor(s, h, w));
-    if (!geometry) {
-      for (const PredictedFrame& fr : s.teacher)
-        if (!fr.local_points.empty())
-          throw Error("make_batch: " + s.description + " has geometry targets, " + first.description + " has none");
-      images.push_back(student_tensor(s, h, w));
-      continue;
-    }
     images.push_back(student_tensor(s, h, w));
     std::vector<torch::Tensor> p, v, T, se, mo;
     for (const PredictedFrame& fr : s.teacher) {
+      semantics = semantics && fr.has_semantics();
+      motion = motion && fr.has_motion();
+      if (semantics) se.push_back(map_tensor(fr.semantics, {h, w, kNumClasses}));
+      if (motion) mo.push_back(map_tensor(fr.motion, {h, w}));
+      if (!geometry) {
+        if (!fr.local_points.empty())
+          throw Error("make_batch: " + s.description + " has geometry targets, " + first.description + " has none");
+        continue;
+      }
       if (fr.local_points.size() != static_cast<size_t>(h * w * 3) || fr.confidence.size() != static_cast<size_t>(h * w))
         throw Error("make_batch: " + s.description + " has a teacher frame without geometry of the student's size");
       p.push_back(map_tensor(fr.local_points, {h, w, 3}));
       v.push_back((map_tensor(fr.confidence, {h, w}) > s.min_confidence).to(torch::kFloat));
       T.push_back(pose_tensor(fr.cam_to_world));
-      semantics = semantics && fr.has_semantics();
-      motion = motion && fr.has_motion();
-      if (semantics) se.push_back(map_tensor(fr.semantics, {h, w, kNumClasses}));
-      if (motion) mo.push_back(map_tensor(fr.motion, {h, w}));
     }
-    points.push_back(torch::stack(p));
-    valid.push_back(torch::stack(v));
-    poses.push_back(torch::stack(T));
+    if (geometry) {
+      points.push_back(torch::stack(p));
+      valid.push_back(torch::stack(v));
+      poses.push_back(torch::stack(T));
+    }
     if (semantics) sem.push_back(torch::stack(se));
     if (motion) mot.push_back(torch::stack(mo));
   }
