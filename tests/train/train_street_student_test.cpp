@@ -16,28 +16,23 @@
 #include "recon/train/samples.h"
 #include "recon/train/trainer.h"
 #include "tests/common/test_support.h"
+#include "tests/model/model_tiny.h"
 
 namespace lfg {
 namespace {
 
 namespace fs = std::filesystem;
 
+// The tiny LFG of the model tests with ESPNetv2's eyes: no ViT, 32-pixel patches, narrow fine heads.
 ModelConfig street_config() {
-  ModelConfig c;
+  ModelConfig c = test::tiny_config(true);
   c.image_encoder = ModelConfig::ImageEncoder::EspNetV2;
+  c.encoder = {};
   c.patch = 32;
   c.pos_grid = 1;
   c.encoder_registers = 0;
   c.fine_width = 8;
-  c.decoder = {32, 2, 2, 64};
-  c.head_decoder = {32, 1, 2, 64};
-  c.point_out = 32;
-  c.camera_out = 16;
-  c.ar = {64, 1, 2, 96};
   c.ar_spatial_rows = 16;
-  c.future_frames = 2;
-  c.segmentation_classes = 7;
-  c.motion_channels = 1;
   return c;
 }
 
