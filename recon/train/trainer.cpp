@@ -94,7 +94,9 @@ void copy_weights(net::Pi3Net& from, net::Pi3Net& to, const std::string& source)
   };
   copy(from->named_parameters(), to->named_parameters());
   copy(from->named_buffers(), to->named_buffers());
-  if (shared_only) spdlog::info("{}: {} tensors shared with the student, {} start fresh", source, copied, fresh);
+  if (shared_only)
+    spdlog::info("{}: {} tensors shared with the student; its other {} are its own (the encoder's from encoder_init when given)",
+                 source, copied, fresh);
 }
 
 // "synthetic", or the mix: "synthetic 50 %, CamVid 30 %, video 20 %".
