@@ -4,6 +4,7 @@
 
 #include "recon/semantics.h"
 #include "recon/train/photometric_loss.h"
+#include "recon/train/pinhole_loss.h"
 
 namespace lfg::train {
 namespace F = torch::nn::functional;
@@ -79,13 +80,13 @@ torch::Tensor huber(const torch::Tensor& x, double delta) {
 }  // namespace
 
 const std::vector<std::string>& LossTerms::names() {
-  static const std::vector<std::string> n{"points", "confidence", "pose", "segmentation", "motion", "photometric"};
+  static const std::vector<std::string> n{"points", "confidence", "pose", "segmentation", "motion", "photometric", "rays"};
   return n;
 }
 
 std::vector<double> LossTerms::values() const {
   std::vector<double> v;
-  for (const torch::Tensor* t : {&points, &confidence, &pose, &segmentation, &motion, &photometric})
+  for (const torch::Tensor* t : {&points, &confidence, &pose, &segmentation, &motion, &photometric, &rays})
     v.push_back(t->defined() ? t->item<double>() : 0.0);
   return v;
 }
@@ -254,7 +255,11 @@ LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets,
         weights.photometric * combine_frames(photometric_loss(student.local_points, student.poses, targets.frames,
                                                               {weights.ssim, weights.smoothness, weights.geometry}),
                                              observed, weights.future);
-  terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion + terms.photometric;
+  terms.rays = zero;
+  if (active.rays && !targets.local_points.defined())
+    terms.rays = weights.rays * combine_frames(pinhole_loss(student.local_points), observed, weights.future);
+  terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion + terms.photometric +
+                terms.rays;
   return terms;
 }
 

@@ -58,6 +58,7 @@ struct LossWeights {
   double ssim = 0.85;
   double smoothness = 1e-3;
   double geometry = 0.0;        // depth consistency between neighbouring real frames (photometric_loss.h)
+  double rays = 0.5;            // centred-pinhole rays on frames without a geometry teacher (pinhole_loss.h)
   // road, vehicle, person, traffic light, traffic sign, sky, background
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };
@@ -66,12 +67,13 @@ struct LossWeights {
 struct ActiveLosses {
   bool points = true, confidence = true, pose = true, segmentation = false, motion = false;
   bool photometric = true;  // geometry and pose from real video, in every stage like the geometry terms
+  bool rays = true;         // pinhole rays wherever there is no geometry teacher, in every stage
 };
 
 // One scalar tensor per term, each already combined as current + omega * future and multiplied by
 // its weight; total is their sum. A term that is off is a zero tensor.
 struct LossTerms {
-  torch::Tensor total, points, confidence, pose, segmentation, motion, photometric;
+  torch::Tensor total, points, confidence, pose, segmentation, motion, photometric, rays;
   static const std::vector<std::string>& names();  // "points", "confidence", ... (not "total")
   std::vector<double> values() const;              // in names() order
 };

@@ -244,6 +244,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     l.get("ssim", c.losses.ssim);
     l.get("smoothness", c.losses.smoothness);
     l.get("geometry_consistency", c.losses.geometry_consistency);
+    l.get("rays", c.losses.rays);
     if (!(c.losses.ssim >= 0 && c.losses.ssim <= 1)) l.fail("ssim", "must be in [0, 1]");
   }
   if (r.has("data")) {
@@ -365,7 +366,8 @@ std::string TrainConfig::to_json() const {
               {"motion_pos_weight", losses.motion_pos_weight},
               {"future", losses.future}, {"huber_delta", losses.huber_delta}, {"conf_threshold", losses.conf_threshold},
               {"class_weights", losses.class_weights}, {"photometric", losses.photometric}, {"ssim", losses.ssim},
-              {"smoothness", losses.smoothness}, {"geometry_consistency", losses.geometry_consistency}}},
+              {"smoothness", losses.smoothness}, {"geometry_consistency", losses.geometry_consistency},
+              {"rays", losses.rays}}},
             {"data",
              {{"source", data.source}, {"teacher_dir", data.teacher_dir.string()},
               {"validation_files", data.validation_files}, {"teacher_min_confidence", data.teacher_min_confidence},

@@ -53,6 +53,7 @@ LossWeights weights_of(const LossConfig& l) {
   w.ssim = l.ssim;
   w.smoothness = l.smoothness;
   w.geometry = l.geometry_consistency;
+  w.rays = l.rays;
   return w;
 }
 

@@ -1,6 +1,7 @@
 // The losses of real data on hand-made cases with known answers: the partial-label cross-entropy
 // (CamVid's sign-or-light), motion from labels of classes that cannot move, and the photometric
-// reprojection and depth-consistency losses (real video).
+// reprojection and depth-consistency losses (real video), and the pinhole rays of frames without a
+// geometry teacher.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -8,6 +9,7 @@
 
 #include "recon/train/losses.h"
 #include "recon/train/photometric_loss.h"
+#include "recon/train/pinhole_loss.h"
 
 namespace lfg::train {
 namespace {
@@ -184,6 +186,50 @@ TEST(PhotometricLoss, TheConsistencyTermCostsOnlyADepthScaleTheNeighbourDoesNotS
   const torch::Tensor with = photometric_loss(drifting, poses, frames, with_geometry);
   EXPECT_NEAR((with - without)[0][0].item<double>(), 0.5 / 11.0, 1e-4);
   EXPECT_NEAR((with - without)[0][1].item<double>(), 0.5 / 11.0, 1e-4);
+}
+
+// [1,1,H,W,3] points along the rays of a pinhole (focal f, principal point cx, cy) at random depths.
+torch::Tensor pinhole_points(int64_t h, int64_t w, double f, double cx, double cy) {
+  const torch::Tensor u = torch::arange(w, torch::kDouble).view({1, w}).expand({h, w});
+  const torch::Tensor v = torch::arange(h, torch::kDouble).view({h, 1}).expand({h, w});
+  const torch::Tensor z = torch::rand({h, w}, torch::kDouble) * 40 + 1;
+  return torch::stack({(u - cx) / f * z, (v - cy) / f * z, z}, -1).view({1, 1, h, w, 3});
+}
+
+TEST(PinholeLoss, IsZeroForACentredPinholeAtAnyDepths) {
+  torch::manual_seed(3);
+  const int64_t h = 32, w = 56;
+  EXPECT_LT(pinhole_loss(pinhole_points(h, w, 0.9 * w, (w - 1) * 0.5, (h - 1) * 0.5)).item<double>(), 1e-9);
+}
+
+// A focal length wider than 90 degrees is held at the bound: the loss is the mean distance of each
+// pixel's rays to those of the 0.5 w pinhole, |u - cx| (1/f - 1/f_min) + |v - cy| (1/f - 1/f_min).
+TEST(PinholeLoss, HoldsTheFocalLengthWithinTheFieldOfViewBounds) {
+  torch::manual_seed(4);
+  const int64_t h = 16, w = 24;
+  const double cx = (w - 1) * 0.5, cy = (h - 1) * 0.5, f = 0.25 * w, f_min = kPinholeMinFocal * w;
+  double expected = 0;
+  for (int64_t v = 0; v < h; ++v)
+    for (int64_t u = 0; u < w; ++u) expected += (std::abs(u - cx) + std::abs(v - cy)) * (1 / f - 1 / f_min);
+  expected /= h * w;
+  EXPECT_NEAR(pinhole_loss(pinhole_points(h, w, f, cx, cy)).item<double>(), expected, 1e-9 * expected);
+}
+
+// The rays lfg-street-2 gave on real frames: everything looking down (principal point far above the
+// image). They are far from a centred pinhole, and descending the loss makes them one.
+TEST(PinholeLoss, PullsRaysThatLookDownIntoACentredPinhole) {
+  torch::manual_seed(5);
+  const int64_t h = 16, w = 28;
+  torch::Tensor points = pinhole_points(h, w, 2.0 * w, (w - 1) * 0.5, -1.5 * h).to(torch::kFloat).requires_grad_(true);
+  const double before = pinhole_loss(points).item<double>();
+  EXPECT_GT(before, 0.5);
+  torch::optim::Adam adam({points}, torch::optim::AdamOptions(0.2));
+  for (int i = 0; i < 500; ++i) {
+    adam.zero_grad();
+    pinhole_loss(points).sum().backward();
+    adam.step();
+  }
+  EXPECT_LT(pinhole_loss(points).item<double>(), 0.02 * before);
 }
 
 }  // namespace

@@ -56,17 +56,18 @@ TEST(TrainTrainer, StepsOnAFixedBatchLowerEveryLoss) {
   const StepLosses after = trainer.evaluate(batch);
   EXPECT_LT(after.total, before.total);
   for (size_t i = 0; i < before.terms.size(); ++i) {
-    if (Trainer::term_names()[i] == "photometric") {  // real video only: zero on a synthetic batch
+    const std::string& name = Trainer::term_names()[i];
+    if (name == "photometric" || name == "rays") {  // real frames only: zero on a synthetic batch
       EXPECT_EQ(before.terms[i], 0);
       continue;
     }
-    EXPECT_GT(before.terms[i], 0) << Trainer::term_names()[i];
-    EXPECT_LT(after.terms[i], before.terms[i]) << Trainer::term_names()[i];
+    EXPECT_GT(before.terms[i], 0) << name;
+    EXPECT_LT(after.terms[i], before.terms[i]) << name;
   }
 }
 
 // A fixed batch of real data lowers the terms that data has, and only those: CamVid's partial-label
-// segmentation, and the real clip's photometric loss.
+// segmentation, the real clip's photometric loss, and on both the pinhole rays.
 TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
   const auto camvid = test::shared_dir() / "data" / "camvid";
   const auto video = test::shared_dir() / "clips" / "highway-solid-white-right.mp4";
@@ -100,9 +101,10 @@ TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
   const std::vector<TrainSample> synthetic = batch_of("synthetic");
   ASSERT_FALSE(synthetic.empty());
   for (int i = 0; i < 30; ++i) trainer.train_step(synthetic);
-  // CamVid's labels teach semantics and, where a label cannot move, motion; video teaches photometry.
-  const std::map<std::string, std::set<std::string>> taught{{"segmentation", {"segmentation", "motion"}},
-                                                            {"photometric", {"photometric"}}};
+  // CamVid's labels teach semantics and, where a label cannot move, motion; video teaches photometry;
+  // neither has a geometry teacher, so both keep the rays a pinhole.
+  const std::map<std::string, std::set<std::string>> taught{{"segmentation", {"segmentation", "motion", "rays"}},
+                                                            {"photometric", {"photometric", "rays"}}};
   for (const auto& [kind, terms] : taught) {
     const std::vector<TrainSample> batch = batch_of(kind);
     ASSERT_FALSE(batch.empty()) << kind;
