@@ -17,4 +17,14 @@ struct FlowField {
 // flow is less exact).
 FlowField dense_flow(const cv::Mat& gray0, const cv::Mat& gray1, float max_error = 1.0f);
 
+// The same flow with a guess of it: GUIDE (CV_32FC2, the size of the frames) is where each pixel of
+// the first frame would land in the second if the world stood still (rigid_flow.h at the pixel's
+// depth). The second frame is warped back along the guide, DIS measures only what is left, and the
+// flow is the guide composed with that remainder. Why: a near parked car streams past at tens of
+// pixels a frame, farther than DIS's coarse-to-fine search follows a blank car body (synthetic clip
+// of seed 3: DIS alone is 8-32 px off on the two parked cars the camera passes, against 0.2-1 px on
+// the rest of the static world), so the near static world read as moving; along the guide it moves
+// by the guide's error only. Pixels whose guide leaves the second frame are not valid.
+FlowField guided_flow(const cv::Mat& gray0, const cv::Mat& gray1, const cv::Mat& guide, float max_error = 1.0f);
+
 }  // namespace lfg::fusion

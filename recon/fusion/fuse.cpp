@@ -308,9 +308,9 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   if (use_geometry) {
     std::vector<double> times;
     for (auto* f : observed) times.push_back(f->time);
-    auto flow = [&](int k) {
-      return dense_flow(gray_image(*observed[k], p.width, p.height), gray_image(*observed[k + 1], p.width, p.height),
-                        o.geometric.max_flow_error);
+    auto flow = [&](int k, const cv::Mat& guide) {
+      return guided_flow(gray_image(*observed[k], p.width, p.height), gray_image(*observed[k + 1], p.width, p.height),
+                         guide, o.geometric.max_flow_error);
     };
     geometric = geometric_motion(static_cast<int>(observed.size()), [&](int k) { return align(*observed[k]); }, flow,
                                  times, o.geometric);

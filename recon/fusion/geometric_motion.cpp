@@ -69,6 +69,27 @@ float median(std::vector<float> v) {
   return *mid;
 }
 
+// Where each pixel of A lands in the next frame if the world stood still (RIGID): at its region's
+// depth (the road's, where it has one), else its own; a pixel without a depth as if infinitely far.
+cv::Mat static_guide(const AlignedFrame& a, const FrameRegions& r, const RigidFlow& rigid) {
+  std::vector<float> depth = a.depth;
+  for (size_t g = 0; g < r.pixels.size(); ++g)
+    for (size_t p = 0; p < r.pixels[g].size(); ++p) depth[r.pixels[g][p]] = r.depth[g][p];
+  std::vector<float> known;
+  for (float z : depth)
+    if (std::isfinite(z) && z > 0) known.push_back(z);
+  const float far = kFar * (known.empty() ? 1.0f : median(known));
+  cv::Mat guide(a.height, a.width, CV_32FC2);
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const float z = depth[static_cast<size_t>(y) * a.width + x];
+      Eigen::Vector2f to(static_cast<float>(x), static_cast<float>(y));
+      rigid.target(to.x(), to.y(), std::isfinite(z) && z > 0 ? z : far, to);  // behind the camera: stays
+      guide.at<cv::Vec2f>(y, x) = {to.x(), to.y()};
+    }
+  return guide;
+}
+
 struct TrackSteps {
   std::vector<float> residual, speed;
   std::array<int, kNumClasses> votes{};
@@ -77,7 +98,7 @@ struct TrackSteps {
 }  // namespace
 
 GeometricMotionResult geometric_motion(int count, const std::function<AlignedFrame(int)>& frame,
-                                       const std::function<FlowField(int)>& flow, const std::vector<double>& times,
+                                       const FlowSource& flow, const std::vector<double>& times,
                                        const GeometricMotionOptions& o) {
   GeometricMotionResult result;
   result.moving.resize(count);
@@ -120,8 +141,8 @@ GeometricMotionResult geometric_motion(int count, const std::function<AlignedFra
   for (int k = 0; k + 1 < count; ++k) {
     load(k + 1, next, next_r);
     track_of[k + 1].assign(next_r.pixels.size(), -1);
-    const FlowField f = flow(k);
     Eigen::Matrix4f motion = RigidFlow::motion(cur, next);
+    const FlowField f = flow(k, static_guide(cur, cur_r, RigidFlow(motion, cur.intrinsics, next.intrinsics)));
     if (o.static_motion) solve_static_motion(cur, next.intrinsics, f, last_plane, motion);
     const RigidFlow rigid(motion, cur.intrinsics, next.intrinsics);
     const float dt = static_cast<float>(times[k + 1] - times[k]);

@@ -6,7 +6,8 @@
 //  2. depth: each region stands on the road (road_contact_depth.h, the frame's road plane from
 //     ground_height.h); a region that touches no road keeps the model's depth;
 //  3. residual: between each observed frame and the next, dense flow (dense_flow.h, forward-backward
-//     checked) minus the static world's flow at that depth (rigid_flow.h), with the cameras' motion
+//     checked, guided by the static world's flow from the refined cameras at those depths) minus the
+//     static world's flow at that depth (rigid_flow.h), with the cameras' motion
 //     re-solved from the road's and the other static classes' own flow (static_motion.h), per pixel,
 //     less what a depth error of up to depth_tolerance explains; a region's step is the median over
 //     its pixels (a fifth of bad flow moves a median little);
@@ -35,7 +36,10 @@ namespace lfg::fusion {
 
 struct GeometricMotionOptions {
   float min_residual_px = 0.5f;  // per frame step, in the prediction's pixels
-  float min_speed_mps = 1.0f;
+  // Guided flow (dense_flow.h) leaves 0.1-0.5 px of noise on the static world, not DIS's 0.7-1.4 px,
+  // so a half-metre-a-second floor holds: on the synthetic clip of seed 3 it finds the car 1.0 m/s
+  // did not (0.84 m/s across the line of sight) and flags no parked car more.
+  float min_speed_mps = 0.5f;
   float camera_height_m = 1.5f;  // a dash camera's height over the road: what a metre is
   // A depth this far off (as a share of the flow the camera's travel makes there) is not motion: the
   // residual's part along that flow, up to this share of it, is taken out first.
@@ -71,9 +75,11 @@ struct GeometricMotionResult {
 };
 
 // FRAME(k): observed frame k of COUNT (time order) in the world frame, its source with semantics;
-// FLOW(k): flow from frame k to k+1. TIMES: seconds per frame.
+// FLOW(k, GUIDE): flow from frame k to k+1, where GUIDE (CV_32FC2) is where each pixel of k would land
+// if the world stood still (dense_flow.h guided_flow). TIMES: seconds per frame.
+using FlowSource = std::function<FlowField(int, const cv::Mat&)>;
 GeometricMotionResult geometric_motion(int count, const std::function<AlignedFrame(int)>& frame,
-                                       const std::function<FlowField(int)>& flow, const std::vector<double>& times,
+                                       const FlowSource& flow, const std::vector<double>& times,
                                        const GeometricMotionOptions& options);
 
 }  // namespace lfg::fusion

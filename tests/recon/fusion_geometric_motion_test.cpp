@@ -91,7 +91,7 @@ Verdicts run(float depth_noise, float bad_flow, const GeometricMotionOptions& op
   const auto result = geometric_motion(
       static_cast<int>(noisy.frames.size()),
       [&](int k) { return align_frame(noisy.frames[k], noisy.width, noisy.height, Sim3{}, keep[k]); },
-      [&](int k) { return true_flow(w, gt, k, bad_flow, rng); }, times, options);
+      [&](int k, const cv::Mat&) { return true_flow(w, gt, k, bad_flow, rng); }, times, options);
   Verdicts v;
   std::map<int, std::pair<size_t, size_t>> seen;  // instance -> (moving, all)
   for (size_t k = 0; k < gt.frames.size(); ++k) {
