@@ -14,5 +14,6 @@ void bench_fuse_clip(const std::filesystem::path& pred, int repeats);
 void add_bench_render(CLI::App& bench);
 void add_bench_view(CLI::App& bench);
 void add_bench_batch(CLI::App& bench);
+void add_bench_memory(CLI::App& bench);
 
 }  // namespace lfg::app

@@ -12,6 +12,7 @@ void add_bench(CLI::App& root) {
   add_bench_render(*bench);
   add_bench_view(*bench);
   add_bench_batch(*bench);
+  add_bench_memory(*bench);
 }
 
 }  // namespace lfg::app

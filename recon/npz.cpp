@@ -1,6 +1,7 @@
 #include "recon/npz.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "recon/atomic_file.h"
 #include "recon/file_read.h"
@@ -112,8 +113,8 @@ NpyArray read_npy(const std::filesystem::path& path) {
   return parse_npy(bytes.data(), bytes.size(), path.string());
 }
 
-std::string npy_bytes(const NpyArray& a) {
-  std::string dict = "{'descr': '" + a.dtype + "', 'fortran_order': False, 'shape': " + shape_text(a.shape) + ", }";
+std::string npy_header(const std::string& dtype, const std::vector<int64_t>& shape) {
+  std::string dict = "{'descr': '" + dtype + "', 'fortran_order': False, 'shape': " + shape_text(shape) + ", }";
   // 10 fixed bytes + header, padded with spaces and a final newline to a multiple of 64.
   size_t total = 10 + dict.size() + 1;
   dict.append((64 - total % 64) % 64, ' ');
@@ -122,6 +123,11 @@ std::string npy_bytes(const NpyArray& a) {
   out.push_back(static_cast<char>(dict.size() & 0xff));  // header length, 2 bytes little endian
   out.push_back(static_cast<char>(dict.size() >> 8));
   out += dict;
+  return out;
+}
+
+std::string npy_bytes(const NpyArray& a) {
+  std::string out = npy_header(a.dtype, a.shape);
   out.append(reinterpret_cast<const char*>(a.data.data()), a.data.size());
   return out;
 }
@@ -137,10 +143,23 @@ NpzArchive read_npz(const std::filesystem::path& path) {
   return out;
 }
 
+void NpzWriter::add_member(Member member) {
+  for (auto& m : members_)
+    if (m.name == member.name) { m = std::move(member); return; }
+  members_.push_back(std::move(member));
+}
+
 void NpzWriter::add(const std::string& name, NpyArray array) {
-  for (auto& [n, a] : arrays_)
-    if (n == name) { a = std::move(array); return; }
-  arrays_.emplace_back(name, std::move(array));
+  auto held = std::make_shared<const NpyArray>(std::move(array));
+  add_member({name, npy_header(held->dtype, held->shape), held->data.size(),
+              [held](const ZipWriter::Sink& sink) { sink(held->data.data(), held->data.size()); }});
+}
+
+void NpzWriter::add_chunks(const std::string& name, const std::string& dtype, std::vector<int64_t> shape,
+                           ZipWriter::Chunks data) {
+  const NpyArray described{dtype, std::move(shape), {}};
+  add_member({name, npy_header(described.dtype, described.shape),
+              static_cast<uint64_t>(described.count()) * described.item_size(), std::move(data)});
 }
 
 void NpzWriter::add_string(const std::string& name, const std::string& text) {
@@ -150,10 +169,11 @@ void NpzWriter::add_string(const std::string& name, const std::string& text) {
 void NpzWriter::write(const std::filesystem::path& path, Zip64 zip64_mode) const {
   AtomicFile file(path);
   ZipWriter zip(file.stream(), zip64_mode == Zip64::Always ? ZipWriter::Zip64::Always : ZipWriter::Zip64::WhenNeeded);
-  for (const auto& [name, array] : arrays_) {
-    const std::string body = npy_bytes(array);
-    zip.add(name + ".npy", body.data(), body.size());
-  }
+  for (const Member& m : members_)
+    zip.add(m.name + ".npy", m.header.size() + m.data_bytes, [&m](const ZipWriter::Sink& sink) {
+      sink(m.header.data(), m.header.size());
+      m.data(sink);
+    });
   zip.finish();
   file.commit();
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "recon/error.h"
+#include "recon/zip_archive.h"
 
 namespace lfg {
 
@@ -37,6 +38,7 @@ struct NpyArray {
 };
 
 NpyArray read_npy(const std::filesystem::path& path);
+std::string npy_header(const std::string& dtype, const std::vector<int64_t>& shape);  // what precedes the data
 std::string npy_bytes(const NpyArray& array);
 
 using NpzArchive = std::map<std::string, NpyArray>;
@@ -57,13 +59,23 @@ class NpzWriter {
     add(name, std::move(shape), values.data());
   }
   void add_string(const std::string& name, const std::string& text);  // |u1 bytes (UTF-8)
+  // An array of DTYPE and SHAPE whose bytes DATA hands over when the archive is written (twice: see
+  // ZipWriter), so a prediction's maps go from its frames to the file without a stacked copy of the
+  // clip. Whatever DATA reads must outlive write().
+  void add_chunks(const std::string& name, const std::string& dtype, std::vector<int64_t> shape, ZipWriter::Chunks data);
   // Writes the archive atomically (temporary file, then rename). ZIP64 records are written where a
   // size or offset needs them, or everywhere with Zip64::Always (so small files exercise that form).
   enum class Zip64 { WhenNeeded, Always };
   void write(const std::filesystem::path& path, Zip64 zip64 = Zip64::WhenNeeded) const;
 
  private:
-  std::vector<std::pair<std::string, NpyArray>> arrays_;
+  struct Member {
+    std::string name, header;  // header: npy_header of the array
+    uint64_t data_bytes = 0;
+    ZipWriter::Chunks data;
+  };
+  void add_member(Member member);
+  std::vector<Member> members_;
 };
 
 // Helpers for readers of an archive: each throws lfg::Error naming the file and the array.

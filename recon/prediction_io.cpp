@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "recon/half_float.h"
@@ -15,45 +17,76 @@ namespace {
 constexpr int kMaxFrameNumber = 1 << 30;
 constexpr int64_t kMaxSide = 1 << 15;
 
-// Stacks one per-frame vector member into a [K, ...] array; returns false when no frame has it.
+// Whether any frame has MEMBER; throws naming the first frame whose MEMBER is not PER_FRAME values.
 template <class T>
-bool stack(const Prediction& p, std::vector<T> PredictedFrame::*member, size_t per_frame, std::vector<T>& out,
-           const std::string& name) {
+bool present(const Prediction& p, std::vector<T> PredictedFrame::*member, size_t per_frame, const std::string& name) {
   bool any = false;
   for (const auto& f : p.frames) any |= !(f.*member).empty();
   if (!any) return false;
-  out.clear();
-  out.reserve(per_frame * p.frames.size());
-  for (const auto& f : p.frames) {
-    const auto& v = f.*member;
-    if (v.size() != per_frame)
+  for (const auto& f : p.frames)
+    if ((f.*member).size() != per_frame)
       throw Error("prediction frame " + std::to_string(f.frame_index) + ": '" + name + "' has " +
-                  std::to_string(v.size()) + " values, expected " + std::to_string(per_frame));
-    out.insert(out.end(), v.begin(), v.end());
-  }
+                  std::to_string((f.*member).size()) + " values, expected " + std::to_string(per_frame));
   return true;
 }
 
+// Splits a [K, ...] array over the frames' MEMBER, then frees the array: a loaded prediction is held
+// once, not twice (the archive's copy goes as the frames fill).
 template <class T>
-void unstack(const NpyArray& a, std::vector<PredictedFrame>& frames, std::vector<T> PredictedFrame::*member) {
-  const auto all = a.values<T>();
-  const size_t per = all.size() / std::max<size_t>(1, frames.size());
-  for (size_t i = 0; i < frames.size(); ++i)
-    (frames[i].*member).assign(all.begin() + i * per, all.begin() + (i + 1) * per);
+void unstack(NpyArray& a, std::vector<PredictedFrame>& frames, std::vector<T> PredictedFrame::*member) {
+  const size_t per = static_cast<size_t>(a.count()) / std::max<size_t>(1, frames.size());
+  if (a.is<T>()) {  // the file's type: straight from its bytes
+    const T* all = reinterpret_cast<const T*>(a.data.data());
+    for (size_t i = 0; i < frames.size(); ++i) (frames[i].*member).assign(all + i * per, all + (i + 1) * per);
+  } else {
+    const auto all = a.values<T>();
+    for (size_t i = 0; i < frames.size(); ++i)
+      (frames[i].*member).assign(all.begin() + i * per, all.begin() + (i + 1) * per);
+  }
+  std::vector<uint8_t>().swap(a.data);
+}
+
+// A frame's values of one array: a pointer into the frame, or into SCRATCH when they are derived.
+template <class T>
+using FrameValues = std::function<std::pair<const T*, size_t>(const PredictedFrame& f, std::vector<T>& scratch)>;
+
+// The array of every frame's VALUES, handed to the archive one frame at a time when it is written: the
+// clip's maps are never stacked into a second copy of the prediction (a 10-minute clip's is gigabytes).
+template <class T>
+void add_frames(NpzWriter& npz, const Prediction& p, const std::string& name, std::vector<int64_t> shape, FrameValues<T> values) {
+  npz.add_chunks(name, npy_dtype<T>(), std::move(shape), [&p, values](const ZipWriter::Sink& sink) {
+    std::vector<T> scratch;
+    for (const auto& f : p.frames) {
+      const auto [data, n] = values(f, scratch);
+      sink(data, n * sizeof(T));
+    }
+  });
 }
 
 // A float map as '<f4', or as '<f2' (round to nearest even) with half_maps.
-void add_map(NpzWriter& npz, const std::string& name, std::vector<int64_t> shape, const std::vector<float>& values,
-             bool half_maps) {
-  if (!half_maps) return npz.add(name, std::move(shape), values);
-  NpyArray a{"<f2", std::move(shape), {}};
-  a.data.resize(values.size() * 2);
-  for (size_t i = 0; i < values.size(); ++i) {
-    const uint16_t bits = float_to_half(values[i]);
-    a.data[2 * i] = static_cast<uint8_t>(bits & 0xff);
-    a.data[2 * i + 1] = static_cast<uint8_t>(bits >> 8);
-  }
-  npz.add(name, std::move(a));
+void add_map(NpzWriter& npz, const Prediction& p, const std::string& name, std::vector<int64_t> shape,
+             FrameValues<float> values, bool half_maps) {
+  if (!half_maps) return add_frames<float>(npz, p, name, std::move(shape), std::move(values));
+  npz.add_chunks(name, "<f2", std::move(shape), [&p, values](const ZipWriter::Sink& sink) {
+    std::vector<float> scratch;
+    std::vector<uint8_t> half;
+    for (const auto& f : p.frames) {
+      const auto [data, n] = values(f, scratch);
+      half.resize(n * 2);
+      for (size_t i = 0; i < n; ++i) {
+        const uint16_t bits = float_to_half(data[i]);
+        half[2 * i] = static_cast<uint8_t>(bits & 0xff);
+        half[2 * i + 1] = static_cast<uint8_t>(bits >> 8);
+      }
+      sink(half.data(), half.size());
+    }
+  });
+}
+
+// A frame's own vector MEMBER, as it is.
+template <class T>
+FrameValues<T> member_values(std::vector<T> PredictedFrame::*member) {
+  return [member](const PredictedFrame& f, std::vector<T>&) { return std::make_pair((f.*member).data(), (f.*member).size()); };
 }
 
 }  // namespace
@@ -67,28 +100,35 @@ void save_prediction(const Prediction& p, const std::filesystem::path& path, boo
   npz.add_string("meta", nlohmann::json{{"width", p.width}, {"height", p.height}, {"observed", p.observed},
                                         {"future", p.future}, {"model", p.model}, {"options", p.options}}
                              .dump());
-  std::vector<float> f32;
-  if (stack(p, &PredictedFrame::local_points, hw * 3, f32, "local_points")) {
-    add_map(npz, "local_points", {k, h, w, 3}, f32, half_maps);
-    std::vector<float> depth(hw * k);
-    for (size_t i = 0; i < depth.size(); ++i) depth[i] = f32[i * 3 + 2];
-    add_map(npz, "depth", {k, h, w}, depth, half_maps);
+  if (present(p, &PredictedFrame::local_points, hw * 3, "local_points")) {
+    add_map(npz, p, "local_points", {k, h, w, 3}, member_values(&PredictedFrame::local_points), half_maps);
+    add_map(npz, p, "depth", {k, h, w},
+            [hw](const PredictedFrame& f, std::vector<float>& depth) {
+              depth.resize(hw);
+              for (size_t i = 0; i < hw; ++i) depth[i] = f.local_points[i * 3 + 2];
+              return std::make_pair<const float*, size_t>(depth.data(), depth.size());
+            },
+            half_maps);
   }
-  if (stack(p, &PredictedFrame::world_points, hw * 3, f32, "world_points"))
-    add_map(npz, "points", {k, h, w, 3}, f32, half_maps);
-  if (stack(p, &PredictedFrame::confidence, hw, f32, "confidence")) add_map(npz, "conf", {k, h, w}, f32, half_maps);
-  if (stack(p, &PredictedFrame::motion, hw, f32, "motion")) add_map(npz, "motion", {k, h, w}, f32, half_maps);
-  if (stack(p, &PredictedFrame::semantics, hw * kNumClasses, f32, "semantics")) {
-    if (p.kind == Prediction::Kind::Prediction) add_map(npz, "semantics", {k, h, w, kNumClasses}, f32, half_maps);
-    std::vector<uint8_t> labels(hw * k);
-    for (size_t i = 0; i < p.frames.size(); ++i)
-      for (size_t px = 0; px < hw; ++px) labels[i * hw + px] = p.frames[i].label(px);
-    npz.add("segmentation", {k, h, w}, labels);
+  if (present(p, &PredictedFrame::world_points, hw * 3, "world_points"))
+    add_map(npz, p, "points", {k, h, w, 3}, member_values(&PredictedFrame::world_points), half_maps);
+  if (present(p, &PredictedFrame::confidence, hw, "confidence"))
+    add_map(npz, p, "conf", {k, h, w}, member_values(&PredictedFrame::confidence), half_maps);
+  if (present(p, &PredictedFrame::motion, hw, "motion"))
+    add_map(npz, p, "motion", {k, h, w}, member_values(&PredictedFrame::motion), half_maps);
+  if (present(p, &PredictedFrame::semantics, hw * kNumClasses, "semantics")) {
+    if (p.kind == Prediction::Kind::Prediction)
+      add_map(npz, p, "semantics", {k, h, w, kNumClasses}, member_values(&PredictedFrame::semantics), half_maps);
+    add_frames<uint8_t>(npz, p, "segmentation", {k, h, w}, [hw](const PredictedFrame& f, std::vector<uint8_t>& labels) {
+      labels.resize(hw);
+      for (size_t px = 0; px < hw; ++px) labels[px] = f.label(px);
+      return std::make_pair<const uint8_t*, size_t>(labels.data(), labels.size());
+    });
   }
-  std::vector<int32_t> i32;
-  if (stack(p, &PredictedFrame::instance, hw, i32, "instance")) npz.add("instance", {k, h, w}, i32);
-  std::vector<uint8_t> u8;
-  if (stack(p, &PredictedFrame::image, hw * 3, u8, "image")) npz.add("images", {k, h, w, 3}, u8);
+  if (present(p, &PredictedFrame::instance, hw, "instance"))
+    add_frames(npz, p, "instance", {k, h, w}, member_values(&PredictedFrame::instance));
+  if (present(p, &PredictedFrame::image, hw * 3, "image"))
+    add_frames(npz, p, "images", {k, h, w, 3}, member_values(&PredictedFrame::image));
 
   std::vector<float> poses, intr;
   std::vector<int32_t> window, frame_index, predicted_from;
@@ -118,7 +158,7 @@ void save_prediction(const Prediction& p, const std::filesystem::path& path, boo
 
 Prediction load_prediction(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const NpzArchive npz = read_npz(path);
+  NpzArchive npz = read_npz(path);
   Prediction p;
   if (auto it = npz.find("format_version"); it != npz.end()) {
     if (it->second.count() != 1) throw file_error(file, "format_version is not a single number");
@@ -151,7 +191,8 @@ Prediction load_prediction(const std::filesystem::path& path) {
   npz_check_shape(poses, {-1, 4, 4}, "camera_poses", file);
   const int64_t k = poses.shape[0];
   if (k == 0) throw file_error(file, "holds no frames");
-  const auto& local = npz_require(npz, "local_points", file);
+  npz_require(npz, "local_points", file);
+  NpyArray& local = npz.at("local_points");
   npz_check_shape(local, {k, -1, -1, 3}, "local_points", file);
   if (local.shape[1] < 1 || local.shape[2] < 1 || local.shape[1] > kMaxSide || local.shape[2] > kMaxSide)
     throw file_error(file, "local_points has frames of " + std::to_string(local.shape[2]) + "x" +
@@ -168,7 +209,7 @@ Prediction load_prediction(const std::filesystem::path& path) {
       for (int c = 0; c < 4; ++c) p.frames[i].cam_to_world(r, c) = pose_values[i * 16 + r * 4 + c];
   unstack(local, p.frames, &PredictedFrame::local_points);
 
-  auto optional = [&](const char* name, std::vector<int64_t> shape) -> const NpyArray* {
+  auto optional = [&](const char* name, std::vector<int64_t> shape) -> NpyArray* {
     auto it = npz.find(name);
     if (it == npz.end()) return nullptr;
     npz_check_shape(it->second, shape, name, file);

@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <fstream>
 #include <iterator>
 #include <map>
 
@@ -22,9 +23,8 @@ void put(std::string& s, uint64_t v, int n) {
   for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }
 
-// zlib's CRC-32 over any length (its length argument is 32-bit).
-uint32_t crc32_of(const uint8_t* data, size_t size) {
-  uLong c = crc32(0L, Z_NULL, 0);
+// zlib's CRC-32 over any length (its length argument is 32-bit), continuing from C.
+uint32_t crc32_of(const uint8_t* data, size_t size, uLong c = crc32(0L, Z_NULL, 0)) {
   for (size_t at = 0; at < size; at += (1u << 30))
     c = crc32(c, data + at, static_cast<uInt>(std::min<size_t>(1u << 30, size - at)));
   return static_cast<uint32_t>(c);
@@ -66,7 +66,18 @@ std::vector<uint8_t> inflate_member(const uint8_t* in, uint64_t csize, uint64_t 
 }  // namespace
 
 void ZipWriter::add(const std::string& member, const void* data, size_t size) {
-  const uint32_t c = crc32_of(static_cast<const uint8_t*>(data), size);
+  add(member, size, [data, size](const Sink& sink) { sink(data, size); });
+}
+
+void ZipWriter::add(const std::string& member, uint64_t size, const Chunks& chunks) {
+  uint32_t c = crc32_of(nullptr, 0);
+  uint64_t produced = 0;
+  chunks([&](const void* data, size_t n) {
+    c = crc32_of(static_cast<const uint8_t*>(data), n, c);
+    produced += n;
+  });
+  if (produced != size) throw Error("ZIP member " + member + ": " + std::to_string(produced) + " bytes made, " +
+                                    std::to_string(size) + " announced");
   const bool zip64 = zip64_ == Zip64::Always || size >= 0xffffffffull || offset_ >= 0xffffffffull;
   const uint64_t offset = offset_;
   std::string local;
@@ -78,7 +89,7 @@ void ZipWriter::add(const std::string& member, const void* data, size_t size) {
   local += member;
   if (zip64) { put(local, 0x0001, 2); put(local, 16, 2); put(local, size, 8); put(local, size, 8); }
   out_.write(local.data(), static_cast<std::streamsize>(local.size()));
-  out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  chunks([this](const void* data, size_t n) { out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(n)); });
 
   std::string cd;
   put(cd, 0x02014b50, 4); put(cd, zip64 ? 45 : 20, 2); put(cd, zip64 ? 45 : 20, 2); put(cd, 0, 2); put(cd, 0, 2);
@@ -108,38 +119,77 @@ void ZipWriter::finish() {
   out_.write(tail.data(), static_cast<std::streamsize>(tail.size()));
 }
 
+namespace {
+
+// The archive's bytes, read from the file where they are needed: only the directory and one member
+// are in memory at a time (a 10-minute clip's prediction.npz is many gigabytes).
+class ArchiveFile {
+ public:
+  ArchiveFile(const std::filesystem::path& path) : where_(path.string()), size_(regular_file_size(path)), in_(path, std::ios::binary) {
+    if (!in_) throw file_error(where_, "cannot open file");
+  }
+  uint64_t size() const { return size_; }
+  // Is [at, at + n) inside the file? Written so that hostile offsets cannot wrap around.
+  bool inside(uint64_t at, uint64_t n) const { return at <= size_ && n <= size_ - at; }
+  // N bytes from AT, which the caller has checked are inside the file.
+  std::vector<uint8_t> read(uint64_t at, uint64_t n) {
+    std::vector<uint8_t> out(static_cast<size_t>(n));
+    in_.seekg(static_cast<std::streamoff>(at));
+    if (n > 0 && !in_.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n)))
+      throw file_error(where_, "read error (the file shrank while being read?)");
+    return out;
+  }
+
+ private:
+  std::string where_;
+  uint64_t size_;
+  std::ifstream in_;
+};
+
+}  // namespace
+
 void read_zip(const std::filesystem::path& path, const std::string& kind,
               const std::function<void(const std::string& name, std::vector<uint8_t>&& bytes)>& member) {
-  const auto bytes = read_file_bytes(path);
+  ArchiveFile file(path);
   const std::string where = path.string();
-  const uint64_t size = bytes.size();
-  // Is [at, at + n) inside the file? Written so that hostile offsets cannot wrap around.
-  auto inside = [size](uint64_t at, uint64_t n) { return at <= size && n <= size - at; };
-  // Find the end-of-central-directory record (and its ZIP64 form when present).
+  const uint64_t size = file.size();
+  auto inside = [&file](uint64_t at, uint64_t n) { return file.inside(at, n); };
+  // Find the end-of-central-directory record (and its ZIP64 form when present) in the file's tail.
   if (size < 22) throw file_error(where, "not " + kind + " (too short)");
+  const uint64_t tail_at = size > 65557 ? size - 65557 : 0;  // the record and a comment of up to 65535 bytes
+  const std::vector<uint8_t> tail = file.read(tail_at, size - tail_at);
   int64_t eocd = -1;
-  for (int64_t i = static_cast<int64_t>(size) - 22; i >= 0 && i >= static_cast<int64_t>(size) - 65557; --i)
-    if (le(&bytes[i], 4) == 0x06054b50) { eocd = i; break; }
+  for (int64_t i = static_cast<int64_t>(tail.size()) - 22; i >= 0; --i)
+    if (le(&tail[i], 4) == 0x06054b50) { eocd = i; break; }
   if (eocd < 0) throw file_error(where, "not " + kind + " (no ZIP directory)");
-  uint64_t entries = le(&bytes[eocd + 10], 2), cd_offset = le(&bytes[eocd + 16], 4);
+  uint64_t entries = le(&tail[eocd + 10], 2), cd_offset = le(&tail[eocd + 16], 4);
+  const uint64_t eocd_at = tail_at + static_cast<uint64_t>(eocd);
   if (cd_offset == 0xffffffff || entries == 0xffff) {
-    const int64_t loc = eocd - 20;
-    if (loc < 0 || le(&bytes[loc], 4) != 0x07064b50) throw file_error(where, "broken ZIP64 directory");
-    const uint64_t z64 = le(&bytes[loc + 8], 8);
-    if (!inside(z64, 56) || le(&bytes[z64], 4) != 0x06064b50) throw file_error(where, "broken ZIP64 directory");
-    entries = le(&bytes[z64 + 32], 8);
-    cd_offset = le(&bytes[z64 + 48], 8);
+    if (eocd_at < 20) throw file_error(where, "broken ZIP64 directory");
+    const auto loc = file.read(eocd_at - 20, 20);
+    if (le(&loc[0], 4) != 0x07064b50) throw file_error(where, "broken ZIP64 directory");
+    const uint64_t z64_at = le(&loc[8], 8);
+    if (!inside(z64_at, 56)) throw file_error(where, "broken ZIP64 directory");
+    const auto z64 = file.read(z64_at, 56);
+    if (le(&z64[0], 4) != 0x06064b50) throw file_error(where, "broken ZIP64 directory");
+    entries = le(&z64[32], 8);
+    cd_offset = le(&z64[48], 8);
   }
+  // The central directory lies before the end record; a directory said to start past it is corrupt.
+  if (cd_offset > eocd_at) throw file_error(where, "corrupt ZIP directory");
+  const std::vector<uint8_t> bytes = file.read(cd_offset, eocd_at - cd_offset);
+  // Is [at, at + n) inside the directory read (offsets relative to cd_offset)?
+  auto in_directory = [&bytes](uint64_t at, uint64_t n) { return at <= bytes.size() && n <= bytes.size() - at; };
   std::map<uint64_t, uint64_t> used;  // members' byte ranges [local header, end of data)
-  uint64_t p = cd_offset;
+  uint64_t p = 0;
   for (uint64_t e = 0; e < entries; ++e) {
-    if (!inside(p, 46) || le(&bytes[p], 4) != 0x02014b50) throw file_error(where, "corrupt ZIP directory");
+    if (!in_directory(p, 46) || le(&bytes[p], 4) != 0x02014b50) throw file_error(where, "corrupt ZIP directory");
     const int method = static_cast<int>(le(&bytes[p + 10], 2));
     const uint32_t crc = static_cast<uint32_t>(le(&bytes[p + 16], 4));
     uint64_t csize = le(&bytes[p + 20], 4), usize = le(&bytes[p + 24], 4);
     const uint64_t name_len = le(&bytes[p + 28], 2), extra_len = le(&bytes[p + 30], 2), comment_len = le(&bytes[p + 32], 2);
     uint64_t local = le(&bytes[p + 42], 4);
-    if (!inside(p + 46, name_len + extra_len + comment_len)) throw file_error(where, "corrupt ZIP directory");
+    if (!in_directory(p + 46, name_len + extra_len + comment_len)) throw file_error(where, "corrupt ZIP directory");
     const std::string name(reinterpret_cast<const char*>(&bytes[p + 46]), name_len);
     const std::string shown = "'" + printable_excerpt(name) + "'";
     // ZIP64 extra field: the 0xffffffff fields follow in order usize, csize, local offset.
@@ -163,8 +213,10 @@ void read_zip(const std::filesystem::path& path, const std::string& kind,
       x += 4 + len;
     }
     p += 46 + name_len + extra_len + comment_len;
-    if (!inside(local, 30) || le(&bytes[local], 4) != 0x04034b50) throw file_error(where, "corrupt ZIP member " + shown);
-    const uint64_t data_at = local + 30 + le(&bytes[local + 26], 2) + le(&bytes[local + 28], 2);
+    if (!inside(local, 30)) throw file_error(where, "corrupt ZIP member " + shown);
+    const auto header = file.read(local, 30);
+    if (le(&header[0], 4) != 0x04034b50) throw file_error(where, "corrupt ZIP member " + shown);
+    const uint64_t data_at = local + 30 + le(&header[26], 2) + le(&header[28], 2);
     if (!inside(data_at, csize)) throw file_error(where, "ZIP member " + shown + " is truncated");
     // Members may not share bytes: directory entries all pointing at one member would multiply it.
     const auto after = used.lower_bound(local);
@@ -175,10 +227,10 @@ void read_zip(const std::filesystem::path& path, const std::string& kind,
     std::vector<uint8_t> raw;
     if (method == 0) {
       if (usize != csize) throw file_error(where, "stored ZIP member " + shown + " has two different sizes");
-      raw.assign(bytes.begin() + static_cast<std::ptrdiff_t>(data_at),
-                 bytes.begin() + static_cast<std::ptrdiff_t>(data_at + csize));
+      raw = file.read(data_at, csize);
     } else if (method == 8) {
-      raw = inflate_member(&bytes[data_at], csize, usize, where, shown);
+      const auto deflated = file.read(data_at, csize);
+      raw = inflate_member(deflated.data(), csize, usize, where, shown);
     } else {
       throw file_error(where, "ZIP member " + shown + " uses unsupported compression " + std::to_string(method));
     }

@@ -20,6 +20,13 @@ class ZipWriter {
   explicit ZipWriter(std::ostream& out, Zip64 zip64 = Zip64::WhenNeeded) : out_(out), zip64_(zip64) {}
   // Appends one stored member.
   void add(const std::string& name, const void* data, size_t size);
+  // Hands its bytes, in order, to the sink it is given.
+  using Sink = std::function<void(const void* data, size_t size)>;
+  using Chunks = std::function<void(const Sink& sink)>;
+  // Appends one stored member of SIZE bytes that CHUNKS produces, called twice (once for the CRC the
+  // header needs, once to write), so a member made of many buffers (a prediction's frames) is never
+  // copied into one.
+  void add(const std::string& name, uint64_t size, const Chunks& chunks);
   // Writes the central directory; the stream then holds a complete archive.
   void finish();
 
