@@ -24,47 +24,6 @@ std::string canonical_dtype(const std::string& dtype, const std::string& where) 
   return std::string(1, size == 1 ? '|' : '<') + dtype.substr(1);
 }
 
-NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) {
-  static const char magic[] = "\x93NUMPY";
-  if (size < 10 || std::memcmp(bytes, magic, 6) != 0) throw file_error(where, "not a .npy array");
-  const int major = bytes[6];
-  size_t header_len = 0, offset = 0;
-  if (major == 1) {
-    header_len = bytes[8] | (bytes[9] << 8);
-    offset = 10;
-  } else if (major == 2 || major == 3) {
-    if (size < 12) throw file_error(where, "truncated .npy header");
-    header_len = bytes[8] | (bytes[9] << 8) | (bytes[10] << 16) | (size_t(bytes[11]) << 24);
-    offset = 12;
-  } else {
-    throw file_error(where, "unsupported .npy version " + std::to_string(major));
-  }
-  if (header_len > size - offset) throw file_error(where, "truncated .npy header");
-  const NpyHeader header =
-      parse_npy_header(std::string(reinterpret_cast<const char*>(bytes + offset), header_len), where);
-  if (header.fortran_order) throw file_error(where, "Fortran-order arrays are not supported");
-  NpyArray a;
-  a.dtype = canonical_dtype(header.dtype, where);
-  a.shape = header.shape;
-  // The element count, checked against the bytes present before anything is allocated.
-  const size_t data_at = offset + header_len, available = size - data_at, item = a.item_size();
-  const bool empty = std::find(a.shape.begin(), a.shape.end(), 0) != a.shape.end();
-  // A scalar (shape ()) is one element, and it too must be present.
-  const auto truncated = [&] {
-    return file_error(where, "array data is truncated: shape " + shape_text(a.shape) + " of " + a.dtype +
-                                 " needs more than the " + std::to_string(available) + " bytes present");
-  };
-  uint64_t count = empty ? 0 : 1;
-  if (!empty && available < item) throw truncated();
-  for (size_t i = 0; i < a.shape.size() && !empty; ++i) {
-    const uint64_t d = static_cast<uint64_t>(a.shape[i]);
-    if (count > available / item / d) throw truncated();
-    count *= d;
-  }
-  a.data.assign(bytes + data_at, bytes + data_at + count * item);
-  return a;
-}
-
 }  // namespace
 
 int64_t NpyArray::count() const {
@@ -107,6 +66,47 @@ template std::vector<int32_t> NpyArray::values<int32_t>() const;
 template std::vector<int64_t> NpyArray::values<int64_t>() const;
 template std::vector<uint8_t> NpyArray::values<uint8_t>() const;
 template std::vector<uint16_t> NpyArray::values<uint16_t>() const;
+
+NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) {
+  static const char magic[] = "\x93NUMPY";
+  if (size < 10 || std::memcmp(bytes, magic, 6) != 0) throw file_error(where, "not a .npy array");
+  const int major = bytes[6];
+  size_t header_len = 0, offset = 0;
+  if (major == 1) {
+    header_len = bytes[8] | (bytes[9] << 8);
+    offset = 10;
+  } else if (major == 2 || major == 3) {
+    if (size < 12) throw file_error(where, "truncated .npy header");
+    header_len = bytes[8] | (bytes[9] << 8) | (bytes[10] << 16) | (size_t(bytes[11]) << 24);
+    offset = 12;
+  } else {
+    throw file_error(where, "unsupported .npy version " + std::to_string(major));
+  }
+  if (header_len > size - offset) throw file_error(where, "truncated .npy header");
+  const NpyHeader header =
+      parse_npy_header(std::string(reinterpret_cast<const char*>(bytes + offset), header_len), where);
+  if (header.fortran_order) throw file_error(where, "Fortran-order arrays are not supported");
+  NpyArray a;
+  a.dtype = canonical_dtype(header.dtype, where);
+  a.shape = header.shape;
+  // The element count, checked against the bytes present before anything is allocated.
+  const size_t data_at = offset + header_len, available = size - data_at, item = a.item_size();
+  const bool empty = std::find(a.shape.begin(), a.shape.end(), 0) != a.shape.end();
+  // A scalar (shape ()) is one element, and it too must be present.
+  const auto truncated = [&] {
+    return file_error(where, "array data is truncated: shape " + shape_text(a.shape) + " of " + a.dtype +
+                                 " needs more than the " + std::to_string(available) + " bytes present");
+  };
+  uint64_t count = empty ? 0 : 1;
+  if (!empty && available < item) throw truncated();
+  for (size_t i = 0; i < a.shape.size() && !empty; ++i) {
+    const uint64_t d = static_cast<uint64_t>(a.shape[i]);
+    if (count > available / item / d) throw truncated();
+    count *= d;
+  }
+  a.data.assign(bytes + data_at, bytes + data_at + count * item);
+  return a;
+}
 
 NpyArray read_npy(const std::filesystem::path& path) {
   const auto bytes = read_file_bytes(path);

@@ -38,6 +38,8 @@ struct NpyArray {
 };
 
 NpyArray read_npy(const std::filesystem::path& path);
+// An .npy array's bytes (a member of an archive); throws naming WHERE.
+NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where);
 std::string npy_header(const std::string& dtype, const std::vector<int64_t>& shape);  // what precedes the data
 std::string npy_bytes(const NpyArray& array);
 

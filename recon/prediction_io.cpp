@@ -156,9 +156,7 @@ void save_prediction(const Prediction& p, const std::filesystem::path& path, boo
   npz.write(path);
 }
 
-Prediction load_prediction(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  NpzArchive npz = read_npz(path);
+Prediction read_prediction_header(const NpzArchive& npz, const std::string& file) {
   Prediction p;
   if (auto it = npz.find("format_version"); it != npz.end()) {
     if (it->second.count() != 1) throw file_error(file, "format_version is not a single number");
@@ -191,8 +189,7 @@ Prediction load_prediction(const std::filesystem::path& path) {
   npz_check_shape(poses, {-1, 4, 4}, "camera_poses", file);
   const int64_t k = poses.shape[0];
   if (k == 0) throw file_error(file, "holds no frames");
-  npz_require(npz, "local_points", file);
-  NpyArray& local = npz.at("local_points");
+  const auto& local = npz_require(npz, "local_points", file);
   npz_check_shape(local, {k, -1, -1, 3}, "local_points", file);
   if (local.shape[1] < 1 || local.shape[2] < 1 || local.shape[1] > kMaxSide || local.shape[2] > kMaxSide)
     throw file_error(file, "local_points has frames of " + std::to_string(local.shape[2]) + "x" +
@@ -200,42 +197,17 @@ Prediction load_prediction(const std::filesystem::path& path) {
                                std::to_string(kMaxSide) + ")");
   p.height = static_cast<int>(local.shape[1]);
   p.width = static_cast<int>(local.shape[2]);
-  const int64_t h = p.height, w = p.width;
   p.frames.resize(k);
-
   const auto pose_values = poses.values<float>();
   for (int64_t i = 0; i < k; ++i)
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) p.frames[i].cam_to_world(r, c) = pose_values[i * 16 + r * 4 + c];
-  unstack(local, p.frames, &PredictedFrame::local_points);
-
-  auto optional = [&](const char* name, std::vector<int64_t> shape) -> NpyArray* {
+  auto optional = [&](const char* name, std::vector<int64_t> shape) -> const NpyArray* {
     auto it = npz.find(name);
     if (it == npz.end()) return nullptr;
     npz_check_shape(it->second, shape, name, file);
     return &it->second;
   };
-  if (auto a = optional("points", {k, h, w, 3})) unstack(*a, p.frames, &PredictedFrame::world_points);
-  else for (auto& f : p.frames) update_world_points(f);
-  if (auto a = optional("conf", {k, h, w})) unstack(*a, p.frames, &PredictedFrame::confidence);
-  else for (auto& f : p.frames) f.confidence.assign(p.pixels(), 1.0f);
-  if (auto a = optional("motion", {k, h, w})) unstack(*a, p.frames, &PredictedFrame::motion);
-  if (auto a = optional("semantics", {k, h, w, kNumClasses})) {
-    unstack(*a, p.frames, &PredictedFrame::semantics);
-  } else if (auto s = optional("segmentation", {k, h, w})) {
-    const auto labels = s->values<uint8_t>();
-    for (int64_t i = 0; i < k; ++i) {
-      auto& sem = p.frames[i].semantics;
-      sem.assign(p.pixels() * kNumClasses, 0.0f);
-      for (size_t px = 0; px < p.pixels(); ++px) {
-        const uint8_t c = labels[i * p.pixels() + px];
-        if (c >= kNumClasses) throw file_error(file, "segmentation holds class " + std::to_string(c) + " (valid: 0..6)");
-        sem[px * kNumClasses + c] = 1.0f;
-      }
-    }
-  }
-  if (auto a = optional("instance", {k, h, w})) unstack(*a, p.frames, &PredictedFrame::instance);
-  if (auto a = optional("images", {k, h, w, 3})) unstack(*a, p.frames, &PredictedFrame::image);
   if (auto a = optional("intrinsics", {k, 3, 3})) {
     const auto v = a->values<float>();
     for (int64_t i = 0; i < k; ++i) p.frames[i].intrinsics = {v[i * 9 + 0], v[i * 9 + 4], v[i * 9 + 2], v[i * 9 + 5]};
@@ -267,6 +239,45 @@ Prediction load_prediction(const std::filesystem::path& path) {
     p.observed = static_cast<int>(k);
     p.future = 0;
   }
+  return p;
+}
+
+void one_hot_semantics(const uint8_t* labels, size_t pixels, std::vector<float>& semantics, const std::string& file) {
+  semantics.assign(pixels * kNumClasses, 0.0f);
+  for (size_t px = 0; px < pixels; ++px) {
+    if (labels[px] >= kNumClasses)
+      throw file_error(file, "segmentation holds class " + std::to_string(labels[px]) + " (valid: 0..6)");
+    semantics[px * kNumClasses + labels[px]] = 1.0f;
+  }
+}
+
+Prediction load_prediction(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  NpzArchive npz = read_npz(path);
+  Prediction p = read_prediction_header(npz, file);
+  const int64_t k = static_cast<int64_t>(p.frames.size()), h = p.height, w = p.width;
+  NpyArray& local = npz.at("local_points");
+  unstack(local, p.frames, &PredictedFrame::local_points);
+
+  auto optional = [&](const char* name, std::vector<int64_t> shape) -> NpyArray* {
+    auto it = npz.find(name);
+    if (it == npz.end()) return nullptr;
+    npz_check_shape(it->second, shape, name, file);
+    return &it->second;
+  };
+  if (auto a = optional("points", {k, h, w, 3})) unstack(*a, p.frames, &PredictedFrame::world_points);
+  else for (auto& f : p.frames) update_world_points(f);
+  if (auto a = optional("conf", {k, h, w})) unstack(*a, p.frames, &PredictedFrame::confidence);
+  else for (auto& f : p.frames) f.confidence.assign(p.pixels(), 1.0f);
+  if (auto a = optional("motion", {k, h, w})) unstack(*a, p.frames, &PredictedFrame::motion);
+  if (auto a = optional("semantics", {k, h, w, kNumClasses})) {
+    unstack(*a, p.frames, &PredictedFrame::semantics);
+  } else if (auto s = optional("segmentation", {k, h, w})) {
+    const auto labels = s->values<uint8_t>();
+    for (int64_t i = 0; i < k; ++i) one_hot_semantics(&labels[i * p.pixels()], p.pixels(), p.frames[i].semantics, file);
+  }
+  if (auto a = optional("instance", {k, h, w})) unstack(*a, p.frames, &PredictedFrame::instance);
+  if (auto a = optional("images", {k, h, w, 3})) unstack(*a, p.frames, &PredictedFrame::image);
   return p;
 }
 

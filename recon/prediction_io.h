@@ -2,6 +2,10 @@
 // Saving and loading predictions and ground truth as .npz (numpy.load opens them). The array names,
 // dtypes and shapes are documented in docs/data-files.md.
 #include <filesystem>
+#include <string>
+#include <vector>
+
+#include "recon/npz.h"
 
 #include "recon/prediction.h"
 
@@ -15,5 +19,13 @@ inline constexpr int kPredictionFormatVersion = 1;
 void save_prediction(const Prediction& prediction, const std::filesystem::path& path, bool half_maps = false);
 // Throws lfg::Error naming the file and the missing or malformed array.
 Prediction load_prediction(const std::filesystem::path& path);
+
+// For readers of a prediction file (load_prediction, PredictionFrames): the prediction without its maps
+// from its archive's small arrays (format, meta, camera_poses, intrinsics, window, frame_index,
+// predicted_from, time, is_future) and the shape of local_points, which gives W and H; each frame's
+// maps empty. Throws lfg::Error naming FILE.
+Prediction read_prediction_header(const NpzArchive& npz, const std::string& file);
+// A frame's semantics from its class labels (segmentation, written for ground truth), one-hot.
+void one_hot_semantics(const uint8_t* labels, size_t pixels, std::vector<float>& semantics, const std::string& file);
 
 }  // namespace lfg

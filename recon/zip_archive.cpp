@@ -119,45 +119,16 @@ void ZipWriter::finish() {
   out_.write(tail.data(), static_cast<std::streamsize>(tail.size()));
 }
 
-namespace {
-
-// The archive's bytes, read from the file where they are needed: only the directory and one member
-// are in memory at a time (a 10-minute clip's prediction.npz is many gigabytes).
-class ArchiveFile {
- public:
-  ArchiveFile(const std::filesystem::path& path) : where_(path.string()), size_(regular_file_size(path)), in_(path, std::ios::binary) {
-    if (!in_) throw file_error(where_, "cannot open file");
-  }
-  uint64_t size() const { return size_; }
-  // Is [at, at + n) inside the file? Written so that hostile offsets cannot wrap around.
-  bool inside(uint64_t at, uint64_t n) const { return at <= size_ && n <= size_ - at; }
-  // N bytes from AT, which the caller has checked are inside the file.
-  std::vector<uint8_t> read(uint64_t at, uint64_t n) {
-    std::vector<uint8_t> out(static_cast<size_t>(n));
-    in_.seekg(static_cast<std::streamoff>(at));
-    if (n > 0 && !in_.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n)))
-      throw file_error(where_, "read error (the file shrank while being read?)");
-    return out;
-  }
-
- private:
-  std::string where_;
-  uint64_t size_;
-  std::ifstream in_;
-};
-
-}  // namespace
-
-void read_zip(const std::filesystem::path& path, const std::string& kind,
-              const std::function<void(const std::string& name, std::vector<uint8_t>&& bytes)>& member) {
-  ArchiveFile file(path);
-  const std::string where = path.string();
-  const uint64_t size = file.size();
-  auto inside = [&file](uint64_t at, uint64_t n) { return file.inside(at, n); };
+ZipReader::ZipReader(const std::filesystem::path& path, const std::string& kind)
+    : where_(path.string()), size_(regular_file_size(path)), in_(path, std::ios::binary) {
+  if (!in_) throw file_error(where_, "cannot open file");
+  const std::string& where = where_;
+  const uint64_t size = size_;
+  auto inside = [this](uint64_t at, uint64_t n) { return this->inside(at, n); };
   // Find the end-of-central-directory record (and its ZIP64 form when present) in the file's tail.
   if (size < 22) throw file_error(where, "not " + kind + " (too short)");
   const uint64_t tail_at = size > 65557 ? size - 65557 : 0;  // the record and a comment of up to 65535 bytes
-  const std::vector<uint8_t> tail = file.read(tail_at, size - tail_at);
+  const std::vector<uint8_t> tail = read(tail_at, size - tail_at);
   int64_t eocd = -1;
   for (int64_t i = static_cast<int64_t>(tail.size()) - 22; i >= 0; --i)
     if (le(&tail[i], 4) == 0x06054b50) { eocd = i; break; }
@@ -166,32 +137,33 @@ void read_zip(const std::filesystem::path& path, const std::string& kind,
   const uint64_t eocd_at = tail_at + static_cast<uint64_t>(eocd);
   if (cd_offset == 0xffffffff || entries == 0xffff) {
     if (eocd_at < 20) throw file_error(where, "broken ZIP64 directory");
-    const auto loc = file.read(eocd_at - 20, 20);
+    const auto loc = read(eocd_at - 20, 20);
     if (le(&loc[0], 4) != 0x07064b50) throw file_error(where, "broken ZIP64 directory");
     const uint64_t z64_at = le(&loc[8], 8);
     if (!inside(z64_at, 56)) throw file_error(where, "broken ZIP64 directory");
-    const auto z64 = file.read(z64_at, 56);
+    const auto z64 = read(z64_at, 56);
     if (le(&z64[0], 4) != 0x06064b50) throw file_error(where, "broken ZIP64 directory");
     entries = le(&z64[32], 8);
     cd_offset = le(&z64[48], 8);
   }
   // The central directory lies before the end record; a directory said to start past it is corrupt.
   if (cd_offset > eocd_at) throw file_error(where, "corrupt ZIP directory");
-  const std::vector<uint8_t> bytes = file.read(cd_offset, eocd_at - cd_offset);
+  const std::vector<uint8_t> bytes = read(cd_offset, eocd_at - cd_offset);
   // Is [at, at + n) inside the directory read (offsets relative to cd_offset)?
   auto in_directory = [&bytes](uint64_t at, uint64_t n) { return at <= bytes.size() && n <= bytes.size() - at; };
   std::map<uint64_t, uint64_t> used;  // members' byte ranges [local header, end of data)
   uint64_t p = 0;
   for (uint64_t e = 0; e < entries; ++e) {
     if (!in_directory(p, 46) || le(&bytes[p], 4) != 0x02014b50) throw file_error(where, "corrupt ZIP directory");
-    const int method = static_cast<int>(le(&bytes[p + 10], 2));
-    const uint32_t crc = static_cast<uint32_t>(le(&bytes[p + 16], 4));
+    ZipEntry m;
+    m.method = static_cast<int>(le(&bytes[p + 10], 2));
+    m.crc = static_cast<uint32_t>(le(&bytes[p + 16], 4));
     uint64_t csize = le(&bytes[p + 20], 4), usize = le(&bytes[p + 24], 4);
     const uint64_t name_len = le(&bytes[p + 28], 2), extra_len = le(&bytes[p + 30], 2), comment_len = le(&bytes[p + 32], 2);
     uint64_t local = le(&bytes[p + 42], 4);
     if (!in_directory(p + 46, name_len + extra_len + comment_len)) throw file_error(where, "corrupt ZIP directory");
-    const std::string name(reinterpret_cast<const char*>(&bytes[p + 46]), name_len);
-    const std::string shown = "'" + printable_excerpt(name) + "'";
+    m.name.assign(reinterpret_cast<const char*>(&bytes[p + 46]), name_len);
+    const std::string shown = "'" + printable_excerpt(m.name) + "'";
     // ZIP64 extra field: the 0xffffffff fields follow in order usize, csize, local offset.
     const uint64_t extra_end = p + 46 + name_len + extra_len;
     for (uint64_t x = p + 46 + name_len; x + 4 <= extra_end;) {
@@ -214,7 +186,7 @@ void read_zip(const std::filesystem::path& path, const std::string& kind,
     }
     p += 46 + name_len + extra_len + comment_len;
     if (!inside(local, 30)) throw file_error(where, "corrupt ZIP member " + shown);
-    const auto header = file.read(local, 30);
+    const auto header = read(local, 30);
     if (le(&header[0], 4) != 0x04034b50) throw file_error(where, "corrupt ZIP member " + shown);
     const uint64_t data_at = local + 30 + le(&header[26], 2) + le(&header[28], 2);
     if (!inside(data_at, csize)) throw file_error(where, "ZIP member " + shown + " is truncated");
@@ -224,20 +196,39 @@ void read_zip(const std::filesystem::path& path, const std::string& kind,
         (after != used.begin() && std::prev(after)->second > local))
       throw file_error(where, "ZIP member " + shown + " overlaps another member");
     used[local] = data_at + csize;
-    std::vector<uint8_t> raw;
-    if (method == 0) {
-      if (usize != csize) throw file_error(where, "stored ZIP member " + shown + " has two different sizes");
-      raw = file.read(data_at, csize);
-    } else if (method == 8) {
-      const auto deflated = file.read(data_at, csize);
-      raw = inflate_member(deflated.data(), csize, usize, where, shown);
-    } else {
-      throw file_error(where, "ZIP member " + shown + " uses unsupported compression " + std::to_string(method));
-    }
-    if (crc32_of(raw.data(), raw.size()) != crc)
-      throw file_error(where, "ZIP member " + shown + " fails its CRC-32 check: the file is corrupt");
-    member(name, std::move(raw));
+    if (m.method == 0 && usize != csize) throw file_error(where, "stored ZIP member " + shown + " has two different sizes");
+    if (m.method != 0 && m.method != 8)
+      throw file_error(where, "ZIP member " + shown + " uses unsupported compression " + std::to_string(m.method));
+    m.data_at = data_at;
+    m.csize = csize;
+    m.usize = usize;
+    members_.push_back(std::move(m));
   }
+}
+
+std::vector<uint8_t> ZipReader::read(uint64_t at, uint64_t n) {
+  if (!inside(at, n)) throw file_error(where_, "read past the end of the file");
+  std::vector<uint8_t> out(static_cast<size_t>(n));
+  in_.clear();
+  in_.seekg(static_cast<std::streamoff>(at));
+  if (n > 0 && !in_.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n)))
+    throw file_error(where_, "read error (the file shrank while being read?)");
+  return out;
+}
+
+std::vector<uint8_t> ZipReader::bytes(const ZipEntry& m) {
+  const std::string shown = "'" + printable_excerpt(m.name) + "'";
+  std::vector<uint8_t> raw = read(m.data_at, m.csize);
+  if (m.method == 8) raw = inflate_member(raw.data(), m.csize, m.usize, where_, shown);
+  if (crc32_of(raw.data(), raw.size()) != m.crc)
+    throw file_error(where_, "ZIP member " + shown + " fails its CRC-32 check: the file is corrupt");
+  return raw;
+}
+
+void read_zip(const std::filesystem::path& path, const std::string& kind,
+              const std::function<void(const std::string& name, std::vector<uint8_t>&& bytes)>& member) {
+  ZipReader zip(path, kind);
+  for (const ZipEntry& m : zip.members()) member(m.name, zip.bytes(m));
 }
 
 }  // namespace lfg

@@ -5,6 +5,7 @@
 // takes stored and deflated members and checks every size, offset and CRC against the file.
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -35,6 +36,36 @@ class ZipWriter {
   Zip64 zip64_;
   std::string central_;
   uint64_t offset_ = 0, members_ = 0;
+};
+
+// A member as the archive's directory places it in the file: checked to lie inside the file, to share
+// no bytes with another member, and to be stored (method 0) or deflated (8).
+struct ZipEntry {
+  std::string name;
+  int method = 0;
+  uint32_t crc = 0;
+  uint64_t data_at = 0, csize = 0, usize = 0;  // where its (compressed) bytes start; their sizes
+};
+
+// An archive open for reading: its directory, and bytes read from the file only when asked, so a
+// reader holds the directory and what it asked for, never the whole file (a long clip's
+// prediction.npz is gigabytes). Throws lfg::Error naming the file ("not KIND (...)" when it has no
+// ZIP directory, e.g. KIND = "an .npz archive").
+class ZipReader {
+ public:
+  ZipReader(const std::filesystem::path& path, const std::string& kind);
+  const std::vector<ZipEntry>& members() const { return members_; }
+  bool inside(uint64_t at, uint64_t n) const { return at <= size_ && n <= size_ - at; }  // no wrap-around
+  // N bytes of the file from AT (a part of a stored member: not CRC-checked).
+  std::vector<uint8_t> read(uint64_t at, uint64_t n);
+  // A whole member's bytes, inflated and checked against its CRC-32.
+  std::vector<uint8_t> bytes(const ZipEntry& member);
+
+ private:
+  std::string where_;
+  uint64_t size_;
+  std::ifstream in_;
+  std::vector<ZipEntry> members_;
 };
 
 // Calls MEMBER with each member's name and bytes, in directory order. Throws lfg::Error naming PATH

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "recon/npz.h"
+#include "recon/prediction_frames.h"
 #include "recon/prediction_io.h"
 #include "recon/semantics.h"
 #include "tests/common/test_support.h"
@@ -177,4 +178,54 @@ TEST(PredictionIo, NumpyLoadsOurArchive) {
   // frame 1 (window 0, frame_index 1) is translated by z=1; pixel (x=3,y=2) = index 11 has local z 12.
   EXPECT_NE(out.find("(6, 3, 4, 3) float32 (6, 3, 4) [False, False, True, False, False, True] 13.0"), std::string::npos)
       << out;
+}
+
+// The viewer reads a scene folder's prediction a frame at a time: each frame it reads is the frame the
+// whole-file reader gives, at float32 and float16, and only the frame list is held.
+TEST(PredictionFrames, AFrameReadOnItsOwnIsTheFrameTheWholeFileGives) {
+  const auto dir = test::scratch_dir("prediction_frames");
+  Prediction p = small_prediction();
+  for (auto& f : p.frames) f.instance.assign(p.pixels(), f.frame_index + 1);
+  for (const bool half : {false, true}) {
+    save_prediction(p, dir / "p.npz", half);
+    const Prediction whole = load_prediction(dir / "p.npz");
+    const PredictionFrames file(dir / "p.npz");
+    EXPECT_EQ(file.width(), 4);
+    EXPECT_EQ(file.height(), 3);
+    ASSERT_EQ(file.frames().size(), whole.frames.size());
+    for (size_t k = 0; k < whole.frames.size(); ++k) {
+      EXPECT_TRUE(file.frames()[k].local_points.empty()) << "the frame list holds no maps";
+      const PredictedFrame f = file.frame(k);
+      const PredictedFrame& g = whole.frames[k];
+      EXPECT_EQ(f.window, g.window);
+      EXPECT_EQ(f.frame_index, g.frame_index);
+      EXPECT_EQ(f.is_future, g.is_future);
+      EXPECT_EQ(f.predicted_from, g.predicted_from);
+      EXPECT_DOUBLE_EQ(f.time, g.time);
+      EXPECT_TRUE(f.cam_to_world.isApprox(g.cam_to_world));
+      EXPECT_EQ(f.local_points, g.local_points);
+      EXPECT_EQ(f.world_points, g.world_points);
+      EXPECT_EQ(f.confidence, g.confidence);
+      EXPECT_EQ(f.motion, g.motion);
+      EXPECT_EQ(f.semantics, g.semantics);
+      EXPECT_EQ(f.instance, g.instance);
+      EXPECT_EQ(f.image, g.image);
+    }
+    EXPECT_THROW(file.frame(whole.frames.size()), Error);
+  }
+}
+
+TEST(PredictionFrames, ACompressedArchiveIsRefusedNamingTheFile) {
+  if (test::run_command("/usr/bin/python3 -c 'import numpy'") != 0) GTEST_SKIP() << "python3-numpy not installed";
+  const auto npz = test::scratch_dir("prediction_frames_deflated") / "z.npz";
+  ASSERT_EQ(test::run_command("/usr/bin/python3 -c \"import numpy as n; n.savez_compressed('" + npz.string() +
+                              "', camera_poses=n.zeros((1,4,4),'f4'), local_points=n.ones((1,2,2,3),'f4'))\""),
+            0);
+  ASSERT_NO_THROW(load_prediction(npz)) << "the whole-file reader takes it";
+  try {
+    PredictionFrames{npz};
+    FAIL() << "a deflated archive was read a frame at a time";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(npz.string()), std::string::npos) << e.what();
+  }
 }
