@@ -66,11 +66,10 @@ Input Input::predicted(Prediction prediction, std::string source, fs::path colou
   return in;
 }
 
-Input Input::scene_folder(const fs::path& dir, bool with_prediction) {
+Input Input::scene_folder(const fs::path& dir) {
   Input in;
   in.kind = Kind::SceneFolder;
   in.path = dir;
-  in.with_prediction = with_prediction;
   in.source = dir.string();
   return in;
 }
@@ -179,14 +178,6 @@ class Run {
       }
       case Input::Kind::SceneFolder:
         result_.scene = fusion::load_scene(in_.path);
-        if (!in_.with_prediction) break;
-        check_cancel();
-        for (const char* name : {"prediction.npz", "pred.npz"})
-          if (fs::exists(in_.path / name)) {
-            result_.prediction = load_prediction(in_.path / name);
-            result_.has_prediction = true;
-            break;
-          }
         break;
       case Input::Kind::Frames:
       case Input::Kind::Scene:

@@ -42,14 +42,13 @@ inline constexpr double kAssumedCameraHeight = 1.5;
 const char* stage_name(Stage stage);
 
 // Where a run starts. A clip file (or folder of frames) is decoded; frames in memory go straight to
-// the model; a prediction is refined and fused; a scene folder is read instead of fused (with the
-// prediction.npz beside it, for the viewer's per-pixel maps); a scene in memory gets its splats (unless
-// given) and exports.
+// the model; a prediction is refined and fused; a scene folder is read instead of fused (its
+// prediction.npz is not: the viewer reads it a frame at a time, recon/prediction_frames.h); a scene in
+// memory gets its splats (unless given) and exports.
 struct Input {
   enum class Kind { ClipFile, Frames, Prediction, SceneFolder, Scene };
   Kind kind = Kind::ClipFile;
   std::filesystem::path path;   // ClipFile, SceneFolder
-  bool with_prediction = false; // SceneFolder
   Clip frames;                  // Frames
   Prediction prediction;        // Prediction
   // Prediction: where its colours come from when it holds no images (a clip, read with
@@ -62,8 +61,7 @@ struct Input {
   static Input clip_file(const std::filesystem::path& path);
   static Input decoded(Clip frames);
   static Input predicted(Prediction prediction, std::string source, std::filesystem::path colours = {});
-  // WITH_PREDICTION: also its prediction.npz (or pred.npz) when there is one.
-  static Input scene_folder(const std::filesystem::path& dir, bool with_prediction = false);
+  static Input scene_folder(const std::filesystem::path& dir);
   static Input fused(std::shared_ptr<const Scene4D> scene, std::string source,
                      std::shared_ptr<const splat::GaussianScene> splats = nullptr);
 };

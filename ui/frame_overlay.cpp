@@ -8,11 +8,18 @@
 
 namespace lfg::ui {
 
-const PredictedFrame* find_predicted_frame(const Prediction& prediction, const SceneCamera& cam) {
-  for (const auto& f : prediction.frames)
+int predicted_frame_index(const std::vector<PredictedFrame>& frames, const SceneCamera& cam) {
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const PredictedFrame& f = frames[k];
     if (f.frame_index == cam.frame_index && f.is_future == cam.is_future && (!cam.is_future || f.window == cam.window))
-      return &f;
-  return nullptr;
+      return static_cast<int>(k);
+  }
+  return -1;
+}
+
+const PredictedFrame* find_predicted_frame(const Prediction& prediction, const SceneCamera& cam) {
+  const int k = predicted_frame_index(prediction.frames, cam);
+  return k < 0 ? nullptr : &prediction.frames[k];
 }
 
 namespace {

@@ -52,8 +52,15 @@ LoadedScene load_input(const fs::path& path, const SceneLoadOptions& options, Pr
   pipeline::Callbacks callbacks;
   callbacks.progress = &progress;
   switch (classify_input(path)) {
-    case InputKind::SceneFolder:
-      return loaded(pipeline::run(pipeline::Input::scene_folder(path, true), o, {}, callbacks));
+    case InputKind::SceneFolder: {
+      LoadedScene out = loaded(pipeline::run(pipeline::Input::scene_folder(path), o, {}, callbacks));
+      for (const char* name : {"prediction.npz", "pred.npz"})
+        if (fs::exists(path / name)) {
+          out.prediction_file = std::make_shared<const PredictionFrames>(path / name);
+          break;
+        }
+      return out;
+    }
     case InputKind::Prediction: {
       progress.set(0.01, "reading the prediction");
       o.decode = {};  // the colours' clip: every frame, matched to the prediction's by index

@@ -11,6 +11,7 @@
 #include "pipeline/pipeline.h"
 #include "recon/clip.h"
 #include "recon/prediction.h"
+#include "recon/prediction_frames.h"
 #include "recon/scene.h"
 #include "splat/gaussian.h"
 #include "ui/background_job.h"
@@ -25,6 +26,9 @@ struct LoadedScene {
   std::string source;
   Scene4D scene;
   std::optional<Prediction> prediction;  // per-pixel maps for the frame panel, when the input had them
+  // A scene folder's prediction.npz (or pred.npz), which the frame panel reads a frame at a time: the
+  // whole prediction of a long clip does not fit in memory. Null when the folder has none.
+  std::shared_ptr<const PredictionFrames> prediction_file;
   splat::GaussianScene splats;
 };
 

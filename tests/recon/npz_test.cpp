@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "recon/file_read.h"
 #include "recon/npz.h"
 #include "tests/common/test_support.h"
 
@@ -63,4 +66,27 @@ TEST(Npz, FailedWriteLeavesNoFile) {
   w.add<float>("a", {1}, std::vector<float>{1});
   EXPECT_THROW(w.write("/nonexistent-folder/x.npz"), Error);
   EXPECT_FALSE(std::filesystem::exists("/nonexistent-folder/x.npz"));
+}
+
+// A prediction's maps go to the file a frame at a time (NpzWriter::add_chunks): the archive is the
+// byte-for-byte archive of the same values added as one array, and a producer that hands over
+// another number of bytes than the shape says is an error, not a corrupt file.
+TEST(Npz, AnArrayWrittenInChunksIsTheArrayWrittenWhole) {
+  const auto dir = test::scratch_dir("npz_chunks");
+  const std::vector<float> a{1, 2, 3}, b{4, 5, 6};
+  NpzWriter whole;
+  whole.add<float>("m", {2, 3}, std::vector<float>{1, 2, 3, 4, 5, 6});
+  whole.write(dir / "whole.npz");
+  NpzWriter chunked;
+  chunked.add_chunks("m", "<f4", {2, 3}, [&](const ZipWriter::Sink& sink) {
+    sink(a.data(), a.size() * sizeof(float));
+    sink(b.data(), b.size() * sizeof(float));
+  });
+  chunked.write(dir / "chunked.npz");
+  EXPECT_EQ(read_file_bytes(dir / "chunked.npz"), read_file_bytes(dir / "whole.npz"));
+
+  NpzWriter short_by_one;
+  short_by_one.add_chunks("m", "<f4", {2, 3}, [&](const ZipWriter::Sink& sink) { sink(a.data(), a.size() * sizeof(float)); });
+  EXPECT_THROW(short_by_one.write(dir / "short.npz"), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "short.npz")) << "nothing is left under the target's name";
 }

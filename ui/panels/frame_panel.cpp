@@ -1,10 +1,12 @@
 #include "ui/panels/frame_panel.h"
 
 #include <imgui.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "recon/error.h"
 #include "ui/docked_window.h"
 
 namespace lfg::ui {
@@ -23,6 +25,26 @@ void dashed_rect(ImDrawList* draw, ImVec2 a, ImVec2 b, ImU32 color, float dash, 
   dashed_line(ImVec2(b.x, a.y), b);
   dashed_line(b, ImVec2(a.x, b.y));
   dashed_line(ImVec2(a.x, b.y), a);
+}
+
+// CAM's picture with OVERLAY from the prediction in memory, else from the frame read from the scene
+// folder's prediction file.
+cv::Mat picture_of(const LoadedScene& scene, const SceneCamera& cam, FrameOverlay overlay) {
+  if (scene.prediction) {
+    const Prediction& p = *scene.prediction;
+    return frame_picture(cam, find_predicted_frame(p, cam), p.width, p.height, overlay);
+  }
+  if (!scene.prediction_file) return frame_picture(cam, nullptr, 0, 0, overlay);
+  const PredictionFrames& file = *scene.prediction_file;
+  const int k = overlay == FrameOverlay::None ? -1 : predicted_frame_index(file.frames(), cam);
+  if (k < 0) return frame_picture(cam, nullptr, file.width(), file.height(), overlay);
+  try {
+    const PredictedFrame frame = file.frame(static_cast<size_t>(k));
+    return frame_picture(cam, &frame, file.width(), file.height(), overlay);
+  } catch (const Error& e) {  // the file changed under the viewer: the frame without its map
+    spdlog::warn("{}", e.what());
+    return frame_picture(cam, nullptr, file.width(), file.height(), overlay);
+  }
 }
 
 }  // namespace
@@ -85,9 +107,7 @@ void FramePanel::draw(PanelContext& context) {
   }
   const SceneCamera& cam = scene->scene.cameras[cam_index];
   if (cam_index != frame_camera_ || state.overlay != frame_overlay_) {
-    const Prediction* p = scene->prediction ? &*scene->prediction : nullptr;
-    const cv::Mat picture = frame_picture(cam, p ? find_predicted_frame(*p, cam) : nullptr, p ? p->width : 0,
-                                          p ? p->height : 0, state.overlay);
+    const cv::Mat picture = picture_of(*scene, cam, state.overlay);
     if (!picture.empty()) frame_texture_.upload(picture);
     frame_camera_ = picture.empty() ? -1 : cam_index;
     frame_decoded_ = -1;
@@ -106,7 +126,7 @@ void FramePanel::draw(PanelContext& context) {
     ImGui::Text("frame %d, observed (window %d)", cam.frame_index, cam.window);
   }
   ImGui::Text("t = %.2f s", cam.time);
-  if (state.overlay != FrameOverlay::None && !scene->prediction) {
+  if (state.overlay != FrameOverlay::None && !scene->prediction && !scene->prediction_file) {
     if (context.loading()) {  // a streamed scene: the maps come with the finished one
       ImGui::PushStyleColor(ImGuiCol_Text, waiting_color);
       ImGui::TextWrapped("WAITING FOR THE MODEL: the %s map comes with the finished scene", kFrameOverlayNames[overlay]);
