@@ -67,7 +67,7 @@ template std::vector<int64_t> NpyArray::values<int64_t>() const;
 template std::vector<uint8_t> NpyArray::values<uint8_t>() const;
 template std::vector<uint16_t> NpyArray::values<uint16_t>() const;
 
-NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) {
+NpyArray npy_description(const uint8_t* bytes, size_t size, const std::string& where, size_t& data_at) {
   static const char magic[] = "\x93NUMPY";
   if (size < 10 || std::memcmp(bytes, magic, 6) != 0) throw file_error(where, "not a .npy array");
   const int major = bytes[6];
@@ -89,8 +89,15 @@ NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) 
   NpyArray a;
   a.dtype = canonical_dtype(header.dtype, where);
   a.shape = header.shape;
+  data_at = offset + header_len;
+  return a;
+}
+
+NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) {
+  size_t data_at = 0;
+  NpyArray a = npy_description(bytes, size, where, data_at);
   // The element count, checked against the bytes present before anything is allocated.
-  const size_t data_at = offset + header_len, available = size - data_at, item = a.item_size();
+  const size_t available = size - data_at, item = a.item_size();
   const bool empty = std::find(a.shape.begin(), a.shape.end(), 0) != a.shape.end();
   // A scalar (shape ()) is one element, and it too must be present.
   const auto truncated = [&] {

@@ -40,6 +40,9 @@ struct NpyArray {
 NpyArray read_npy(const std::filesystem::path& path);
 // An .npy array's bytes (a member of an archive); throws naming WHERE.
 NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where);
+// Its dtype and shape alone (no data) from its first SIZE bytes, which must hold the header, and where
+// its data start (DATA_AT): for a reader that takes the data a part at a time.
+NpyArray npy_description(const uint8_t* bytes, size_t size, const std::string& where, size_t& data_at);
 std::string npy_header(const std::string& dtype, const std::vector<int64_t>& shape);  // what precedes the data
 std::string npy_bytes(const NpyArray& array);
 

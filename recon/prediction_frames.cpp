@@ -19,32 +19,25 @@ struct MapKind {
 constexpr MapKind kMaps[] = {{"local_points", 3}, {"points", 3},  {"conf", 1},     {"motion", 1},
                              {"semantics", kNumClasses}, {"segmentation", 1}, {"instance", 1}, {"images", 3}};
 
+// Bytes read for a map's .npy header: numpy's and lfg4d's are 128 or less; a longer one is refused as truncated.
+constexpr uint64_t kHeaderBytes = 4096;
+
 bool is_map(const std::string& name) {
   for (const MapKind& m : kMaps)
     if (name == m.name) return true;
   return false;
 }
 
-// A stored member's .npy header (dtype, shape) and where its data start, read without its data.
+// A stored member's dtype and shape, and where its data start in the file, read without its data.
 NpyArray header_of(ZipReader& zip, const ZipEntry& m, const std::string& where, uint64_t& data_at) {
   if (m.method != 0)
     throw file_error(where, "array '" + m.name + "' is compressed: only a stored archive (as lfg4d writes) is read a frame at a time");
-  if (m.csize < 10) throw file_error(where, "array '" + m.name + "' is not a .npy array");
-  const auto start = zip.read(m.data_at, std::min<uint64_t>(m.csize, 12));
-  const int major = start[6];
-  const uint64_t length_bytes = major == 1 ? 2 : 4;
-  if (major < 1 || major > 3 || m.csize < 8 + length_bytes) throw file_error(where, "array '" + m.name + "' is not a .npy array");
-  uint64_t header_len = start[8] | (start[9] << 8);
-  if (length_bytes == 4) header_len |= (uint64_t(start[10]) << 16) | (uint64_t(start[11]) << 24);
-  const uint64_t offset = 8 + length_bytes;
-  if (header_len > m.csize - offset) throw file_error(where, "array '" + m.name + "' has a truncated .npy header");
-  const auto text = zip.read(m.data_at + offset, header_len);
-  const NpyHeader h = parse_npy_header(std::string(text.begin(), text.end()), where + ":" + m.name);
-  if (h.fortran_order) throw file_error(where, "array '" + m.name + "' is in Fortran order");
-  NpyArray a{h.dtype, h.shape, {}};
-  if (static_cast<uint64_t>(a.count()) * a.item_size() != m.csize - offset - header_len)
+  const auto start = zip.read(m.data_at, std::min<uint64_t>(m.csize, kHeaderBytes));
+  size_t offset = 0;
+  const NpyArray a = npy_description(start.data(), start.size(), where + ":" + m.name, offset);
+  if (static_cast<uint64_t>(a.count()) * a.item_size() != m.csize - offset)
     throw file_error(where, "array '" + m.name + "' holds another number of bytes than its shape says");
-  data_at = m.data_at + offset + header_len;
+  data_at = m.data_at + offset;
   return a;
 }
 
