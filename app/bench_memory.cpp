@@ -88,7 +88,10 @@ void write_looped_clip(const std::vector<cv::Mat>& loop, int frames, double hz, 
 void run_bench_memory(const BenchMemoryOptions& o) {
   const std::vector<double> minutes = parse_minutes(o.minutes);
   const Size size = parse_size(o.size, "--frame-size");
-  const fs::path work = o.work.empty() ? fs::temp_directory_path() / ("lfg4d-bench-memory-" + std::to_string(getpid())) : fs::path(o.work);
+  // A folder of its own is removed length by length (a 10-minute clip's outputs are tens of gigabytes)
+  // and at the end; one given with --work keeps everything.
+  const bool keep = !o.work.empty();
+  const fs::path work = keep ? fs::path(o.work) : fs::temp_directory_path() / ("lfg4d-bench-memory-" + std::to_string(getpid()));
   ensure_writable_dir(work);
   SynthOptions synth;
   synth.frames = o.loop_frames;
@@ -111,17 +114,24 @@ void run_bench_memory(const BenchMemoryOptions& o) {
                                   : peak_of_child({"view", out.string(), "--screenshot", (work / (name + ".png")).string(),
                                                    "--gl", "osmesa", "--frames", "3"},
                                                   work / (name + ".view.log"));
+    if (!keep) {
+      fs::remove_all(out);
+      fs::remove(clip);
+    }
     if (i == 0) {
       run0 = run;
       view0 = view;
       std::printf("  %8.2f %7d %11.0f MB %11.0f MB %16s %16s\n", minutes[i], frames, run / 1e6, view / 1e6, "(baseline)", "(baseline)");
+      std::fflush(stdout);  // a length takes minutes: each line as it is measured
       continue;
     }
     // Growth per minute of clip beyond the baseline's length (the goal: at most 50 MB).
     const double span = minutes[i] - minutes[0];
     std::printf("  %8.2f %7d %11.0f MB %11.0f MB %10.0f MB/min %10.0f MB/min\n", minutes[i], frames, run / 1e6, view / 1e6,
                 (run - run0) / 1e6 / span, (view - view0) / 1e6 / span);
+    std::fflush(stdout);
   }
+  if (!keep) fs::remove_all(work);
 }
 
 }  // namespace
@@ -135,7 +145,7 @@ void add_bench_memory(CLI::App& bench) {
       ->check(positive_number());
   cmd->add_option("--hz", o->hz, "Frame rate of the clips")->capture_default_str()->check(number_in(1.0, 60.0));
   cmd->add_option("--frame-size", o->size, "Frame size WxH")->capture_default_str();
-  cmd->add_option("--work", o->work, "Folder for the clips and outputs (default: a new one in the system's temporary folder)");
+  cmd->add_option("--work", o->work, "Keep the clips, outputs and logs in this folder (default: a new one in the system's temporary folder, removed as it goes)");
   cmd->add_flag("--no-view", o->no_view, "Measure run only");
   cmd->callback([o] { run_bench_memory(*o); });
 }
