@@ -1,6 +1,7 @@
 #include "recon/npz.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "recon/atomic_file.h"
 #include "recon/file_read.h"
@@ -21,47 +22,6 @@ std::string shape_text(const std::vector<int64_t>& shape) {
 std::string canonical_dtype(const std::string& dtype, const std::string& where) {
   const size_t size = npy_item_size(dtype, where);
   return std::string(1, size == 1 ? '|' : '<') + dtype.substr(1);
-}
-
-NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) {
-  static const char magic[] = "\x93NUMPY";
-  if (size < 10 || std::memcmp(bytes, magic, 6) != 0) throw file_error(where, "not a .npy array");
-  const int major = bytes[6];
-  size_t header_len = 0, offset = 0;
-  if (major == 1) {
-    header_len = bytes[8] | (bytes[9] << 8);
-    offset = 10;
-  } else if (major == 2 || major == 3) {
-    if (size < 12) throw file_error(where, "truncated .npy header");
-    header_len = bytes[8] | (bytes[9] << 8) | (bytes[10] << 16) | (size_t(bytes[11]) << 24);
-    offset = 12;
-  } else {
-    throw file_error(where, "unsupported .npy version " + std::to_string(major));
-  }
-  if (header_len > size - offset) throw file_error(where, "truncated .npy header");
-  const NpyHeader header =
-      parse_npy_header(std::string(reinterpret_cast<const char*>(bytes + offset), header_len), where);
-  if (header.fortran_order) throw file_error(where, "Fortran-order arrays are not supported");
-  NpyArray a;
-  a.dtype = canonical_dtype(header.dtype, where);
-  a.shape = header.shape;
-  // The element count, checked against the bytes present before anything is allocated.
-  const size_t data_at = offset + header_len, available = size - data_at, item = a.item_size();
-  const bool empty = std::find(a.shape.begin(), a.shape.end(), 0) != a.shape.end();
-  // A scalar (shape ()) is one element, and it too must be present.
-  const auto truncated = [&] {
-    return file_error(where, "array data is truncated: shape " + shape_text(a.shape) + " of " + a.dtype +
-                                 " needs more than the " + std::to_string(available) + " bytes present");
-  };
-  uint64_t count = empty ? 0 : 1;
-  if (!empty && available < item) throw truncated();
-  for (size_t i = 0; i < a.shape.size() && !empty; ++i) {
-    const uint64_t d = static_cast<uint64_t>(a.shape[i]);
-    if (count > available / item / d) throw truncated();
-    count *= d;
-  }
-  a.data.assign(bytes + data_at, bytes + data_at + count * item);
-  return a;
 }
 
 }  // namespace
@@ -107,13 +67,61 @@ template std::vector<int64_t> NpyArray::values<int64_t>() const;
 template std::vector<uint8_t> NpyArray::values<uint8_t>() const;
 template std::vector<uint16_t> NpyArray::values<uint16_t>() const;
 
+NpyArray npy_description(const uint8_t* bytes, size_t size, const std::string& where, size_t& data_at) {
+  static const char magic[] = "\x93NUMPY";
+  if (size < 10 || std::memcmp(bytes, magic, 6) != 0) throw file_error(where, "not a .npy array");
+  const int major = bytes[6];
+  size_t header_len = 0, offset = 0;
+  if (major == 1) {
+    header_len = bytes[8] | (bytes[9] << 8);
+    offset = 10;
+  } else if (major == 2 || major == 3) {
+    if (size < 12) throw file_error(where, "truncated .npy header");
+    header_len = bytes[8] | (bytes[9] << 8) | (bytes[10] << 16) | (size_t(bytes[11]) << 24);
+    offset = 12;
+  } else {
+    throw file_error(where, "unsupported .npy version " + std::to_string(major));
+  }
+  if (header_len > size - offset) throw file_error(where, "truncated .npy header");
+  const NpyHeader header =
+      parse_npy_header(std::string(reinterpret_cast<const char*>(bytes + offset), header_len), where);
+  if (header.fortran_order) throw file_error(where, "Fortran-order arrays are not supported");
+  NpyArray a;
+  a.dtype = canonical_dtype(header.dtype, where);
+  a.shape = header.shape;
+  data_at = offset + header_len;
+  return a;
+}
+
+NpyArray parse_npy(const uint8_t* bytes, size_t size, const std::string& where) {
+  size_t data_at = 0;
+  NpyArray a = npy_description(bytes, size, where, data_at);
+  // The element count, checked against the bytes present before anything is allocated.
+  const size_t available = size - data_at, item = a.item_size();
+  const bool empty = std::find(a.shape.begin(), a.shape.end(), 0) != a.shape.end();
+  // A scalar (shape ()) is one element, and it too must be present.
+  const auto truncated = [&] {
+    return file_error(where, "array data is truncated: shape " + shape_text(a.shape) + " of " + a.dtype +
+                                 " needs more than the " + std::to_string(available) + " bytes present");
+  };
+  uint64_t count = empty ? 0 : 1;
+  if (!empty && available < item) throw truncated();
+  for (size_t i = 0; i < a.shape.size() && !empty; ++i) {
+    const uint64_t d = static_cast<uint64_t>(a.shape[i]);
+    if (count > available / item / d) throw truncated();
+    count *= d;
+  }
+  a.data.assign(bytes + data_at, bytes + data_at + count * item);
+  return a;
+}
+
 NpyArray read_npy(const std::filesystem::path& path) {
   const auto bytes = read_file_bytes(path);
   return parse_npy(bytes.data(), bytes.size(), path.string());
 }
 
-std::string npy_bytes(const NpyArray& a) {
-  std::string dict = "{'descr': '" + a.dtype + "', 'fortran_order': False, 'shape': " + shape_text(a.shape) + ", }";
+std::string npy_header(const std::string& dtype, const std::vector<int64_t>& shape) {
+  std::string dict = "{'descr': '" + dtype + "', 'fortran_order': False, 'shape': " + shape_text(shape) + ", }";
   // 10 fixed bytes + header, padded with spaces and a final newline to a multiple of 64.
   size_t total = 10 + dict.size() + 1;
   dict.append((64 - total % 64) % 64, ' ');
@@ -122,6 +130,11 @@ std::string npy_bytes(const NpyArray& a) {
   out.push_back(static_cast<char>(dict.size() & 0xff));  // header length, 2 bytes little endian
   out.push_back(static_cast<char>(dict.size() >> 8));
   out += dict;
+  return out;
+}
+
+std::string npy_bytes(const NpyArray& a) {
+  std::string out = npy_header(a.dtype, a.shape);
   out.append(reinterpret_cast<const char*>(a.data.data()), a.data.size());
   return out;
 }
@@ -137,10 +150,23 @@ NpzArchive read_npz(const std::filesystem::path& path) {
   return out;
 }
 
+void NpzWriter::add_member(Member member) {
+  for (auto& m : members_)
+    if (m.name == member.name) { m = std::move(member); return; }
+  members_.push_back(std::move(member));
+}
+
 void NpzWriter::add(const std::string& name, NpyArray array) {
-  for (auto& [n, a] : arrays_)
-    if (n == name) { a = std::move(array); return; }
-  arrays_.emplace_back(name, std::move(array));
+  auto held = std::make_shared<const NpyArray>(std::move(array));
+  add_member({name, npy_header(held->dtype, held->shape), held->data.size(),
+              [held](const ZipWriter::Sink& sink) { sink(held->data.data(), held->data.size()); }});
+}
+
+void NpzWriter::add_chunks(const std::string& name, const std::string& dtype, std::vector<int64_t> shape,
+                           ZipWriter::Chunks data) {
+  const NpyArray described{dtype, std::move(shape), {}};
+  add_member({name, npy_header(described.dtype, described.shape),
+              static_cast<uint64_t>(described.count()) * described.item_size(), std::move(data)});
 }
 
 void NpzWriter::add_string(const std::string& name, const std::string& text) {
@@ -150,10 +176,11 @@ void NpzWriter::add_string(const std::string& name, const std::string& text) {
 void NpzWriter::write(const std::filesystem::path& path, Zip64 zip64_mode) const {
   AtomicFile file(path);
   ZipWriter zip(file.stream(), zip64_mode == Zip64::Always ? ZipWriter::Zip64::Always : ZipWriter::Zip64::WhenNeeded);
-  for (const auto& [name, array] : arrays_) {
-    const std::string body = npy_bytes(array);
-    zip.add(name + ".npy", body.data(), body.size());
-  }
+  for (const Member& m : members_)
+    zip.add(m.name + ".npy", m.header.size() + m.data_bytes, [&m](const ZipWriter::Sink& sink) {
+      sink(m.header.data(), m.header.size());
+      m.data(sink);
+    });
   zip.finish();
   file.commit();
 }
