@@ -36,10 +36,7 @@ namespace lfg::fusion {
 
 struct GeometricMotionOptions {
   float min_residual_px = 0.5f;  // per frame step, in the prediction's pixels
-  // Guided flow (dense_flow.h) leaves 0.1-0.5 px of noise on the static world, not DIS's 0.7-1.4 px,
-  // so a half-metre-a-second floor holds: on the synthetic clip of seed 3 it finds the car 1.0 m/s
-  // did not (0.84 m/s across the line of sight) and flags no parked car more.
-  float min_speed_mps = 0.5f;
+  float min_speed_mps = 1.0f;
   float camera_height_m = 1.5f;  // a dash camera's height over the road: what a metre is
   // A depth this far off (as a share of the flow the camera's travel makes there) is not motion: the
   // residual's part along that flow, up to this share of it, is taken out first.

@@ -124,7 +124,7 @@ TEST(FusionDynamic, BothMeansGeometricMotionWithoutAMotionHead) {
     std::printf("[ dynamic ] geometric track %d: %s, frames %d-%d, residual %.2f px, %.2f m/s, %s\n", t.id,
                 kClassNames[t.label], t.first_frame, t.last_frame, t.residual_px, t.speed_mps, t.moving ? "moving" : "still");
   // OpenCV's flow of the flat-coloured boxes: the crossing pedestrian is found, the parked car is not.
-  // The car ahead pulls away along the line of sight (0.47 m/s across it, under the 0.5 m/s floor: what
+  // The car ahead pulls away along the line of sight (0.47 m/s across it, under the 1 m/s floor: what
   // the rule cannot see, geometric_motion.h), so it stays static.
   const int walker = instance_near(scene, to_truth, box(world, 5));
   ASSERT_GE(walker, 0);

@@ -343,12 +343,13 @@ PixelTruth pixel_truth(const Prediction& gt) {
 }
 
 // Issue 30's synthetic case, with OpenCV's flow of the rendered frames. Before the flow was guided by
-// the static world's (dense_flow.h guided_flow): IoU 0.053, one of the three moving cars, and 36511 of
-// 72124 parked-car pixels flagged, because DIS lost the two near parked cars the camera passes (8-32 px
-// off). Guided: IoU 0.484, precision 0.993, 11 parked-car pixels. The goal's IoU 0.5 is missed by car 74,
-// which drives ahead of the camera along its line of sight (residual 0.1-0.2 px a frame: what the rule
-// cannot see, geometric_motion.h), so it is not asserted; the two cars that cross the view are.
-TEST(FusionSynth, GeometricMotionFindsTheCarsThatCrossTheViewAndLeavesParkedCarsStatic) {
+// the static world's (dense_flow.h guided_flow): IoU 0.053, and 36511 of 72124 parked-car pixels
+// flagged, because DIS lost the two near parked cars the camera passes (8-32 px off). Guided: IoU 0.270,
+// precision 0.988, 11 parked-car pixels. The goal's IoU 0.5 is not met: of the three moving cars, 88
+// crosses the view and is found; 70 drives ahead to one side at 0.84 m/s across the line of sight, under
+// the 1 m/s floor (0.5 m/s would find it, IoU 0.484, but flags more parked cars on kitti-seq1), and 74
+// straight ahead along it, 0.1-0.2 px a frame: what the rule cannot see (geometric_motion.h).
+TEST(FusionSynth, GeometricMotionLeavesParkedCarsStaticAndFindsTheCarThatCrossesTheView) {
   // The synthetic clip's exact geometry and semantics with OpenCV's flow of its rendered frames: the
   // method as fusion runs it, on a prediction without a motion head.
   Prediction gt = clip().gt;
@@ -399,12 +400,12 @@ TEST(FusionSynth, GeometricMotionFindsTheCarsThatCrossTheViewAndLeavesParkedCars
               iou, true_pixels, flagged_pixels, precision, parked_flagged, parked);
   for (const auto& [id, found] : car_found) std::printf(" %d: %.3f", id, static_cast<double>(found.first) / found.second);
   std::printf("\n");
-  EXPECT_GT(iou, 0.45);
+  EXPECT_GT(iou, 0.25);
   EXPECT_GT(precision, 0.95);
   ASSERT_EQ(car_found.size(), cars.size());
-  constexpr int kAlongTheLineOfSight = 74;
-  for (const auto& [id, found] : car_found)
-    if (id != kAlongTheLineOfSight) EXPECT_GT(static_cast<double>(found.first) / found.second, 0.5) << "car " << id;
+  constexpr int kCrossing = 88;
+  ASSERT_TRUE(car_found.count(kCrossing));
+  EXPECT_GT(static_cast<double>(car_found[kCrossing].first) / car_found[kCrossing].second, 0.5);
   ASSERT_GT(parked, 500u) << "the seed's clip should show parked cars";
   EXPECT_LT(parked_flagged, parked / 100);
 }
