@@ -8,7 +8,8 @@
 set(src ${CMAKE_SOURCE_DIR})
 add_library(lfg_fuzz_parsers STATIC
   ${src}/recon/atomic_file.cpp ${src}/recon/file_read.cpp ${src}/recon/half_float.cpp ${src}/recon/npy_header.cpp
-  ${src}/recon/npz.cpp ${src}/recon/prediction.cpp ${src}/recon/prediction_io.cpp ${src}/recon/scene.cpp
+  ${src}/recon/npz.cpp ${src}/recon/prediction.cpp ${src}/recon/prediction_io.cpp ${src}/recon/prediction_frames.cpp
+  ${src}/recon/scene.cpp
   ${src}/recon/fusion/scene_io.cpp ${src}/recon/metrics/trajectory_io.cpp
   ${src}/splat/gaussian.cpp ${src}/splat/ply_header.cpp ${src}/splat/ply_3dgs.cpp ${src}/splat/splat_file.cpp
   ${src}/recon/model/safetensors.cpp ${src}/recon/model/model_config.cpp ${src}/recon/model/espnet_layout.cpp

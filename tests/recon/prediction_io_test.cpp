@@ -47,6 +47,23 @@ Prediction small_prediction() {
 
 }  // namespace
 
+// Every stored field of two frames agrees (a written frame and the one read back).
+void expect_same_frame(const PredictedFrame& a, const PredictedFrame& b) {
+  EXPECT_EQ(a.window, b.window);
+  EXPECT_EQ(a.frame_index, b.frame_index);
+  EXPECT_DOUBLE_EQ(a.time, b.time);
+  EXPECT_EQ(a.is_future, b.is_future);
+  EXPECT_EQ(a.predicted_from, b.predicted_from);
+  EXPECT_TRUE(a.cam_to_world.isApprox(b.cam_to_world));
+  EXPECT_EQ(a.local_points, b.local_points);
+  EXPECT_EQ(a.world_points, b.world_points);
+  EXPECT_EQ(a.confidence, b.confidence);
+  EXPECT_EQ(a.semantics, b.semantics);
+  EXPECT_EQ(a.motion, b.motion);
+  EXPECT_EQ(a.instance, b.instance);
+  EXPECT_EQ(a.image, b.image);
+}
+
 TEST(PredictionIo, RoundTripKeepsEveryField) {
   const auto dir = test::scratch_dir("prediction_roundtrip");
   const Prediction p = small_prediction();
@@ -60,19 +77,8 @@ TEST(PredictionIo, RoundTripKeepsEveryField) {
   EXPECT_EQ(q.model, "test-model");
   EXPECT_EQ(q.num_windows(), 2);
   for (size_t i = 0; i < p.frames.size(); ++i) {
-    const auto &a = p.frames[i], &b = q.frames[i];
-    EXPECT_EQ(a.window, b.window);
-    EXPECT_EQ(a.frame_index, b.frame_index);
-    EXPECT_DOUBLE_EQ(a.time, b.time);
-    EXPECT_EQ(a.is_future, b.is_future);
-    EXPECT_EQ(a.predicted_from, b.predicted_from);
-    EXPECT_TRUE(a.cam_to_world.isApprox(b.cam_to_world));
-    EXPECT_EQ(a.local_points, b.local_points);
-    EXPECT_EQ(a.world_points, b.world_points);
-    EXPECT_EQ(a.confidence, b.confidence);
-    EXPECT_EQ(a.semantics, b.semantics);
-    EXPECT_EQ(a.motion, b.motion);
-    EXPECT_EQ(a.image, b.image);
+    const auto& b = q.frames[i];
+    expect_same_frame(p.frames[i], b);
     EXPECT_FLOAT_EQ(b.intrinsics.fx, 3);
     EXPECT_FLOAT_EQ(b.intrinsics.cy, 1.5f);
   }
@@ -195,21 +201,7 @@ TEST(PredictionFrames, AFrameReadOnItsOwnIsTheFrameTheWholeFileGives) {
     ASSERT_EQ(file.frames().size(), whole.frames.size());
     for (size_t k = 0; k < whole.frames.size(); ++k) {
       EXPECT_TRUE(file.frames()[k].local_points.empty()) << "the frame list holds no maps";
-      const PredictedFrame f = file.frame(k);
-      const PredictedFrame& g = whole.frames[k];
-      EXPECT_EQ(f.window, g.window);
-      EXPECT_EQ(f.frame_index, g.frame_index);
-      EXPECT_EQ(f.is_future, g.is_future);
-      EXPECT_EQ(f.predicted_from, g.predicted_from);
-      EXPECT_DOUBLE_EQ(f.time, g.time);
-      EXPECT_TRUE(f.cam_to_world.isApprox(g.cam_to_world));
-      EXPECT_EQ(f.local_points, g.local_points);
-      EXPECT_EQ(f.world_points, g.world_points);
-      EXPECT_EQ(f.confidence, g.confidence);
-      EXPECT_EQ(f.motion, g.motion);
-      EXPECT_EQ(f.semantics, g.semantics);
-      EXPECT_EQ(f.instance, g.instance);
-      EXPECT_EQ(f.image, g.image);
+      expect_same_frame(whole.frames[k], file.frame(k));
     }
     EXPECT_THROW(file.frame(whole.frames.size()), Error);
   }
