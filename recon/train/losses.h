@@ -58,7 +58,7 @@ struct LossWeights {
   double ssim = 0.85;
   double smoothness = 1e-3;
   double geometry = 0.0;        // depth consistency between neighbouring real frames (photometric_loss.h)
-  double rays = 0.5;            // centred-pinhole rays on frames without a geometry teacher (pinhole_loss.h)
+  double rays = 0.0;            // centred-pinhole rays on frames without a geometry teacher (pinhole_loss.h)
   // road, vehicle, person, traffic light, traffic sign, sky, background
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };

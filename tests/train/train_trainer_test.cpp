@@ -77,7 +77,7 @@ TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
                            video.string() + R"("], "video_max_stride": 8, "mix": {"base": 1, "camvid": 1, "video": 1})";
   const TrainConfig config = parse_train_config(
       tiny_config(R"(, "stages": [{"name": "all", "steps": 200}], "augment": {"enabled": false},
-                     "optimizer": {"lr": 0.003, "warmup_steps": 0})",
+                     "optimizer": {"lr": 0.003, "warmup_steps": 0}, "losses": {"rays": 0.5})",
                   data),
       "tiny");
   TrainOptions options;
