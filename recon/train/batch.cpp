@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
+
 #include "recon/error.h"
 #include "recon/semantics.h"
 
@@ -118,6 +120,9 @@ Batch make_batch(const std::vector<TrainSample>& samples) {
   }
   if (partial) b.targets.allowed = torch::stack(allowed);
   if (photometric) b.targets.frames = torch::stack(frames);
+  std::vector<float> focal;
+  for (const TrainSample& s : samples) focal.push_back(static_cast<float>(s.focal));
+  if (std::any_of(focal.begin(), focal.end(), [](float x) { return x > 0; })) b.targets.focal = torch::tensor(focal);
   if (semantics) b.targets.semantics = torch::stack(sem);
   if (motion) b.targets.motion = torch::stack(mot);
   b.observed = static_cast<int>(n);
@@ -126,7 +131,7 @@ Batch make_batch(const std::vector<TrainSample>& samples) {
 
 Batch to_device(Batch b, const torch::Device& device) {
   for (torch::Tensor* t : {&b.images, &b.targets.local_points, &b.targets.valid, &b.targets.poses, &b.targets.semantics,
-                           &b.targets.motion})
+                           &b.targets.motion, &b.targets.allowed, &b.targets.frames, &b.targets.focal})
     if (t->defined()) *t = t->to(device);
   return b;
 }

@@ -253,11 +253,13 @@ LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets,
   if (active.photometric && targets.frames.defined())
     terms.photometric =
         weights.photometric * combine_frames(photometric_loss(student.local_points, student.poses, targets.frames,
-                                                              {weights.ssim, weights.smoothness, weights.geometry}),
-                                             observed, weights.future);
+                                                              {weights.ssim, weights.smoothness, weights.geometry},
+                                                              targets.focal),
+                                             observed, weights.photometric_future);
   terms.rays = zero;
   if (active.rays && !targets.local_points.defined())
-    terms.rays = weights.rays * combine_frames(pinhole_loss(student.local_points), observed, weights.future);
+    terms.rays =
+        weights.rays * combine_frames(pinhole_loss(student.local_points, targets.focal), observed, weights.future);
   terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion + terms.photometric +
                 terms.rays;
   return terms;

@@ -40,6 +40,9 @@ struct TeacherTargets {
   // Real video without teachers: [B,F,3,H,W] RGB in [0,1], the frames the photometric loss rebuilds.
   // With it, local_points, valid and poses are undefined (no geometry targets).
   torch::Tensor frames;
+  // [B] the clip's focal length in pixels of the network's input, 0 where the clip does not state it;
+  // undefined: no clip of the batch states it. The photometric and rays terms use it where known.
+  torch::Tensor focal;
 };
 
 // Paper Sec. 4.1 and supplement A.
@@ -55,6 +58,10 @@ struct LossWeights {
   double huber_delta = 0.1;     // Huber delta on normalised relative translations
   double conf_threshold = 0.05; // confidence target: depth-normalised point error below this
   double photometric = 1.0;     // self-supervised reprojection on real video (photometric_loss.h)
+  // omega of the photometric term's future frames. The paper's 10 gives the predicted frames'
+  // warps, the hardest to explain, ten elevenths of the term's weight, and the observed frames'
+  // depth, which every later step fuses, a small share of its gradient.
+  double photometric_future = 10.0;
   double ssim = 0.85;
   double smoothness = 1e-3;
   double geometry = 0.0;        // depth consistency between neighbouring real frames (photometric_loss.h)

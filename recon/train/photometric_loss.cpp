@@ -58,6 +58,12 @@ torch::Tensor implied_focal(const torch::Tensor& points) {
   return f.clamp(0.2 * w, 5.0 * w).detach();
 }
 
+torch::Tensor known_or(const torch::Tensor& known_focal, const torch::Tensor& fallback) {
+  if (!known_focal.defined()) return fallback;
+  const torch::Tensor known = known_focal.to(fallback.options());
+  return torch::where(known > 0, known, fallback);
+}
+
 namespace {
 
 // Where each target pixel lands in the source camera: the grid_sample grid [B,H,W,2] and the
@@ -101,7 +107,8 @@ torch::Tensor depth_inconsistency(const torch::Tensor& source_points, const torc
 }
 
 torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::Tensor& poses,
-                               const torch::Tensor& frames, const PhotometricWeights& weights) {
+                               const torch::Tensor& frames, const PhotometricWeights& weights,
+                               const torch::Tensor& known_focal) {
   const int64_t nf = local_points.size(1);
   std::vector<torch::Tensor> per_frame;
   for (int64_t t = 0; t < nf; ++t) {
@@ -112,12 +119,11 @@ torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::T
     for (int64_t s : {t - 1, t + 1}) {
       if (s < 0 || s >= nf) continue;
       const torch::Tensor to_source = torch::matmul(torch::inverse(poses.select(1, s)), poses.select(1, t));
-      const torch::Tensor warped =
-          warp_source(frames.select(1, s), points, to_source, implied_focal(local_points.select(1, s)));
+      const torch::Tensor focal = known_or(known_focal, implied_focal(local_points.select(1, s)));
+      const torch::Tensor warped = warp_source(frames.select(1, s), points, to_source, focal);
       errors.push_back(photometric_error(warped, target, weights.ssim));
       if (weights.geometry > 0)
-        consistency.push_back(depth_inconsistency(local_points.select(1, s), points, to_source,
-                                                  implied_focal(local_points.select(1, s))));
+        consistency.push_back(depth_inconsistency(local_points.select(1, s), points, to_source, focal));
       // A hair above the warped error on ties, so a perfectly static pixel counts as "unchanged".
       identity.push_back(photometric_error(frames.select(1, s), target, weights.ssim) + 1e-5);
     }

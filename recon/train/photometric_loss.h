@@ -16,9 +16,12 @@
 // drift in scale from its first frame to its last, and the whole-clip chaining, which matches the
 // depth of the frame two windows share, compounds that drift window after window.
 //
-// The projection uses the focal length the student's own point map implies (the least-squares f
-// of u - cx = f x / z, principal point at the image centre), so no intrinsics are needed and the
-// loss is consistent with how the network describes its cameras. Future frames are rebuilt the
+// The projection uses the clip's focal length where the clip states it (a KITTI calib.txt: the
+// crop keeps its principal point at the centre, window_view.h), else the one the student's own
+// point map implies (the least-squares f of u - cx = f x / z, principal point at the image centre),
+// so no intrinsics are needed and the loss is consistent with how the network describes its
+// cameras. The implied focal alone let the street student settle on 282 px for kitti-seq1's
+// 489 px camera (lfg-street-3), and every warp through it is wrong. Future frames are rebuilt the
 // same way from the real future frames of the clip: it trains the predicted depth and motion too.
 #include <torch/types.h>
 
@@ -31,9 +34,12 @@ struct PhotometricWeights {
 };
 
 // local_points [B,F,H,W,3] camera-frame points, poses [B,F,4,4] camera-to-world, frames [B,F,3,H,W]
-// RGB in [0,1]. Returns the per-frame loss [B,F] (reprojection + smoothness + geometry consistency).
+// RGB in [0,1], known_focal [B] the clip's focal length in pixels of these frames (0 where unknown;
+// an undefined tensor: unknown everywhere). Returns the per-frame loss [B,F] (reprojection +
+// smoothness + geometry consistency).
 torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::Tensor& poses,
-                               const torch::Tensor& frames, const PhotometricWeights& weights);
+                               const torch::Tensor& frames, const PhotometricWeights& weights,
+                               const torch::Tensor& known_focal = {});
 
 // The parts, for tests: the per-pixel error [B,H,W] between images [B,3,H,W], and the image of
 // `source` [B,3,H,W] seen from the target camera (points [B,H,W,3] in the target's frame, relative
@@ -48,5 +54,7 @@ torch::Tensor depth_inconsistency(const torch::Tensor& source_points, const torc
                                   const torch::Tensor& target_to_source, const torch::Tensor& source_focal);
 // Focal length in pixels implied by point maps [B,H,W,3] (principal point at the image centre): [B].
 torch::Tensor implied_focal(const torch::Tensor& points);
+// known_focal [B] where it is > 0, else `fallback` [B]; `fallback` alone when known_focal is undefined.
+torch::Tensor known_or(const torch::Tensor& known_focal, const torch::Tensor& fallback);
 
 }  // namespace lfg::train

@@ -11,45 +11,10 @@
 #include "recon/model/street_segmenter.h"
 #include "recon/network_view.h"
 #include "recon/train/augment.h"
+#include "recon/train/window_view.h"
 
 namespace lfg::train {
 namespace {
-
-constexpr double kMinCropScale = 0.6;
-
-// The crop a training window sees: the network's aspect, a random size and place, maybe mirrored.
-struct WindowView {
-  NetworkView view;
-  bool flip = false;
-};
-
-WindowView random_view(int source_width, int source_height, int width, int height, std::mt19937_64& rng) {
-  WindowView v;
-  v.view = fit_network_view(source_width, source_height, width, height, AspectMode::Crop);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const double scale = kMinCropScale + (1 - kMinCropScale) * unit(rng);
-  cv::Rect& r = v.view.region;
-  const int w = std::max(1, static_cast<int>(r.width * scale)), h = std::max(1, static_cast<int>(r.height * scale));
-  r = cv::Rect(static_cast<int>(unit(rng) * (source_width - w)), static_cast<int>(unit(rng) * (source_height - h)), w, h);
-  v.flip = unit(rng) < 0.5;
-  return v;
-}
-
-WindowView centre_view(int source_width, int source_height, int width, int height) {
-  return {fit_network_view(source_width, source_height, width, height, AspectMode::Crop), false};
-}
-
-cv::Mat view_image(const WindowView& v, const cv::Mat& rgb) {
-  cv::Mat out = v.view.apply(rgb);
-  if (v.flip) cv::flip(out, out, 1);
-  return out;
-}
-
-cv::Mat view_labels(const WindowView& v, const cv::Mat& labels) {
-  cv::Mat out = v.view.apply_labels(labels);
-  if (v.flip) cv::flip(out, out, 1);
-  return out;
-}
 
 PredictedFrame image_frame(const cv::Mat& rgb) {
   PredictedFrame f;
@@ -79,13 +44,13 @@ class CamvidSource : public SampleSource {
   TrainSample train_sample(int step, int b) const override {
     std::mt19937_64 rng(stream_seed(c_.seed ^ 0xCA3u, static_cast<uint64_t>(step) * c_.batch + b));
     const Window& w = train_[rng() % train_.size()];
-    const WindowView view = random_view(camvid::kWidth, camvid::kHeight, c_.input_width, c_.input_height, rng);
+    const WindowView view = random_window_view(camvid::kWidth, camvid::kHeight, c_.input_width, c_.input_height, {}, rng);
     const PhotometricParams augment = draw_photometric(c_.augment, rng);
     return make(w, view, &augment);
   }
   int validation_count() const override { return static_cast<int>(validation_.size()); }
   TrainSample validation_sample(int i) const override {
-    return make(validation_[i], centre_view(camvid::kWidth, camvid::kHeight, c_.input_width, c_.input_height), nullptr);
+    return make(validation_[i], centre_window_view(camvid::kWidth, camvid::kHeight, c_.input_width, c_.input_height), nullptr);
   }
 
  private:
@@ -134,7 +99,9 @@ class VideoSource : public SampleSource {
     for (const auto& path : c.data.videos) {
       Video v;
       v.name = path.filename().string();
-      v.frames = load_clip(path).frames;
+      Clip clip = load_clip(path);
+      v.frames = std::move(clip.frames);
+      v.camera = clip.intrinsics;
       const int held = static_cast<int>(v.frames.size() * c.data.video_validation_fraction);
       v.train_end = static_cast<int>(v.frames.size()) - held;
       if (v.train_end < span)
@@ -161,20 +128,21 @@ class VideoSource : public SampleSource {
     const int span = (c_.observed + c_.future - 1) * stride + 1;
     const int start = static_cast<int>(rng() % (videos_[v].train_end - span + 1));
     const cv::Mat& first = videos_[v].frames.front();
-    const WindowView view = random_view(first.cols, first.rows, c_.input_width, c_.input_height, rng);
+    const WindowView view = random_window_view(first.cols, first.rows, c_.input_width, c_.input_height, videos_[v].camera, rng);
     const PhotometricParams augment = draw_photometric(c_.augment, rng);
     return make({v, start, stride}, view, &augment);
   }
   int validation_count() const override { return static_cast<int>(validation_.size()); }
   TrainSample validation_sample(int i) const override {
     const cv::Mat& first = videos_[validation_[i].video].frames.front();
-    return make(validation_[i], centre_view(first.cols, first.rows, c_.input_width, c_.input_height), nullptr);
+    return make(validation_[i], centre_window_view(first.cols, first.rows, c_.input_width, c_.input_height), nullptr);
   }
 
  private:
   struct Video {
     std::string name;
     std::vector<cv::Mat> frames;
+    Intrinsics camera;  // in source pixels, when the clip states it (a calib.txt beside its frames)
     int train_end = 0;  // frames [0, train_end) train; the rest validate
   };
   struct Window {
@@ -194,6 +162,7 @@ class VideoSource : public SampleSource {
     }
     s.student = student_of(rgb, c_.observed, augment);
     s.photometric = true;
+    if (videos_[w.video].camera.valid()) s.focal = view.view.to_network(videos_[w.video].camera).fx;
     s.description = videos_[w.video].name + " from frame " + std::to_string(w.start) + " every " +
                     std::to_string(w.stride);
     return s;

@@ -4,10 +4,11 @@
 //    (observed, and future frames the run still covers), partial labels for sign-or-light. No
 //    geometry targets.
 //  - Videos: windows of unlabelled real clips for the photometric loss (photometric_loss.h),
-//    every k-th frame with k drawn per window; the last part of each clip is held out.
-// Training windows get a random crop of the network's aspect (60-100 % of the largest, anywhere in
-// the frame), a random horizontal flip and the student's photometric augmentation; validation
-// windows the centre crop `predict` uses. A sample is a pure function of the config and its index.
+//    every k-th frame with k drawn per window; the last part of each clip is held out. A clip with
+//    a calib.txt beside its frames gives its windows the camera's focal length (TrainSample::focal).
+// Training windows are cut as window_view.h says (a random size centred on the principal point, a
+// random horizontal flip) and get the student's photometric augmentation; validation windows the
+// centre crop `predict` uses. A sample is a pure function of the config and its index.
 #include <memory>
 
 #include "recon/train/samples.h"

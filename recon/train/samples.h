@@ -27,6 +27,9 @@ struct TrainSample {
   // empty Mat for a frame without labels; an empty vector when the sample has none.
   std::vector<cv::Mat> allowed;
   bool photometric = false;  // real video: the photometric loss rebuilds teacher[].image
+  // The camera's focal length in pixels of the input size, when the clip states it (real video with a
+  // calib.txt); 0 otherwise. The photometric and rays terms take it over the one the student implies.
+  double focal = 0;
   double min_confidence = 0.5;
   std::string description;  // "synthetic seed 17 at 5 Hz from frame 3", or the file name
 };

@@ -241,6 +241,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     l.get("conf_threshold", c.losses.conf_threshold);
     l.get("class_weights", c.losses.class_weights);
     l.get("photometric", c.losses.photometric);
+    c.losses.photometric_future = c.losses.future;  // older configs reproduce
+    l.get("photometric_future", c.losses.photometric_future);
     l.get("ssim", c.losses.ssim);
     l.get("smoothness", c.losses.smoothness);
     l.get("geometry_consistency", c.losses.geometry_consistency);
@@ -365,7 +367,8 @@ std::string TrainConfig::to_json() const {
               {"translation", losses.translation}, {"segmentation", losses.segmentation}, {"motion", losses.motion},
               {"motion_pos_weight", losses.motion_pos_weight},
               {"future", losses.future}, {"huber_delta", losses.huber_delta}, {"conf_threshold", losses.conf_threshold},
-              {"class_weights", losses.class_weights}, {"photometric", losses.photometric}, {"ssim", losses.ssim},
+              {"class_weights", losses.class_weights}, {"photometric", losses.photometric},
+              {"photometric_future", losses.photometric_future}, {"ssim", losses.ssim},
               {"smoothness", losses.smoothness}, {"geometry_consistency", losses.geometry_consistency},
               {"rays", losses.rays}}},
             {"data",

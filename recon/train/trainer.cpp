@@ -50,6 +50,7 @@ LossWeights weights_of(const LossConfig& l) {
   w.conf_threshold = l.conf_threshold;
   w.class_weights = l.class_weights;
   w.photometric = l.photometric;
+  w.photometric_future = l.photometric_future;
   w.ssim = l.ssim;
   w.smoothness = l.smoothness;
   w.geometry = l.geometry_consistency;

@@ -36,6 +36,18 @@ TEST(TrainConfig, ReadsTheModelAndTheRecipe) {
   EXPECT_EQ(parse_train_config(c.to_json(), "again").to_json(), c.to_json());
 }
 
+// The photometric term's future weight is the losses' `future` unless the config gives its own, so
+// configs from before the key train as they did.
+TEST(TrainConfig, ThePhotometricFutureWeightFollowsFutureUnlessGiven) {
+  const TrainConfig older = parse_train_config(std::string("{") + kModel + R"(, "losses": {"future": 4}})", "old.json");
+  EXPECT_DOUBLE_EQ(older.losses.photometric_future, 4.0);
+  const TrainConfig own =
+      parse_train_config(std::string("{") + kModel + R"(, "losses": {"future": 4, "photometric_future": 1}})", "new.json");
+  EXPECT_DOUBLE_EQ(own.losses.photometric_future, 1.0);
+  EXPECT_DOUBLE_EQ(own.losses.future, 4.0);
+  EXPECT_DOUBLE_EQ(parse_train_config(own.to_json(), "again").losses.photometric_future, 1.0);
+}
+
 TEST(TrainConfig, RejectsUnknownKeysAndBadSizes) {
   auto error_of = [](const std::string& text) {
     try {

@@ -163,6 +163,45 @@ TEST(PhotometricLoss, AutoMaskingIgnoresPixelsThatDoNotChange) {
   EXPECT_LT(photometric_loss(points, poses, frames, PhotometricWeights{}).max().item<double>(), 1e-4);
 }
 
+// A clip that states its camera is warped with that focal length, not the one the point map
+// implies: two copies of the wall's clip, the first said to have a 40 px camera (twice the wall's),
+// the second unknown. The first now projects the 2 px shift to 4 px and pays for it; the second is
+// warped as before, exactly.
+TEST(PhotometricLoss, AKnownFocalLengthReplacesTheImpliedOneClipByClip) {
+  const torch::Tensor frames = torch::stack({texture(0), texture(kFocal * kShift / kDepth)}).unsqueeze(0).repeat({2, 1, 1, 1, 1});
+  const torch::Tensor points = torch::stack({wall_points(), wall_points()}).unsqueeze(0).repeat({2, 1, 1, 1, 1});
+  const torch::Tensor poses = torch::stack({camera_at(0), camera_at(-kShift)}).unsqueeze(0).repeat({2, 1, 1, 1});
+  const torch::Tensor loss =
+      photometric_loss(points, poses, frames, PhotometricWeights{}, torch::tensor({2 * kFocal, 0.0}));
+  EXPECT_GT(loss[0].min().item<double>(), 1e-3);
+  EXPECT_LT(loss[1].max().item<double>(), 1e-5);
+  // The wall's true focal length given as known: exact again.
+  EXPECT_LT(photometric_loss(points, poses, frames, PhotometricWeights{}, torch::tensor({kFocal, kFocal})).max().item<double>(),
+            1e-5);
+}
+
+// The photometric term weighs its future frames by photometric_future, not the distillation's
+// omega: three frames of the wall, the last a "future" one with a wrong camera, so only it pays.
+TEST(PhotometricLoss, ItsFutureFramesAreWeighedByTheirOwnOmega) {
+  const torch::Tensor frames =
+      torch::stack({texture(0), texture(kFocal * kShift / kDepth), texture(2 * kFocal * kShift / kDepth)}).unsqueeze(0);
+  StudentOutputs student;
+  student.local_points = torch::stack({wall_points(), wall_points(), wall_points()}).unsqueeze(0);
+  student.poses = torch::stack({camera_at(0), camera_at(-kShift), camera_at(-3 * kShift)}).unsqueeze(0);
+  TeacherTargets targets;
+  targets.frames = frames;
+  ActiveLosses active;
+  active.points = active.confidence = active.pose = active.rays = false;
+  const torch::Tensor per_frame = photometric_loss(student.local_points, student.poses, frames, PhotometricWeights{});
+  const double observed = per_frame.index({0, Slice(0, 2)}).mean().item<double>(), future = per_frame[0][2].item<double>();
+  ASSERT_GT(future, 1e-3);
+  LossWeights weights;
+  weights.photometric_future = 1.0;
+  EXPECT_NEAR(lfg_loss(student, targets, weights, active, 2).photometric.item<double>(), observed + future, 1e-6);
+  weights.photometric_future = 10.0;
+  EXPECT_NEAR(lfg_loss(student, targets, weights, active, 2).photometric.item<double>(), observed + 10 * future, 1e-5);
+}
+
 TEST(DepthConsistency, IsZeroForAgreeingDepthsAndMeasuresAScaleDrift) {
   const torch::Tensor to_source = camera_at(-kShift).unsqueeze(0), focal = torch::full({1}, kFocal);
   const torch::Tensor target = wall_points().unsqueeze(0);
@@ -213,6 +252,23 @@ TEST(PinholeLoss, HoldsTheFocalLengthWithinTheFieldOfViewBounds) {
     for (int64_t u = 0; u < w; ++u) expected += (std::abs(u - cx) + std::abs(v - cy)) * (1 / f - 1 / f_min);
   expected /= h * w;
   EXPECT_NEAR(pinhole_loss(pinhole_points(h, w, f, cx, cy)).item<double>(), expected, 1e-9 * expected);
+}
+
+// Where the clip states its focal length the rays are pulled to that pinhole, whatever the point map
+// implies: a 0.9 w pinhole said to be a 1.8 w one is |u - cx| (1/0.9w - 1/1.8w) + |v - cy| (...)
+// away; the batch's second clip, of unknown focal, keeps its own and costs nothing.
+TEST(PinholeLoss, TakesTheClipsFocalLengthWhereItIsKnown) {
+  torch::manual_seed(6);
+  const int64_t h = 16, w = 24;
+  const double cx = (w - 1) * 0.5, cy = (h - 1) * 0.5, f = 0.9 * w, known = 1.8 * w;
+  double expected = 0;
+  for (int64_t v = 0; v < h; ++v)
+    for (int64_t u = 0; u < w; ++u) expected += (std::abs(u - cx) + std::abs(v - cy)) * (1 / f - 1 / known);
+  expected /= h * w;
+  const torch::Tensor points = torch::cat({pinhole_points(h, w, f, cx, cy), pinhole_points(h, w, f, cx, cy)});
+  const torch::Tensor loss = pinhole_loss(points, torch::tensor({known, 0.0}, torch::kDouble));
+  EXPECT_NEAR(loss[0][0].item<double>(), expected, 1e-9 * expected);
+  EXPECT_LT(loss[1][0].item<double>(), 1e-9);
 }
 
 // The rays lfg-street-2 gave on real frames: everything looking down (principal point far above the
