@@ -168,9 +168,10 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   const int64_t k = static_cast<int64_t>(s.cameras.size());
   std::vector<float> cam_poses, intrinsics;
   std::vector<int32_t> image_row;
-  std::vector<uint8_t> images;
+  std::vector<uint8_t> images, camera_future;
   int64_t rows = 0, image_w = 0, image_h = 0;
   for (const auto& c : s.cameras) {
+    camera_future.push_back(c.is_future ? 1 : 0);
     for (int r = 0; r < 4; ++r)
       for (int col = 0; col < 4; ++col) cam_poses.push_back(c.cam_to_world(r, col));
     intrinsics.insert(intrinsics.end(), {c.intrinsics.fx, c.intrinsics.fy, c.intrinsics.cx, c.intrinsics.cy});
@@ -187,6 +188,7 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   npz.add("camera_intrinsics", {k, 4}, intrinsics);
   npz.add("camera_image", {k}, image_row);
   npz.add("camera_images", {rows, image_h, image_w, 3}, images);
+  npz.add("camera_is_future", {k}, camera_future);
 
   json j;
   j["format"] = "lfg4d-scene";

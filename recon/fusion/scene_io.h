@@ -19,7 +19,11 @@
 //                 of predicted frames (DynamicInstance::predicted: is_future 1, the predicting window's
 //                 last observed frame; optional when loading, older scenes have none)
 //     camera_pose [K,4,4] f4 (camera to world), camera_intrinsics [K,4] f4 (fx fy cx cy),
-//     camera_images [J,H,W,3] u1 and camera_image [K] i4 (row of camera_images, -1 when none)
+//     camera_images [J,H,W,3] u1 and camera_image [K] i4 (row of camera_images, -1 when none),
+//     camera_is_future [K] u1: the cameras are the observed and the predicted ones, by time, so the
+//     camera path is the rows with 0 (each window's predicted cameras are its model's guesses; read
+//     as part of the path they went back and forth, 99-128 of 220 steps on the highway clip). Written
+//     for readers of the arrays alone; loading takes is_future from scene.json.
 // Both files are written atomically, the arrays first, so a folder with a scene.json is complete.
 #include <filesystem>
 

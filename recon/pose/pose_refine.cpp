@@ -71,6 +71,22 @@ Intrinsics clip_camera(const Prediction& p) {
   return {median[0], median[1], median[2], median[3]};
 }
 
+// The camera head's translations are in its own units, which need not be those of its depth (which the
+// refined cameras take): on the highway clip the bundled model's head moved each window 12x (median) as
+// far as the refined cameras did, so its predicted cameras, kept in the head's units, left the refined
+// path by 2.5x its own observed travel, and every window's prediction jumped ahead of the next window's
+// observed cameras. The head's future motion is the same head's extrapolation, so it is put in the
+// refined units by what the refinement measured of that head on this window's observed frames: the
+// refined cameras' path length over the head's. A head that saw no motion predicts none: 1 then.
+double head_travel_scale(const std::vector<Eigen::Isometry3d>& head, const std::vector<Eigen::Isometry3d>& refined) {
+  double head_path = 0, refined_path = 0;
+  for (size_t k = 1; k < head.size(); ++k) {
+    head_path += (head[k].translation() - head[k - 1].translation()).norm();
+    refined_path += (refined[k].translation() - refined[k - 1].translation()).norm();
+  }
+  return head_path > 0 ? refined_path / head_path : 1.0;
+}
+
 WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>& window, int index,
                                const Intrinsics& known, const RefineOptions& o) {
   WindowRefinement r;
@@ -112,14 +128,17 @@ WindowRefinement refine_window(Prediction& p, const std::vector<PredictedFrame*>
   }
   r.applied = true;
   r.reason = "refined";
+  r.future_travel_scale = head_travel_scale(initial, s.cam_to_ref);
   const Eigen::Isometry3d last_before = rigid(observed.back()->cam_to_world);
   for (size_t k = 1; k < observed.size(); ++k) {
     observed[k]->cam_to_world = (ref_to_world * s.cam_to_ref[k]).matrix().cast<float>();
     scale_local_points(*observed[k], s.depth_scale[k]);
   }
   const Eigen::Isometry3d last_after = rigid(observed.back()->cam_to_world);
-  for (PredictedFrame* f : future) {  // the model's predicted motion from the last observed camera
-    f->cam_to_world = (last_after * last_before.inverse() * rigid(f->cam_to_world)).matrix().cast<float>();
+  for (PredictedFrame* f : future) {  // the model's predicted motion from the last observed camera, in the refined units
+    Eigen::Isometry3d motion = last_before.inverse() * rigid(f->cam_to_world);
+    motion.translation() *= r.future_travel_scale;
+    f->cam_to_world = (last_after * motion).matrix().cast<float>();
     scale_local_points(*f, s.depth_scale.back());
   }
   for (PredictedFrame* f : window) update_world_points(*f);
@@ -172,6 +191,7 @@ nlohmann::json RefineReport::to_json() const {
                             {"error_after_px", number(w.solve.error_after)},
                             {"depth_scale", w.solve.depth_scale},
                             {"depth_tilt", tilt_json(w.solve.depth_tilt)},
+                            {"future_travel_scale", w.future_travel_scale},
                             {"seconds", w.seconds}});
   return j;
 }

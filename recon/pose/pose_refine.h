@@ -2,8 +2,9 @@
 // Geometric pose refinement of a whole prediction, window by window: the observed cameras of each
 // window are re-solved from point tracks and the model's depth (window_pose_solver.h), so a weak or
 // off-domain model still yields a usable trajectory. Future frames keep the model's predicted motion,
-// expressed relative to the refined last observed camera. Window chaining (fusion/window_chain.h)
-// then works on the refined poses.
+// expressed relative to the refined last observed camera, its translation put in the refined cameras'
+// units (WindowRefinement::future_travel_scale). Window chaining (fusion/window_chain.h) then works on
+// the refined poses.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -33,6 +34,9 @@ struct WindowRefinement {
   bool applied = false;
   std::string reason;  // why not applied, or "refined"
   WindowPoses solve;
+  // Where applied: what the window's future cameras' motion from its last observed camera was multiplied
+  // by, the refined cameras' path over the camera head's (pose_refine.cpp says why); 1 otherwise.
+  double future_travel_scale = 1;
   double seconds = 0;
 };
 
