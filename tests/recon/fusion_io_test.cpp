@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 
 #include "recon/error.h"
 #include "recon/fusion/fuse.h"
 #include "recon/fusion/scene_io.h"
+#include "recon/npz.h"
 #include "tests/common/test_support.h"
 #include "tests/recon/fusion_fixture.h"
 
@@ -49,6 +51,91 @@ TEST(FusionFuture, PredictedFramesAreFusedApartAndMarked) {
       EXPECT_GT(assigned, d.instance.size() / 2) << "frame " << d.frame_index;
     }
   EXPECT_EQ(future_dynamic, 4u);
+}
+
+// Issue 31, the highway clip's camera path measured as going back on 99-128 of its 220 steps: those were
+// all of scene.npz's cameras, each window's predicted ones among the observed. A straight drive at one
+// speed (the highway's, as a dash camera sees it), windows of 3 observed frames sharing one (the
+// highway's), each predicting 3 cameras the way the bundled model's head did there: the first behind
+// its window's last observed camera, then crawling forward at a third of the speed. The camera path is
+// the observed cameras, each frame's from the earliest window that observes it, and goes straight on
+// with the truth whatever the predictions say; scene.npz says which rows those are.
+TEST(FusionCameraPath, TheObservedCamerasGoStraightOnWhateverThePredictionsSay) {
+  test::FixtureScene world;
+  world.frames = 16;
+  world.drift = 0;
+  world.turn_rate = 0;
+  const Prediction gt = world.render();
+  std::vector<Eigen::Matrix4f> window_to_truth;
+  Prediction windows = test::cut_into_windows(gt, {3, 2, 3, 0.01f, 0, 41}, &window_to_truth);
+  std::map<int, std::vector<Eigen::Matrix4f>> observed_in;  // per window, its observed cameras by time
+  for (const PredictedFrame& f : windows.frames)
+    if (!f.is_future) observed_in[f.window].push_back(f.cam_to_world);
+  int predicted = 0;
+  for (PredictedFrame& f : windows.frames) {
+    if (!f.is_future) continue;
+    const auto& cams = observed_in[f.window];
+    const Eigen::Matrix4f last = cams.back();
+    const float step = (last.topRightCorner<3, 1>() - cams[cams.size() - 2].topRightCorner<3, 1>()).norm();
+    const int k = f.frame_index - f.predicted_from;  // 1, 2, 3 frames ahead
+    Eigen::Matrix4f ahead = Eigen::Matrix4f::Identity();
+    ahead(2, 3) = (-0.5f + 0.3f * static_cast<float>(k)) * step;  // along the camera's own viewing axis
+    f.cam_to_world = last * ahead;
+    update_world_points(f);
+    ++predicted;
+  }
+  ASSERT_GE(predicted, 18);
+  const Scene4D scene = fuse_prediction(windows, {});
+
+  // Steps backwards along the end-to-end direction, and the path's length over that distance.
+  auto path = [](const std::vector<Eigen::Vector3f>& centres) {
+    const Eigen::Vector3f span = centres.back() - centres.front();
+    int backward = 0;
+    double length = 0;
+    for (size_t i = 1; i < centres.size(); ++i) {
+      backward += (centres[i] - centres[i - 1]).dot(span) < 0;
+      length += (centres[i] - centres[i - 1]).norm();
+    }
+    return std::pair{backward, length / span.norm()};
+  };
+  std::vector<Eigen::Vector3f> observed, every;
+  for (const SceneCamera& c : scene.cameras) {
+    every.push_back(c.cam_to_world.topRightCorner<3, 1>());
+    if (!c.is_future) observed.push_back(every.back());
+  }
+  ASSERT_EQ(observed.size(), 16u);  // each frame once
+  const auto [backward, ratio] = path(observed);
+  const auto [every_backward, every_ratio] = path(every);
+  // Against the truth in metres, through window 0's known similarity (a straight line leaves an
+  // Umeyama fit's roll free, so not the ATE).
+  const Sim3 to_truth = test::scene_to_truth(scene, window_to_truth);
+  double worst = 0;
+  for (const SceneCamera& c : scene.cameras)
+    if (!c.is_future)
+      worst = std::max(worst, (to_truth(c.cam_to_world.topRightCorner<3, 1>().cast<double>()) -
+                               gt.frames[c.frame_index].cam_to_world.topRightCorner<3, 1>().cast<double>()).norm());
+  std::printf("[ camera path ] observed: %d of %zu steps backward, path / end-to-end %.4f, worst %.4f m off the truth; all "
+              "%zu cameras by time: %d backward, %.2f\n",
+              backward, observed.size() - 1, ratio, worst, every.size(), every_backward, every_ratio);
+  EXPECT_EQ(backward, 0);
+  EXPECT_LT(ratio, 1.005);
+  EXPECT_LT(worst, 0.05);  // metres over a 7.5 m drive
+  EXPECT_GE(every_backward, 7);  // the predictions do go back, as on the highway
+
+  const auto dir = test::scratch_dir("fusion_camera_path") / "scene";
+  save_scene(scene, dir);
+  const NpzArchive npz = read_npz(dir / "scene.npz");
+  ASSERT_TRUE(npz.count("camera_is_future"));
+  const auto future = npz.at("camera_is_future").values<uint8_t>();
+  const auto poses = npz.at("camera_pose").values<float>();
+  ASSERT_EQ(future.size(), scene.cameras.size());
+  std::vector<Eigen::Vector3f> rows;
+  for (size_t i = 0; i < future.size(); ++i) {
+    EXPECT_EQ(future[i] != 0, scene.cameras[i].is_future) << "camera " << i;
+    if (!future[i]) rows.emplace_back(poses[16 * i + 3], poses[16 * i + 7], poses[16 * i + 11]);
+  }
+  ASSERT_EQ(rows.size(), observed.size());
+  EXPECT_EQ(path(rows).first, 0);
 }
 
 TEST(FusionSceneIo, RoundTripKeepsEverything) {

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -287,6 +288,69 @@ TEST(PoseRefine, RefinedWindowsChainIntoTheTrueTrajectory) {
               p.num_windows(), ate_before, ate, report.seconds);
   EXPECT_GT(ate_before, 0.1);
   EXPECT_LT(ate, 0.04);  // metres over an ~11 m drive (measured 0.028; 0.177 unrefined)
+}
+
+// A camera head whose translations are in units of their own (here 8x its depth's; the bundled model's
+// on the highway clip, 12x): refinement re-solves the observed cameras in the depth's units, and the
+// head's predicted cameras must follow it there, or each window's prediction leaves the path by 8x the
+// true travel (on the highway, the predicted cameras' 2.5x the observed travel, and back again at the
+// next window). Against the truth, each window's predicted motion from its last observed camera, then
+// the fused scene's predicted cameras against its observed camera of the same frame.
+TEST(PoseRefine, PredictedCamerasMoveInTheRefinedUnits) {
+  constexpr double kHeadUnits = 8;
+  std::vector<Eigen::Matrix4f> window_to_truth;
+  Prediction p = test::cut_into_windows(clip().gt, {3, 2, 3, 0, 0, 17}, &window_to_truth);
+  std::map<int, Eigen::Isometry3d> first_camera;  // per window, its first observed camera (window units)
+  for (const PredictedFrame& f : p.frames)
+    if (!f.is_future && !first_camera.count(f.window)) first_camera[f.window] = rigid(f.cam_to_world);
+  for (PredictedFrame& f : p.frames) {
+    Eigen::Isometry3d from_first = first_camera[f.window].inverse() * rigid(f.cam_to_world);
+    from_first.translation() *= kHeadUnits;
+    f.cam_to_world = (first_camera[f.window] * from_first).matrix().cast<float>();
+    update_world_points(f);
+  }
+  RefineOptions o;
+  o.mode = RefineMode::On;
+  const RefineReport report = refine_poses(p, o);
+  ASSERT_EQ(report.applied, p.num_windows());
+
+  // Each predicted camera seen from its window's last observed camera, in metres (the window's units
+  // times its similarity's scale), against the truth, relative to the true travel.
+  double worst = 0;
+  int predicted = 0;
+  for (int w = 0; w < p.num_windows(); ++w) {
+    const PredictedFrame* last = nullptr;
+    for (const PredictedFrame& f : p.frames)
+      if (f.window == w && !f.is_future && (!last || f.frame_index > last->frame_index)) last = &f;
+    ASSERT_NE(last, nullptr);
+    const double metres = fusion::Sim3::from_matrix(window_to_truth[w]).scale;
+    for (const PredictedFrame& f : p.frames) {
+      if (f.window != w || !f.is_future) continue;
+      const Eigen::Vector3d got = metres * (rigid(last->cam_to_world).inverse() * rigid(f.cam_to_world)).translation();
+      const Eigen::Vector3d truth = true_relative(last->frame_index, f.frame_index).translation();
+      worst = std::max(worst, (got - truth).norm() / truth.norm());
+      ++predicted;
+    }
+    EXPECT_NEAR(report.windows[w].future_travel_scale, 1 / kHeadUnits, 0.1 / kHeadUnits) << "window " << w;
+  }
+  ASSERT_GT(predicted, 6);
+
+  // The fused scene: every predicted camera beside the observed camera of its frame, not 8x as far out.
+  const Scene4D scene = fusion::fuse_prediction(p, {});
+  std::map<int, Eigen::Vector3f> observed;
+  for (const SceneCamera& c : scene.cameras)
+    if (!c.is_future) observed[c.frame_index] = c.cam_to_world.topRightCorner<3, 1>();
+  double worst_fused = 0;
+  for (const SceneCamera& c : scene.cameras) {
+    if (!c.is_future || !observed.count(c.frame_index)) continue;
+    const float travel = (observed[c.frame_index] - observed[c.predicted_from]).norm();
+    worst_fused = std::max<double>(worst_fused, (c.cam_to_world.topRightCorner<3, 1>() - observed[c.frame_index]).norm() / travel);
+  }
+  std::printf("[ predicted cameras ] head in %gx the depth's units: %d predicted cameras, worst %.3f of the true travel off "
+              "the truth; in the fused scene, worst %.3f of the observed travel off the observed camera\n",
+              kHeadUnits, predicted, worst, worst_fused);
+  EXPECT_LT(worst, 0.1);        // 7 (the head's 8x) without the head's units taken out
+  EXPECT_LT(worst_fused, 0.1);
 }
 
 // A clip has one camera: where the model's focal length is 25 % off in some windows, refinement uses
