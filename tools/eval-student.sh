@@ -43,11 +43,13 @@ start=$(date +%s.%N)
 "$lfg4d" run --model "$model" "$shared/clips/highway-solid-white-right.mp4" --no-export --min-conf "$min_conf" --out "$out/highway" 2>/dev/null
 end=$(date +%s.%N)
 echo "highway run wall time (s):" "$(/usr/bin/python3 -c "print(round($end - $start, 1))")"
-# The angle between the first and the last camera's orientation, and the camera path's length.
+# The angle between the first and the last camera's orientation, and the camera path's length: the
+# observed cameras (the arrays hold each window's predicted cameras too, by time among them).
 echo "highway end-to-end rotation (deg), path length (scene units):" "$(/usr/bin/python3 - "$out/highway/scene.npz" <<'PY'
 import sys
 import numpy as np
-poses = np.load(sys.argv[1])["camera_pose"]
+scene = np.load(sys.argv[1])
+poses = scene["camera_pose"][scene["camera_is_future"] == 0]
 r = poses[0, :3, :3].T @ poses[-1, :3, :3]
 angle = np.degrees(np.arccos(np.clip((np.trace(r) - 1) / 2, -1, 1)))
 print("%.2f, %.2f" % (angle, np.linalg.norm(np.diff(poses[:, :3, 3], axis=0), axis=1).sum()))
