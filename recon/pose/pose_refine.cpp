@@ -73,9 +73,9 @@ Intrinsics clip_camera(const Prediction& p) {
 
 // The camera head's translations are in its own units, which need not be those of its depth (which the
 // refined cameras take): on the highway clip the bundled model's head moved each window 12x (median) as
-// far as the refined cameras did, so its predicted cameras, kept in the head's units, left the refined
-// path by 2.5x its own observed travel, and every window's prediction jumped ahead of the next window's
-// observed cameras. The head's future motion is the same head's extrapolation, so it is put in the
+// far as the refined cameras did, so its predicted cameras, kept in the head's units, stood 3.5x as far
+// from their window's last camera as the observed camera of the same frame (median; 0.27x in the refined
+// units, 0.29x unrefined). The head's future motion is the same head's extrapolation, so it is put in the
 // refined units by what the refinement measured of that head on this window's observed frames: the
 // refined cameras' path length over the head's. A head that saw no motion predicts none: 1 then.
 double head_travel_scale(const std::vector<Eigen::Isometry3d>& head, const std::vector<Eigen::Isometry3d>& refined) {
