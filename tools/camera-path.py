@@ -11,7 +11,8 @@ Per folder, two lines:
              step: the highway clip's 25 fps sampled at 10 Hz has steps of 0.12 and 0.08 s).
   predicted: each window's predicted cameras against the observed camera of the same frame, both seen
              from the camera they were predicted from: the median ratio of the predicted travel to the
-             observed travel, and the median angle between the two directions.
+             observed travel, the median angle between the two directions, and the median distance between
+             the two cameras over the observed travel.
 Also, as a check on how the issue measured it, the same step count over every camera in the arrays.
 """
 import json
@@ -53,19 +54,22 @@ def main(folders):
               % (folder, (~future).sum(), observed["backward"], observed["steps"], observed["path_ratio"],
                  observed["off_line"], observed["speed_cv"]))
         seen = {c["frame_index"]: poses[i] for i, c in enumerate(cameras) if not c["is_future"]}
-        ratios, angles = [], []
+        ratios, angles, misses = [], [], []
         for i, c in enumerate(cameras):
             if not c["is_future"] or c["frame_index"] not in seen or c["predicted_from"] not in seen:
                 continue
             origin = seen[c["predicted_from"]][:3, 3]
             predicted, truth = poses[i][:3, 3] - origin, seen[c["frame_index"]][:3, 3] - origin
             ratios.append(np.linalg.norm(predicted) / np.linalg.norm(truth))
+            misses.append(np.linalg.norm(predicted - truth) / np.linalg.norm(truth))
             cosine = predicted @ truth / (np.linalg.norm(predicted) * np.linalg.norm(truth))
             angles.append(np.degrees(np.arccos(np.clip(cosine, -1, 1))))
         if ratios:
             print("  predicted: %d cameras with an observed one of their frame: travel %.3f of the observed (median; "
-                  "10-90 %%: %.3f-%.3f), %.1f deg off its direction (median)"
-                  % (len(ratios), np.median(ratios), np.percentile(ratios, 10), np.percentile(ratios, 90), np.median(angles)))
+                  "10-90 %%: %.3f-%.3f), %.1f deg off its direction, %.3f of the observed travel away from the observed "
+                  "camera (medians)"
+                  % (len(ratios), np.median(ratios), np.percentile(ratios, 10), np.percentile(ratios, 90), np.median(angles),
+                     np.median(misses)))
         print("  all %d cameras as one path (not the camera path): %d of %d steps backward, path / end-to-end %.3f"
               % (len(poses), every["backward"], every["steps"], every["path_ratio"]))
 
