@@ -2,8 +2,8 @@
 // frames at 10 Hz of a car at a steady speed on a nearly straight road, no ground truth. What can be
 // asserted without one is what a drive at one height and one speed implies: every window's scale comes
 // from the road and stays level along the clip (chained on the overlap instead, the bundled model's
-// window scales shrink to 0.45 of the first window's by the end), the camera moves forward, and the drive
-// stays nearly straight. Skipped, saying so, when the clip is absent.
+// window scales shrink to 0.45 of the first window's by the end), the camera moves forward and never back
+// along the drive, and the drive stays nearly straight. Skipped, saying so, when the clip is absent.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -40,9 +40,15 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowTheDriveGoesStraightOnAndFewThingsMov
   EXPECT_LT(last / first, 1.25);
 
   const test::DriveSteps d = test::drive_steps(scene);
-  std::printf("[ highway ] %d of %d steps forward, last camera turned %.1f deg from the first\n", d.forward, d.steps,
-              d.end_rotation_deg);
+  std::printf("[ highway ] %d of %d steps forward, %d back along the drive, path %.3fx the distance, last camera turned "
+              "%.1f deg from the first\n",
+              d.forward, d.steps, d.backward_along_drive, d.path_ratio, d.end_rotation_deg);
   EXPECT_GE(d.forward, 0.9 * d.steps);
+  // Issue 31: the camera path (the observed cameras) of a car driving straight on at a steady speed goes
+  // back nowhere and is nearly straight: measured 0 and 1.002 (the 128 backward steps and 20x of the issue
+  // were of all the scene's cameras, the predicted ones among them).
+  EXPECT_EQ(d.backward_along_drive, 0);
+  EXPECT_LT(d.path_ratio, 1.05);
   // The road bends a little. The bundled model (stage lfg-small-camvid-2) measures 3.8-4.7 degrees (runs
   // differ in LibTorch's threaded rounding, and the drive's turn amplifies it), 98.7 without the heading
   // prior; the synthetic-only model bundled before it measured 5.8 (24.0 held to its untilted depth,

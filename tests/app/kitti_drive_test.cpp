@@ -55,4 +55,5 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
   const test::DriveSteps d = test::drive_steps(fusion::load_scene(out / "run"));
   EXPECT_EQ(d.steps, 50);
   EXPECT_GE(d.forward, 0.9 * d.steps);
+  EXPECT_EQ(d.backward_along_drive, 0);  // the camera path never goes back (issue 31; measured 0 of 50)
 }
