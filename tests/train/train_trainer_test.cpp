@@ -16,22 +16,14 @@
 #include "recon/train/samples.h"
 #include "recon/train/trainer.h"
 #include "tests/common/test_support.h"
+#include "tests/train/tiny_train_config.h"
 
 namespace lfg::train {
 namespace {
 
-// A very small LFG (the lfg-tiny fixture's widths) on 56x42 frames: 2 observed + 1 future.
 std::string tiny_config(const std::string& extra,
                         const std::string& data = R"("validation_clips": 1, "max_start_frame": 5)") {
-  return R"({
-    "model": {"enc_embed_dim": 32, "enc_depth": 1, "enc_num_heads": 2, "enc_img_size": 56,
-              "dec_embed_dim": 32, "dec_depth": 2, "dec_num_heads": 2,
-              "head_dec_embed_dim": 32, "head_dec_depth": 1, "head_dec_num_heads": 2,
-              "point_dec_out_dim": 32, "camera_dec_out_dim": 16,
-              "ar_n_layers": 1, "ar_n_heads": 4, "ar_d_ff": 96, "ar_max_spatial_len": 32,
-              "segmentation_num_classes": 7, "motion_channels": 1},
-    "input_width": 56, "input_height": 42, "observed": 2, "future": 1, "batch": 1, "threads": 1,
-    "data": {)" + data + "}" + extra + "}";
+  return tiny_train_config(extra, data);
 }
 
 std::string read_file(const std::filesystem::path& p) {

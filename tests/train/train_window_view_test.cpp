@@ -9,6 +9,7 @@
 #include "recon/train/real_sources.h"
 #include "recon/train/window_view.h"
 #include "tests/common/test_support.h"
+#include "tests/train/tiny_train_config.h"
 
 namespace lfg::train {
 namespace {
@@ -69,16 +70,9 @@ TEST(WindowView, VideoWindowsOfAClipWithACalibFileCarryItsFocalLength) {
   LFG_REQUIRE_FILE(kitti);
   LFG_REQUIRE_FILE(highway);
   const Intrinsics calib = read_projection_calib(find_calib_beside(kitti));
-  const std::string config_text = R"({
-    "model": {"enc_embed_dim": 32, "enc_depth": 1, "enc_num_heads": 2, "enc_img_size": 56,
-              "dec_embed_dim": 32, "dec_depth": 2, "dec_num_heads": 2,
-              "head_dec_embed_dim": 32, "head_dec_depth": 1, "head_dec_num_heads": 2,
-              "point_dec_out_dim": 32, "camera_dec_out_dim": 16,
-              "ar_n_layers": 1, "ar_n_heads": 4, "ar_d_ff": 96, "ar_max_spatial_len": 32,
-              "segmentation_num_classes": 7, "motion_channels": 1},
-    "input_width": 56, "input_height": 42, "observed": 2, "future": 1, "batch": 1, "threads": 1,
-    "data": {"validation_clips": 0, "video_max_stride": 2, "mix": {"base": 0, "video": 1},
-             "videos": [")" + kitti.string() + R"("]}})";
+  const std::string config_text = tiny_train_config(
+      "", R"("validation_clips": 0, "video_max_stride": 2, "mix": {"base": 0, "video": 1}, "videos": [")" +
+              kitti.string() + R"("])");
   const auto source = make_video_source(parse_train_config(config_text, "kitti windows"));
   // Validation windows are predict's centre crop: the calib's focal length times its scale.
   const NetworkView centre = fit_network_view(kSourceW, kSourceH, 56, 42, AspectMode::Crop);
