@@ -123,15 +123,13 @@ Prediction Predictor::predict(const Clip& clip, const PredictOptions& options, c
       st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ++st.computed;
       if (!cache_file.empty()) {
-        // The window alone under the run's header. Copying `result` whole copied every frame so far,
-        // once a window: 29 s of the street student's 60 s highway run.
-        Prediction one;
-        one.kind = result.kind;
-        one.width = result.width;
-        one.height = result.height;
-        one.observed = result.observed;
-        one.future = result.future;
-        one.model = result.model;
+        // The window alone under the run's header: the frames so far step aside while the header is
+        // copied. Copying `result` whole copied every frame so far, once a window: 29 s of the street
+        // student's 60 s highway run.
+        std::vector<PredictedFrame> so_far;
+        so_far.swap(result.frames);
+        Prediction one = result;
+        result.frames.swap(so_far);
         one.options = key_text;
         one.frames = frames;
         save_prediction(one, cache_file);
