@@ -38,6 +38,9 @@ echo "synthetic future mIoU / static, observed motion IoU, observed RPE translat
 "$lfg4d" eval --scene "$out/kitti" --gt "$shared/clips/kitti-seq1/poses.txt" --json >"$out/kitti.json" 2>/dev/null
 echo "kitti-seq1 ATE (m, % of path), path ratio:" \
   "$(json "$out/kitti.json" "'%.3f, %.2f %%, %.3f' % (d['trajectories']['prediction']['ate'], 100*d['trajectories']['prediction']['ate']/d['trajectories']['ground_truth']['path_length'], d['trajectories']['prediction']['path_ratio'])")"
+# In metres (its calib.txt's 1.65 m camera), without the alignment's scale: issue 31's goals.
+echo "kitti-seq1 in metres: path / truth's, ATE without the scale (% of path):" \
+  "$(json "$out/kitti.json" "'%.3f, %.2f %%' % (d['trajectories']['prediction']['path_ratio_unscaled'], 100*d['trajectories']['prediction']['ate_unscaled']/d['trajectories']['ground_truth']['path_length'])")"
 
 start=$(date +%s.%N)
 "$lfg4d" run --model "$model" "$shared/clips/highway-solid-white-right.mp4" --no-export --min-conf "$min_conf" --out "$out/highway" 2>/dev/null
