@@ -253,7 +253,7 @@ LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets,
   if (active.photometric && targets.frames.defined())
     terms.photometric =
         weights.photometric * combine_frames(photometric_loss(student.local_points, student.poses, targets.frames,
-                                                              {weights.ssim, weights.smoothness, weights.geometry},
+                                                              {weights.ssim, weights.smoothness, weights.geometry, weights.warp},
                                                               targets.focal),
                                              observed, weights.photometric_future);
   terms.rays = zero;

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "recon/train/photometric_loss.h"
+
 namespace lfg::train {
 
 // Student outputs, the raw values of the network heads.
@@ -66,6 +68,7 @@ struct LossWeights {
   double smoothness = 1e-3;
   double geometry = 0.0;        // depth consistency between neighbouring real frames (photometric_loss.h)
   double rays = 0.0;            // centred-pinhole rays on frames without a geometry teacher (pinhole_loss.h)
+  Warp warp = Warp::kProjected; // how the photometric term moves a pixel into its neighbour
   // road, vehicle, person, traffic light, traffic sign, sky, background
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };

@@ -72,14 +72,24 @@ struct SourceProjection {
   torch::Tensor grid, depth;
 };
 SourceProjection project_into_source(const torch::Tensor& target_points, const torch::Tensor& target_to_source,
-                                     const torch::Tensor& source_focal) {
+                                     const torch::Tensor& source_focal, Warp warp) {
   const int64_t b = target_points.size(0), h = target_points.size(1), w = target_points.size(2);
   const torch::Tensor R = target_to_source.index({Slice(), Slice(0, 3), Slice(0, 3)});
   const torch::Tensor t = target_to_source.index({Slice(), Slice(0, 3), 3});
-  const torch::Tensor p = torch::matmul(target_points.reshape({b, -1, 3}), R.transpose(1, 2)) + t.unsqueeze(1);
-  const torch::Tensor z = p.select(-1, 2).clamp_min(kMinDepth);
+  const torch::Tensor own = target_points.reshape({b, -1, 3});
+  const torch::Tensor p = torch::matmul(own, R.transpose(1, 2)) + t.unsqueeze(1);
   const torch::Tensor f = source_focal.view({b, 1});
-  const torch::Tensor u = f * p.select(-1, 0) / z + (w - 1) * 0.5, v = f * p.select(-1, 1) / z + (h - 1) * 0.5;
+  const torch::Tensor z = p.select(-1, 2).clamp_min(kMinDepth);
+  torch::Tensor u = f * p.select(-1, 0) / z, v = f * p.select(-1, 1) / z;  // centred pixels
+  if (warp == Warp::kResidual) {
+    // Where the same pinhole puts the point in its own camera; the difference is the motion alone.
+    const torch::Tensor z_own = own.select(-1, 2).clamp_min(kMinDepth);
+    const auto [pixel_u, pixel_v] = centred_grid(h, w, target_points.options());
+    u = u - f * own.select(-1, 0) / z_own + pixel_u.reshape({1, -1});
+    v = v - f * own.select(-1, 1) / z_own + pixel_v.reshape({1, -1});
+  }
+  u = u + (w - 1) * 0.5;
+  v = v + (h - 1) * 0.5;
   return {torch::stack({u / (w - 1) * 2 - 1, v / (h - 1) * 2 - 1}, -1).view({b, h, w, 2}), z.view({b, h, w})};
 }
 
@@ -91,13 +101,13 @@ torch::Tensor sample(const torch::Tensor& image, const torch::Tensor& grid) {
 }  // namespace
 
 torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& target_points,
-                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal) {
-  return sample(source, project_into_source(target_points, target_to_source, source_focal).grid);
+                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal, Warp warp) {
+  return sample(source, project_into_source(target_points, target_to_source, source_focal, warp).grid);
 }
 
 torch::Tensor depth_inconsistency(const torch::Tensor& source_points, const torch::Tensor& target_points,
-                                  const torch::Tensor& target_to_source, const torch::Tensor& source_focal) {
-  const SourceProjection proj = project_into_source(target_points, target_to_source, source_focal);
+                                  const torch::Tensor& target_to_source, const torch::Tensor& source_focal, Warp warp) {
+  const SourceProjection proj = project_into_source(target_points, target_to_source, source_focal, warp);
   const torch::Tensor source_depth =
       sample(source_points.select(-1, 2).clamp_min(kMinDepth).unsqueeze(1), proj.grid).squeeze(1);
   // Pixels that leave the source image compare against its border: they teach nothing.
@@ -120,10 +130,10 @@ torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::T
       if (s < 0 || s >= nf) continue;
       const torch::Tensor to_source = torch::matmul(torch::inverse(poses.select(1, s)), poses.select(1, t));
       const torch::Tensor focal = known_or(known_focal, implied_focal(local_points.select(1, s)));
-      const torch::Tensor warped = warp_source(frames.select(1, s), points, to_source, focal);
+      const torch::Tensor warped = warp_source(frames.select(1, s), points, to_source, focal, weights.warp);
       errors.push_back(photometric_error(warped, target, weights.ssim));
       if (weights.geometry > 0)
-        consistency.push_back(depth_inconsistency(local_points.select(1, s), points, to_source, focal));
+        consistency.push_back(depth_inconsistency(local_points.select(1, s), points, to_source, focal, weights.warp));
       // A hair above the warped error on ties, so a perfectly static pixel counts as "unchanged".
       identity.push_back(photometric_error(frames.select(1, s), target, weights.ssim) + 1e-5);
     }

@@ -27,10 +27,19 @@
 
 namespace lfg::train {
 
+// How a target pixel u finds its place in the source. kProjected: pi(R p + t), the source camera's
+// projection of the pixel's point p. kResidual: u + pi(R p + t) - pi(p), the pixel moved by the motion
+// its point makes. The two agree where the point map is a centred pinhole; where it is not, kProjected
+// shifts the image even for a camera that stands still (the street students' maps were 4-5 px off a
+// pinhole on kitti-seq1, docs/street-student.md), and kResidual is the identity there, so the loss
+// sees only what the depth and the motion explain. The rays term keeps the map a pinhole.
+enum class Warp { kProjected, kResidual };
+
 struct PhotometricWeights {
   double ssim = 0.85;         // alpha of the SSIM term (1 - alpha on L1)
   double smoothness = 1e-3;   // edge-aware smoothness weight
   double geometry = 0.0;      // depth consistency between neighbours (0: off, SC-SfMLearner uses 0.5)
+  Warp warp = Warp::kProjected;
 };
 
 // local_points [B,F,H,W,3] camera-frame points, poses [B,F,4,4] camera-to-world, frames [B,F,3,H,W]
@@ -43,15 +52,17 @@ torch::Tensor photometric_loss(const torch::Tensor& local_points, const torch::T
 
 // The parts, for tests: the per-pixel error [B,H,W] between images [B,3,H,W], and the image of
 // `source` [B,3,H,W] seen from the target camera (points [B,H,W,3] in the target's frame, relative
-// transform target -> source [B,4,4], source focal [B]).
+// transform target -> source [B,4,4], source focal [B]), warped as `warp` says.
 torch::Tensor photometric_error(const torch::Tensor& a, const torch::Tensor& b, double ssim_weight);
 torch::Tensor warp_source(const torch::Tensor& source, const torch::Tensor& target_points,
-                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal);
+                          const torch::Tensor& target_to_source, const torch::Tensor& source_focal,
+                          Warp warp = Warp::kProjected);
 // Mean normalised depth disagreement [B] between the target's points [B,H,W,3] moved into the source
 // frame and the source's point map [B,H,W,3] sampled where they project (pixels projecting outside
 // the source are left out).
 torch::Tensor depth_inconsistency(const torch::Tensor& source_points, const torch::Tensor& target_points,
-                                  const torch::Tensor& target_to_source, const torch::Tensor& source_focal);
+                                  const torch::Tensor& target_to_source, const torch::Tensor& source_focal,
+                                  Warp warp = Warp::kProjected);
 // Focal length in pixels implied by point maps [B,H,W,3] (principal point at the image centre): [B].
 torch::Tensor implied_focal(const torch::Tensor& points);
 // known_focal [B] where it is > 0, else `fallback` [B]; `fallback` alone when known_focal is undefined.

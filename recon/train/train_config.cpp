@@ -247,6 +247,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     l.get("smoothness", c.losses.smoothness);
     l.get("geometry_consistency", c.losses.geometry_consistency);
     l.get("rays", c.losses.rays);
+    l.get("residual_warp", c.losses.residual_warp);
     if (!(c.losses.ssim >= 0 && c.losses.ssim <= 1)) l.fail("ssim", "must be in [0, 1]");
   }
   if (r.has("data")) {
@@ -396,8 +397,9 @@ std::string TrainConfig::to_json() const {
             {"checkpoint_every", checkpoint_every},
             {"validation_every", validation_every},
             {"threads", threads}};
-  // Only where it acts, so the states of frozen-encoder runs read the same with or without the key.
+  // Only where they act, so the states of older runs read the same with or without the keys.
   if (model.street_encoder() && !freeze_encoder) j["encoder_lr_scale"] = encoder_lr_scale;
+  if (losses.residual_warp) j["losses"]["residual_warp"] = true;
   return j.dump(1);
 }
 

@@ -55,6 +55,7 @@ LossWeights weights_of(const LossConfig& l) {
   w.smoothness = l.smoothness;
   w.geometry = l.geometry_consistency;
   w.rays = l.rays;
+  w.warp = l.residual_warp ? Warp::kResidual : Warp::kProjected;
   return w;
 }
 

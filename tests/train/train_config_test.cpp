@@ -48,6 +48,18 @@ TEST(TrainConfig, ThePhotometricFutureWeightFollowsFutureUnlessGiven) {
   EXPECT_DOUBLE_EQ(parse_train_config(own.to_json(), "again").losses.photometric_future, 1.0);
 }
 
+// The residual warp is off unless a config asks for it, and only a config that asks records it, so
+// the stored configs of the stages before it read back exactly as they were written.
+TEST(TrainConfig, TheResidualWarpIsOffUnlessAskedAndRecordedOnlyWhereOn) {
+  const TrainConfig older = parse_train_config(std::string("{") + kModel + "}", "old.json");
+  EXPECT_FALSE(older.losses.residual_warp);
+  EXPECT_EQ(older.to_json().find("residual_warp"), std::string::npos);
+  const TrainConfig own =
+      parse_train_config(std::string("{") + kModel + R"(, "losses": {"residual_warp": true}})", "new.json");
+  EXPECT_TRUE(own.losses.residual_warp);
+  EXPECT_TRUE(parse_train_config(own.to_json(), "again").losses.residual_warp);
+}
+
 TEST(TrainConfig, RejectsUnknownKeysAndBadSizes) {
   auto error_of = [](const std::string& text) {
     try {

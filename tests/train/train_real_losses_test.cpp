@@ -202,6 +202,50 @@ TEST(PhotometricLoss, ItsFutureFramesAreWeighedByTheirOwnOmega) {
   EXPECT_NEAR(lfg_loss(student, targets, weights, active, 2).photometric.item<double>(), observed + 10 * future, 1e-5);
 }
 
+// The wall's points with rays bent off the pinhole, as the street students' are on real frames: each
+// point's image lands up to 1.5 px from its own pixel (more to the right and lower down).
+torch::Tensor bent_wall_points() {
+  torch::Tensor p = wall_points();
+  const torch::Tensor u = torch::arange(kW, torch::kFloat).view({1, kW}) / (kW - 1);
+  const torch::Tensor v = torch::arange(kH, torch::kFloat).view({kH, 1}) / (kH - 1);
+  p.select(-1, 0).add_(1.5 * u * u * kDepth / kFocal);
+  p.select(-1, 1).add_((0.5 + v) * kDepth / kFocal);
+  return p;
+}
+
+TEST(ResidualWarp, IsTheIdentityForAStillCameraHoweverTheRaysAreBent) {
+  const torch::Tensor source = texture(0).unsqueeze(0), focal = torch::full({1}, kFocal);
+  const torch::Tensor still = torch::eye(4).unsqueeze(0), bent = bent_wall_points().unsqueeze(0);
+  EXPECT_LT((warp_source(source, bent, still, focal, Warp::kResidual) - source).abs().max().item<double>(), 1e-5);
+  // Projected, the bent rays shift the image though nothing moved.
+  EXPECT_GT((warp_source(source, bent, still, focal, Warp::kProjected) - source).abs().max().item<double>(), 0.05);
+}
+
+TEST(ResidualWarp, MovesEachPixelByTheMotionOfItsPoint) {
+  // The wall's true pinhole: both warps are the same. Bent rays: the residual warp still rebuilds
+  // the 2 px sideways shift exactly, the projected one does not.
+  const torch::Tensor source = texture(kFocal * kShift / kDepth).unsqueeze(0), target = texture(0).unsqueeze(0);
+  const torch::Tensor to_source = camera_at(kShift).unsqueeze(0), focal = torch::full({1}, kFocal);
+  const torch::Tensor pinhole = wall_points().unsqueeze(0), bent = bent_wall_points().unsqueeze(0);
+  EXPECT_LT((warp_source(source, pinhole, to_source, focal, Warp::kResidual) -
+             warp_source(source, pinhole, to_source, focal, Warp::kProjected)).abs().max().item<double>(), 1e-5);
+  EXPECT_LT((warp_source(source, bent, to_source, focal, Warp::kResidual) - target).abs().max().item<double>(), 1e-4);
+  EXPECT_GT((warp_source(source, bent, to_source, focal, Warp::kProjected) - target).abs().max().item<double>(), 0.05);
+  // And the loss: zero for the right motion with bent rays, growing with the pose error (the camera's
+  // focal given, as the bent rays imply another).
+  const torch::Tensor frames = torch::stack({texture(0), texture(kFocal * kShift / kDepth)}).unsqueeze(0);
+  const torch::Tensor points = torch::stack({bent_wall_points(), bent_wall_points()}).unsqueeze(0);
+  PhotometricWeights residual;
+  residual.warp = Warp::kResidual;
+  auto loss = [&](double x) {
+    const torch::Tensor poses = torch::stack({camera_at(0), camera_at(x)}).unsqueeze(0);
+    return photometric_loss(points, poses, frames, residual, torch::full({1}, kFocal)).mean().item<double>();
+  };
+  EXPECT_LT(loss(-kShift), 1e-5);
+  EXPECT_GT(loss(-kShift * 1.25), 1e-3);
+  EXPECT_GT(loss(-kShift * 1.5), loss(-kShift * 1.25));
+}
+
 TEST(DepthConsistency, IsZeroForAgreeingDepthsAndMeasuresAScaleDrift) {
   const torch::Tensor to_source = camera_at(-kShift).unsqueeze(0), focal = torch::full({1}, kFocal);
   const torch::Tensor target = wall_points().unsqueeze(0);
