@@ -42,8 +42,19 @@ void LossLog::load_csv(const std::filesystem::path& path, int before_step) {
   if (!in) throw file_error(path.string(), "cannot open the loss log");
   std::string line;
   std::getline(in, line);
-  const size_t columns = 6 + names_.size();
-  if (split_csv(line).size() != columns) throw file_error(path.string(), "header does not match the loss terms");
+  // Terms by name: a log written before a term existed resumes with that term 0 in its old rows.
+  const std::vector<std::string> header = split_csv(line);
+  const std::vector<std::string> fixed{"step", "split", "stage", "lr", "total"};
+  if (header.size() < fixed.size() + 1 || !std::equal(fixed.begin(), fixed.end(), header.begin()) ||
+      header.back() != "seconds")
+    throw file_error(path.string(), "header does not match the loss terms");
+  std::vector<long> column(names_.size(), -1);
+  for (size_t c = fixed.size(); c + 1 < header.size(); ++c) {
+    const auto it = std::find(names_.begin(), names_.end(), header[c]);
+    if (it == names_.end()) throw file_error(path.string(), "header has the unknown loss term '" + header[c] + "'");
+    column[static_cast<size_t>(it - names_.begin())] = static_cast<long>(c);
+  }
+  const size_t columns = header.size();
   rows_.clear();
   int line_number = 1;
   while (std::getline(in, line)) {
@@ -57,7 +68,7 @@ void LossLog::load_csv(const std::filesystem::path& path, int before_step) {
       r.stage = cells[2];
       r.lr = std::stod(cells[3]);
       r.total = std::stod(cells[4]);
-      for (size_t i = 0; i < names_.size(); ++i) r.terms.push_back(std::stod(cells[5 + i]));
+      for (long c : column) r.terms.push_back(c < 0 ? 0.0 : std::stod(cells[static_cast<size_t>(c)]));
       r.seconds = std::stod(cells.back());
     } catch (const std::exception&) {
       throw file_error(path.string(), "line " + std::to_string(line_number) + " has a bad number");

@@ -23,7 +23,8 @@ class LossLog {
   void add(LossRow row) { rows_.push_back(std::move(row)); }
   const std::vector<LossRow>& rows() const { return rows_; }
   // Reads a CSV written by save_csv, keeping rows of steps before `before_step` (a resumed run
-  // rewrites what came after its checkpoint). Throws lfg::Error naming the file when malformed.
+  // rewrites what came after its checkpoint). Terms are read by their column names, so a log written
+  // before a term existed reads with that term 0. Throws lfg::Error naming the file when malformed.
   void load_csv(const std::filesystem::path& path, int before_step);
   void save_csv(const std::filesystem::path& path) const;  // atomic
   void save_plot(const std::filesystem::path& path) const; // PNG, atomic

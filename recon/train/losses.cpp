@@ -4,6 +4,7 @@
 
 #include "recon/semantics.h"
 #include "recon/train/photometric_loss.h"
+#include "recon/train/road_geometry_loss.h"
 #include "recon/train/pinhole_loss.h"
 
 namespace lfg::train {
@@ -40,6 +41,18 @@ torch::Tensor combine_flagged_frames(const torch::Tensor& per_frame, const torch
 }
 
 torch::Tensor zero_like_loss(const torch::Tensor& reference) { return torch::zeros({}, reference.options()); }
+
+// Each pixel's class where the targets state one (the teacher's class over 0.5, or a partial label that
+// allows a single class), -1 elsewhere: [B,F,H,W]. Undefined where the targets have no classes.
+torch::Tensor known_classes(const TeacherTargets& t) {
+  if (t.semantics.defined()) {
+    const auto [p, c] = t.semantics.max(-1);
+    return torch::where(p > 0.5, c, torch::full_like(c, -1));
+  }
+  if (!t.allowed.defined()) return {};
+  const torch::Tensor c = t.allowed.argmax(-1);
+  return torch::where(t.allowed.sum(-1) == 1, c, torch::full_like(c, -1));
+}
 
 // Relative transforms of all pairs i < j of [B,F,4,4] camera-to-world poses: R_i^T R_j and
 // R_i^T (t_j - t_i), each [B,P,3,3] and [B,P,3].
@@ -80,13 +93,13 @@ torch::Tensor huber(const torch::Tensor& x, double delta) {
 }  // namespace
 
 const std::vector<std::string>& LossTerms::names() {
-  static const std::vector<std::string> n{"points", "confidence", "pose", "segmentation", "motion", "photometric", "rays"};
+  static const std::vector<std::string> n{"points", "confidence", "pose", "segmentation", "motion", "photometric", "rays", "road"};
   return n;
 }
 
 std::vector<double> LossTerms::values() const {
   std::vector<double> v;
-  for (const torch::Tensor* t : {&points, &confidence, &pose, &segmentation, &motion, &photometric, &rays})
+  for (const torch::Tensor* t : {&points, &confidence, &pose, &segmentation, &motion, &photometric, &rays, &road})
     v.push_back(t->defined() ? t->item<double>() : 0.0);
   return v;
 }
@@ -260,8 +273,18 @@ LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets,
   if (active.rays && !targets.local_points.defined())
     terms.rays =
         weights.rays * combine_frames(pinhole_loss(student.local_points, targets.focal), observed, weights.future);
+  terms.road = zero;
+  if (weights.road_geometry > 0 && !targets.local_points.defined()) {
+    const torch::Tensor classes = known_classes(targets);
+    if (classes.defined()) {
+      torch::Tensor has;
+      const torch::Tensor per_frame = road_geometry_loss(student.local_points, classes, &has);
+      // A predicted frame's road is as much a plane as an observed one's: omega 1.
+      terms.road = weights.road_geometry * combine_flagged_frames(per_frame, has, observed, 1.0);
+    }
+  }
   terms.total = terms.points + terms.confidence + terms.pose + terms.segmentation + terms.motion + terms.photometric +
-                terms.rays;
+                terms.rays + terms.road;
   return terms;
 }
 

@@ -69,6 +69,7 @@ struct LossWeights {
   double geometry = 0.0;        // depth consistency between neighbouring real frames (photometric_loss.h)
   double rays = 0.0;            // centred-pinhole rays on frames without a geometry teacher (pinhole_loss.h)
   Warp warp = Warp::kProjected; // how the photometric term moves a pixel into its neighbour
+  double road_geometry = 0.0;   // road-plane and road-contact depth on frames without a geometry teacher (road_geometry_loss.h)
   // road, vehicle, person, traffic light, traffic sign, sky, background
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };
@@ -83,7 +84,7 @@ struct ActiveLosses {
 // One scalar tensor per term, each already combined as current + omega * future and multiplied by
 // its weight; total is their sum. A term that is off is a zero tensor.
 struct LossTerms {
-  torch::Tensor total, points, confidence, pose, segmentation, motion, photometric, rays;
+  torch::Tensor total, points, confidence, pose, segmentation, motion, photometric, rays, road;
   static const std::vector<std::string>& names();  // "points", "confidence", ... (not "total")
   std::vector<double> values() const;              // in names() order
 };

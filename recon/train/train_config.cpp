@@ -248,7 +248,9 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     l.get("geometry_consistency", c.losses.geometry_consistency);
     l.get("rays", c.losses.rays);
     l.get("residual_warp", c.losses.residual_warp);
+    l.get("road_geometry", c.losses.road_geometry);
     if (!(c.losses.ssim >= 0 && c.losses.ssim <= 1)) l.fail("ssim", "must be in [0, 1]");
+    if (!(c.losses.road_geometry >= 0)) l.fail("road_geometry", "must be 0 or more");
   }
   if (r.has("data")) {
     ObjectReader d(r.child("data"), "data", source);
@@ -400,6 +402,7 @@ std::string TrainConfig::to_json() const {
   // Only where they act, so the states of older runs read the same with or without the keys.
   if (model.street_encoder() && !freeze_encoder) j["encoder_lr_scale"] = encoder_lr_scale;
   if (losses.residual_warp) j["losses"]["residual_warp"] = true;
+  if (losses.road_geometry != 0) j["losses"]["road_geometry"] = losses.road_geometry;
   return j.dump(1);
 }
 

@@ -56,6 +56,7 @@ LossWeights weights_of(const LossConfig& l) {
   w.geometry = l.geometry_consistency;
   w.rays = l.rays;
   w.warp = l.residual_warp ? Warp::kResidual : Warp::kProjected;
+  w.road_geometry = l.road_geometry;
   return w;
 }
 

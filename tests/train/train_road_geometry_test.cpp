@@ -1,0 +1,102 @@
+// The road-geometry loss on a level camera 1.5 units above a flat road (camera y down): the road's
+// depth where each ray meets the plane, a car's where its column touches the road, and nothing
+// where the road is not in sight.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "recon/train/road_geometry_loss.h"
+
+namespace lfg::train {
+namespace {
+
+constexpr int kH = 48, kW = 64;
+constexpr double kFocal = 60, kHeight = 1.5, kFar = 80;
+constexpr int64_t kBackground = 6;
+
+// Depth of the road at row v (rows below the horizon at the image's centre row).
+double road_depth(int v) { return kHeight * kFocal / (v - (kH - 1) * 0.5); }
+
+struct Frame {
+  torch::Tensor points = torch::empty({kH, kW, 3});
+  torch::Tensor classes = torch::full({kH, kW}, kBackground, torch::kLong);
+  void put(int v, int u, double z, int64_t c) {
+    points[v][u][0] = (u - (kW - 1) * 0.5) * z / kFocal;
+    points[v][u][1] = (v - (kH - 1) * 0.5) * z / kFocal;
+    points[v][u][2] = z;
+    classes[v][u] = c;
+  }
+};
+
+// Road below the horizon (rows 26 and down: nearer than 69 units), a wall at kFar above it.
+Frame flat_road() {
+  Frame f;
+  for (int v = 0; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) {
+      if (v >= 26) f.put(v, u, road_depth(v), kRoadClass);
+      else f.put(v, u, kFar, kBackground);
+    }
+  return f;
+}
+
+TEST(RoadGeometryLoss, AFlatRoadIsItsOwnTarget) {
+  const Frame f = flat_road();
+  const torch::Tensor target = road_geometry_targets(f.points, f.classes);
+  for (int v : {26, 30, 40, 47})
+    EXPECT_NEAR(target[v][10].item<double>() / road_depth(v), 1.0, 1e-4) << "row " << v;
+  EXPECT_EQ(target[10][10].item<double>(), 0.0);  // not road: no target
+  torch::Tensor has;
+  EXPECT_LT(road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), &has).item<double>(), 1e-4);
+  EXPECT_EQ(has.item<double>(), 1.0);
+}
+
+TEST(RoadGeometryLoss, AFarRoadSqueezedNearIsPulledBackToThePlane) {
+  // The student's fault on real frames: the road's depth right near the camera, too near far off.
+  // Depth z' = z for z <= 8, 8 (z / 8)^0.5 beyond; the nearer half of the road (rows 37-47) is right.
+  Frame f = flat_road();
+  for (int v = 26; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) {
+      const double z = road_depth(v);
+      f.put(v, u, z <= 8 ? z : 8 * std::sqrt(z / 8), kRoadClass);
+    }
+  const torch::Tensor target = road_geometry_targets(f.points, f.classes);
+  EXPECT_NEAR(target[47][5].item<double>() / road_depth(47), 1.0, 1e-3);
+  EXPECT_NEAR(target[28][5].item<double>() / road_depth(28), 1.0, 1e-3);  // 20 units, predicted at 12.6
+  torch::Tensor has;
+  EXPECT_GT(road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), &has).item<double>(), 0.1);
+}
+
+TEST(RoadGeometryLoss, ACarHasTheDepthOfItsRoadContactAndOnlyWhereItTouchesTheRoad) {
+  Frame f = flat_road();
+  // A car's back at depth 10 in columns 20-29: it stands on the road at the row where the road is 10
+  // deep, and rises 8 rows; the student thinks it 20 deep. Columns 40-49: a car above a strip of
+  // background, so its contact is not seen.
+  const int bottom = static_cast<int>(std::floor((kH - 1) * 0.5 + kHeight * kFocal / 10.0));
+  for (int v = bottom - 8; v <= bottom; ++v)
+    for (int u = 20; u < 30; ++u) f.put(v, u, 20.0, kVehicleClass);
+  for (int v = 30; v <= 34; ++v)
+    for (int u = 40; u < 50; ++u) f.put(v, u, 20.0, v == 34 ? kBackground : kVehicleClass);
+  const torch::Tensor target = road_geometry_targets(f.points, f.classes);
+  for (int v : {bottom - 8, bottom - 3, bottom})
+    EXPECT_NEAR(target[v][25].item<double>(), road_depth(bottom + 1), 1e-3) << "row " << v;
+  EXPECT_NEAR(road_depth(bottom + 1) / 10.0, 1.0, 0.1);  // the contact row is the car's own depth
+  EXPECT_EQ(target[32][45].item<double>(), 0.0);
+}
+
+TEST(RoadGeometryLoss, TooLittleRoadOrAWrongMaskTeachesNothing) {
+  Frame f;
+  for (int v = 0; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) f.put(v, u, 10.0, v >= 47 && u < 20 ? kRoadClass : kBackground);  // 0.6 % road
+  EXPECT_EQ(road_geometry_targets(f.points, f.classes).abs().sum().item<double>(), 0.0);
+  // "Road" on a wall facing the camera (its normal along the view, not down): no plane.
+  for (int v = 0; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) f.put(v, u, 10.0, kRoadClass);
+  EXPECT_EQ(road_geometry_targets(f.points, f.classes).abs().sum().item<double>(), 0.0);
+  torch::Tensor has;
+  road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), &has);
+  EXPECT_EQ(has.item<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace lfg::train
