@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <cmath>
+
 namespace lfg::train {
 namespace {
 
@@ -10,8 +12,22 @@ constexpr double kMinRoadFraction = 0.02;  // less road than this fits no plane 
 // A ray that meets the plane beyond this many times the road's median depth is at the horizon, where
 // the intersection is too sensitive to the fit to teach anything.
 constexpr double kMaxDepthOverMedian = 30.0;
-// The road's normal within 60 degrees of the camera's down axis; any other fit is of a wrong mask.
-constexpr double kMinNormalDown = 0.5;
+// The fitted plane is turned to within 10 degrees of the camera's down axis: a dash camera looks along
+// the road. A free fit let the student escape into a road that is a wall at one depth, which is a plane
+// too, and a gate on the normal then left that wall without a target (lfg-street-8's first run: by step
+// 600 the nearer road's fitted normal was along the view on kitti-seq1, and LiDAR AbsRel went 0.290 ->
+// 0.507). Turned, a wall is pulled back to a road.
+constexpr double kMaxTiltDegrees = 10.0;
+
+// `normal` (unit) turned towards the camera's down axis (0, 1, 0) until the
+// angle between them is at most kMaxTiltDegrees.
+torch::Tensor limit_tilt(const torch::Tensor& normal) {
+  const torch::Tensor down = torch::tensor({0.0, 1.0, 0.0}, normal.options());
+  const double cos_max = std::cos(kMaxTiltDegrees * M_PI / 180.0);
+  if (normal.dot(down).item<double>() >= cos_max) return normal;
+  const torch::Tensor side = normal - normal.dot(down) * down;
+  return down * cos_max + side / side.norm() * std::sqrt(1 - cos_max * cos_max);
+}
 
 }  // namespace
 
@@ -33,7 +49,9 @@ torch::Tensor road_geometry_targets(const torch::Tensor& points_in, const torch:
     normal = -normal;
     distance = -distance;
   }
-  if (!(distance > 0) || normal[1].item<double>() < kMinNormalDown) return target;
+  normal = limit_tilt(normal);
+  distance = torch::matmul(nearer, normal).median().item<double>();
+  if (!(distance > 0)) return target;
   // Where each pixel's ray meets the plane.
   const torch::Tensor rays = points / z.clamp_min(kMinDepth).unsqueeze(-1);
   const torch::Tensor along = torch::matmul(rays, normal);

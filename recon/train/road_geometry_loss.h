@@ -11,7 +11,9 @@
 //
 // The plane is fitted to the student's own points (no camera height or pitch needed, scale-free): the
 // nearer half of the road pixels by the student's depth, where its depth is closest to right, by least
-// squares (the normal is the covariance's smallest eigenvector). The targets are detached: the depth
+// squares (the normal is the covariance's smallest eigenvector), its normal then kept within 10 degrees
+// of the camera's down axis (a road seen by a dash camera; a free fit let the road become a wall), and
+// its distance the median of the nearer half's. The targets are detached: the depth
 // moves to the plane, the plane does not move to the depth. The loss is the mean |log z - log z*| over
 // the pixels that have a target.
 #include <torch/types.h>

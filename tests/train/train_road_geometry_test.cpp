@@ -84,18 +84,29 @@ TEST(RoadGeometryLoss, ACarHasTheDepthOfItsRoadContactAndOnlyWhereItTouchesTheRo
   EXPECT_EQ(target[32][45].item<double>(), 0.0);
 }
 
-TEST(RoadGeometryLoss, TooLittleRoadOrAWrongMaskTeachesNothing) {
+TEST(RoadGeometryLoss, TooLittleRoadTeachesNothing) {
   Frame f;
   for (int v = 0; v < kH; ++v)
     for (int u = 0; u < kW; ++u) f.put(v, u, 10.0, v >= 47 && u < 20 ? kRoadClass : kBackground);  // 0.6 % road
   EXPECT_EQ(road_geometry_targets(f.points, f.classes).abs().sum().item<double>(), 0.0);
-  // "Road" on a wall facing the camera (its normal along the view, not down): no plane.
-  for (int v = 0; v < kH; ++v)
-    for (int u = 0; u < kW; ++u) f.put(v, u, 10.0, kRoadClass);
-  EXPECT_EQ(road_geometry_targets(f.points, f.classes).abs().sum().item<double>(), 0.0);
   torch::Tensor has;
   road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), &has);
   EXPECT_EQ(has.item<double>(), 0.0);
+}
+
+// The escape a free plane fit allowed: the road made a wall at one depth (a plane facing the camera).
+// The plane is kept within 10 degrees of the camera's down axis, so the wall's road still gets the
+// targets of a road: deeper towards the horizon, 1.5-2x from the bottom row to row 30.
+TEST(RoadGeometryLoss, ARoadMadeAWallIsPulledBackToARoad) {
+  Frame f = flat_road();
+  for (int v = 26; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) f.put(v, u, 5.0, kRoadClass);
+  const torch::Tensor target = road_geometry_targets(f.points, f.classes);
+  const double bottom = target[47][30].item<double>(), higher = target[30][30].item<double>();
+  ASSERT_GT(bottom, 0.0);
+  EXPECT_GT(higher / bottom, 1.5);
+  // A road seen 10 degrees off: the ratio a flat road has, within the tilt's reach.
+  EXPECT_LT(higher / bottom, 2 * road_depth(30) / road_depth(47));
 }
 
 }  // namespace
