@@ -49,7 +49,7 @@ TEST(TrainTrainer, StepsOnAFixedBatchLowerEveryLoss) {
   EXPECT_LT(after.total, before.total);
   for (size_t i = 0; i < before.terms.size(); ++i) {
     const std::string& name = Trainer::term_names()[i];
-    if (name == "photometric" || name == "rays") {  // real frames only: zero on a synthetic batch
+    if (name == "photometric" || name == "rays" || name == "road") {  // real frames only: zero on a synthetic batch
       EXPECT_EQ(before.terms[i], 0);
       continue;
     }
@@ -69,7 +69,7 @@ TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
                            video.string() + R"("], "video_max_stride": 8, "mix": {"base": 1, "camvid": 1, "video": 1})";
   const TrainConfig config = parse_train_config(
       tiny_config(R"(, "stages": [{"name": "all", "steps": 200}], "augment": {"enabled": false},
-                     "optimizer": {"lr": 0.003, "warmup_steps": 0}, "losses": {"rays": 0.5})",
+                     "optimizer": {"lr": 0.003, "warmup_steps": 0}, "losses": {"rays": 0.5, "road_geometry": 0.5})",
                   data),
       "tiny");
   TrainOptions options;
@@ -93,9 +93,10 @@ TEST(TrainTrainer, StepsOnAFixedRealBatchLowerItsLosses) {
   const std::vector<TrainSample> synthetic = batch_of("synthetic");
   ASSERT_FALSE(synthetic.empty());
   for (int i = 0; i < 30; ++i) trainer.train_step(synthetic);
-  // CamVid's labels teach semantics and, where a label cannot move, motion; video teaches photometry;
-  // neither has a geometry teacher, so both keep the rays a pinhole.
-  const std::map<std::string, std::set<std::string>> taught{{"segmentation", {"segmentation", "motion", "rays"}},
+  // CamVid's labels teach semantics and, where a label cannot move, motion, and their road and cars
+  // the road geometry; video (here without a teacher, so without classes) teaches photometry; neither
+  // has a geometry teacher, so both keep the rays a pinhole.
+  const std::map<std::string, std::set<std::string>> taught{{"segmentation", {"segmentation", "motion", "rays", "road"}},
                                                             {"photometric", {"photometric", "rays"}}};
   for (const auto& [kind, terms] : taught) {
     const std::vector<TrainSample> batch = batch_of(kind);
