@@ -4,8 +4,8 @@
 
 #include "recon/semantics.h"
 #include "recon/train/photometric_loss.h"
-#include "recon/train/road_geometry_loss.h"
 #include "recon/train/pinhole_loss.h"
+#include "recon/train/road_geometry_loss.h"
 
 namespace lfg::train {
 namespace F = torch::nn::functional;

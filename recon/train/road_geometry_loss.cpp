@@ -26,7 +26,9 @@ torch::Tensor limit_tilt(const torch::Tensor& normal) {
   const double cos_max = std::cos(kMaxTiltDegrees * M_PI / 180.0);
   if (normal.dot(down).item<double>() >= cos_max) return normal;
   const torch::Tensor side = normal - normal.dot(down) * down;
-  return down * cos_max + side / side.norm() * std::sqrt(1 - cos_max * cos_max);
+  const double side_norm = side.norm().item<double>();
+  if (side_norm < 1e-9) return down;  // a normal straight up: no side to lean to
+  return down * cos_max + side / side_norm * std::sqrt(1 - cos_max * cos_max);
 }
 
 }  // namespace
