@@ -4,10 +4,15 @@
 
 #include <cmath>
 
+#include "recon/semantics.h"
+
 namespace lfg::train {
 namespace {
 
 constexpr double kMinDepth = 1e-3;
+constexpr int64_t kRoad = static_cast<int64_t>(SemanticClass::Road);
+// Cars and people stand on the road: the classes that can move.
+bool stands_on_road(int64_t c) { return c >= 0 && c < kNumClasses && can_move(static_cast<SemanticClass>(c)); }
 constexpr double kMinRoadFraction = 0.02;  // less road than this fits no plane worth trusting
 // A ray that meets the plane beyond this many times the road's median depth is at the horizon, where
 // the intersection is too sensitive to the fit to teach anything.
@@ -39,7 +44,7 @@ torch::Tensor road_geometry_targets(const torch::Tensor& points_in, const torch:
   const int64_t h = points.size(0), w = points.size(1);
   torch::Tensor target = torch::zeros({h, w}, torch::kFloat);
   const torch::Tensor z = points.select(-1, 2);
-  const torch::Tensor road = (classes == kRoadClass) & (z > kMinDepth);
+  const torch::Tensor road = (classes == kRoad) & (z > kMinDepth);
   if (road.sum().item<int64_t>() < kMinRoadFraction * h * w) return target;
   const double median = z.masked_select(road).median().item<double>();
   const torch::Tensor nearer = points.index({road & (z <= median)});  // [n,3]
@@ -67,12 +72,11 @@ torch::Tensor road_geometry_targets(const torch::Tensor& points_in, const torch:
     double contact = 0;  // the road depth under the current run of object pixels (0: none seen)
     for (int64_t v = h - 1; v >= 0; --v) {
       const int64_t c = cls[v][u];
-      if (c == kRoadClass) {
+      if (c == kRoad) {
         out[v][u] = static_cast<float>(plane[v][u]);
-      } else if (c == kVehicleClass || c == kPersonClass) {
+      } else if (stands_on_road(c)) {
         // A run's bottom pixel: it stands on the road only if the pixel below is road.
-        if (v == h - 1 || (cls[v + 1][u] != kVehicleClass && cls[v + 1][u] != kPersonClass))
-          contact = v + 1 < h && cls[v + 1][u] == kRoadClass ? plane[v + 1][u] : 0;
+        if (v == h - 1 || !stands_on_road(cls[v + 1][u])) contact = v + 1 < h && cls[v + 1][u] == kRoad ? plane[v + 1][u] : 0;
         out[v][u] = static_cast<float>(contact);
       }
     }

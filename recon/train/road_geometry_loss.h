@@ -7,7 +7,7 @@
 // Why: against kitti-raw-lidar's LiDAR (measuring only) the street students' road depth, relative to
 // the clip's median scale, falls from 0.79 of the truth at 0-8 m to 0.30 at 40-80 m, and their cars'
 // from 1.26 to 0.23 (lfg-street-7 at step 500): the far scene is squeezed near, which is most of the
-// AbsRel of 0.29. The photometric loss did not correct it in six stages.
+// AbsRel of 0.29. The photometric loss did not correct it in stages 1-7.
 //
 // The plane is fitted to the student's own points (no camera height or pitch needed, scale-free): the
 // nearer half of the road pixels by the student's depth, where its depth is closest to right, by least
@@ -20,12 +20,9 @@
 
 namespace lfg::train {
 
-// The classes the loss reads (LFG's 7-class order).
-inline constexpr int64_t kRoadClass = 0, kVehicleClass = 1, kPersonClass = 2;
-
-// local_points [B,F,H,W,3] camera-frame points; classes [B,F,H,W] int64 class per pixel, -1 where
-// unknown. Returns the per-frame loss [B,F] and, in *has_target [B,F] (float 0/1), the frames that had
-// road enough to fit a plane (at least 2 % of the pixels).
+// local_points [B,F,H,W,3] camera-frame points; classes [B,F,H,W] int64 class per pixel (SemanticClass,
+// recon/semantics.h), -1 where unknown. Returns the per-frame loss [B,F] and, in *has_target [B,F]
+// (float 0/1), the frames with any target: road enough to fit a plane (at least 2 % of the pixels).
 torch::Tensor road_geometry_loss(const torch::Tensor& local_points, const torch::Tensor& classes,
                                  torch::Tensor* has_target);
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "recon/semantics.h"
 #include "recon/train/road_geometry_loss.h"
 
 namespace lfg::train {
@@ -13,7 +14,9 @@ namespace {
 
 constexpr int kH = 48, kW = 64;
 constexpr double kFocal = 60, kHeight = 1.5, kFar = 80;
-constexpr int64_t kBackground = 6;
+constexpr int64_t kRoadClass = static_cast<int64_t>(SemanticClass::Road);
+constexpr int64_t kVehicleClass = static_cast<int64_t>(SemanticClass::Vehicle);
+constexpr int64_t kBackground = static_cast<int64_t>(SemanticClass::Background);
 
 // Depth of the road at row v (rows below the horizon at the image's centre row).
 double road_depth(int v) { return kHeight * kFocal / (v - (kH - 1) * 0.5); }
