@@ -278,7 +278,7 @@ LossTerms lfg_loss(const StudentOutputs& student, const TeacherTargets& targets,
     const torch::Tensor classes = known_classes(targets);
     if (classes.defined()) {
       torch::Tensor has;
-      const torch::Tensor per_frame = road_geometry_loss(student.local_points, classes, &has);
+      const torch::Tensor per_frame = road_geometry_loss(student.local_points, classes, weights.road_weighting, &has);
       // A predicted frame's road is as much a plane as an observed one's: omega 1.
       terms.road = weights.road_geometry * combine_flagged_frames(per_frame, has, observed, 1.0);
     }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "recon/train/photometric_loss.h"
+#include "recon/train/road_geometry_loss.h"
 
 namespace lfg::train {
 
@@ -70,6 +71,7 @@ struct LossWeights {
   double rays = 0.0;            // centred-pinhole rays on frames without a geometry teacher (pinhole_loss.h)
   Warp warp = Warp::kProjected; // how the photometric term moves a pixel into its neighbour
   double road_geometry = 0.0;   // road-plane and road-contact depth on frames without a geometry teacher (road_geometry_loss.h)
+  RoadWeighting road_weighting = RoadWeighting::kPerPixel;
   // road, vehicle, person, traffic light, traffic sign, sky, background
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };

@@ -85,7 +85,7 @@ torch::Tensor road_geometry_targets(const torch::Tensor& points_in, const torch:
 }
 
 torch::Tensor road_geometry_loss(const torch::Tensor& local_points, const torch::Tensor& classes,
-                                 torch::Tensor* has_target) {
+                                 RoadWeighting weighting, torch::Tensor* has_target) {
   const int64_t b = local_points.size(0), f = local_points.size(1);
   std::vector<torch::Tensor> targets;
   for (int64_t i = 0; i < b; ++i)
@@ -97,7 +97,10 @@ torch::Tensor road_geometry_loss(const torch::Tensor& local_points, const torch:
   const torch::Tensor error = (torch::log(z) - torch::log(target.clamp_min(kMinDepth))).abs() * mask;
   const torch::Tensor count = mask.sum({2, 3});
   if (has_target) *has_target = (count > 0).to(local_points.scalar_type());
-  return error.sum({2, 3}) / count.clamp_min(1.0);
+  if (weighting == RoadWeighting::kPerPixel) return error.sum({2, 3}) / count.clamp_min(1.0);
+  const torch::Tensor row_count = mask.sum(3);  // [B,F,H]
+  const torch::Tensor row_mean = error.sum(3) / row_count.clamp_min(1.0);
+  return row_mean.sum(2) / (row_count > 0).to(local_points.scalar_type()).sum(2).clamp_min(1.0);
 }
 
 }  // namespace lfg::train

@@ -15,16 +15,21 @@
 // of the camera's down axis (a road seen by a dash camera; a free fit let the road become a wall), and
 // its distance the median of the nearer half's. The targets are detached: the depth
 // moves to the plane, the plane does not move to the depth. The loss is the mean |log z - log z*| over
-// the pixels that have a target.
+// the pixels that have a target, or (RoadWeighting::kPerRow) the mean over image rows of each row's
+// mean: the road narrows to the horizon, so per pixel the near rows outweigh the far ones many times,
+// and lfg-street-8 (per pixel) learned the near road (AbsRel 0.07 at 0-8 m) but left the road at
+// 15-25 m at 0.56 of the truth.
 #include <torch/types.h>
 
 namespace lfg::train {
+
+enum class RoadWeighting { kPerPixel, kPerRow };
 
 // local_points [B,F,H,W,3] camera-frame points; classes [B,F,H,W] int64 class per pixel (SemanticClass,
 // recon/semantics.h), -1 where unknown. Returns the per-frame loss [B,F] and, in *has_target [B,F]
 // (float 0/1), the frames with any target: road enough to fit a plane (at least 2 % of the pixels).
 torch::Tensor road_geometry_loss(const torch::Tensor& local_points, const torch::Tensor& classes,
-                                 torch::Tensor* has_target);
+                                 RoadWeighting weighting, torch::Tensor* has_target);
 
 // The part, for tests: the depth targets [H,W] (0 where none) of one frame's points [H,W,3] (detached,
 // CPU float) and classes [H,W].

@@ -249,6 +249,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     l.get("rays", c.losses.rays);
     l.get("residual_warp", c.losses.residual_warp);
     l.get("road_geometry", c.losses.road_geometry);
+    l.get("road_geometry_per_row", c.losses.road_geometry_per_row);
     if (!(c.losses.ssim >= 0 && c.losses.ssim <= 1)) l.fail("ssim", "must be in [0, 1]");
     if (!(c.losses.road_geometry >= 0)) l.fail("road_geometry", "must be 0 or more");
   }
@@ -403,6 +404,7 @@ std::string TrainConfig::to_json() const {
   if (model.street_encoder() && !freeze_encoder) j["encoder_lr_scale"] = encoder_lr_scale;
   if (losses.residual_warp) j["losses"]["residual_warp"] = true;
   if (losses.road_geometry != 0) j["losses"]["road_geometry"] = losses.road_geometry;
+  if (losses.road_geometry_per_row) j["losses"]["road_geometry_per_row"] = true;
   return j.dump(1);
 }
 

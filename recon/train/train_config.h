@@ -73,6 +73,7 @@ struct LossConfig {  // see recon/train/losses.h
   double photometric_future = 10.0;  // the photometric term's omega; `future` unless the config says
   double rays = 0.0;  // pinhole rays on frames without geometry targets (pinhole_loss.h; 0 = off, so older configs reproduce)
   double road_geometry = 0.0;  // road-plane and road-contact depth on real frames (road_geometry_loss.h; 0 = off)
+  bool road_geometry_per_row = false;  // that term averaged per image row (RoadWeighting::kPerRow; off: older configs reproduce)
   bool residual_warp = false;  // the photometric warp by the motion alone (photometric_loss.h's Warp; off: older configs reproduce)
   std::array<double, 7> class_weights{0.5, 1.2, 1.6, 1.8, 1.8, 0.3, 0.2};
 };

@@ -57,6 +57,7 @@ LossWeights weights_of(const LossConfig& l) {
   w.rays = l.rays;
   w.warp = l.residual_warp ? Warp::kResidual : Warp::kProjected;
   w.road_geometry = l.road_geometry;
+  w.road_weighting = l.road_geometry_per_row ? RoadWeighting::kPerRow : RoadWeighting::kPerPixel;
   return w;
 }
 

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "recon/error.h"
 #include "recon/train/augment.h"
@@ -48,16 +51,22 @@ TEST(TrainConfig, ThePhotometricFutureWeightFollowsFutureUnlessGiven) {
   EXPECT_DOUBLE_EQ(parse_train_config(own.to_json(), "again").losses.photometric_future, 1.0);
 }
 
-// The residual warp is off unless a config asks for it, and only a config that asks records it, so
-// the stored configs of the stages before it read back exactly as they were written.
-TEST(TrainConfig, TheResidualWarpIsOffUnlessAskedAndRecordedOnlyWhereOn) {
+// The switches a later stage turned on (the residual warp, the road term per row) are off unless a
+// config asks for them, and only a config that asks records them, so the stored configs of the stages
+// before them read back exactly as they were written.
+TEST(TrainConfig, LaterLossSwitchesAreOffUnlessAskedAndRecordedOnlyWhereOn) {
+  const std::vector<std::pair<std::string, bool LossConfig::*>> switches = {
+      {"residual_warp", &LossConfig::residual_warp}, {"road_geometry_per_row", &LossConfig::road_geometry_per_row}};
   const TrainConfig older = parse_train_config(std::string("{") + kModel + "}", "old.json");
-  EXPECT_FALSE(older.losses.residual_warp);
-  EXPECT_EQ(older.to_json().find("residual_warp"), std::string::npos);
-  const TrainConfig own =
-      parse_train_config(std::string("{") + kModel + R"(, "losses": {"residual_warp": true}})", "new.json");
-  EXPECT_TRUE(own.losses.residual_warp);
-  EXPECT_TRUE(parse_train_config(own.to_json(), "again").losses.residual_warp);
+  for (const auto& [key, member] : switches) {
+    SCOPED_TRACE(key);
+    EXPECT_FALSE(older.losses.*member);
+    EXPECT_EQ(older.to_json().find(key), std::string::npos);
+    const TrainConfig own =
+        parse_train_config(std::string("{") + kModel + R"(, "losses": {")" + key + R"(": true}})", "new.json");
+    EXPECT_TRUE(own.losses.*member);
+    EXPECT_TRUE(parse_train_config(own.to_json(), "again").losses.*member);
+  }
 }
 
 TEST(TrainConfig, RejectsUnknownKeysAndBadSizes) {

@@ -50,7 +50,7 @@ TEST(RoadGeometryLoss, AFlatRoadIsItsOwnTarget) {
     EXPECT_NEAR(target[v][10].item<double>() / road_depth(v), 1.0, 1e-4) << "row " << v;
   EXPECT_EQ(target[10][10].item<double>(), 0.0);  // not road: no target
   torch::Tensor has;
-  EXPECT_LT(road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), &has).item<double>(), 1e-4);
+  EXPECT_LT(road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), RoadWeighting::kPerPixel, &has).item<double>(), 1e-4);
   EXPECT_EQ(has.item<double>(), 1.0);
 }
 
@@ -67,7 +67,7 @@ TEST(RoadGeometryLoss, AFarRoadSqueezedNearIsPulledBackToThePlane) {
   EXPECT_NEAR(target[47][5].item<double>() / road_depth(47), 1.0, 1e-3);
   EXPECT_NEAR(target[28][5].item<double>() / road_depth(28), 1.0, 1e-3);  // 20 units, predicted at 12.6
   torch::Tensor has;
-  EXPECT_GT(road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), &has).item<double>(), 0.1);
+  EXPECT_GT(road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), RoadWeighting::kPerPixel, &has).item<double>(), 0.1);
 }
 
 TEST(RoadGeometryLoss, ACarHasTheDepthOfItsRoadContactAndOnlyWhereItTouchesTheRoad) {
@@ -93,7 +93,7 @@ TEST(RoadGeometryLoss, TooLittleRoadTeachesNothing) {
     for (int u = 0; u < kW; ++u) f.put(v, u, 10.0, v >= 47 && u < 20 ? kRoadClass : kBackground);  // 0.6 % road
   EXPECT_EQ(road_geometry_targets(f.points, f.classes).abs().sum().item<double>(), 0.0);
   torch::Tensor has;
-  road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), &has);
+  road_geometry_loss(f.points.view({1, 1, kH, kW, 3}), f.classes.view({1, 1, kH, kW}), RoadWeighting::kPerPixel, &has);
   EXPECT_EQ(has.item<double>(), 0.0);
 }
 
@@ -110,6 +110,24 @@ TEST(RoadGeometryLoss, ARoadMadeAWallIsPulledBackToARoad) {
   EXPECT_GT(higher / bottom, 1.5);
   // A road seen 10 degrees off: the ratio a flat road has, within the tilt's reach.
   EXPECT_LT(higher / bottom, 2 * road_depth(30) / road_depth(47));
+}
+
+// A road that narrows to the horizon as on a dash camera (row v: 3 (v - 25) pixels wide, at most the
+// image's width), right near the camera and at half its depth in its six farthest rows (63 of its 757
+// pixels; the nearer half the plane is fitted to, rows 41-47, is right, so the targets are exact). Per
+// pixel those rows weigh 63/757 of the loss; per row, 6 of the 22 rows.
+TEST(RoadGeometryLoss, PerRowTheFarRoadWeighsAsMuchAsTheNearRoad) {
+  Frame f = flat_road();
+  for (int v = 0; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) {
+      if (v < 26 || u >= 3 * (v - 25)) f.put(v, u, kFar, kBackground);
+      else f.put(v, u, v <= 31 ? road_depth(v) / 2 : road_depth(v), kRoadClass);
+    }
+  const torch::Tensor points = f.points.view({1, 1, kH, kW, 3}), classes = f.classes.view({1, 1, kH, kW});
+  const double per_pixel = road_geometry_loss(points, classes, RoadWeighting::kPerPixel, nullptr).item<double>();
+  const double per_row = road_geometry_loss(points, classes, RoadWeighting::kPerRow, nullptr).item<double>();
+  EXPECT_NEAR(per_pixel, 63 * std::log(2.0) / 757, 1e-4);
+  EXPECT_NEAR(per_row, 6 * std::log(2.0) / 22, 1e-4);
 }
 
 }  // namespace
