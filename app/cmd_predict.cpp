@@ -14,6 +14,7 @@
 #include "app/model_flags.h"
 #include "app/fusion_flags.h"
 #include "app/run_clip.h"
+#include "app/depth_flags.h"
 #include "app/semantics_flags.h"
 #include "pipeline/pipeline.h"
 #include "recon/model/predictor.h"
@@ -25,6 +26,7 @@ namespace fs = std::filesystem;
 struct PredictCommand {
   ModelFlags model;
   SemanticsFlags semantics;
+  DepthFlags depth;
   std::string input, out, cache;
   ClipFlags clip;
   bool no_cache = false, half = false;
@@ -63,6 +65,7 @@ void run_predict(const PredictCommand& opt) {
   if (!opt.no_cache) options.predict.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
   options.refine = opt.pose_refine.options();
   options.semantics = opt.semantics.semantics();
+  options.depth = opt.depth.depth();
   options.last = pipeline::Stage::Refine;
   options.prediction_file = opt.out;
   options.half = opt.half;
@@ -95,6 +98,7 @@ void add_predict(CLI::App& root) {
   cmd->add_option("--out", opt->out, "Output prediction .npz")->required();
   add_model_flags(*cmd, opt->model);
   add_semantics_flags(*cmd, opt->semantics);
+  add_depth_flag(*cmd, opt->depth);
   add_model_clip_flags(*cmd, opt->clip);
   add_half_flag(*cmd, opt->half);
   cmd->add_option("--cache", opt->cache, "Per-window cache folder for resuming (default OUT.cache)");

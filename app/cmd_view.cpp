@@ -7,6 +7,7 @@
 #include "app/fusion_flags.h"
 #include "app/model_flags.h"
 #include "app/number_checks.h"
+#include "app/depth_flags.h"
 #include "app/semantics_flags.h"
 #include "pipeline/cache_location.h"
 #include "recon/error.h"
@@ -24,6 +25,7 @@ struct ViewOptions {
   double time = -1;
   ModelFlags model;
   SemanticsFlags semantics;
+  DepthFlags depth;
   ClipFlags clip{10};
   FuseCommandOptions fuse;
 };
@@ -47,6 +49,7 @@ void run_view(const ViewOptions& o) {
   run.load.pipeline.predict = to_predict_options(o.model);
   run.load.pipeline.predict.aspect = o.clip.aspect_mode();
   run.load.pipeline.semantics = o.semantics.semantics();
+  run.load.pipeline.depth = o.depth.depth();
   if (o.screenshot.empty()) run.settings_file = ui::default_settings_file();  // automation reads none
   const ui::ViewerRunReport report = ui::run_viewer(run);
   if (!o.screenshot.empty())
@@ -73,6 +76,7 @@ void add_view(CLI::App& root) {
   model_flags.model_help = "Weights for clips (.safetensors; default: the bundled model)";
   add_model_flags(*cmd, o->model, model_flags);
   add_semantics_flags(*cmd, o->semantics);
+  add_depth_flag(*cmd, o->depth);
   add_model_clip_flags(*cmd, o->clip);
   add_fusion_options(*cmd, o->fuse);  // the same fusion as `lfg4d fuse` and `lfg4d run`
   cmd->callback([o] { run_view(*o); });

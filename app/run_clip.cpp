@@ -23,6 +23,7 @@ void add_half_flag(CLI::App& cmd, bool& half) {
 void add_run_options(CLI::App& cmd, RunOptions& o) {
   add_model_flags(cmd, o.model);
   add_semantics_flags(cmd, o.semantics);
+  add_depth_flag(cmd, o.depth);
   add_model_clip_flags(cmd, o.clip_flags);
   add_half_flag(cmd, o.half);
   add_fuse_options(cmd, o.fuse);
@@ -55,6 +56,7 @@ RunSummary run_clip(const pipeline::Models& models, const fs::path& clip_path, c
   options.predict = to_predict_options(o.model);
   options.predict.aspect = o.clip_flags.aspect_mode();
   options.semantics = o.semantics.semantics();
+  options.depth = o.depth.depth();
   options.predict.cache_dir = out / "prediction.cache";
   options.prediction_file = out / "prediction.npz";
   options.half = o.half;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/clip_flags.h"
+#include "app/depth_flags.h"
 #include "app/fusion_flags.h"
 #include "app/model_flags.h"
 #include "app/semantics_flags.h"
@@ -18,6 +19,7 @@ namespace lfg::app {
 struct RunOptions {
   ModelFlags model;
   SemanticsFlags semantics;
+  DepthFlags depth;
   ClipFlags clip_flags{10};
   bool half = false;
   FuseCommandOptions fuse;

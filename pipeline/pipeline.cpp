@@ -15,6 +15,7 @@
 #include "recon/disk_usage.h"
 #include "recon/error.h"
 #include "recon/fusion/clip_colours.h"
+#include "recon/fusion/road_depth.h"
 #include "recon/fusion/scene_io.h"
 #include "recon/prediction_io.h"
 
@@ -39,6 +40,14 @@ Semantics parse_semantics(const std::string& text) {
   if (text == "model") return Semantics::Model;
   if (text == "teacher") return Semantics::Teacher;
   throw Error("unknown semantics source '" + text + "' (expected model or teacher)");
+}
+
+const char* depth_name(Depth depth) { return depth == Depth::Road ? "road" : "model"; }
+
+Depth parse_depth(const std::string& text) {
+  if (text == "model") return Depth::Model;
+  if (text == "road") return Depth::Road;
+  throw Error("unknown depth source '" + text + "' (expected model or road)");
 }
 
 Input Input::clip_file(const fs::path& path) {
@@ -235,6 +244,15 @@ class Run {
     if (result_.predict_stats.cancelled) throw Cancelled();
     result_.has_prediction = true;
     if (o_.semantics == Semantics::Teacher) teacher_semantics();
+    if (o_.depth == Depth::Road) road_depth();
+  }
+
+  void road_depth() {
+    const fusion::RoadDepthReport r = fusion::apply_road_depth(result_.prediction);
+    if (r.frames == 0) throw file_error(in_.source, "--depth road needs semantics, and the prediction has none");
+    spdlog::info("road depth: {} of {} observed frames show a road plane; {} road and {} vehicle and person pixels "
+                 "take its depth",
+                 r.frames_with_road, r.frames, r.road_pixels, r.object_pixels);
   }
 
   // The observed frames' semantics from the teacher segmenter, once per source frame (windows share

@@ -72,10 +72,17 @@ enum class Semantics { Model, Teacher };
 const char* semantics_name(Semantics semantics);  // "model" | "teacher"
 Semantics parse_semantics(const std::string& text);  // throws lfg::Error for anything else
 
+// Where the observed frames' depth comes from: the model's, or the road's where the frame shows road,
+// vehicles and people (recon/fusion/road_depth.h), set in the predict stage after the semantics.
+enum class Depth { Model, Road };
+const char* depth_name(Depth depth);  // "model" | "road"
+Depth parse_depth(const std::string& text);  // throws lfg::Error for anything else
+
 struct Options {
   ClipOptions decode;           // how the clip is read (sampling, frame rate, intrinsics)
   PredictOptions predict;       // window, size, threads, device; cache_dir keeps finished windows
   Semantics semantics = Semantics::Model;  // of the observed frames, set in the predict stage
+  Depth depth = Depth::Model;              // of the observed frames, set in the predict stage
   pose::RefineOptions refine;   // a prediction that records a refinement already is not refined again
   // fuse.camera_height 0: the height the prediction records (a KITTI calib.txt beside the frames: 1.65
   // m), else kAssumedCameraHeight, recorded as an assumption (Scene4D::scale_from).

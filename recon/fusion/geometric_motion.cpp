@@ -26,23 +26,11 @@ struct FrameRegions {
 
 constexpr float kFar = 1e4f;  // times a pixel's depth: as good as infinitely far, where only rotation moves it
 
-bool movable(uint8_t label) { return can_move(static_cast<SemanticClass>(label)); }
-
 FrameRegions regions_of(const AlignedFrame& a, const RoadPlane& plane, const GeometricMotionOptions& o) {
   FrameRegions r;
-  const size_t n = a.pixels();
   r.labels = cv::Mat::zeros(a.height, a.width, CV_32S);
   if (a.labels.empty()) return r;
-  cv::Mat candidates = cv::Mat::zeros(a.height, a.width, CV_8U);
-  for (size_t i = 0; i < n; ++i)
-    if (movable(a.labels[i]) && std::isfinite(a.depth[i]) && a.depth[i] > 0) candidates.data[i] = 255;
-  cv::Mat raw;
-  const int count = object_regions(candidates, a.depth.data(), 1, raw, o.depth_jump);
-  std::vector<std::vector<uint32_t>> all(count);
-  for (size_t i = 0; i < n; ++i)
-    if (const int l = raw.at<int>(static_cast<int>(i)); l > 0 && candidates.data[i]) all[l].push_back(static_cast<uint32_t>(i));
-  for (auto& px : all) {
-    if (static_cast<int>(px.size()) < o.min_pixels) continue;
+  for (auto& px : movable_regions(a.labels.data(), a.depth.data(), a.width, a.height, o.depth_jump, o.min_pixels)) {
     const int id = static_cast<int>(r.pixels.size()) + 1;
     std::array<int, kNumClasses> votes{};
     std::vector<float> depth(px.size());

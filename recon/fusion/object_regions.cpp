@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
+#include "recon/semantics.h"
+
 namespace lfg::fusion {
 
 int object_regions(const cv::Mat& candidates, const float* depth, size_t stride, cv::Mat& labels, float depth_jump) {
@@ -41,6 +43,23 @@ int object_regions(const cv::Mat& candidates, const float* depth, size_t stride,
       }
     }
   return count;
+}
+
+std::vector<std::vector<uint32_t>> movable_regions(const uint8_t* classes, const float* depth, int width, int height,
+                                                   float depth_jump, int min_pixels) {
+  const size_t n = static_cast<size_t>(width) * height;
+  cv::Mat candidates = cv::Mat::zeros(height, width, CV_8U);
+  for (size_t i = 0; i < n; ++i)
+    if (can_move(static_cast<SemanticClass>(classes[i])) && std::isfinite(depth[i]) && depth[i] > 0) candidates.data[i] = 255;
+  cv::Mat labels;
+  const int count = object_regions(candidates, depth, 1, labels, depth_jump);
+  std::vector<std::vector<uint32_t>> all(count);
+  for (size_t i = 0; i < n; ++i)
+    if (const int l = labels.at<int>(static_cast<int>(i)); l > 0 && candidates.data[i]) all[l].push_back(static_cast<uint32_t>(i));
+  std::vector<std::vector<uint32_t>> kept;
+  for (auto& px : all)
+    if (static_cast<int>(px.size()) >= min_pixels) kept.push_back(std::move(px));
+  return kept;
 }
 
 }  // namespace lfg::fusion

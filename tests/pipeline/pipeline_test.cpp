@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "pipeline/partial_pace.h"
 #include "pipeline/pipeline.h"
@@ -226,6 +228,45 @@ TEST(Pipeline, TeacherSemanticsReplaceTheObservedFramesOncePerSourceFrame) {
             static_cast<uint8_t>(SemanticClass::Road));
   o.semantics = Semantics::Teacher;
   test::expect_file_error([&] { run(Input::clip_file(clip.frames), o, given(model)); }, clip.frames.string());
+}
+
+// --depth road in the predict stage: a model that squeezes the far scene near gets the synthetic
+// world's road back from the plane (recon/fusion/road_depth.h has the known answers in detail); a
+// prediction without semantics is an error naming the clip.
+TEST(Pipeline, RoadDepthPutsTheObservedRoadOnItsPlane) {
+  SyntheticClip clip("pipeline_road_depth", 7);
+  Prediction squeezed = clip.synth.gt;
+  for (PredictedFrame& f : squeezed.frames) {
+    for (size_t i = 0; i < squeezed.pixels(); ++i) {
+      const float z = f.local_points[i * 3 + 2], s = z <= 8 ? 1.0f : std::sqrt(8 / z);
+      for (int c = 0; c < 3; ++c) f.local_points[i * 3 + c] *= s;
+    }
+    update_world_points(f);
+  }
+  GroundTruthModel model(squeezed);
+  Options o = clip.options();
+  o.last = Stage::Predict;
+  auto road_error = [&](const Prediction& p) {
+    std::vector<double> errors;
+    for (const PredictedFrame& f : p.frames) {
+      const PredictedFrame& truth = clip.synth.gt.frames[f.frame_index];
+      for (size_t i = 0; i < p.pixels(); ++i)
+        if (truth.label(i) == static_cast<uint8_t>(SemanticClass::Road) && truth.depth(i) > 12)
+          errors.push_back(std::abs(f.depth(i) - truth.depth(i)) / truth.depth(i));
+    }
+    EXPECT_GT(errors.size(), 500u);
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+    return errors[errors.size() / 2];
+  };
+  EXPECT_GT(road_error(run(Input::clip_file(clip.frames), o, given(model)).prediction), 0.1);
+  o.depth = Depth::Road;
+  const Result r = run(Input::clip_file(clip.frames), o, given(model));
+  EXPECT_LT(road_error(r.prediction), 0.01);
+  EXPECT_EQ(nlohmann::json::parse(r.prediction.options)["depth"], "road");
+
+  for (PredictedFrame& f : squeezed.frames) f.semantics.clear();
+  GroundTruthModel blind(squeezed);
+  test::expect_file_error([&] { run(Input::clip_file(clip.frames), o, given(blind)); }, clip.frames.string());
 }
 
 TEST(PartialPace, TheFirstAtOnceThenEveryGapOrFourFusionTimes) {
