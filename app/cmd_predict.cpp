@@ -10,11 +10,11 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/depth_flags.h"
 #include "app/device_option.h"
 #include "app/model_flags.h"
 #include "app/fusion_flags.h"
 #include "app/run_clip.h"
-#include "app/depth_flags.h"
 #include "app/semantics_flags.h"
 #include "pipeline/pipeline.h"
 #include "recon/model/predictor.h"

@@ -4,10 +4,10 @@
 
 #include "app/clip_flags.h"
 #include "app/commands.h"
+#include "app/depth_flags.h"
 #include "app/fusion_flags.h"
 #include "app/model_flags.h"
 #include "app/number_checks.h"
-#include "app/depth_flags.h"
 #include "app/semantics_flags.h"
 #include "pipeline/cache_location.h"
 #include "recon/error.h"

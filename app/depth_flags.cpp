@@ -6,7 +6,7 @@ void add_depth_flag(CLI::App& cmd, DepthFlags& flags) {
   cmd.add_option("--depth", flags.source,
                  "The observed frames' depth: model (the model's own) or road (road pixels where their rays meet the "
                  "road plane, vehicles and people at the depth of the road under them; needs semantics; see "
-                 "docs/fusion-and-outputs.md)")
+                 "docs/street-student.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"model", "road"}));
 }

@@ -42,8 +42,6 @@ Semantics parse_semantics(const std::string& text) {
   throw Error("unknown semantics source '" + text + "' (expected model or teacher)");
 }
 
-const char* depth_name(Depth depth) { return depth == Depth::Road ? "road" : "model"; }
-
 Depth parse_depth(const std::string& text) {
   if (text == "model") return Depth::Model;
   if (text == "road") return Depth::Road;

@@ -75,7 +75,6 @@ Semantics parse_semantics(const std::string& text);  // throws lfg::Error for an
 // Where the observed frames' depth comes from: the model's, or the road's where the frame shows road,
 // vehicles and people (recon/fusion/road_depth.h), set in the predict stage after the semantics.
 enum class Depth { Model, Road };
-const char* depth_name(Depth depth);  // "model" | "road"
 Depth parse_depth(const std::string& text);  // throws lfg::Error for anything else
 
 struct Options {

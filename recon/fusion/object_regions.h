@@ -15,8 +15,8 @@ namespace lfg::fusion {
 // 0 = none) and returns the label count including 0.
 int object_regions(const cv::Mat& candidates, const float* depth, size_t stride, cv::Mat& labels, float depth_jump = 0.05f);
 
-// The objects of a frame that can move: the regions above of its vehicle and person pixels (CLASSES:
-// W*H SemanticClass values) with a finite positive DEPTH (W*H), of MIN_PIXELS or more, each as its
+// The objects of a frame that can move: object_regions of its vehicle and person pixels (CLASSES: W*H
+// SemanticClass values) that have a finite positive DEPTH (W*H), of MIN_PIXELS or more, each as its
 // sorted row-major pixel indices.
 std::vector<std::vector<uint32_t>> movable_regions(const uint8_t* classes, const float* depth, int width, int height,
                                                    float depth_jump, int min_pixels);
