@@ -15,7 +15,7 @@ set(allowed_recon/metrics "recon/metrics;recon/fusion;recon")
 set(allowed_recon/teach "recon/teach;recon/fusion;recon/pose;recon")
 set(allowed_recon/batch "recon/batch;recon/metrics;recon/fusion;recon")
 set(allowed_recon/model "recon/model;recon")
-set(allowed_recon/train "recon/train;recon/model;recon/teach;recon/synth;recon/datasets;recon")
+set(allowed_recon/train "recon/train;recon/model;recon/teach;recon/fusion;recon/synth;recon/datasets;recon")
 set(allowed_splat "splat;recon")
 # The pipeline sees the model only through recon/model's torch-free headers (window_predictor.h).
 set(allowed_pipeline "pipeline;splat;recon/model;recon/metrics;recon/datasets;recon/synth;recon/pose;recon/fusion;recon")

@@ -55,11 +55,11 @@ Plane least_squares(const std::vector<Eigen::Vector3d>& points, const std::vecto
   return oriented(eig.eigenvectors().col(0), mean, min_up);  // smallest eigenvalue first
 }
 
-std::vector<Eigen::Vector3d> candidates(const PredictedFrame& f, int width, int height, const std::vector<uint8_t>& keep,
-                                        const GroundOptions& o) {
+std::vector<Eigen::Vector3d> candidates(const std::vector<float>& local_points, const uint8_t* labels, int width,
+                                        int height, const std::vector<uint8_t>& keep, const GroundOptions& o) {
   const int first_row = static_cast<int>(std::floor(o.lower_fraction * height));
   const auto usable = [&](size_t i) {
-    const float* x = &f.local_points[3 * i];
+    const float* x = &local_points[3 * i];
     return keep[i] && std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]) && x[2] > 0;
   };
   const auto gather = [&](bool road_only) {
@@ -67,17 +67,17 @@ std::vector<Eigen::Vector3d> candidates(const PredictedFrame& f, int width, int 
     for (int v = first_row; v < height; ++v)
       for (int u = 0; u < width; ++u) {
         const size_t i = static_cast<size_t>(v) * width + u;
-        if (usable(i) && (!road_only || f.label(i) == static_cast<uint8_t>(SemanticClass::Road))) pixels.push_back(i);
+        if (usable(i) && (!road_only || labels[i] == static_cast<uint8_t>(SemanticClass::Road))) pixels.push_back(i);
       }
     return pixels;
   };
   std::vector<size_t> pixels;
-  if (f.has_semantics()) pixels = gather(true);
+  if (labels) pixels = gather(true);
   if (static_cast<int>(pixels.size()) < o.min_points) pixels = gather(false);
   const size_t stride = std::max<size_t>(1, (pixels.size() + o.max_candidates - 1) / std::max(o.max_candidates, 1));
   std::vector<Eigen::Vector3d> out;
   for (size_t k = 0; k < pixels.size(); k += stride) {
-    const float* x = &f.local_points[3 * pixels[k]];
+    const float* x = &local_points[3 * pixels[k]];
     out.emplace_back(x[0], x[1], x[2]);
   }
   return out;
@@ -87,10 +87,20 @@ std::vector<Eigen::Vector3d> candidates(const PredictedFrame& f, int width, int 
 
 GroundFit fit_ground(const PredictedFrame& frame, int width, int height, const std::vector<uint8_t>& keep,
                      const GroundOptions& o) {
+  std::vector<uint8_t> labels;
+  if (frame.has_semantics()) {
+    labels.resize(static_cast<size_t>(width) * height);
+    for (size_t i = 0; i < labels.size(); ++i) labels[i] = frame.label(i);
+  }
+  return fit_ground(frame.local_points, labels.empty() ? nullptr : labels.data(), width, height, keep, o);
+}
+
+GroundFit fit_ground(const std::vector<float>& local_points, const uint8_t* labels, int width, int height,
+                     const std::vector<uint8_t>& keep, const GroundOptions& o) {
   GroundFit fit;
   const size_t n = static_cast<size_t>(width) * height;
-  if (frame.local_points.size() != 3 * n || keep.size() != n) return fit;
-  const std::vector<Eigen::Vector3d> points = candidates(frame, width, height, keep, o);
+  if (local_points.size() != 3 * n || keep.size() != n) return fit;
+  const std::vector<Eigen::Vector3d> points = candidates(local_points, labels, width, height, keep, o);
   fit.candidates = static_cast<int>(points.size());
   if (fit.candidates < o.min_points) return fit;
 

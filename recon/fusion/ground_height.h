@@ -43,4 +43,9 @@ struct GroundFit {
 GroundFit fit_ground(const PredictedFrame& frame, int width, int height, const std::vector<uint8_t>& keep,
                      const GroundOptions& options = {});
 
+// The same on bare arrays: LOCAL_POINTS W*H*3 camera frame; LABELS W*H semantic classes, or null when
+// there are none (then every usable lower pixel is a candidate).
+GroundFit fit_ground(const std::vector<float>& local_points, const uint8_t* labels, int width, int height,
+                     const std::vector<uint8_t>& keep, const GroundOptions& options = {});
+
 }  // namespace lfg::fusion

@@ -25,63 +25,70 @@ float median(std::vector<float> v) {
   return *mid;
 }
 
-// One frame; false when it has no road plane.
-bool road_depth(PredictedFrame& f, int width, int height, const RoadDepthOptions& o, RoadDepthReport& report) {
+}  // namespace
+
+std::vector<float> road_depth_targets(const std::vector<float>& local_points, const uint8_t* classes, int width,
+                                      int height, const RoadDepthOptions& o) {
+  constexpr uint8_t kRoad = static_cast<uint8_t>(SemanticClass::Road);
   const size_t n = static_cast<size_t>(width) * height;
-  std::vector<uint8_t> keep(n), classes(n);
+  std::vector<float> target(n, 0.0f);
+  if (local_points.size() != 3 * n) return target;
+  std::vector<uint8_t> keep(n);
   std::vector<float> depth(n);
   std::vector<float> road_depths;
   for (size_t i = 0; i < n; ++i) {
-    depth[i] = f.depth(i);
+    depth[i] = local_points[i * 3 + 2];
     keep[i] = std::isfinite(depth[i]) && depth[i] > 0;
-    classes[i] = f.label(i);
-    if (keep[i] && classes[i] == static_cast<uint8_t>(SemanticClass::Road)) road_depths.push_back(depth[i]);
+    if (keep[i] && classes[i] == kRoad) road_depths.push_back(depth[i]);
   }
-  if (road_depths.empty()) return false;
+  if (road_depths.empty()) return target;
   const float road_median = median(road_depths);
   // The plane from the nearer half of the road, where the model's depth is closest to right: fitted to
   // all of it, the squeezed far road tilts the plane, and the far road's depth swings with the tilt.
   std::vector<uint8_t> nearer(n);
-  for (size_t i = 0; i < n; ++i)
-    nearer[i] = keep[i] && classes[i] == static_cast<uint8_t>(SemanticClass::Road) && depth[i] <= road_median;
-  const GroundFit fit = fit_ground(f, width, height, nearer, o.ground);
+  for (size_t i = 0; i < n; ++i) nearer[i] = keep[i] && classes[i] == kRoad && depth[i] <= road_median;
+  const GroundFit fit = fit_ground(local_points, classes, width, height, nearer, o.ground);
   // The model's own rays, not the clip's camera: its points are moved along them. A road pixel's ray is
   // its point's direction; a foot's (between pixel centres) that of the pinhole fitted to them.
-  const Intrinsics rays = fit_intrinsics(f.local_points, width, height);
-  if (!fit.ok || !rays.valid()) return false;
+  const Intrinsics rays = fit_intrinsics(local_points, width, height);
+  if (!fit.ok || !rays.valid()) return target;
   const RoadPlane plane{fit.normal.cast<float>(), static_cast<float>(fit.height)};
   const double cap = o.max_depth_over_median * road_median;
-  std::vector<float> target(n, 0.0f);
   for (size_t i = 0; i < n; ++i) {
-    if (!keep[i] || classes[i] != static_cast<uint8_t>(SemanticClass::Road)) continue;
-    const Eigen::Vector3f ray = Eigen::Map<const Eigen::Vector3f>(&f.local_points[i * 3]) / depth[i];
+    if (!keep[i] || classes[i] != kRoad) continue;
+    const Eigen::Vector3f ray = Eigen::Map<const Eigen::Vector3f>(&local_points[i * 3]) / depth[i];
     const float along = plane.normal.dot(ray);
     const float z = along < 0 ? -plane.height / along : 0.0f;
     if (z > 0 && z < cap) target[i] = z;
   }
-  for (const auto& px : movable_regions(classes.data(), depth.data(), width, height, o.depth_jump, o.min_pixels)) {
+  for (const auto& px : movable_regions(classes, depth.data(), width, height, o.depth_jump, o.min_pixels)) {
     std::vector<float> contact;
-    if (road_contact_depth(px, width, height, classes.data(), plane, rays, contact) == 0) continue;
+    if (road_contact_depth(px, width, height, classes, plane, rays, contact) == 0) continue;
     for (size_t p = 0; p < px.size(); ++p) target[px[p]] = contact[p];
-    report.object_pixels += px.size();
   }
-  for (size_t i = 0; i < n; ++i)
-    if (target[i] > 0) {
-      set_depth(f, i, target[i]);
-      if (classes[i] == static_cast<uint8_t>(SemanticClass::Road)) ++report.road_pixels;
-    }
-  update_world_points(f);
-  return true;
+  return target;
 }
-
-}  // namespace
 
 RoadDepthReport apply_road_depth(Prediction& prediction, const RoadDepthOptions& options) {
   RoadDepthReport report;
+  const size_t n = prediction.pixels();
+  std::vector<uint8_t> classes(n);
   for (PredictedFrame& f : prediction.frames) {
     if (f.is_future || !f.has_semantics()) continue;
     ++report.frames;
-    if (road_depth(f, prediction.width, prediction.height, options, report)) ++report.frames_with_road;
+    for (size_t i = 0; i < n; ++i) classes[i] = f.label(i);
+    const std::vector<float> target =
+        road_depth_targets(f.local_points, classes.data(), prediction.width, prediction.height, options);
+    bool changed = false;
+    for (size_t i = 0; i < n; ++i) {
+      if (!(target[i] > 0)) continue;
+      set_depth(f, i, target[i]);
+      changed = true;
+      ++(classes[i] == static_cast<uint8_t>(SemanticClass::Road) ? report.road_pixels : report.object_pixels);
+    }
+    if (!changed) continue;
+    update_world_points(f);
+    ++report.frames_with_road;
   }
   nlohmann::json recorded = nlohmann::json::parse(prediction.options.empty() ? "{}" : prediction.options, nullptr, false);
   if (!recorded.is_object()) recorded = nlohmann::json::object();

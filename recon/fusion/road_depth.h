@@ -10,7 +10,12 @@
 // scale, falls from 0.79 of the truth at 0-8 m to 0.30 at 40-80 m on the road and from 1.26 to 0.23
 // on cars (lfg-street-7), and road and cars are 94 % of the LiDAR's pixels there. Predicted frames
 // keep the model's depth: they have no image to segment.
+//
+// The student's road-geometry loss (recon/train/road_geometry_loss.h) trains towards the same depths,
+// road_depth_targets below, so what the student learns and what `--depth road` sets are one rule.
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "recon/fusion/ground_height.h"
 #include "recon/prediction.h"
@@ -38,6 +43,12 @@ struct RoadDepthReport {
   int frames_with_road = 0;  // of them, with a road plane
   size_t road_pixels = 0, object_pixels = 0;  // pixels given the road's depth
 };
+
+// The depth the road gives each pixel of one frame, 0 where it gives none: LOCAL_POINTS W*H*3 in the
+// camera frame, CLASSES W*H (SemanticClass; any other value is a pixel of unknown class). All zero
+// when the frame has no road plane.
+std::vector<float> road_depth_targets(const std::vector<float>& local_points, const uint8_t* classes, int width,
+                                      int height, const RoadDepthOptions& options = {});
 
 // Sets the observed frames' local and world points (semantics required; frames without them are left
 // as they are). Records "depth": "road" in the prediction's options.

@@ -9,16 +9,19 @@
 // from 1.26 to 0.23 (lfg-street-7 at step 500): the far scene is squeezed near, which is most of the
 // AbsRel of 0.29. The photometric loss did not correct it in stages 1-7.
 //
-// The plane is fitted to the student's own points (no camera height or pitch needed, scale-free): the
-// nearer half of the road pixels by the student's depth, where its depth is closest to right, by least
-// squares (the normal is the covariance's smallest eigenvector), its normal then kept within 10 degrees
-// of the camera's down axis (a road seen by a dash camera; a free fit let the road become a wall), and
-// its distance the median of the nearer half's. The targets are detached: the depth
-// moves to the plane, the plane does not move to the depth. The loss is the mean |log z - log z*| over
+// The targets are fusion's (recon/fusion/road_depth.h, the depths `--depth road` sets at inference):
+// the road plane fitted to the nearer half of the student's own road points (no camera height or
+// pitch needed, scale-free), its normal within 10 degrees of the camera's up axis, and cars and people
+// standing on it, each region taking its columns' feet. They are detached: the depth moves to the
+// plane, the plane does not move to the depth. The loss is the mean |log z - log z*| over
 // the pixels that have a target, or (RoadWeighting::kPerRow) the mean over image rows of each row's
 // mean: the road narrows to the horizon, so per pixel the near rows outweigh the far ones many times,
 // and lfg-street-8 (per pixel) learned the near road (AbsRel 0.07 at 0-8 m) but left the road at
 // 15-25 m at 0.56 of the truth.
+//
+// Stages lfg-street-8 to -10 trained on this loss's earlier targets of its own (a least-squares plane
+// turned to within 10 degrees, and no target for a column whose foot is hidden); they reproduce at
+// commit 567c742. Since then there is one rule for the road's depth, fusion's.
 #include <torch/types.h>
 
 namespace lfg::train {
@@ -27,7 +30,7 @@ enum class RoadWeighting { kPerPixel, kPerRow };
 
 // local_points [B,F,H,W,3] camera-frame points; classes [B,F,H,W] int64 class per pixel (SemanticClass,
 // recon/semantics.h), -1 where unknown. Returns the per-frame loss [B,F] and, in *has_target [B,F]
-// (float 0/1), the frames with any target: road enough to fit a plane (at least 2 % of the pixels).
+// (float 0/1), the frames with any target: road enough to fit a plane.
 torch::Tensor road_geometry_loss(const torch::Tensor& local_points, const torch::Tensor& classes,
                                  RoadWeighting weighting, torch::Tensor* has_target);
 

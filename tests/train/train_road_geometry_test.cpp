@@ -73,18 +73,17 @@ TEST(RoadGeometryLoss, AFarRoadSqueezedNearIsPulledBackToThePlane) {
 TEST(RoadGeometryLoss, ACarHasTheDepthOfItsRoadContactAndOnlyWhereItTouchesTheRoad) {
   Frame f = flat_road();
   // A car's back at depth 10 in columns 20-29: it stands on the road at the row where the road is 10
-  // deep, and rises 8 rows; the student thinks it 20 deep. Columns 40-49: a car above a strip of
-  // background, so its contact is not seen.
+  // deep (its lowest pixel's bottom edge, row 32.5), and rises 8 rows; the student thinks it 20 deep.
+  // Columns 40-49: a car above a strip of background three rows high, so its contact is not seen.
   const int bottom = static_cast<int>(std::floor((kH - 1) * 0.5 + kHeight * kFocal / 10.0));
   for (int v = bottom - 8; v <= bottom; ++v)
     for (int u = 20; u < 30; ++u) f.put(v, u, 20.0, kVehicleClass);
-  for (int v = 30; v <= 34; ++v)
-    for (int u = 40; u < 50; ++u) f.put(v, u, 20.0, v == 34 ? kBackground : kVehicleClass);
+  for (int v = 28; v <= 34; ++v)
+    for (int u = 40; u < 50; ++u) f.put(v, u, 20.0, v >= 32 ? kBackground : kVehicleClass);
   const torch::Tensor target = road_geometry_targets(f.points, f.classes);
   for (int v : {bottom - 8, bottom - 3, bottom})
-    EXPECT_NEAR(target[v][25].item<double>(), road_depth(bottom + 1), 1e-3) << "row " << v;
-  EXPECT_NEAR(road_depth(bottom + 1) / 10.0, 1.0, 0.1);  // the contact row is the car's own depth
-  EXPECT_EQ(target[32][45].item<double>(), 0.0);
+    EXPECT_NEAR(target[v][25].item<double>(), 10.0, 1e-3) << "row " << v;
+  EXPECT_EQ(target[30][45].item<double>(), 0.0);
 }
 
 TEST(RoadGeometryLoss, TooLittleRoadTeachesNothing) {
@@ -97,19 +96,23 @@ TEST(RoadGeometryLoss, TooLittleRoadTeachesNothing) {
   EXPECT_EQ(has.item<double>(), 0.0);
 }
 
-// The escape a free plane fit allowed: the road made a wall at one depth (a plane facing the camera).
-// The plane is kept within 10 degrees of the camera's down axis, so the wall's road still gets the
-// targets of a road: deeper towards the horizon, 1.5-2x from the bottom row to row 30.
-TEST(RoadGeometryLoss, ARoadMadeAWallIsPulledBackToARoad) {
+// The escape a free plane fit allowed (lfg-street-8's first run): the road made a wall at one depth,
+// which is a plane too, beginning at the far road. The plane is fitted with its normal within 10
+// degrees of the camera's up axis, so a road right in its nearer rows (36-47) and a wall beyond pulls
+// the wall back onto the road; a road that is a wall all through fits no such plane and teaches nothing.
+TEST(RoadGeometryLoss, AFarRoadMadeAWallIsPulledBackToTheRoad) {
   Frame f = flat_road();
+  for (int v = 26; v < 36; ++v)
+    for (int u = 0; u < kW; ++u) f.put(v, u, road_depth(36), kRoadClass);
+  const torch::Tensor target = road_geometry_targets(f.points, f.classes);
+  // The wall's row 28 is at 0.2 of its road's depth; the targets bring it within 10 % (the wall's rows
+  // next to the road are inliers of the fit and tilt it a little), the true rows within 2 %.
+  for (int v : {28, 32}) EXPECT_NEAR(target[v][30].item<double>() / road_depth(v), 1.0, 0.1) << "row " << v;
+  for (int v : {40, 47}) EXPECT_NEAR(target[v][30].item<double>() / road_depth(v), 1.0, 0.02) << "row " << v;
+
   for (int v = 26; v < kH; ++v)
     for (int u = 0; u < kW; ++u) f.put(v, u, 5.0, kRoadClass);
-  const torch::Tensor target = road_geometry_targets(f.points, f.classes);
-  const double bottom = target[47][30].item<double>(), higher = target[30][30].item<double>();
-  ASSERT_GT(bottom, 0.0);
-  EXPECT_GT(higher / bottom, 1.5);
-  // A road seen 10 degrees off: the ratio a flat road has, within the tilt's reach.
-  EXPECT_LT(higher / bottom, 2 * road_depth(30) / road_depth(47));
+  EXPECT_EQ(road_geometry_targets(f.points, f.classes).abs().sum().item<double>(), 0.0);
 }
 
 // A road that narrows to the horizon as on a dash camera (row v: 3 (v - 25) pixels wide, at most the
