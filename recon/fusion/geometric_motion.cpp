@@ -192,7 +192,9 @@ GeometricMotionResult geometric_motion(int count, const std::function<AlignedFra
     track.label = static_cast<uint8_t>(std::max_element(steps[t].votes.begin(), steps[t].votes.end()) - steps[t].votes.begin());
     track.residual_px = median(steps[t].residual);
     track.speed_mps = median(steps[t].speed);
-    track.moving = track.steps > 0 && track.residual_px > o.min_residual_px && track.speed_mps > o.min_speed_mps;
+    // A track of fewer than min_steps steps needs that much more: its floors times min_steps / steps.
+    const float need = track.steps > 0 ? std::max(1.0f, static_cast<float>(o.min_steps) / track.steps) : 0.0f;
+    track.moving = track.steps > 0 && track.residual_px > need * o.min_residual_px && track.speed_mps > need * o.min_speed_mps;
   }
   for (int k = 0; k < count; ++k)
     for (size_t r = 0; r < pixels[k].size(); ++r)

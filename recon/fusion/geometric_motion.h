@@ -17,7 +17,8 @@
 //     speed that residual means at the region's depth (|residual| x depth / (focal x frame step), the
 //     least motion across the line of sight that explains it) exceeds min_speed_mps. The pixel floor
 //     is the flow's and the cameras' noise; the speed floor keeps near things, whose pixels move
-//     most for a given depth error, from moving at walking pace. Metres: the road plane's height is
+//     most for a given depth error, from moving at walking pace; a track of fewer than min_steps
+//     steps needs both floors times min_steps / steps. Metres: the road plane's height is
 //     camera_height_m.
 // A car alongside at the camera's speed has no flow; standing on the road beside the camera, the
 // static world would have it stream past: it moves. A parked car streams past as the static world does.
@@ -44,6 +45,11 @@ struct GeometricMotionOptions {
   float depth_jump = 0.05f;      // object_regions.h
   int min_pixels = 20;
   float link_share = 0.3f;
+  // A track of fewer steps than this needs more to move: both floors times min_steps / steps. A region
+  // the segmenter shows for a frame or two has one or two residuals, too few for a median to mean much
+  // on real video (on the highway clip 94 of 113 moving tracks were such, at 1-2 m/s), yet a car that
+  // just came into view moves as surely as one seen for long.
+  int min_steps = 3;
   float max_flow_error = 1.0f;   // dense_flow.h's forward-backward check, px
   bool road_contact = true;      // false: the model's depth everywhere (to measure what the road gives)
   bool static_motion = true;     // the cameras' motion re-solved from the static world's flow (static_motion.h)
