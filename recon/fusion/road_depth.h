@@ -25,7 +25,8 @@ namespace lfg::fusion {
 struct RoadDepthOptions {
   // The plane is fitted to the nearer half of the road pixels; a dash camera looks along the road, so
   // its normal is within 10 degrees of the camera's up axis (lfg-street-8's first run let a free plane
-  // fit make the near road a wall).
+  // fit make the near road a wall). Where RANSAC finds no plane that close, the least-squares plane
+  // of the nearer road is turned to 10 degrees, so a road made a wall still gets a road's depths.
   GroundOptions ground = [] {
     GroundOptions g;
     g.max_tilt_deg = 10;

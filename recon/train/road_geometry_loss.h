@@ -11,7 +11,8 @@
 //
 // The targets are fusion's (recon/fusion/road_depth.h, the depths `--depth road` sets at inference):
 // the road plane fitted to the nearer half of the student's own road points (no camera height or
-// pitch needed, scale-free), its normal within 10 degrees of the camera's up axis, and cars and people
+// pitch needed, scale-free), its normal within 10 degrees of the camera's up axis (turned there where
+// the student's road leans further, so a road made a wall is pulled back to a road), and cars and people
 // standing on it, each region taking its columns' feet. They are detached: the depth moves to the
 // plane, the plane does not move to the depth. The loss is the mean |log z - log z*| over
 // the pixels that have a target, or (RoadWeighting::kPerRow) the mean over image rows of each row's
@@ -21,7 +22,8 @@
 //
 // Stages lfg-street-8 to -10 trained on this loss's earlier targets of its own (a least-squares plane
 // turned to within 10 degrees, and no target for a column whose foot is hidden); they reproduce at
-// commit 567c742. Since then there is one rule for the road's depth, fusion's.
+// commit 567c742. lfg-street-11 trained on fusion's without the turned plane (a road that fitted no
+// plane within 10 degrees had no target); it reproduces at commit bb68205.
 #include <torch/types.h>
 
 namespace lfg::train {

@@ -97,14 +97,15 @@ TEST(RoadGeometryLoss, TooLittleRoadTeachesNothing) {
 }
 
 // The escape a free plane fit allowed (lfg-street-8's first run): the road made a wall at one depth,
-// which is a plane too, beginning at the far road. The plane is fitted with its normal within 10
-// degrees of the camera's up axis, so a road right in its nearer rows (36-47) and a wall beyond pulls
-// the wall back onto the road; a road that is a wall all through fits no such plane and teaches nothing.
-TEST(RoadGeometryLoss, AFarRoadMadeAWallIsPulledBackToTheRoad) {
+// which is a plane too. A road right in its nearer rows (36-47) and a wall beyond: RANSAC's plane,
+// within 10 degrees of the camera's up axis, pulls the wall back onto the road. A road that is a wall
+// all through fits no such plane, and the least-squares plane turned to 10 degrees gives it the
+// targets of a road: deeper towards the horizon, 1.5-2x from the bottom row to row 30.
+TEST(RoadGeometryLoss, ARoadMadeAWallIsPulledBackToARoad) {
   Frame f = flat_road();
   for (int v = 26; v < 36; ++v)
     for (int u = 0; u < kW; ++u) f.put(v, u, road_depth(36), kRoadClass);
-  const torch::Tensor target = road_geometry_targets(f.points, f.classes);
+  torch::Tensor target = road_geometry_targets(f.points, f.classes);
   // The wall's row 28 is at 0.2 of its road's depth; the targets bring it within 10 % (the wall's rows
   // next to the road are inliers of the fit and tilt it a little), the true rows within 2 %.
   for (int v : {28, 32}) EXPECT_NEAR(target[v][30].item<double>() / road_depth(v), 1.0, 0.1) << "row " << v;
@@ -112,7 +113,12 @@ TEST(RoadGeometryLoss, AFarRoadMadeAWallIsPulledBackToTheRoad) {
 
   for (int v = 26; v < kH; ++v)
     for (int u = 0; u < kW; ++u) f.put(v, u, 5.0, kRoadClass);
-  EXPECT_EQ(road_geometry_targets(f.points, f.classes).abs().sum().item<double>(), 0.0);
+  target = road_geometry_targets(f.points, f.classes);
+  const double bottom = target[47][30].item<double>(), higher = target[30][30].item<double>();
+  ASSERT_GT(bottom, 0.0);
+  EXPECT_GT(higher / bottom, 1.5);
+  // A road seen 10 degrees off: the ratio a flat road has, within the tilt's reach.
+  EXPECT_LT(higher / bottom, 2 * road_depth(30) / road_depth(47));
 }
 
 // A road that narrows to the horizon as on a dash camera (row v: 3 (v - 25) pixels wide, at most the
