@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <numeric>
 #include <random>
 
 #include "recon/semantics.h"
@@ -40,7 +41,10 @@ std::vector<int> inliers_of(const Plane& plane, const std::vector<Eigen::Vector3
 // Weighted by 1 / depth^2: a model's depth error grows with depth, and the far points, which would
 // otherwise tilt the plane most, are the least sure (unweighted, 1 % depth noise moved the height by
 // about 1 % a frame).
-Plane least_squares(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& subset, double min_up) {
+struct WeightedPlane {
+  Eigen::Vector3d normal, mean;  // normal unit, either way round
+};
+WeightedPlane weighted_plane(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& subset) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   double total = 0;
   for (int i : subset) {
@@ -52,7 +56,12 @@ Plane least_squares(const std::vector<Eigen::Vector3d>& points, const std::vecto
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (int i : subset) scatter += (points[i] - mean) * (points[i] - mean).transpose() / points[i].squaredNorm();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-  return oriented(eig.eigenvectors().col(0), mean, min_up);  // smallest eigenvalue first
+  return {eig.eigenvectors().col(0), mean};  // smallest eigenvalue first
+}
+
+Plane least_squares(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& subset, double min_up) {
+  const WeightedPlane p = weighted_plane(points, subset);
+  return oriented(p.normal, p.mean, min_up);
 }
 
 std::vector<Eigen::Vector3d> candidates(const std::vector<float>& local_points, const uint8_t* labels, int width,
@@ -131,6 +140,30 @@ GroundFit fit_ground(const std::vector<float>& local_points, const uint8_t* labe
   fit.normal = best.normal;
   fit.height = best.height;
   fit.ok = fit.inliers >= o.min_points && fit.inliers >= o.min_inlier_share * fit.candidates;
+  return fit;
+}
+
+GroundFit fit_ground_turned(const std::vector<float>& local_points, const uint8_t* labels, int width, int height,
+                            const std::vector<uint8_t>& keep, const GroundOptions& o) {
+  GroundFit fit;
+  const size_t n = static_cast<size_t>(width) * height;
+  if (local_points.size() != 3 * n || keep.size() != n) return fit;
+  const std::vector<Eigen::Vector3d> points = candidates(local_points, labels, width, height, keep, o);
+  fit.candidates = fit.inliers = static_cast<int>(points.size());
+  if (fit.candidates < o.min_points) return fit;
+  std::vector<int> all(points.size());
+  std::iota(all.begin(), all.end(), 0);
+  const WeightedPlane p = weighted_plane(points, all);
+  Eigen::Vector3d normal = p.normal.dot(p.mean) > 0 ? Eigen::Vector3d(-p.normal) : p.normal;  // towards the camera
+  const Eigen::Vector3d up(0, -1, 0);
+  const double cos_max = std::cos(o.max_tilt_deg * M_PI / 180);
+  if (normal.dot(up) < cos_max) {
+    const Eigen::Vector3d side = normal - normal.dot(up) * up;
+    normal = side.norm() < 1e-9 ? up : Eigen::Vector3d(up * cos_max + side.normalized() * std::sqrt(1 - cos_max * cos_max));
+  }
+  fit.normal = normal;
+  fit.height = -normal.dot(p.mean);
+  fit.ok = fit.height > 0;
   return fit;
 }
 

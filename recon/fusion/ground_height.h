@@ -48,4 +48,11 @@ GroundFit fit_ground(const PredictedFrame& frame, int width, int height, const s
 GroundFit fit_ground(const std::vector<float>& local_points, const uint8_t* labels, int width, int height,
                      const std::vector<uint8_t>& keep, const GroundOptions& options = {});
 
+// Where fit_ground finds no plane within max_tilt_deg (a road a model made a wall, which is a plane
+// too): the least-squares plane of all the candidates (weighted to the near ones, as fit_ground's), its
+// normal turned to max_tilt_deg from the camera's up axis instead of refused, through their weighted
+// mean. Not ok only with fewer than min_points candidates or the camera not above it.
+GroundFit fit_ground_turned(const std::vector<float>& local_points, const uint8_t* labels, int width, int height,
+                            const std::vector<uint8_t>& keep, const GroundOptions& options = {});
+
 }  // namespace lfg::fusion

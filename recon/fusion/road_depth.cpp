@@ -1,7 +1,6 @@
 #include "recon/fusion/road_depth.h"
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -24,41 +23,6 @@ float median(std::vector<float> v) {
   auto mid = v.begin() + static_cast<long>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
-}
-
-// The plane where RANSAC finds none within the tilt (a road the model made a wall, which is a plane
-// too): the least-squares plane of the nearer road, its normal turned to within MAX_TILT_DEG of the
-// camera's up axis and its height the median of the points' along it, so the wall is pulled back to a
-// road. Without it a student that made its road a wall had no target left to undo it (lfg-street-8's
-// first run: LiDAR AbsRel 0.290 -> 0.507 by step 600), and a new student's road none at all.
-GroundFit turned_plane(const std::vector<float>& local_points, const std::vector<uint8_t>& nearer,
-                       const GroundOptions& o) {
-  GroundFit fit;
-  std::vector<Eigen::Vector3d> points;
-  for (size_t i = 0; i < nearer.size(); ++i)
-    if (nearer[i]) points.emplace_back(local_points[i * 3], local_points[i * 3 + 1], local_points[i * 3 + 2]);
-  if (static_cast<int>(points.size()) < o.min_points) return fit;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
-  Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
-  if (normal.dot(mean) > 0) normal = -normal;  // towards the camera
-  const Eigen::Vector3d up(0, -1, 0);
-  const double cos_max = std::cos(o.max_tilt_deg * M_PI / 180);
-  if (normal.dot(up) < cos_max) {
-    const Eigen::Vector3d side = normal - normal.dot(up) * up;
-    normal = side.norm() < 1e-9 ? up : Eigen::Vector3d(up * cos_max + side.normalized() * std::sqrt(1 - cos_max * cos_max));
-  }
-  std::vector<double> heights;
-  for (const auto& p : points) heights.push_back(-normal.dot(p));
-  std::nth_element(heights.begin(), heights.begin() + static_cast<long>(heights.size() / 2), heights.end());
-  fit.height = heights[heights.size() / 2];
-  fit.normal = normal;
-  fit.candidates = fit.inliers = static_cast<int>(points.size());
-  fit.ok = fit.height > 0;
-  return fit;
 }
 
 }  // namespace
@@ -84,7 +48,10 @@ std::vector<float> road_depth_targets(const std::vector<float>& local_points, co
   std::vector<uint8_t> nearer(n);
   for (size_t i = 0; i < n; ++i) nearer[i] = keep[i] && classes[i] == kRoad && depth[i] <= road_median;
   GroundFit fit = fit_ground(local_points, classes, width, height, nearer, o.ground);
-  if (!fit.ok) fit = turned_plane(local_points, nearer, o.ground);
+  // A road the model made a wall is pulled back to a road: without that, a student that made its road
+  // a wall had no target left to undo it (lfg-street-8's first run: LiDAR AbsRel 0.290 -> 0.507 by step
+  // 600), and a new student's road none at all.
+  if (!fit.ok) fit = fit_ground_turned(local_points, classes, width, height, nearer, o.ground);
   // The model's own rays, not the clip's camera: its points are moved along them. A road pixel's ray is
   // its point's direction; a foot's (between pixel centres) that of the pinhole fitted to them.
   const Intrinsics rays = fit_intrinsics(local_points, width, height);

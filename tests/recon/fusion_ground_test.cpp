@@ -63,6 +63,13 @@ TEST(FusionGround, AFrameWithoutAnUpFacingPlaneHasNoGround) {
   std::fill(frame.confidence.begin(), frame.confidence.end(), 1.0f);
   frame.semantics.clear();
   EXPECT_FALSE(fit_ground(frame, gt.width, gt.height, usable(gt, frame)).ok);
+  // Turned instead of refused (fit_ground_turned): the wall becomes a plane below the camera whose
+  // normal is the largest tilt allowed (25 degrees by default) off the up axis, towards the camera.
+  const GroundFit turned = fit_ground_turned(frame.local_points, nullptr, gt.width, gt.height, usable(gt, frame));
+  ASSERT_TRUE(turned.ok);
+  EXPECT_NEAR(std::acos(-turned.normal.y()) * 180 / M_PI, GroundOptions{}.max_tilt_deg, 1e-3);
+  EXPECT_LT(turned.normal.z(), 0.0);  // towards the camera
+  EXPECT_GT(turned.height, 0.0);
 }
 
 // Windows of three frames, stride two (the bundled model's N = 3), whose depth shrinks by 3 % per
