@@ -127,8 +127,9 @@ void add_eval(CLI::App& root) {
               metrics::kSceneEvalJsonKeys + "\n\n" +
               metrics::kPhotometricJsonKeys + "\n");
   cmd->callback([opt, cmd] {
-    if (cmd->count("--pose-refine") > 0 && !opt->whole_clip)
-      throw CLI::ValidationError("--pose-refine", "applies to --whole-clip only (a scene folder is already fused)");
+    for (const char* flag : {"--pose-refine", "--travel"})
+      if (cmd->count(flag) > 0 && !opt->whole_clip)
+        throw CLI::ValidationError(flag, "applies to --whole-clip only (a scene folder is already fused)");
     if (opt->photometric) return photometric(*opt);
     if (!opt->lidar.empty()) return lidar(*opt);
     if (opt->gt.empty()) throw CLI::RequiredError("--gt (or --photometric with --scene)");

@@ -64,6 +64,7 @@ void run_predict(const PredictCommand& opt) {
   options.predict.aspect = opt.clip.aspect_mode();
   if (!opt.no_cache) options.predict.cache_dir = opt.cache.empty() ? opt.out + ".cache" : opt.cache;
   options.refine = opt.pose_refine.options();
+  options.travel = pipeline::parse_travel(opt.pose_refine.travel);
   options.semantics = opt.semantics.semantics();
   options.depth = opt.depth.depth();
   options.last = pipeline::Stage::Refine;

@@ -26,6 +26,10 @@ void add_pose_refine_options(CLI::App& cmd, PoseRefineFlags& flags) {
                  "How far refinement lets a camera travel off its heading, sideways, in degrees (a car cannot slide; "
                  "0 = no prior; see docs/fusion-and-outputs.md)")
       ->capture_default_str()->check(number_in(0.0, 90.0));
+  cmd.add_option("--travel", flags.travel,
+                 "Each window's camera steps from: poses (the refined cameras), road (the flow of the road pixels on the "
+                 "road plane; needs semantics; see docs/fusion-and-outputs.md)")
+      ->capture_default_str()->check(CLI::IsMember({"poses", "road"}));
 }
 
 pose::RefineOptions PoseRefineFlags::options() const {
@@ -146,6 +150,7 @@ fusion::FuseOptions to_fuse_options(const FuseCommandOptions& c) {
 pipeline::Options to_pipeline_options(const FuseCommandOptions& c, const std::filesystem::path& out) {
   pipeline::Options o;
   o.refine = c.pose_refine.options();
+  o.travel = pipeline::parse_travel(c.pose_refine.travel);
   o.fuse = to_fuse_options(c);
   o.exports.sh_degree = c.sh_degree;
   o.exports.sequence_with_static = c.full_sequence;

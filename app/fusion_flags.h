@@ -15,13 +15,14 @@
 
 namespace lfg::app {
 
-// `--pose-refine`, `--depth-prior`, `--depth-tilt` and `--heading-prior`
+// `--pose-refine`, `--depth-prior`, `--depth-tilt`, `--heading-prior` and `--travel`
 // (recon/pose/pose_refine.h), declared once for predict, fuse, run, view and eval.
 struct PoseRefineFlags {
   std::string mode = "auto";
   double depth_prior = pose::SolverOptions{}.depth_prior_sigma;
   double depth_tilt = pose::SolverOptions{}.depth_tilt_sigma;
   double heading_prior = pose::SolverOptions{}.heading_sigma_deg;
+  std::string travel = pipeline::travel_name(pipeline::Options{}.travel);
   pose::RefineOptions options() const;
 };
 

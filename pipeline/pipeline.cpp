@@ -16,6 +16,7 @@
 #include "recon/error.h"
 #include "recon/fusion/clip_colours.h"
 #include "recon/fusion/road_depth.h"
+#include "recon/fusion/road_travel.h"
 #include "recon/fusion/scene_io.h"
 #include "recon/prediction_io.h"
 
@@ -46,6 +47,14 @@ Depth parse_depth(const std::string& text) {
   if (text == "model") return Depth::Model;
   if (text == "road") return Depth::Road;
   throw Error("unknown depth source '" + text + "' (expected model or road)");
+}
+
+const char* travel_name(Travel travel) { return travel == Travel::Road ? "road" : "poses"; }
+
+Travel parse_travel(const std::string& text) {
+  if (text == "poses") return Travel::Poses;
+  if (text == "road") return Travel::Road;
+  throw Error("unknown travel source '" + text + "' (expected poses or road)");
 }
 
 Input Input::clip_file(const fs::path& path) {
@@ -327,7 +336,19 @@ class Run {
   void refine() {
     if (!result_.has_prediction) return;
     result_.refinement = pose::refine_poses_once(result_.prediction, o_.refine);
+    if (o_.travel == Travel::Road) road_travel();
     if (!o_.prediction_file.empty()) save_prediction(result_.prediction, o_.prediction_file, o_.half);
+  }
+
+  // Once per prediction, like the refinement it corrects: a prediction that records its travel keeps it.
+  void road_travel() {
+    Prediction& p = result_.prediction;
+    const nlohmann::json recorded = nlohmann::json::parse(p.options.empty() ? "{}" : p.options, nullptr, false);
+    if (p.kind == Prediction::Kind::GroundTruth || (recorded.is_object() && recorded.contains("travel"))) return;
+    const fusion::RoadTravelReport r = fusion::apply_road_travel(p);
+    if (r.measured == 0) spdlog::warn("{}: --travel road: no window shows enough road; the travel stays the poses'", in_.source);
+    spdlog::info("road travel: {} of {} windows measured on the road, {} rescaled ({} flows, {:.1f} s)", r.measured, r.windows,
+                 r.changed, r.flows, r.seconds);
   }
 
   void fuse() {

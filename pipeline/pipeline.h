@@ -77,12 +77,22 @@ Semantics parse_semantics(const std::string& text);  // throws lfg::Error for an
 enum class Depth { Model, Road };
 Depth parse_depth(const std::string& text);  // throws lfg::Error for anything else
 
+// Where each window's travel (the size of its camera steps) comes from: the refined poses, or the road
+// (recon/fusion/road_travel.h: the flow of the road pixels on the road plane), set in the refine stage.
+enum class Travel { Poses, Road };
+const char* travel_name(Travel travel);          // "poses" | "road"
+Travel parse_travel(const std::string& text);  // throws lfg::Error for anything else
+
 struct Options {
   ClipOptions decode;           // how the clip is read (sampling, frame rate, intrinsics)
   PredictOptions predict;       // window, size, threads, device; cache_dir keeps finished windows
   Semantics semantics = Semantics::Model;  // of the observed frames, set in the predict stage
   Depth depth = Depth::Model;              // of the observed frames, set in the predict stage
   pose::RefineOptions refine;   // a prediction that records a refinement already is not refined again
+  // After refinement; a prediction that records "travel" is not changed again. Road by measurement
+  // (docs/fusion-and-outputs.md, the camera's travel): kitti-seq1's path in metres 0.65 -> 0.98 of the
+  // truth, the highway's 19 -> 180 m of about 220.
+  Travel travel = Travel::Road;
   // fuse.camera_height 0: the height the prediction records (a KITTI calib.txt beside the frames: 1.65
   // m), else kAssumedCameraHeight, recorded as an assumption (Scene4D::scale_from).
   fusion::FuseOptions fuse;

@@ -27,39 +27,52 @@ float median(std::vector<float> v) {
 
 }  // namespace
 
+FrameRoad frame_road(const std::vector<float>& local_points, const uint8_t* classes, int width, int height,
+                     const GroundOptions& ground) {
+  constexpr uint8_t kRoad = static_cast<uint8_t>(SemanticClass::Road);
+  const size_t n = static_cast<size_t>(width) * height;
+  FrameRoad road;
+  if (local_points.size() != 3 * n) return road;
+  std::vector<float> road_depths;
+  for (size_t i = 0; i < n; ++i) {
+    const float z = local_points[i * 3 + 2];
+    if (std::isfinite(z) && z > 0 && classes[i] == kRoad) road_depths.push_back(z);
+  }
+  if (road_depths.empty()) return road;
+  road.median_depth = median(road_depths);
+  // The plane from the nearer half of the road, where the model's depth is closest to right: fitted to
+  // all of it, the squeezed far road tilts the plane, and the far road's depth swings with the tilt.
+  std::vector<uint8_t> nearer(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float z = local_points[i * 3 + 2];
+    nearer[i] = std::isfinite(z) && z > 0 && classes[i] == kRoad && z <= road.median_depth;
+  }
+  road.plane = fit_ground(local_points, classes, width, height, nearer, ground);
+  // A road the model made a wall is pulled back to a road: without that, a student that made its road
+  // a wall had no target left to undo it (lfg-street-8's first run: LiDAR AbsRel 0.290 -> 0.507 by step
+  // 600), and a new student's road none at all.
+  if (!road.plane.ok) road.plane = fit_ground_turned(local_points, classes, width, height, nearer, ground);
+  return road;
+}
+
 std::vector<float> road_depth_targets(const std::vector<float>& local_points, const uint8_t* classes, int width,
                                       int height, const RoadDepthOptions& o) {
   constexpr uint8_t kRoad = static_cast<uint8_t>(SemanticClass::Road);
   const size_t n = static_cast<size_t>(width) * height;
   std::vector<float> target(n, 0.0f);
-  if (local_points.size() != 3 * n) return target;
-  std::vector<uint8_t> keep(n);
-  std::vector<float> depth(n);
-  std::vector<float> road_depths;
-  for (size_t i = 0; i < n; ++i) {
-    depth[i] = local_points[i * 3 + 2];
-    keep[i] = std::isfinite(depth[i]) && depth[i] > 0;
-    if (keep[i] && classes[i] == kRoad) road_depths.push_back(depth[i]);
-  }
-  if (road_depths.empty()) return target;
-  const float road_median = median(road_depths);
-  // The plane from the nearer half of the road, where the model's depth is closest to right: fitted to
-  // all of it, the squeezed far road tilts the plane, and the far road's depth swings with the tilt.
-  std::vector<uint8_t> nearer(n);
-  for (size_t i = 0; i < n; ++i) nearer[i] = keep[i] && classes[i] == kRoad && depth[i] <= road_median;
-  GroundFit fit = fit_ground(local_points, classes, width, height, nearer, o.ground);
-  // A road the model made a wall is pulled back to a road: without that, a student that made its road
-  // a wall had no target left to undo it (lfg-street-8's first run: LiDAR AbsRel 0.290 -> 0.507 by step
-  // 600), and a new student's road none at all.
-  if (!fit.ok) fit = fit_ground_turned(local_points, classes, width, height, nearer, o.ground);
+  const FrameRoad road = frame_road(local_points, classes, width, height, o.ground);
+  const GroundFit& fit = road.plane;
+  if (!fit.ok) return target;
   // The model's own rays, not the clip's camera: its points are moved along them. A road pixel's ray is
   // its point's direction; a foot's (between pixel centres) that of the pinhole fitted to them.
   const Intrinsics rays = fit_intrinsics(local_points, width, height);
-  if (!fit.ok || !rays.valid()) return target;
+  if (!rays.valid()) return target;
+  std::vector<float> depth(n);
+  for (size_t i = 0; i < n; ++i) depth[i] = local_points[i * 3 + 2];
   const RoadPlane plane{fit.normal.cast<float>(), static_cast<float>(fit.height)};
-  const double cap = o.max_depth_over_median * road_median;
+  const double cap = o.max_depth_over_median * road.median_depth;
   for (size_t i = 0; i < n; ++i) {
-    if (!keep[i] || classes[i] != kRoad) continue;
+    if (!(std::isfinite(depth[i]) && depth[i] > 0) || classes[i] != kRoad) continue;
     const Eigen::Vector3f ray = Eigen::Map<const Eigen::Vector3f>(&local_points[i * 3]) / depth[i];
     const float along = plane.normal.dot(ray);
     const float z = along < 0 ? -plane.height / along : 0.0f;

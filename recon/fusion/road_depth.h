@@ -45,6 +45,17 @@ struct RoadDepthReport {
   size_t road_pixels = 0, object_pixels = 0;  // pixels given the road's depth
 };
 
+// One frame's road: its plane by the rule above (the nearer half of its road pixels, RANSAC within
+// options.ground.max_tilt_deg, else the least-squares plane turned to it) and the median depth of its
+// road pixels. plane.ok is false where the frame shows too little road. `--depth road` and the camera's
+// travel read off the road (road_travel.h) both use it.
+struct FrameRoad {
+  GroundFit plane;
+  float median_depth = 0;
+};
+FrameRoad frame_road(const std::vector<float>& local_points, const uint8_t* classes, int width, int height,
+                     const GroundOptions& ground);
+
 // The depth the road gives each pixel of one frame, 0 where it gives none: LOCAL_POINTS W*H*3 in the
 // camera frame, CLASSES W*H (SemanticClass; any other value is a pixel of unknown class). All zero
 // when the frame has no road plane.

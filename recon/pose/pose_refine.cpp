@@ -3,12 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "recon/clip_camera.h"
 #include "recon/error.h"
 #include "recon/gray_image.h"
 
@@ -38,37 +38,6 @@ cv::Mat static_mask(const PredictedFrame& f, int width, int height, const Refine
 void scale_local_points(PredictedFrame& f, double s) {
   if (s == 1.0) return;
   for (float& v : f.local_points) v = static_cast<float>(v * s);
-}
-
-// The clip's own camera in network pixels when `predict` recorded it (a known camera beats the model's
-// estimate: a wrong focal length turns into wrong rotations).
-Intrinsics recorded_intrinsics(const Prediction& p) {
-  const auto options = nlohmann::json::parse(p.options.empty() ? "{}" : p.options, nullptr, false);
-  Intrinsics k;
-  if (!options.is_object() || !options.contains("clip_intrinsics") || !options["clip_intrinsics"].is_object()) return k;
-  const auto& j = options["clip_intrinsics"];
-  for (const char* key : {"fx", "fy", "cx", "cy"})
-    if (!j.contains(key) || !j[key].is_number()) return k;
-  return {j["fx"].get<float>(), j["fy"].get<float>(), j["cx"].get<float>(), j["cy"].get<float>()};
-}
-
-// A clip has one camera: without a recorded one, the median of the model's estimates over every
-// observed frame, not each window's own. The per-window estimates of the bundled model on the highway
-// clip spread over 139-148 px (fx), and its refined drive turned 22.6 degrees end to end; 19.4 with
-// one camera for the clip (PoseRefine.OneCameraForTheWholeClip).
-Intrinsics clip_camera(const Prediction& p) {
-  std::array<std::vector<float>, 4> values;
-  for (const PredictedFrame& f : p.frames)
-    if (!f.is_future && f.intrinsics.valid())
-      for (int k = 0; k < 4; ++k) values[k].push_back(std::array{f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy}[k]);
-  if (values[0].empty()) return {};
-  std::array<float, 4> median;
-  for (int k = 0; k < 4; ++k) {
-    auto mid = values[k].begin() + static_cast<ptrdiff_t>(values[k].size() / 2);
-    std::nth_element(values[k].begin(), mid, values[k].end());
-    median[k] = *mid;
-  }
-  return {median[0], median[1], median[2], median[3]};
 }
 
 // The camera head's translations are in its own units, which need not be those of its depth (which the
@@ -207,11 +176,11 @@ RefineReport refine_poses(Prediction& p, const RefineOptions& o) {
   const int windows = p.num_windows();
   std::vector<std::vector<PredictedFrame*>> by_window(windows);
   for (PredictedFrame& f : p.frames) by_window[f.window].push_back(&f);
-  const Intrinsics recorded = recorded_intrinsics(p);
-  const Intrinsics known = recorded.valid() ? recorded : clip_camera(p);
+  const ClipCamera camera = clip_camera(p);
+  const Intrinsics known = camera.intrinsics;
   if (known.valid())
     spdlog::info("pose refinement uses {}: fx {:.1f} fy {:.1f} (network pixels)",
-                 recorded.valid() ? "the clip's camera" : "one camera for the clip, the median of the model's estimates", known.fx,
+                 camera.recorded ? "the clip's camera" : "one camera for the clip, the median of the model's estimates", known.fx,
                  known.fy);
   for (int w = 0; w < windows; ++w) {
     const auto tw = std::chrono::steady_clock::now();
