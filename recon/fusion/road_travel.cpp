@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "recon/clip_camera.h"
@@ -252,13 +253,23 @@ RoadTravelReport apply_road_travel(Prediction& p, const RoadTravelOptions& o) {
   for (auto& [w, frames] : windows)
     for (PredictedFrame* f : frames)
       if (!f->is_future) observed[w].push_back(f);
+  // Windows are measured side by side (OpenCV's threads; DIS's own loops then run serially inside).
   auto measure = [&](int every, double start, std::map<int, double>& factors) {
-    std::vector<double> measured;
+    std::vector<int> asked;
     int k = 0;
-    for (auto& [w, frames] : observed) {
-      if (frames.size() < 2 || k++ % every != 0) continue;
-      factors[w] = window_factor(frames, p.width, p.height, camera, start, o, report.flows);
-      if (std::isfinite(factors[w]) && factors[w] > 0) measured.push_back(factors[w]);
+    for (auto& [w, frames] : observed)
+      if (frames.size() >= 2 && k++ % every == 0) asked.push_back(w);
+    std::vector<double> found(asked.size());
+    std::vector<int> flows(asked.size(), 0);
+    cv::parallel_for_(cv::Range(0, static_cast<int>(asked.size())), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i)
+        found[i] = window_factor(observed.at(asked[i]), p.width, p.height, camera, start, o, flows[i]);
+    });
+    std::vector<double> measured;
+    for (size_t i = 0; i < asked.size(); ++i) {
+      factors[asked[i]] = found[i];
+      report.flows += flows[i];
+      if (std::isfinite(found[i]) && found[i] > 0) measured.push_back(found[i]);
     }
     return measured;
   };
