@@ -55,7 +55,7 @@ file(GLOB fusion_sources CONFIGURE_DEPENDS ${src}/recon/fusion/*.cpp ${src}/reco
 list(REMOVE_ITEM fusion_sources ${src}/recon/fusion/scene_io.cpp)  # already in lfg_fuzz_parsers
 file(GLOB fusion_tests CONFIGURE_DEPENDS ${src}/tests/recon/fusion_*.cpp)
 add_executable(test_fusion_sanitized ${src}/tests/common/test_support.cpp ${fusion_tests} ${fusion_sources}
-  ${src}/recon/gray_image.cpp ${src}/recon/video_writer.cpp)
+  ${src}/recon/gray_image.cpp ${src}/recon/clip_camera.cpp ${src}/recon/video_writer.cpp)
 target_link_libraries(test_fusion_sanitized PRIVATE lfg_fuzz_parsers nanoflann::nanoflann GTest::gtest_main)
 target_compile_definitions(test_fusion_sanitized PRIVATE LFG_SHARED_DIR="${LFG_SHARED_DIR}"
                            LFG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LFG_BINARY_DIR="${CMAKE_BINARY_DIR}")
