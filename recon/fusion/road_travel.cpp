@@ -302,9 +302,13 @@ RoadTravelReport apply_road_travel(Prediction& p, const RoadTravelOptions& o) {
   }
   nlohmann::json recorded = nlohmann::json::parse(p.options.empty() ? "{}" : p.options, nullptr, false);
   if (!recorded.is_object()) recorded = nlohmann::json::object();
-  recorded["travel"] = "road";
-  p.options = recorded.dump();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  recorded["travel"] = "road";
+  nlohmann::json factor = nlohmann::json::array();
+  for (double f : report.factor) factor.push_back(std::isfinite(f) ? nlohmann::json(f) : nlohmann::json());
+  recorded["road_travel"] = {{"windows", report.windows}, {"measured", report.measured}, {"changed", report.changed},
+                             {"flows", report.flows},     {"seconds", report.seconds},   {"factor", factor}};
+  p.options = recorded.dump();
   return report;
 }
 

@@ -89,7 +89,8 @@ struct RoadTravelReport {
 // Scales each window's camera centres about its first observed camera by the road's travel over the
 // poses' (observed and predicted frames alike) and recomputes the world points. Needs semantics and
 // images on the observed frames (a window without is left as it is). Records "travel": "road" in the
-// prediction's options.
+// prediction's options, and the report under "road_travel" (windows, measured, changed, flows,
+// seconds, factor[] per window index, null where not measured).
 RoadTravelReport apply_road_travel(Prediction& prediction, const RoadTravelOptions& options = {});
 
 }  // namespace lfg::fusion

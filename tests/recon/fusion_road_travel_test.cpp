@@ -71,7 +71,11 @@ TEST(RoadTravel, TheRoadGivesBackTheStepsARefinementShortened) {
     const Eigen::Vector4f local(f.local_points[0], f.local_points[1], f.local_points[2], 1);
     EXPECT_LT(((f.cam_to_world * local).head<3>() - Eigen::Map<const Eigen::Vector3f>(&f.world_points[0])).norm(), 1e-3);
   }
-  EXPECT_EQ(nlohmann::json::parse(p.options)["travel"], "road");
+  const nlohmann::json recorded = nlohmann::json::parse(p.options);
+  EXPECT_EQ(recorded["travel"], "road");
+  EXPECT_EQ(recorded["road_travel"]["measured"], report.measured);
+  ASSERT_EQ(recorded["road_travel"]["factor"].size(), report.factor.size());
+  EXPECT_DOUBLE_EQ(recorded["road_travel"]["factor"][0].get<double>(), report.factor[0]);
 }
 
 TEST(RoadTravel, StepsThatAgreeWithTheRoadStayWithinItsNoise) {
@@ -101,6 +105,7 @@ TEST(RoadTravel, AWindowWithoutRoadTakesTheClipsMedian) {
   EXPECT_EQ(report.measured, report.windows - 1);
   EXPECT_EQ(report.changed, report.windows);
   EXPECT_TRUE(std::isnan(report.factor[1]));
+  EXPECT_TRUE(nlohmann::json::parse(p.options)["road_travel"]["factor"][1].is_null());
   const std::vector<const PredictedFrame*> w1 = p.window_frames(1);
   const Eigen::Vector3f step = centre(*w1[1]) - centre(*w1[0]);
   size_t k = 0;
