@@ -306,8 +306,9 @@ RoadTravelReport apply_road_travel(Prediction& p, const RoadTravelOptions& o) {
   recorded["travel"] = "road";
   nlohmann::json factor = nlohmann::json::array();
   for (double f : report.factor) factor.push_back(std::isfinite(f) ? nlohmann::json(f) : nlohmann::json());
+  // No seconds: the same prediction is the same file (DeviceCli compares them byte for byte).
   recorded["road_travel"] = {{"windows", report.windows}, {"measured", report.measured}, {"changed", report.changed},
-                             {"flows", report.flows},     {"seconds", report.seconds},   {"factor", factor}};
+                             {"flows", report.flows},     {"factor", factor}};
   p.options = recorded.dump();
   return report;
 }

@@ -90,7 +90,7 @@ struct RoadTravelReport {
 // poses' (observed and predicted frames alike) and recomputes the world points. Needs semantics and
 // images on the observed frames (a window without is left as it is). Records "travel": "road" in the
 // prediction's options, and the report under "road_travel" (windows, measured, changed, flows,
-// seconds, factor[] per window index, null where not measured).
+// factor[] per window index, null where not measured; not the seconds, so a prediction stays one file).
 RoadTravelReport apply_road_travel(Prediction& prediction, const RoadTravelOptions& options = {});
 
 }  // namespace lfg::fusion
