@@ -66,6 +66,8 @@ Plane least_squares(const std::vector<Eigen::Vector3d>& points, const std::vecto
 
 std::vector<Eigen::Vector3d> candidates(const std::vector<float>& local_points, const uint8_t* labels, int width,
                                         int height, const std::vector<uint8_t>& keep, const GroundOptions& o) {
+  const size_t n = static_cast<size_t>(width) * height;
+  if (local_points.size() != 3 * n || keep.size() != n) return {};  // maps of another size: no candidates
   const int first_row = static_cast<int>(std::floor(o.lower_fraction * height));
   const auto usable = [&](size_t i) {
     const float* x = &local_points[3 * i];
@@ -107,8 +109,6 @@ GroundFit fit_ground(const PredictedFrame& frame, int width, int height, const s
 GroundFit fit_ground(const std::vector<float>& local_points, const uint8_t* labels, int width, int height,
                      const std::vector<uint8_t>& keep, const GroundOptions& o) {
   GroundFit fit;
-  const size_t n = static_cast<size_t>(width) * height;
-  if (local_points.size() != 3 * n || keep.size() != n) return fit;
   const std::vector<Eigen::Vector3d> points = candidates(local_points, labels, width, height, keep, o);
   fit.candidates = static_cast<int>(points.size());
   if (fit.candidates < o.min_points) return fit;
@@ -146,8 +146,6 @@ GroundFit fit_ground(const std::vector<float>& local_points, const uint8_t* labe
 GroundFit fit_ground_turned(const std::vector<float>& local_points, const uint8_t* labels, int width, int height,
                             const std::vector<uint8_t>& keep, const GroundOptions& o) {
   GroundFit fit;
-  const size_t n = static_cast<size_t>(width) * height;
-  if (local_points.size() != 3 * n || keep.size() != n) return fit;
   const std::vector<Eigen::Vector3d> points = candidates(local_points, labels, width, height, keep, o);
   fit.candidates = fit.inliers = static_cast<int>(points.size());
   if (fit.candidates < o.min_points) return fit;
