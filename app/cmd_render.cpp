@@ -44,6 +44,7 @@ struct RenderCommand {
   double fps = 30, duration = 0;
   float lod_pixels = 32;  // measured on the highway: 29 dB against every splat, a third of the time of 16 (36 dB)
   bool no_time = false;
+  bool no_sky = false;
 };
 
 // The splats to draw: read from --splats, or made from the scene as the viewer makes them.
@@ -82,6 +83,7 @@ render::LayerOptions layer_options(const RenderCommand& opt, bool through_frame)
   layers.predicted_cloud = opt.predicted_cloud;
   layers.all_frustums = opt.all_frustums;
   layers.frames = render::parse_frame_filter(opt.frames);
+  layers.sky = !opt.no_sky;
   return layers;
 }
 
@@ -173,6 +175,7 @@ void run_video(const RenderCommand& opt) {
     drawn.points = {fixed.points, std::move(moving.points)};
     drawn.lines = std::move(moving.lines);
     drawn.images = std::move(moving.images);
+    drawn.sky = fixed.sky;
     renderer.set_layers_keeping_splats(drawn);
     const render::Camera camera = render::path_camera(path, scene, t, u, size.width, size.height);
     if (lod) {
@@ -234,6 +237,8 @@ void add_render(CLI::App& root) {
       ->capture_default_str();
   cmd->add_flag("--predicted-cloud", opt->predicted_cloud, "Also draw the static points fused from predicted frames");
   cmd->add_option("--frames", opt->frames, "Content of which frames: all | observed | predicted")->capture_default_str();
+  cmd->add_flag("--no-sky", opt->no_sky,
+                "Leave the scene's sky map out (the sky the frames saw, drawn behind the scene at infinity)");
   cmd->add_flag("--all-frustums", opt->all_frustums,
                 "Every frame's frustum (default: those within 5 frames of --time, as the viewer draws them)");
   cmd->add_option("--color", opt->color, "Point colouring: rgb | semantic | depth | confidence | motion | observed-predicted")

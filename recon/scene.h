@@ -95,6 +95,9 @@ struct Scene4D {
   std::vector<DynamicInstance> instances;
   std::vector<SceneCamera> cameras;          // trajectory, sorted by (time, is_future)
   std::vector<WindowAlignment> windows;
+  // The sky behind the scene, as seen by the observed frames that are not held out: an equirectangular
+  // CV_8UC4 map of world directions (recon/fusion/sky_map.h has its convention); empty when none.
+  cv::Mat sky;
   float voxel_size = 0;
   bool has_semantics = false, has_motion = false;
   // Units of every position (points, cameras, objects, voxel size): metres when metres_per_unit is 1

@@ -65,6 +65,23 @@ class ImagePass {
   std::vector<Quad> quads_;
 };
 
+// The sky map (SceneLayers::sky) behind everything: one triangle over the viewport, each fragment's
+// world direction looked up in the equirectangular map.
+class SkyPass {
+ public:
+  SkyPass();
+  // Replaces the map (an empty one draws nothing); the texture stays when SKY is the map uploaded last.
+  void upload(const cv::Mat& sky);
+  // ORIGIN: the viewport's lower-left corner in window coordinates (fragments find their pixel from it).
+  void draw(const FrameContext& frame, const Eigen::Vector2f& origin) const;
+
+ private:
+  Program program_;
+  VertexArray vao_;  // empty: the shader makes the triangle's corners
+  Texture texture_;
+  cv::Mat uploaded_;
+};
+
 class SplatPass {
  public:
   SplatPass();

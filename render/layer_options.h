@@ -35,6 +35,7 @@ struct LayerOptions {
   bool trajectory = true;  // observed path blue, each window's predicted future red
   bool instances = true;   // boxes and trails of moving things
   bool grid = true;
+  bool sky = true;         // the scene's sky map (Scene4D::sky) behind everything
   PointColoring color = PointColoring::Rgb;
   FrameFilter frames = FrameFilter::All;
   float confidence_threshold = 0;  // probability in [0,1]; points below it are hidden

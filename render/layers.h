@@ -46,6 +46,9 @@ struct SceneLayers {
   // the viewer's rulers, which lie on the road its points or splats also cover.
   LineLayer overlay;
   std::vector<ImageQuad> images;
+  // The sky behind everything, over the background: the scene's sky map (Scene4D::sky; CV_8UC4
+  // equirectangular, recon/fusion/sky_map.h); empty for none.
+  cv::Mat sky;
   Eigen::Vector4f background{0.08f, 0.08f, 0.1f, 1.0f};  // straight RGBA in [0,1]
 };
 

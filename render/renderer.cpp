@@ -12,6 +12,7 @@ Renderer::Renderer()
       lines_(std::make_unique<LinePass>()),
       overlay_(std::make_unique<LinePass>()),
       images_(std::make_unique<ImagePass>()),
+      sky_(std::make_unique<SkyPass>()),
       splats_(std::make_unique<SplatPass>()) {}
 
 Renderer::~Renderer() = default;
@@ -27,6 +28,7 @@ void Renderer::set_layers_keeping_splats(const SceneLayers& layers) {
   lines_->upload(layers.lines);
   overlay_->upload(layers.overlay);
   images_->upload(layers.images);
+  sky_->upload(layers.sky);
   gl::check_error("uploading layers");
 }
 
@@ -47,16 +49,20 @@ void Renderer::draw(const Camera& camera, const Viewport& viewport, const DrawOp
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glDisable(GL_SCISSOR_TEST);
   }
+  glDisable(GL_CULL_FACE);
+  // Blending is premultiplied colour "over" what is there: the sky over the background, then (after
+  // the opaque points) everything else over both. The sky writes no depth: it is at infinity.
+  glBlendEquation(GL_FUNC_ADD);
+  glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_BLEND);
+  sky_->draw(frame, Eigen::Vector2f(static_cast<float>(viewport.x), static_cast<float>(viewport.y)));
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
   points_->draw(frame);
-  // Everything after the opaque points blends premultiplied colour "over" what is there.
   glEnable(GL_BLEND);
-  glBlendEquation(GL_FUNC_ADD);
-  glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   lines_->draw(frame);
   images_->draw(frame);
   glDepthMask(GL_FALSE);  // splats are tested against opaque layers but never occlude each other by depth

@@ -1,6 +1,6 @@
 #pragma once
 // The renderer: given layers (render/layers.h) and a camera, draws into the bound framebuffer (a window
-// or an offscreen one) or returns an image. Order: opaque points and lines with depth writes, then frame
+// or an offscreen one) or returns an image. Order: the sky map over the background, opaque points and lines with depth writes, then frame
 // images, then splats sorted far to near, blended "over" with premultiplied alpha and depth-tested
 // against the opaque layers, then the overlay lines over all of it. Needs a current GL context (render/gl_context.h).
 #include <memory>
@@ -26,6 +26,7 @@ struct DrawOptions {
 class PointPass;
 class LinePass;
 class ImagePass;
+class SkyPass;
 class SplatPass;
 class Framebuffer;
 
@@ -39,7 +40,7 @@ class Renderer {
   // Uploads every layer (replacing what was there); its splats become the static ones, with no
   // dynamic ones. Splats start sorting at the next draw.
   void set_layers(const SceneLayers& layers);
-  // Uploads the points, lines, overlay, images and background of LAYERS and keeps the splats already on the GPU
+  // Uploads the points, lines, overlay, images, sky and background of LAYERS and keeps the splats already on the GPU
   // (LAYERS.splats is ignored): the viewer's per-time layers over static splats uploaded once.
   void set_layers_keeping_splats(const SceneLayers& layers);
   // Replaces only the dynamic (moving) splats. They are drawn sorted together with the static ones in
@@ -62,6 +63,7 @@ class Renderer {
   std::unique_ptr<PointPass> points_;
   std::unique_ptr<LinePass> lines_, overlay_;
   std::unique_ptr<ImagePass> images_;
+  std::unique_ptr<SkyPass> sky_;
   std::unique_ptr<SplatPass> splats_;
   std::unique_ptr<Framebuffer> target_;
 };

@@ -69,6 +69,7 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const spl
   SceneLayers base;
   base.points.push_back(std::move(fixed.points));
   base.splats = std::move(fixed.splats);
+  base.sky = fixed.sky;
   base.background = Eigen::Vector4f::Zero();  // transparent, so alpha is the coverage
   renderer.set_layers(base);
 
@@ -81,6 +82,7 @@ metrics::PhotometricReport scene_frame_agreement(const Scene4D& scene, const spl
     now.points.push_back(base.points.front());
     now.points.push_back(std::move(moving.points));
     now.background = base.background;
+    now.sky = base.sky;
     renderer.set_layers_keeping_splats(now);
     renderer.set_dynamic_splats(moving.splats);
     try {

@@ -261,6 +261,7 @@ StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScen
       append_points(*d.cloud, options, depth_origin, scale, false, d.set == PointSet::Predicted, out.points);
   }
   out.points.point_size_px = options.point_size;
+  if (options.sky) out.sky = scene.sky;
   return out;
 }
 
@@ -295,6 +296,7 @@ SceneLayers scene_layers(const Scene4D& scene, const splat::GaussianScene* gauss
   layers.points.push_back(std::move(fixed.points));
   layers.points.push_back(std::move(moving.points));
   layers.splats = std::move(fixed.splats);
+  layers.sky = fixed.sky;
   layers.splats.insert(layers.splats.end(), moving.splats.begin(), moving.splats.end());
   layers.lines = std::move(moving.lines);
   layers.images = std::move(moving.images);

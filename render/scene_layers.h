@@ -41,6 +41,7 @@ Rgb8 point_color(PointColoring coloring, const std::array<uint8_t, 3>& rgb, uint
 struct StaticLayers {
   PointLayer points;
   std::vector<splat::Gaussian> splats;
+  cv::Mat sky;  // the scene's sky map when LayerOptions::sky (shared, not copied)
 };
 StaticLayers build_static_layers(const Scene4D& scene, const splat::GaussianScene* gaussians,
                                  const LayerOptions& options, const Eigen::Vector3f& depth_origin,

@@ -14,9 +14,9 @@ struct SceneView::StaticKey {
   bool operator==(const StaticKey& o) const {
     const auto& a = layers;
     const auto& b = o.layers;
-    return std::tie(a.static_cloud, a.predicted_cloud, a.as_splats, a.color, a.point_size, a.splat_scale,
+    return std::tie(a.static_cloud, a.predicted_cloud, a.as_splats, a.color, a.point_size, a.splat_scale, a.sky,
                     depth_camera) == std::tie(b.static_cloud, b.predicted_cloud, b.as_splats, b.color,
-                                              b.point_size, b.splat_scale, o.depth_camera) &&
+                                              b.point_size, b.splat_scale, b.sky, o.depth_camera) &&
            a.same_filter(b);
   }
 };
@@ -79,6 +79,7 @@ void SceneView::refresh_static(const ViewerState& state, const VisibleAt& visibl
     if (built) {
       render::SceneLayers layers;
       layers.points.push_back(std::move(built->points));
+      layers.sky = built->sky;
       static_renderer_->set_layers(layers);
       static_splats_ = std::move(built->splats);
       static_built_ = std::move(static_pending_);

@@ -22,6 +22,7 @@ json layers_json(const render::LayerOptions& l) {
           {"cameras", l.cameras},                 {"all_frustums", l.all_frustums},
           {"trajectory", l.trajectory},           {"instances", l.instances},
           {"grid", l.grid},                       {"color", static_cast<int>(l.color)},
+          {"sky", l.sky},
           {"frames", static_cast<int>(l.frames)}, {"confidence_threshold", l.confidence_threshold},
           {"point_size", l.point_size},           {"splat_scale", l.splat_scale},
           {"max_distance", l.max_distance},       {"hidden_classes", l.hidden_classes.to_ulong()}};
@@ -59,6 +60,7 @@ render::LayerOptions layers_from(const json& j) {
   read(j, "trajectory", l.trajectory);
   read(j, "instances", l.instances);
   read(j, "grid", l.grid);
+  read(j, "sky", l.sky);
   read_enum(j, "color", l.color, render::kPointColoringLabels.size());
   read_enum(j, "frames", l.frames, render::kFrameFilterLabels.size());
   read(j, "confidence_threshold", l.confidence_threshold);

@@ -12,6 +12,7 @@
 #include "recon/fusion/dense_flow.h"
 #include "recon/fusion/filtered_frames.h"
 #include "recon/fusion/metric_scale.h"
+#include "recon/fusion/sky_map.h"
 #include "recon/fusion/voxel_grid.h"
 #include "recon/gray_image.h"
 #include "recon/semantics.h"
@@ -320,6 +321,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
   VoxelGrid statics(scene.voxel_size);
   statics.reserve(n);  // about one frame's pixels: the first frame alone makes nearly that many voxels
   ObjectTracker tracker(scene.voxel_size, o.tracking);
+  std::optional<SkyMapBuilder> sky;  // sized by the first frame's camera
   std::vector<uint8_t> moving;
   MovingShares shares;
   for (size_t k = 0; k < observed.size(); ++k) {
@@ -332,6 +334,10 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       scene.cameras.back().held_out = true;
       ++report.held_out_frames;
       continue;
+    }
+    if (!a.labels.empty() && !observed[k]->image.empty() && a.intrinsics.valid()) {
+      if (!sky) sky.emplace(a.intrinsics);
+      sky->add(observed[k]->image.data(), a.labels.data(), a.width, a.height, a.intrinsics, a.cam_to_world);
     }
     const Regions* regions = use_geometry ? &geometric.moving[k] : nullptr;
     moving_mask(a, regions, moving);
@@ -368,6 +374,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
     scene.predicted_cloud = std::move(fused.cloud);
   }
   scene.static_cloud = statics.to_cloud();
+  if (sky) scene.sky = sky->finish();
 
   std::vector<int> instance_of_track;
   scene.instances = tracker.instances(instance_of_track);

@@ -72,6 +72,10 @@ Eigen::Matrix4f matrix_from(const json& a, const std::string& file) {
   return m;
 }
 
+// A sky map's largest height (fusion makes them at most SkyMapBuilder::kMaxWidth / 2): a bound for
+// hand-made or hostile files.
+constexpr int64_t kMaxSkyHeight = 8192;
+
 template <class T>
 std::vector<T> array_of(const NpzArchive& npz, const std::string& name, const std::vector<int64_t>& shape,
                         const std::string& file) {
@@ -189,6 +193,8 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   npz.add("camera_image", {k}, image_row);
   npz.add("camera_images", {rows, image_h, image_w, 3}, images);
   npz.add("camera_is_future", {k}, camera_future);
+  const cv::Mat sky = s.sky.isContinuous() ? s.sky : s.sky.clone();
+  if (!sky.empty()) npz.add<uint8_t>("sky_rgba", {sky.rows, sky.cols, 4}, sky.data);
 
   json j;
   j["format"] = "lfg4d-scene";
@@ -201,6 +207,10 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   j["has_semantics"] = s.has_semantics;
   j["has_motion"] = s.has_motion;
   j["arrays"] = "scene.npz";
+  if (!sky.empty())
+    j["sky"] = {{"array", "sky_rgba"}, {"projection", "equirectangular"}, {"width", sky.cols}, {"height", sky.rows},
+                {"axes", "world directions: column 0 at azimuth -180 deg, the first camera's forward (+z) at the middle "
+                         "column; row 0 straight up (-y), the last straight down; alpha 0 where no frame saw sky"}};
   j["counts"] = {{"static_points", s.static_cloud.size()}, {"predicted_points", s.predicted_cloud.size()},
                  {"dynamic_points", dynamic.size()}, {"instances", s.instances.size()}, {"cameras", s.cameras.size()}};
   j["windows"] = json::array();
@@ -363,6 +373,18 @@ Scene4D load_scene(const std::filesystem::path& dir) {
         std::memcpy(c.image.data, images.data.data() + static_cast<size_t>(image_row[i]) * h * w * 3, static_cast<size_t>(h) * w * 3);
       }
       s.cameras.push_back(std::move(c));
+    }
+    // Optional: scenes written before the sky map have none.
+    if (npz.count("sky_rgba")) {
+      const auto& sky = npz_require(npz, "sky_rgba", file);
+      npz_check_shape(sky, {-1, -1, 4}, "sky_rgba", file);
+      if (sky.shape[0] > kMaxSkyHeight || sky.shape[1] > 2 * kMaxSkyHeight)
+        throw file_error(file, "sky_rgba is " + std::to_string(sky.shape[1]) + "x" + std::to_string(sky.shape[0]) +
+                                   ", larger than a sky map can be (" + std::to_string(2 * kMaxSkyHeight) + "x" +
+                                   std::to_string(kMaxSkyHeight) + ")");
+      const auto values = sky.values<uint8_t>();
+      s.sky = cv::Mat(static_cast<int>(sky.shape[0]), static_cast<int>(sky.shape[1]), CV_8UC4);
+      std::copy(values.begin(), values.end(), s.sky.data);
     }
   } catch (const json::exception& e) {
     // nlohmann's messages start with an internal tag, "[json.exception.type_error.302] ".

@@ -24,6 +24,8 @@
 //     camera path is the rows with 0 (each window's predicted cameras are its model's guesses; read
 //     as part of the path they went back and forth, 99-128 of 220 steps on the highway clip). Written
 //     for readers of the arrays alone; loading takes is_future from scene.json.
+//     sky_rgba [H,W,4] u1: the sky map (recon/fusion/sky_map.h), when the frames saw sky; scene.json's
+//     "sky" names its projection and axes (optional when loading, older scenes have none).
 // Both files are written atomically, the arrays first, so a folder with a scene.json is complete.
 #include <filesystem>
 

@@ -172,7 +172,7 @@ json photometric_report_json(const PhotometricReport& r) {
           {"held_out", r.held_out},
           {"conventions",
            {{"drawing", "the scene at each observed frame's time through that frame's camera, at its size, as lfg4d render "
-                        "--camera frame:K draws it (splats, sky hidden, no overlays), over a transparent background"},
+                        "--camera frame:K draws it (splats, sky points hidden, the sky map behind them, no overlays), over a transparent background"},
             {"covered", "drawn alpha >= 0.5; the colour is un-premultiplied there"},
             {"picture", "the drawn colour on covered pixels, the frame's mean colour elsewhere"},
             {"psnr", "the picture's RGB over the whole image, peak 255 (an exact match counts as 100 dB); psnr_covered: "

@@ -141,6 +141,8 @@ TEST(FusionCameraPath, TheObservedCamerasGoStraightOnWhateverThePredictionsSay) 
 TEST(FusionSceneIo, RoundTripKeepsEverything) {
   Scene4D a = fused_with_future();
   a.cameras[1].held_out = true;
+  a.sky = cv::Mat(5, 10, CV_8UC4);
+  cv::randu(a.sky, cv::Scalar::all(0), cv::Scalar::all(256));
   const auto dir = test::scratch_dir("fusion_scene_io") / "scene";
   save_scene(a, dir);
   for (const auto& entry : std::filesystem::directory_iterator(dir))
@@ -191,6 +193,9 @@ TEST(FusionSceneIo, RoundTripKeepsEverything) {
     EXPECT_EQ(b.dynamic_frames[i].is_future, a.dynamic_frames[i].is_future);
     EXPECT_EQ(b.dynamic_frames[i].points.position, a.dynamic_frames[i].points.position);
   }
+  ASSERT_EQ(b.sky.size(), a.sky.size());
+  EXPECT_EQ(b.sky.type(), CV_8UC4);
+  EXPECT_EQ(cv::norm(a.sky, b.sky, cv::NORM_INF), 0);
   ASSERT_EQ(b.windows.size(), a.windows.size());
   EXPECT_EQ(b.windows[2].window_to_world, a.windows[2].window_to_world);
   EXPECT_EQ(b.windows[2].correspondences, a.windows[2].correspondences);

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "recon/fusion/scene_io.h"
+#include "recon/npz.h"
 #include "tests/common/test_support.h"
 
 namespace lfg::fusion {
@@ -68,6 +69,34 @@ TEST(SceneIoHostile, IntegersThatAreNotIntsAreRefused) {
   std::ofstream(dir / "scene.json") << json;
   const std::string m = test::expect_file_error([&] { load_scene(dir); }, (dir / "scene.json").string());
   EXPECT_NE(m.find("not a whole number"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace lfg::fusion
+
+namespace lfg::fusion {
+namespace {
+
+// The sky map's array is optional, but one that is there must be an RGBA image of a sane size.
+TEST(SceneIoHostile, AMalformedSkyMapIsRefusedNamingTheArrays) {
+  const auto dir = test::scratch_dir("scene_hostile_sky") / "scene";
+  Scene4D scene;
+  scene.sky = cv::Mat(4, 8, CV_8UC4, cv::Scalar(10, 20, 30, 255));
+  save_scene(scene, dir);
+  ASSERT_EQ(load_scene(dir).sky.size(), scene.sky.size());
+  const NpzArchive good = read_npz(dir / "scene.npz");
+  for (const std::vector<int64_t>& shape : std::vector<std::vector<int64_t>>{{4, 8, 3}, {32, 8}, {9000, 1, 4}}) {
+    SCOPED_TRACE(shape.size());
+    NpzWriter npz;
+    for (const auto& [name, array] : good)
+      if (name != "sky_rgba") npz.add(name, array);
+    int64_t count = 1;
+    for (int64_t d : shape) count *= d;
+    npz.add<uint8_t>("sky_rgba", shape, std::vector<uint8_t>(static_cast<size_t>(count), 7));
+    npz.write(dir / "scene.npz");
+    const std::string m = expect_file_error([&] { load_scene(dir); }, (dir / "scene.npz").string());
+    EXPECT_NE(m.find("sky_rgba"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // `lfg4d eval --scene DIR --photometric` end to end: a ground-truth scene fused with `--hold-out 3`
-// agrees with the frames it holds out; the same frames fused as a pile (every camera at the first one's
-// pose, the bundled model's old failure on real video) agree far less; and the mode refuses what it
-// cannot score (skipped when the lfg4d binary has not been built).
+// agrees with the frames it holds out, its sky map drawing the sky its clouds leave out; the same
+// frames fused as a pile (every camera at the first one's pose, the bundled model's old failure on
+// real video) agree far less; and the mode refuses what it cannot score (skipped when the lfg4d binary
+// has not been built).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -50,8 +51,13 @@ TEST(EvalPhotometric, AGroundTruthSceneAgreesWithItsHeldOutFramesAndAPileOfFrame
             0)
       << output;
 
+  // The same scene without its sky map: the sky a hole, scored at the frame's mean colour.
+  Scene4D skyless = fusion::load_scene(truth_scene);
+  ASSERT_FALSE(skyless.sky.empty());
+  skyless.sky.release();
+  fusion::save_scene(skyless, dir / "skyless");
   const nlohmann::json truth = photometric_json(truth_scene), piled = photometric_json(dir / "pile"),
-                       every = photometric_json(dir / "all");
+                       every = photometric_json(dir / "all"), no_sky = photometric_json(dir / "skyless");
   auto figure = [](const nlohmann::json& j, const char* key) { return j["scene"][key].get<double>(); };
   std::printf("held-out frames: ground truth PSNR %.2f dB (covered pixels %.2f dB, SSIM %.3f, coverage %.3f); pile %.2f dB "
               "(%.2f dB, SSIM %.3f); previous frame %.2f dB; every frame of the scene fused from all %.2f dB (%.2f dB)\n",
@@ -59,14 +65,19 @@ TEST(EvalPhotometric, AGroundTruthSceneAgreesWithItsHeldOutFramesAndAPileOfFrame
               truth["mean_coverage"].get<double>(), figure(piled, "mean_psnr"), figure(piled, "mean_psnr_covered"),
               figure(piled, "mean_ssim"), truth["reference"]["mean_psnr"].get<double>(), figure(every, "mean_psnr"),
               figure(every, "mean_psnr_covered"));
+  std::printf("without the sky map: %.2f dB (covered pixels %.2f dB, coverage %.3f)\n", figure(no_sky, "mean_psnr"),
+              figure(no_sky, "mean_psnr_covered"), no_sky["mean_coverage"].get<double>());
   EXPECT_TRUE(truth["held_out"].get<bool>());
   EXPECT_EQ(truth["frames_scored"], 4);  // frames 2, 5, 8, 11
   EXPECT_EQ(truth["frames"][0]["frame_index"], 2);
   EXPECT_FALSE(every["held_out"].get<bool>());
   EXPECT_EQ(every["frames_scored"], 12);
-  EXPECT_GT(truth["mean_coverage"].get<double>(), 0.8);
-  // Measured: whole image 19.4 dB against 18.4 dB (the uncovered sky, about 9 % of the image, costs both
-  // the same), covered pixels 23.3 dB against 20.4 dB, SSIM 0.585 against 0.513.
+  // The sky map fills the sky, about 9 % of the image, that fusion's clouds leave out. Measured: whole
+  // image 23.35 dB with it, 19.47 dB without (the sky then scored at the frame's mean colour); coverage
+  // 0.986 against 0.907; the pile 20.60 dB; covered pixels 23.8 dB against 20.7 dB.
+  EXPECT_GT(truth["mean_coverage"].get<double>(), 0.97);
+  EXPECT_LT(no_sky["mean_coverage"].get<double>(), truth["mean_coverage"].get<double>() - 0.05);
+  EXPECT_GT(figure(truth, "mean_psnr"), figure(no_sky, "mean_psnr") + 2.5);
   EXPECT_GE(figure(truth, "mean_psnr_covered"), 21.0);
   EXPECT_LT(figure(piled, "mean_psnr_covered"), figure(truth, "mean_psnr_covered") - 2.0);
   EXPECT_LT(figure(piled, "mean_psnr"), figure(truth, "mean_psnr") - 0.5);

@@ -91,6 +91,9 @@ void LayersPanel::draw_layers(render::LayerOptions& l) {
   ImGui::SameLine();
   ImGui::Checkbox("instances", &l.instances);
   ImGui::Checkbox("grid", &l.grid);
+  ImGui::SameLine();
+  ImGui::Checkbox("sky", &l.sky);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("the sky the frames saw, drawn behind the scene at infinity");
   int frames = static_cast<int>(l.frames);
   if (combo("frames", &frames, render::kFrameFilterLabels)) l.frames = static_cast<render::FrameFilter>(frames);
   int style = l.as_splats ? 1 : 0;
