@@ -88,6 +88,24 @@ TEST(RenderCommand, ThroughAFrameCameraTheDefaultsGiveAFullImage) {
   std::printf("through frame 6: %.1f dB with the defaults, %.1f dB with points\n", defaults, points);
   EXPECT_GE(defaults, 20.0);
   EXPECT_GT(defaults, points + 3) << "the default must be the full image, not the points' gaps";
+
+  // The top rows are the street's sky: the scene's sky map draws it, --no-sky leaves the background.
+  ASSERT_FALSE(scene.sky.empty());
+  auto top_psnr = [&](const std::string& flags) {
+    const auto png = dir / "top.png";
+    EXPECT_EQ(test::run_command(bin + " render --gl osmesa --scene " + (dir / "scene").string() +
+                                    " --camera frame:6 --image-size 224x126 " + flags + " --out " + png.string(),
+                                &output),
+              0)
+        << output;
+    cv::Mat bgr = cv::imread(png.string(), cv::IMREAD_COLOR), rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    const cv::Rect top(0, 0, rgb.cols, 12);
+    return cv::PSNR(rgb(top), frame->image(top));
+  };
+  const double sky = top_psnr(""), no_sky = top_psnr("--no-sky");
+  std::printf("frame 6's top rows: %.1f dB with the sky map, %.1f dB without\n", sky, no_sky);
+  EXPECT_GT(sky, no_sky + 6);
 }
 
 }  // namespace
