@@ -58,6 +58,20 @@ cv::Mat SkyMapBuilder::finish() const {
       for (int c = 0; c < 3; ++c) out[c] = cv::saturate_cast<uint8_t>(sum_[3 * texel + c] / count_[texel]);
       out[3] = 255;
     }
+  // Each column's sky carried up to the zenith, and down through its gaps (a branch or a wire in front
+  // of it), where no frame saw it: the nearest seen sky colour above, so a view that looks higher than
+  // the frames did (the viewer's orbit) sees sky, not a hole. Not below the lowest seen sky: what lies
+  // behind the scene there is hills and trees as often as sky (carried down to the horizon, the held-out
+  // highway frames scored 0.4 dB worse).
+  for (int col = 0; col < width_; ++col) {
+    int top = -1, bottom = -1;
+    for (int row = 0; row < height_ / 2; ++row)
+      if (map.at<cv::Vec4b>(row, col)[3]) bottom = row, top = top < 0 ? row : top;
+    if (top < 0) continue;
+    for (int row = 0; row < top; ++row) map.at<cv::Vec4b>(row, col) = map.at<cv::Vec4b>(top, col);
+    for (int row = top + 1; row < bottom; ++row)
+      if (!map.at<cv::Vec4b>(row, col)[3]) map.at<cv::Vec4b>(row, col) = map.at<cv::Vec4b>(row - 1, col);
+  }
   return map;
 }
 

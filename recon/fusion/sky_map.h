@@ -8,8 +8,9 @@
 // Map convention (Scene4D::sky): CV_8UC4 RGBA, width 2 x height. A world direction d (OpenCV axes of
 // the first camera: x right, y down, z forward) has azimuth atan2(d.x, d.z), 0 straight ahead of the
 // first camera, and elevation asin(-d.y); column (azimuth + 180 deg) / 360 deg x width, row
-// (90 deg - elevation) / 180 deg x height (row 0 looks straight up). Texels no frame saw as sky are
-// all zero; the others are the mean colour of the sky pixels that fell in them, alpha 255.
+// (90 deg - elevation) / 180 deg x height (row 0 looks straight up). A texel frames saw as sky is the
+// mean colour of the sky pixels that fell in it, alpha 255; above a column's seen sky, and in its gaps,
+// texels take the nearest seen colour above them (up to the zenith); all others are all zero.
 #include <Eigen/Core>
 #include <cstdint>
 #include <opencv2/core.hpp>

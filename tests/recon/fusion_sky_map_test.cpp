@@ -1,5 +1,6 @@
 // The sky map (recon/fusion/sky_map.h): its convention's known directions, a turned camera's sky pixels
-// landing at their world directions with their colours and no pinholes, and the segmenter's edge left out.
+// landing at their world directions with their colours and no pinholes (and carried up to the zenith),
+// and the segmenter's edge left out.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -60,28 +61,43 @@ TEST(SkyMap, ATurnedCamerasSkyLandsAtItsWorldDirectionsWithoutPinholes) {
   ASSERT_EQ(map.type(), CV_8UC4);
   EXPECT_EQ(map.cols, 2 * map.rows);
   EXPECT_NEAR(map.cols, 2 * M_PI * 40, 2);  // half the frame's 80 pixels a radian
-  int filled = 0, inside = 0, holes = 0;
-  for (int row = 0; row < map.rows; ++row)
-    for (int col = 0; col < map.cols; ++col) {
+  int seen = 0, inside = 0, holes = 0, above = 0;
+  for (int col = 0; col < map.cols; ++col) {
+    int top = -1;  // the column's first texel seen by the frame
+    for (int row = 0; row < map.rows; ++row) {
       const Eigen::Vector3d d = texel_direction(col, row, map.cols, map.rows);
       const Eigen::Vector3d c = r.transpose() * d;  // camera frame
       const double u = c.z() > 0 ? k.fx * c.x() / c.z() + k.cx : -1e9, v = c.z() > 0 ? k.fy * c.y() / c.z() + k.cy : -1e9;
       const cv::Vec4b t = map.at<cv::Vec4b>(row, col);
-      if (t[3]) {
-        ++filled;
-        // Seen by the frame's eroded sky (rows 0..38, columns 1..158), give or take the texel's size.
-        EXPECT_TRUE(u > -2 && u < w + 1 && v > -2 && v < 41) << col << "," << row << " at pixel " << u << "," << v;
+      // Seen by the frame's eroded sky (rows 1..38, columns 1..158), give or take the texel's size.
+      const bool in_view = u > -2 && u < w + 1 && v > -2 && v < 41;
+      if (t[3] && in_view) {
+        ++seen;
+        if (top < 0) top = row;
+        // At the frame's top edge a texel may be one carried up from the texel below: a texel's step more.
         const cv::Vec3b want = sky_colour(d);
-        for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(t[ch], want[ch], 4) << col << "," << row << " channel " << ch;
+        const int tolerance = v < 2 ? 7 : 4;
+        for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(t[ch], want[ch], tolerance) << col << "," << row << " channel " << ch;
+      } else if (t[3]) {
+        // Filled but not seen: above the column's seen sky, carried up (checked below).
+        EXPECT_LT(v, 0) << col << "," << row << " at pixel " << u << "," << v;
       } else {
         EXPECT_EQ(t, cv::Vec4b(0, 0, 0, 0));
       }
       // Well inside the eroded sky: every texel there caught pixels.
       if (u > 3 && u < w - 4 && v > 3 && v < 36) ++inside, holes += !t[3];
     }
+    if (top < 0) {
+      EXPECT_EQ(cv::countNonZero(map.col(col).reshape(1)), 0) << "column " << col << " saw no sky";
+      continue;
+    }
+    for (int row = 0; row < top; ++row, ++above)
+      EXPECT_EQ(map.at<cv::Vec4b>(row, col), map.at<cv::Vec4b>(top, col)) << "up to the zenith, column " << col;
+  }
   EXPECT_GT(inside, 700);  // about 76 x 11 texels
   EXPECT_EQ(holes, 0);
-  EXPECT_GE(filled, inside);
+  EXPECT_GE(seen, inside);
+  EXPECT_GT(above, 76 * 30);  // the frame sees up to about 40 degrees: some 35 rows up to the zenith per column
 }
 
 TEST(SkyMap, TheSegmentersEdgeStaysOutAndNoSkyIsNoMap) {
