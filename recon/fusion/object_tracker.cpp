@@ -140,11 +140,19 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
         starts.back().topRightCorner<3, 1>() +=
             ratio * (tr.poses[m - 1].topRightCorner<3, 1>() - tr.poses[m - 2].topRightCorner<3, 1>());
       }
+      // A fit counts only where it leaves the object within its gate of the visible centroid's shift.
+      // Without that rule, a cluster too small to pair (ICP gives up, its cost unset) kept the identity
+      // pose: the object jumped to the world's origin, and its next start followed it there (the
+      // highway's geometric tracks ended at the origin at up to 1,900 m/s). The shift itself is the
+      // fallback.
+      pose = starts[0];
+      const float gate = options_.gate_radii * std::max(tr.radius, obj.radius) + voxel_size_;
       float best = std::numeric_limits<float>::max();
       for (const auto& start : starts) {
         float cost;
         const Eigen::Matrix4f fitted = fit_pose(tr, obj.points, start, cost);
-        if (cost < best) {
+        const float moved = (fitted.topRightCorner<3, 1>() - starts[0].topRightCorner<3, 1>()).norm();
+        if (cost < best && moved <= gate) {
           best = cost;
           pose = fitted;
         }

@@ -10,6 +10,7 @@
 
 #include "recon/file_read.h"
 #include "recon/fusion/scene_io.h"
+#include "recon/instance_track.h"
 #include "tests/common/test_support.h"
 
 using namespace lfg;
@@ -38,4 +39,13 @@ TEST(HighwayMotion, ThePassingCarsMoveAndTheRoadDoesNot) {
   EXPECT_GE(vehicles, 0.5);
   EXPECT_LE(others, 0.05);
   EXPECT_GT(scene.instances.size(), 0u);
+  // No object jumps across the scene (the scene is in metres, from the assumed 1.5 m camera): every one
+  // under 100 m/s. A sliver too small to fit once sent objects to the world's origin and back, 15 of them
+  // at 120 to 1,900 m/s (recon/fusion/object_tracker.cpp); now the fastest is a two-pose fragment at
+  // 59 m/s (a step of 4.7 m in 0.08 s: the model's depth of a partly seen car), the median 21 m/s.
+  double fastest = 0;
+  for (const DynamicInstance& object : scene.instances) fastest = std::max(fastest, instance_track(object).speed);
+  std::printf("[ highway motion ] fastest moving object %.1f m/s\n", fastest);
+  ASSERT_TRUE(scene.metric());
+  EXPECT_LT(fastest, 100.0);
 }
