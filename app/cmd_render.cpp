@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
 #include "pipeline/pipeline.h"
@@ -15,15 +14,13 @@
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "render/scene_video.h"
 #include "recon/scene_at_time.h"
 #include "recon/train/progress.h"
-#include "recon/video_writer.h"
 #include "render/camera_path.h"
-#include "render/view_lod.h"
 #include "render/scene_layers.h"
 #include "render/scene_scale.h"
 #include "splat/gltf_splats.h"
-#include "splat/lod_set.h"
 #include "splat/ply_3dgs.h"
 #include "splat/sog_file.h"
 #include "splat/splat_file.h"
@@ -70,16 +67,15 @@ splat::GaussianScene load_splats(const RenderCommand& opt, const std::shared_ptr
 // THROUGH_FRAME: the camera is a frame's own (or rides with the ego car, as a follow path does), where
 // overlays would frame the image and points leave black gaps between them.
 render::LayerOptions layer_options(const RenderCommand& opt, bool through_frame) {
-  render::LayerOptions layers;
+  render::LayerOptions layers = render::automatic_layers(through_frame);
   layers.color = render::parse_point_coloring(opt.color);
   layers.point_size = opt.point_size;
   if (opt.overlays != "on" && opt.overlays != "off" && opt.overlays != "auto")
     throw Error("--overlays must be on, off or auto");
-  const bool overlays = opt.overlays == "on" || (opt.overlays == "auto" && !through_frame);
-  layers.cameras = layers.trajectory = layers.grid = layers.instances = overlays;
+  if (opt.overlays != "auto") layers.cameras = layers.trajectory = layers.grid = layers.instances = opt.overlays == "on";
   if (opt.draw != "points" && opt.draw != "splats" && opt.draw != "auto")
     throw Error("--draw must be points, splats or auto");
-  layers.as_splats = opt.draw == "splats" || (opt.draw == "auto" && through_frame);
+  if (opt.draw != "auto") layers.as_splats = opt.draw == "splats";
   layers.predicted_cloud = opt.predicted_cloud;
   layers.all_frustums = opt.all_frustums;
   layers.frames = render::parse_frame_filter(opt.frames);
@@ -110,96 +106,38 @@ void run_image(const RenderCommand& opt) {
             << render::context_kind_name(context->kind()) << ": " << context->info().renderer << ")\n";
 }
 
-// The timeline burned into a video frame: "t = 3.20 s" bottom left over a bar of the clip's span,
-// filled up to t, both outlined in black so they read on sky and on road.
-void burn_timeline(cv::Mat& rgba, double t, double t0, double t1) {
-  const double scale = rgba.rows / 720.0;
-  const int margin = std::max(4, static_cast<int>(std::lround(16 * scale)));
-  const int thickness = std::max(1, static_cast<int>(std::lround(2 * scale)));
-  char text[32];
-  std::snprintf(text, sizeof text, "t = %.2f s", t);
-  const cv::Point at(margin, rgba.rows - 2 * margin - std::max(3, static_cast<int>(std::lround(6 * scale))));
-  cv::putText(rgba, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.8 * scale, cv::Scalar(0, 0, 0, 255), thickness + 2, cv::LINE_AA);
-  cv::putText(rgba, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.8 * scale, cv::Scalar(255, 255, 255, 255), thickness, cv::LINE_AA);
-  // The bar at least 3 pixels thick: H.264 keeps colour at half resolution, which greys a thinner line.
-  const int bar = std::max(3, static_cast<int>(std::lround(6 * scale)));
-  const int y = rgba.rows - margin, x0 = margin, x1 = rgba.cols - margin;
-  const int x = x0 + static_cast<int>(std::lround((x1 - x0) * (t1 > t0 ? (t - t0) / (t1 - t0) : 1.0)));
-  cv::rectangle(rgba, cv::Rect(x0 - 1, y - bar / 2 - 1, x1 - x0 + 2, bar + 2), cv::Scalar(0, 0, 0, 255), cv::FILLED);
-  cv::rectangle(rgba, cv::Rect(x0, y - bar / 2, x1 - x0, bar), cv::Scalar(110, 110, 110, 255), cv::FILLED);
-  // The viewer's current-frame yellow up to t.
-  cv::rectangle(rgba, cv::Rect(x0, y - bar / 2, x - x0, bar), cv::Scalar(255, 230, 80, 255), cv::FILLED);
-}
-
 void run_video(const RenderCommand& opt) {
   const auto started = std::chrono::steady_clock::now();
-  if (!(opt.fps > 0) || !(opt.fps <= 240)) throw Error("--fps must be within (0, 240]");
-  if (opt.duration < 0) throw Error("--duration must be 0 (the clip's own length) or more");
   const Size size = parse_size(opt.size, "--image-size");
   const auto loaded = std::make_shared<const Scene4D>(fusion::load_scene(opt.scene));
   const Scene4D& scene = *loaded;
-  const auto [t0, t1] = render::timeline_span(scene);
-  const double duration = opt.duration > 0 ? opt.duration : t1 - t0;
-  if (!(duration > 0)) throw Error("--video: the scene has no timeline to play; give --duration SECONDS");
-  const int frames = std::max(1, static_cast<int>(std::lround(duration * opt.fps)));
-  const render::CameraPath path = render::parse_camera_path(opt.path, scene);
-  const render::LayerOptions layers = layer_options(opt, path.kind == render::CameraPath::Kind::Follow);
-  const splat::GaussianScene gaussians = layers.as_splats ? load_splats(opt, loaded) : splat::GaussianScene{};
-  const render::SceneScale scale = render::measure_scene(scene);
-  const double period = frame_period(scene);
-
+  render::SceneVideoOptions video;
+  video.width = size.width;
+  video.height = size.height;
+  video.fps = opt.fps;
+  video.duration = opt.duration;
+  video.path = render::parse_camera_path(opt.path, scene);
+  video.layers = layer_options(opt, video.path.kind == render::CameraPath::Kind::Follow);
+  video.lod_pixels = opt.lod_pixels;
+  video.timeline = !opt.no_time;
+  const splat::GaussianScene gaussians = video.layers.as_splats ? load_splats(opt, loaded) : splat::GaussianScene{};
   auto context = render::create_offscreen_context(render::parse_context_kind(opt.gl));
-  render::Renderer renderer;
-  // The static half built once, the moving half at each frame's time: the viewer's split. With
-  // --lod-pixels the static splats are chosen per frame by distance (render/view_lod.h), else they
-  // stay on the GPU from the start.
-  render::StaticLayers fixed = render::build_static_layers(
-      scene, &gaussians, layers, render::depth_origin(scene, visible_at(scene, t0, FramePreference::Observed, period), scale),
-      scale);
-  constexpr int kLodLevels = 4;
-  const bool lod = opt.lod_pixels > 0 && !fixed.splats.empty();
-  const render::ViewLod view_lod(lod ? splat::lod_levels(fixed.splats, kLodLevels) : std::vector<splat::LodLevel>{});
-  render::SceneLayers base;
-  if (!lod) base.splats = std::move(fixed.splats);
-  renderer.set_layers(base);
-  size_t drawn_splats = 0;
-  H264Writer writer(opt.video, size.width, size.height, opt.fps);
-  train::ProgressBar bar(frames, 0, true);
-  for (int i = 0; i < frames; ++i) {
-    // The clip's span stretched over the video: first frame at t0, last at t1.
-    const double u = frames > 1 ? static_cast<double>(i) / (frames - 1) : 0.0;
-    const double t = t0 + (t1 - t0) * u;
-    const VisibleAt visible = visible_at(scene, t, FramePreference::Observed, period);
-    render::TimeLayers moving = render::build_time_layers(scene, &gaussians, layers, visible, t, -1, scale);
-    render::SceneLayers drawn;
-    drawn.points = {fixed.points, std::move(moving.points)};
-    drawn.lines = std::move(moving.lines);
-    drawn.images = std::move(moving.images);
-    drawn.sky = fixed.sky;
-    renderer.set_layers_keeping_splats(drawn);
-    const render::Camera camera = render::path_camera(path, scene, t, u, size.width, size.height);
-    if (lod) {
-      std::vector<splat::Gaussian> splats = view_lod.select(camera, opt.lod_pixels);
-      splats.insert(splats.end(), moving.splats.begin(), moving.splats.end());
-      renderer.set_dynamic_splats(splats);
-    } else {
-      renderer.set_dynamic_splats(moving.splats);
-    }
-    drawn_splats += renderer.splat_count();
-    cv::Mat image = renderer.render_image(camera);
-    if (!opt.no_time) burn_timeline(image, t, t0, t1);
-    writer.write(image);
-    char status[48];
-    std::snprintf(status, sizeof status, "frames  t = %.2f s", t);
-    bar.update(i + 1, status);
-  }
-  bar.finish();
-  writer.commit();
+  std::unique_ptr<train::ProgressBar> bar;
+  const render::SceneVideoResult r =
+      render::render_scene_video(scene, gaussians, video, opt.video, [&](int done, int total, double t) {
+        if (!bar) bar = std::make_unique<train::ProgressBar>(total, 0, true);
+        char status[48];
+        std::snprintf(status, sizeof status, "frames  t = %.2f s", t);
+        bar->update(done, status);
+        return true;
+      });
+  if (bar) bar->finish();
+  const auto [t0, t1] = render::timeline_span(scene);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::printf("wrote %s (%d frames at %g fps, %dx%d, t = %.2f..%.2f s, %zu splats a frame on average, %zu points; %s; "
               "H.264 by %s) in %.1f s\n",
-              opt.video.c_str(), frames, opt.fps, size.width, size.height, t0, t1, drawn_splats / frames,
-              renderer.point_count(), context->info().renderer.c_str(), writer.encoder_name(), seconds);
+              opt.video.c_str(), r.frames, opt.fps, size.width, size.height, t0, t1, r.splats_per_frame, r.points,
+              context->info().renderer.c_str(), r.encoder, seconds);
 }
 
 void run(const RenderCommand& opt) {

@@ -145,6 +145,13 @@ void add_instances(LineLayer& lines, const Scene4D& scene, const VisibleAt& visi
 
 }  // namespace
 
+LayerOptions automatic_layers(bool through_frame) {
+  LayerOptions layers;
+  layers.cameras = layers.trajectory = layers.grid = layers.instances = !through_frame;
+  layers.as_splats = through_frame;
+  return layers;
+}
+
 const char* point_coloring_name(PointColoring c) {
   switch (c) {
     case PointColoring::Rgb: return "rgb";

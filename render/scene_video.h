@@ -1,0 +1,43 @@
+#pragma once
+// A fused scene played over the clip's time along a camera path into an H.264 MP4: `lfg4d render
+// --video` and the viewer's Export both make their videos here (docs/rendering.md, "Videos"). The
+// static half is built once and the moving half at each frame's time, as the viewer draws them; with a
+// level of detail the static splats are chosen per frame by distance (render/view_lod.h); the timeline
+// can be burned in. Needs a current GL context (render/gl_context.h) on the calling thread.
+#include <filesystem>
+#include <functional>
+
+#include "recon/scene.h"
+#include "render/camera_path.h"
+#include "render/layer_options.h"
+#include "splat/gaussian.h"
+
+namespace lfg::render {
+
+struct SceneVideoOptions {
+  int width = 960, height = 540;  // even (yuv420p)
+  double fps = 30;                // within (0, 240]
+  double duration = 0;            // seconds of video, the clip's span stretched to it; 0: the clip's own
+  CameraPath path;
+  LayerOptions layers;  // automatic_layers(path.kind == Follow) is what `render` starts from
+  // Static splats merged far from the camera where a merged voxel spans at most this many pixels; 0
+  // draws every splat. Measured on the highway: 29 dB against every splat, a third of the time of 16 (36 dB).
+  float lod_pixels = 32;
+  bool timeline = true;           // "t = 3.20 s" and a bar of the clip's span, bottom left
+};
+
+struct SceneVideoResult {
+  int frames = 0;
+  size_t splats_per_frame = 0, points = 0;  // drawn, on average / the last frame's
+  const char* encoder = "";                 // H264Writer::encoder_name
+};
+
+// Writes OUT (atomically: nothing is left when it fails or stops). ON_FRAME(done, total, t) runs after
+// every frame; when it returns false the video stops unwritten and the result has frames = 0. Throws
+// lfg::Error for bad options (naming them as `render`'s flags do), a scene without a timeline and
+// duration 0, and a frame size or an encoder that H264Writer refuses (naming OUT).
+SceneVideoResult render_scene_video(const Scene4D& scene, const splat::GaussianScene& gaussians,
+                                    const SceneVideoOptions& options, const std::filesystem::path& out,
+                                    const std::function<bool(int, int, double)>& on_frame = {});
+
+}  // namespace lfg::render
