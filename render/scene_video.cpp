@@ -7,6 +7,7 @@
 #include "recon/error.h"
 #include "recon/scene_at_time.h"
 #include "recon/video_writer.h"
+#include "render/gl_api.h"
 #include "render/renderer.h"
 #include "render/scene_layers.h"
 #include "render/scene_scale.h"
@@ -39,62 +40,105 @@ void burn_timeline(cv::Mat& rgba, double t, double t0, double t1) {
 
 }  // namespace
 
-SceneVideoResult render_scene_video(const Scene4D& scene, const splat::GaussianScene& gaussians,
-                                    const SceneVideoOptions& o, const std::filesystem::path& out,
-                                    const std::function<bool(int, int, double)>& on_frame) {
+struct SceneVideo::State {
+  const Scene4D& scene;
+  const splat::GaussianScene& gaussians;
+  SceneVideoOptions options;
+  double t0 = 0, t1 = 0, period = 0;
+  SceneScale scale;
+  Renderer renderer;
+  StaticLayers fixed;
+  std::unique_ptr<ViewLod> lod;  // null: every static splat stays on the GPU from the start
+  H264Writer writer;
+  size_t drawn_splats = 0;
+
+  State(const Scene4D& s, const splat::GaussianScene& g, const SceneVideoOptions& o, const std::filesystem::path& out)
+      : scene(s), gaussians(g), options(o), writer(out, o.width, o.height, o.fps) {}
+};
+
+SceneVideo::SceneVideo(const Scene4D& scene, const splat::GaussianScene& gaussians, const SceneVideoOptions& o,
+                       const std::filesystem::path& out) {
   if (!(o.fps > 0) || !(o.fps <= 240)) throw Error("--fps must be within (0, 240]");
   if (o.duration < 0) throw Error("--duration must be 0 (the clip's own length) or more");
   const auto [t0, t1] = timeline_span(scene);
   const double duration = o.duration > 0 ? o.duration : t1 - t0;
   if (!(duration > 0)) throw Error("--video: the scene has no timeline to play; give --duration SECONDS");
-  const int frames = std::max(1, static_cast<int>(std::lround(duration * o.fps)));
-  const SceneScale scale = measure_scene(scene);
-  const double period = frame_period(scene);
-
-  Renderer renderer;
-  StaticLayers fixed = build_static_layers(
-      scene, &gaussians, o.layers, depth_origin(scene, visible_at(scene, t0, FramePreference::Observed, period), scale), scale);
+  frames_ = std::max(1, static_cast<int>(std::lround(duration * o.fps)));
+  state_ = std::make_unique<State>(scene, gaussians, o, out);
+  State& v = *state_;
+  v.t0 = t0;
+  v.t1 = t1;
+  v.scale = measure_scene(scene);
+  v.period = frame_period(scene);
+  v.fixed = build_static_layers(
+      scene, &gaussians, o.layers, depth_origin(scene, visible_at(scene, t0, FramePreference::Observed, v.period), v.scale),
+      v.scale);
   constexpr int kLodLevels = 4;
-  const bool lod = o.lod_pixels > 0 && !fixed.splats.empty();
-  const ViewLod view_lod(lod ? splat::lod_levels(fixed.splats, kLodLevels) : std::vector<splat::LodLevel>{});
   SceneLayers base;
-  if (!lod) base.splats = std::move(fixed.splats);  // else chosen per frame
-  renderer.set_layers(base);
-  SceneVideoResult result;
-  size_t drawn_splats = 0;
-  H264Writer writer(out, o.width, o.height, o.fps);
-  for (int i = 0; i < frames; ++i) {
-    // The clip's span stretched over the video: first frame at t0, last at t1.
-    const double u = frames > 1 ? static_cast<double>(i) / (frames - 1) : 0.0;
-    const double t = t0 + (t1 - t0) * u;
-    const VisibleAt visible = visible_at(scene, t, FramePreference::Observed, period);
-    TimeLayers moving = build_time_layers(scene, &gaussians, o.layers, visible, t, -1, scale);
-    SceneLayers drawn;
-    drawn.points = {fixed.points, std::move(moving.points)};
-    drawn.lines = std::move(moving.lines);
-    drawn.images = std::move(moving.images);
-    drawn.sky = fixed.sky;
-    renderer.set_layers_keeping_splats(drawn);
-    const Camera camera = path_camera(o.path, scene, t, u, o.width, o.height);
-    if (lod) {
-      std::vector<splat::Gaussian> splats = view_lod.select(camera, o.lod_pixels);
-      splats.insert(splats.end(), moving.splats.begin(), moving.splats.end());
-      renderer.set_dynamic_splats(splats);
-    } else {
-      renderer.set_dynamic_splats(moving.splats);
-    }
-    drawn_splats += renderer.splat_count();
-    cv::Mat image = renderer.render_image(camera);
-    if (o.timeline) burn_timeline(image, t, t0, t1);
-    writer.write(image);
-    if (on_frame && !on_frame(i + 1, frames, t)) return {};  // the writer removes its temporary file
+  if (o.lod_pixels > 0 && !v.fixed.splats.empty())
+    v.lod = std::make_unique<ViewLod>(splat::lod_levels(v.fixed.splats, kLodLevels));
+  else
+    base.splats = std::move(v.fixed.splats);
+  v.renderer.set_layers(base);
+}
+
+SceneVideo::~SceneVideo() = default;
+
+double SceneVideo::render_next() {
+  State& v = *state_;
+  const SceneVideoOptions& o = v.options;
+  GLint framebuffer = 0, viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &framebuffer);
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  // The clip's span stretched over the video: first frame at t0, last at t1.
+  const double u = frames_ > 1 ? static_cast<double>(done_) / (frames_ - 1) : 0.0;
+  const double t = v.t0 + (v.t1 - v.t0) * u;
+  const VisibleAt visible = visible_at(v.scene, t, FramePreference::Observed, v.period);
+  TimeLayers moving = build_time_layers(v.scene, &v.gaussians, o.layers, visible, t, -1, v.scale);
+  SceneLayers drawn;
+  drawn.points = {v.fixed.points, std::move(moving.points)};
+  drawn.lines = std::move(moving.lines);
+  drawn.images = std::move(moving.images);
+  drawn.sky = v.fixed.sky;
+  v.renderer.set_layers_keeping_splats(drawn);
+  const Camera camera = path_camera(o.path, v.scene, t, u, o.width, o.height);
+  if (v.lod) {
+    std::vector<splat::Gaussian> splats = v.lod->select(camera, o.lod_pixels);
+    splats.insert(splats.end(), moving.splats.begin(), moving.splats.end());
+    v.renderer.set_dynamic_splats(splats);
+  } else {
+    v.renderer.set_dynamic_splats(moving.splats);
   }
-  writer.commit();
-  result.frames = frames;
-  result.splats_per_frame = drawn_splats / static_cast<size_t>(frames);
-  result.points = renderer.point_count();
-  result.encoder = writer.encoder_name();
-  return result;
+  v.drawn_splats += v.renderer.splat_count();
+  cv::Mat image = v.renderer.render_image(camera);
+  glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(framebuffer));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  if (o.timeline) burn_timeline(image, t, v.t0, v.t1);
+  v.writer.write(image);
+  ++done_;
+  return t;
+}
+
+SceneVideoResult SceneVideo::commit() {
+  State& v = *state_;
+  v.writer.commit();
+  SceneVideoResult r;
+  r.frames = done_;
+  r.splats_per_frame = done_ > 0 ? v.drawn_splats / static_cast<size_t>(done_) : 0;
+  r.points = v.renderer.point_count();
+  r.encoder = v.writer.encoder_name();
+  return r;
+}
+
+SceneVideoResult render_scene_video(const Scene4D& scene, const splat::GaussianScene& gaussians,
+                                    const SceneVideoOptions& o, const std::filesystem::path& out,
+                                    const std::function<bool(int, int, double)>& on_frame) {
+  SceneVideo video(scene, gaussians, o, out);
+  while (!video.finished()) {
+    const double t = video.render_next();
+    if (on_frame && !on_frame(video.done(), video.frames(), t)) return {};  // nothing is left at OUT
+  }
+  return video.commit();
 }
 
 }  // namespace lfg::render

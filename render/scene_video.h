@@ -6,6 +6,7 @@
 // can be burned in. Needs a current GL context (render/gl_context.h) on the calling thread.
 #include <filesystem>
 #include <functional>
+#include <memory>
 
 #include "recon/scene.h"
 #include "render/camera_path.h"
@@ -32,10 +33,37 @@ struct SceneVideoResult {
   const char* encoder = "";                 // H264Writer::encoder_name
 };
 
-// Writes OUT (atomically: nothing is left when it fails or stops). ON_FRAME(done, total, t) runs after
-// every frame; when it returns false the video stops unwritten and the result has frames = 0. Throws
-// lfg::Error for bad options (naming them as `render`'s flags do), a scene without a timeline and
-// duration 0, and a frame size or an encoder that H264Writer refuses (naming OUT).
+// The video a frame at a time, on the caller's GL context: the viewer makes one between its own
+// frames this way (the GL functions are the process's, so a second context on a worker thread would
+// swap them under the viewer). SCENE and GAUSSIANS must outlive it. Destroyed before commit(), it
+// leaves nothing at OUT.
+class SceneVideo {
+ public:
+  // Throws lfg::Error for bad options (naming them as `render`'s flags do), a scene without a timeline
+  // and duration 0, and a frame size or an encoder that H264Writer refuses (naming OUT).
+  SceneVideo(const Scene4D& scene, const splat::GaussianScene& gaussians, const SceneVideoOptions& options,
+             const std::filesystem::path& out);
+  ~SceneVideo();
+  SceneVideo(const SceneVideo&) = delete;
+  SceneVideo& operator=(const SceneVideo&) = delete;
+
+  int frames() const { return frames_; }
+  int done() const { return done_; }
+  bool finished() const { return done_ == frames_; }
+  // Draws and encodes the next frame, and binds back the framebuffer and viewport that were bound;
+  // returns its timeline time.
+  double render_next();
+  // After the last frame: checks that the file decodes to every frame and renames it to OUT.
+  SceneVideoResult commit();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+  int frames_ = 0, done_ = 0;
+};
+
+// The whole video in one call. ON_FRAME(done, total, t) runs after every frame; when it returns false
+// the video stops unwritten and the result has frames = 0.
 SceneVideoResult render_scene_video(const Scene4D& scene, const splat::GaussianScene& gaussians,
                                     const SceneVideoOptions& options, const std::filesystem::path& out,
                                     const std::function<bool(int, int, double)>& on_frame = {});
