@@ -87,8 +87,13 @@ SceneVideo::~SceneVideo() = default;
 double SceneVideo::render_next() {
   State& v = *state_;
   const SceneVideoOptions& o = v.options;
-  GLint framebuffer = 0, viewport[4] = {0, 0, 0, 0};
+  // What the caller had bound goes back after the frame. The program above all: a program deleted
+  // while current lives on until another is used, so when this video's renderer goes, a caller that
+  // saved and restores the current program (ImGui's renderer does) would restore a dead one.
+  GLint framebuffer = 0, program = 0, vertex_array = 0, viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &framebuffer);
+  glGetIntegerv(GL_CURRENT_PROGRAM, &program);
+  glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vertex_array);
   glGetIntegerv(GL_VIEWPORT, viewport);
   // The clip's span stretched over the video: first frame at t0, last at t1.
   const double u = frames_ > 1 ? static_cast<double>(done_) / (frames_ - 1) : 0.0;
@@ -112,6 +117,8 @@ double SceneVideo::render_next() {
   v.drawn_splats += v.renderer.splat_count();
   cv::Mat image = v.renderer.render_image(camera);
   glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(framebuffer));
+  glUseProgram(static_cast<GLuint>(program));
+  glBindVertexArray(static_cast<GLuint>(vertex_array));
   glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
   if (o.timeline) burn_timeline(image, t, v.t0, v.t1);
   v.writer.write(image);

@@ -50,8 +50,8 @@ class SceneVideo {
   int frames() const { return frames_; }
   int done() const { return done_; }
   bool finished() const { return done_ == frames_; }
-  // Draws and encodes the next frame, and binds back the framebuffer and viewport that were bound;
-  // returns its timeline time.
+  // Draws and encodes the next frame, and binds back the framebuffer, program, vertex array and
+  // viewport that were bound; returns its timeline time.
   double render_next();
   // After the last frame: checks that the file decodes to every frame and renames it to OUT.
   SceneVideoResult commit();

@@ -197,7 +197,8 @@ float Viewer::timeline_y() const {
 bool Viewer::busy() const { return load_job_.running() || view_->busy(); }
 
 bool Viewer::animating() const {
-  return busy() || state_.timeline.clock().playing() || export_job_.running() || screenshot_job_.running();
+  return busy() || state_.timeline.clock().playing() || export_job_.running() || screenshot_job_.running() ||
+         state_.exporting_video;
 }
 
 void Viewer::poll_jobs() {

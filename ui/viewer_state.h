@@ -57,6 +57,7 @@ struct ViewerState {
   bool show_help = false;
   bool show_open = false;    // the open field under the layers panel's buttons
   bool show_export = false;  // the export dialog
+  bool exporting_video = false;  // the export dialog makes a video a few frames per UI frame
   // One-shot requests the window loop carries out (they need GL or the camera).
   bool reset_view_requested = false;
   bool screenshot_requested = false;

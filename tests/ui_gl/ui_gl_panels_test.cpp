@@ -10,11 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <set>
 #include <sstream>
 
 #include "recon/fusion/scene_io.h"
 #include "recon/prediction_io.h"
+#include "render/camera_path.h"
 #include "render/color_maps.h"
 #include "render/scene_layers.h"
 #include "splat/ply_3dgs.h"
@@ -130,6 +132,51 @@ size_t ply_vertices(const fs::path& file) {
   const splat::PlyHeader header = splat::read_ply_header(in, file.string());
   const splat::PlyElement* vertex = header.find("vertex");
   return vertex ? vertex->count : 0;
+}
+
+// The follow-camera video (issue 31: "the viewer's Export offers the same"): made a few frames per UI
+// frame on the viewer's own context, so the viewer keeps drawing; Cancel leaves nothing; the finished
+// file has the frames the clip's span asks for at 30 fps, 960x540.
+TEST(UiGlExportDialog, MakesTheFollowVideoBetweenItsFramesAndCancelLeavesNothing) {
+  const fs::path dir = test::scratch_dir("ui_gl_export_video") / "out";
+  ViewerOptions options;
+  options.export_dir = dir;
+  auto h = test::make_headless_viewer(options);
+  REQUIRE_VIEWER(h);
+  Viewer& v = h->viewer();
+  const auto loaded = scene_with_maps();
+  v.show(loaded);
+  h->idle();
+  h->click("Export...");
+  h->idle();
+  h->click("follow-camera video");
+  h->click("Export");
+  ASSERT_TRUE(v.state().exporting_video) << v.last_error();
+  h->idle();
+  ASSERT_NE(v.item_rect("Cancel video"), nullptr) << "the dialog shows the video's progress";
+  h->click("Cancel video");
+  EXPECT_FALSE(v.state().exporting_video);
+  ASSERT_TRUE(h->step_until([&] { return !v.exporting(); }, 60));
+  EXPECT_FALSE(fs::exists(dir / "follow.mp4"));
+
+  h->click("Export");
+  ASSERT_TRUE(v.state().exporting_video) << v.last_error();
+  int ui_frames = 0;
+  ASSERT_TRUE(h->step_until([&] { return ++ui_frames, !v.state().exporting_video && !v.exporting(); }, 120));
+  EXPECT_EQ(v.last_error(), "");
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+  const auto [t0, t1] = render::timeline_span(loaded->scene);
+  const int frames = static_cast<int>(std::lround((t1 - t0) * 30));
+  cv::VideoCapture video((dir / "follow.mp4").string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(video.isOpened());
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_WIDTH), 960);
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_HEIGHT), 540);
+  int decoded = 0;
+  for (cv::Mat frame; video.read(frame);) ++decoded;
+  EXPECT_EQ(decoded, frames);
+  std::printf("[ export video ] %d frames of 960x540 in %d UI frames\n", decoded, ui_frames);
+  EXPECT_GT(ui_frames, 2) << "made between the viewer's frames, not in one";
 }
 
 TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {

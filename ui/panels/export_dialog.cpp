@@ -2,13 +2,52 @@
 
 #include <imgui.h>
 
+#include <array>
+#include <chrono>
+
+#include "recon/error.h"
+#include "render/camera_path.h"
+
 namespace lfg::ui {
+namespace {
+
+constexpr std::array<std::array<int, 2>, 4> kVideoSizes = {{{640, 360}, {960, 540}, {1280, 720}, {1920, 1080}}};
+constexpr std::array<const char*, 4> kVideoSizeLabels = {"640x360", "960x540", "1280x720", "1920x1080"};
+constexpr std::array<int, 4> kVideoRates = {10, 25, 30, 60};
+constexpr std::array<const char*, 4> kVideoRateLabels = {"10 fps", "25 fps", "30 fps", "60 fps"};
+
+}  // namespace
 
 ExportDialog::ExportDialog(const std::filesystem::path& folder) : folder_(folder.string()) {
   options_.sequence = false;  // the slowest export; one click away in the dialog
 }
 
+void ExportDialog::advance_video(PanelContext& context) {
+  if (!video_job_) return;
+  try {
+    // About 30 ms of frames, at least one, so the viewer stays responsive while it works.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(30);
+    do video_job_->render_next();
+    while (!video_job_->finished() && std::chrono::steady_clock::now() < until);
+    if (video_job_->finished()) {
+      const render::SceneVideoResult r = video_job_->commit();
+      const auto size = kVideoSizes[video_size_];
+      video_written_ = video_path_.filename().string() + ": H.264 video, " + std::to_string(r.frames) + " frames at " +
+                       std::to_string(kVideoRates[video_fps_]) + " fps, " + std::to_string(size[0]) + "x" +
+                       std::to_string(size[1]) + ", follow camera (by " + r.encoder + ")";
+      video_job_.reset();
+      video_scene_.reset();
+    }
+  } catch (const Error& e) {
+    context.error = e.what();
+    video_job_.reset();
+    video_scene_.reset();
+  }
+  context.state.exporting_video = video_job_ != nullptr;
+}
+
 void ExportDialog::draw(PanelContext& context) {
+  advance_video(context);
   if (!context.state.show_export) return;
   ImGui::SetNextWindowPos(ImVec2(context.slot(Dock::Center).x + 40, 80), ImGuiCond_Appearing);
   ImGui::Begin(name(), &context.state.show_export, ImGuiWindowFlags_AlwaysAutoResize);
@@ -40,7 +79,19 @@ void ExportDialog::draw(PanelContext& context) {
     context.remember_item(label);
   }
   ImGui::SliderInt("SH degree", &o.sh_degree, 0, 3);
-  const bool can = context.scene && !context.export_job.running();
+  ImGui::Checkbox("follow-camera video (follow.mp4)", &video_);
+  context.remember_item("follow-camera video");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("the scene over the clip's time from behind the ego car, as lfg4d render --video draws it");
+  if (video_) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(100);
+    ImGui::Combo("##video size", &video_size_, kVideoSizeLabels.data(), static_cast<int>(kVideoSizeLabels.size()));
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(80);
+    ImGui::Combo("##video rate", &video_fps_, kVideoRateLabels.data(), static_cast<int>(kVideoRateLabels.size()));
+  }
+  const bool can = context.scene && !context.export_job.running() && !video_job_;
   if (!can) ImGui::BeginDisabled();
   const bool export_clicked = ImGui::Button("Export");
   context.remember_item("Export");
@@ -59,14 +110,53 @@ void ExportDialog::draw(PanelContext& context) {
           return pipeline::run(std::move(input), run, {}, callbacks).exports;
         },
         folder_);
+    if (video_) {
+      try {
+        std::filesystem::create_directories(folder_);
+        render::SceneVideoOptions v;
+        v.width = kVideoSizes[video_size_][0];
+        v.height = kVideoSizes[video_size_][1];
+        v.fps = kVideoRates[video_fps_];
+        v.path = render::parse_camera_path("follow", context.scene->scene);
+        // The view's colouring and filters, through the follow camera's automatic layers.
+        const render::LayerOptions& shown = context.state.layers;
+        v.layers = render::automatic_layers(true);
+        v.layers.color = shown.color;
+        v.layers.hidden_classes = shown.hidden_classes;
+        v.layers.confidence_threshold = shown.confidence_threshold;
+        v.layers.max_distance = shown.max_distance;
+        v.layers.splat_scale = shown.splat_scale;
+        v.layers.sky = shown.sky;
+        video_path_ = std::filesystem::path(folder_) / "follow.mp4";
+        video_scene_ = context.scene;
+        video_job_ = std::make_unique<render::SceneVideo>(video_scene_->scene, video_scene_->splats, v, video_path_);
+        video_written_.clear();
+        context.state.exporting_video = true;
+      } catch (const std::exception& e) {
+        context.error = e.what();
+      }
+    }
   }
   if (!can) ImGui::EndDisabled();
   if (context.export_job.running()) {
     ImGui::SameLine();
     ImGui::TextUnformatted("exporting...");
   }
+  if (video_job_) {
+    ImGui::ProgressBar(static_cast<float>(video_job_->done()) / static_cast<float>(video_job_->frames()), ImVec2(200, 0));
+    ImGui::SameLine();
+    ImGui::Text("video: %d of %d frames", video_job_->done(), video_job_->frames());
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel video")) {  // the writer leaves nothing behind
+      video_job_.reset();
+      video_scene_.reset();
+      context.state.exporting_video = false;
+    }
+    context.remember_item("Cancel video");
+  }
   for (const auto& f : context.exported)
     ImGui::BulletText("%s: %s", f.path.filename().string().c_str(), f.description.c_str());
+  if (!video_written_.empty()) ImGui::BulletText("%s", video_written_.c_str());
   ImGui::End();
 }
 
