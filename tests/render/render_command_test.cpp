@@ -72,7 +72,8 @@ TEST(RenderCommand, ThroughAFrameCameraTheDefaultsGiveAFullImage) {
   for (const auto& c : scene.cameras)
     if (c.frame_index == 6 && !c.is_future) frame = &c;
   ASSERT_TRUE(frame && !frame->image.empty()) << "the scene keeps frame 6's image";
-  auto lower_half_psnr = [&](const std::string& flags) {
+  // PSNR against the frame, over the rows FROM..TO of frame 6's picture drawn with FLAGS.
+  auto rows_psnr = [&](const std::string& flags, int from, int to) {
     const auto png = dir / "f.png";
     EXPECT_EQ(test::run_command(bin + " render --gl osmesa --scene " + (dir / "scene").string() +
                                     " --camera frame:6 --image-size 224x126 " + flags + " --out " + png.string(),
@@ -81,28 +82,17 @@ TEST(RenderCommand, ThroughAFrameCameraTheDefaultsGiveAFullImage) {
         << output;
     cv::Mat bgr = cv::imread(png.string(), cv::IMREAD_COLOR), rgb;
     cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    const cv::Rect lower(0, rgb.rows / 2, rgb.cols, rgb.rows - rgb.rows / 2);
-    return cv::PSNR(rgb(lower), frame->image(lower));
+    const cv::Rect rows(0, from, rgb.cols, to - from);
+    return cv::PSNR(rgb(rows), frame->image(rows));
   };
-  const double defaults = lower_half_psnr(""), points = lower_half_psnr("--draw points");
+  const double defaults = rows_psnr("", 63, 126), points = rows_psnr("--draw points", 63, 126);  // the lower half
   std::printf("through frame 6: %.1f dB with the defaults, %.1f dB with points\n", defaults, points);
   EXPECT_GE(defaults, 20.0);
   EXPECT_GT(defaults, points + 3) << "the default must be the full image, not the points' gaps";
 
   // The top rows are the street's sky: the scene's sky map draws it, --no-sky leaves the background.
   ASSERT_FALSE(scene.sky.empty());
-  auto top_psnr = [&](const std::string& flags) {
-    const auto png = dir / "top.png";
-    EXPECT_EQ(test::run_command(bin + " render --gl osmesa --scene " + (dir / "scene").string() +
-                                    " --camera frame:6 --image-size 224x126 " + flags + " --out " + png.string(),
-                                &output),
-              0)
-        << output;
-    cv::Mat bgr = cv::imread(png.string(), cv::IMREAD_COLOR), rgb;
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    const cv::Rect top(0, 0, rgb.cols, 12);
-    return cv::PSNR(rgb(top), frame->image(top));
-  };
+  auto top_psnr = [&](const std::string& flags) { return rows_psnr(flags, 0, 12); };
   const double sky = top_psnr(""), no_sky = top_psnr("--no-sky");
   std::printf("frame 6's top rows: %.1f dB with the sky map, %.1f dB without\n", sky, no_sky);
   EXPECT_GT(sky, no_sky + 6);

@@ -56,6 +56,16 @@ class HeadlessViewer {
     step(x, y, true);
     step(x, y, false);
   }
+  // Drags the window that holds the widget ITEM by its title bar (just above the widget) until its
+  // left edge is at X, as a user moves a window off what they want to see.
+  void drag_window_of(const std::string& item, float x) {
+    const ui::ItemRect* r = viewer_.item_rect(item);
+    ASSERT_NE(r, nullptr) << "the last frame drew no widget named " << item;
+    const float grab_x = r->x0 + 40, grab_y = r->y0 - 16, shift = x - r->x0;
+    step(grab_x, grab_y, false);
+    for (int i = 0; i <= 10; ++i) step(grab_x + shift * i / 10, grab_y, true);
+    step(grab_x + shift, grab_y, false);
+  }
   // Draws frames until DONE() holds or SECONDS pass; returns whether it held.
   template <typename Done>
   bool step_until(Done&& done, double seconds = 60) {

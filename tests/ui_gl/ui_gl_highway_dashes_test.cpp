@@ -172,11 +172,7 @@ TEST(UiGlHighwayDashes, TheDashedLineRepeatsEvery12MetresInTheViewersMeasuringTo
   ASSERT_TRUE(v.state().measure.active);
   h->idle();
   // The measure panel opens over the view: moved by its title bar over the frame panel.
-  const ItemRect box = *v.item_rect("measure (M)");
-  const float grab_x = box.x0 + 40, grab_y = box.y0 - 16, shift = 650 - box.x0;
-  h->step(grab_x, grab_y, false);
-  for (int i = 0; i <= 10; ++i) h->step(grab_x + shift * i / 10, grab_y, true);
-  h->step(grab_x + shift, grab_y, false);
+  h->drag_window_of("measure (M)", 650);
 
   // Each end clicked close up, as a person zooms in on a dash (the wheel over it): from the whole
   // drive's height a click's few pixels of tolerance span metres of road.

@@ -70,11 +70,7 @@ TEST(UiGlMeasure, ClicksMeasureBetweenPointsAndToTheRoadAndTheRulerIsDrawn) {
   // In this small window it covers the far street: drag it by its title bar over the frame panel, as a
   // user would (once it has its place: an auto-sized window knows its size a frame after it opens).
   h->idle();
-  const ItemRect box = *v.item_rect("measure (M)");
-  const float grab_x = box.x0 + 40, grab_y = box.y0 - 16, shift = 650 - box.x0;
-  h->step(grab_x, grab_y, false);
-  for (int i = 0; i <= 10; ++i) h->step(grab_x + shift * i / 10, grab_y, true);
-  h->step(grab_x + shift, grab_y, false);
+  h->drag_window_of("measure (M)", 650);
   ASSERT_GT(v.item_rect("measure (M)")->x0, v.layout().left + v.last_camera().width) << "the window moved off the view";
 
   // Two road points 12 m apart along the street (clear of the car points mislabelled road at x = 0..1.5).

@@ -134,21 +134,31 @@ size_t ply_vertices(const fs::path& file) {
   return vertex ? vertex->count : 0;
 }
 
+// A headless viewer whose Export writes into DIR (null without OSMesa: REQUIRE_VIEWER skips).
+std::unique_ptr<test::HeadlessViewer> viewer_exporting_to(const fs::path& dir) {
+  ViewerOptions options;
+  options.export_dir = dir;
+  return test::make_headless_viewer(options);
+}
+
+// Shows SCENE and opens the export dialog.
+void open_export_dialog(test::HeadlessViewer& h, const std::shared_ptr<const LoadedScene>& scene) {
+  h.viewer().show(scene);
+  h.idle();
+  h.click("Export...");
+  h.idle();
+}
+
 // The follow-camera video (issue 31: "the viewer's Export offers the same"): made a few frames per UI
 // frame on the viewer's own context, so the viewer keeps drawing; Cancel leaves nothing; the finished
 // file has the frames the clip's span asks for at 30 fps, 960x540.
 TEST(UiGlExportDialog, MakesTheFollowVideoBetweenItsFramesAndCancelLeavesNothing) {
   const fs::path dir = test::scratch_dir("ui_gl_export_video") / "out";
-  ViewerOptions options;
-  options.export_dir = dir;
-  auto h = test::make_headless_viewer(options);
+  auto h = viewer_exporting_to(dir);
   REQUIRE_VIEWER(h);
   Viewer& v = h->viewer();
   const auto loaded = scene_with_maps();
-  v.show(loaded);
-  h->idle();
-  h->click("Export...");
-  h->idle();
+  open_export_dialog(*h, loaded);
   h->click("follow-camera video");
   h->click("Export");
   ASSERT_TRUE(v.state().exporting_video) << v.last_error();
@@ -181,16 +191,11 @@ TEST(UiGlExportDialog, MakesTheFollowVideoBetweenItsFramesAndCancelLeavesNothing
 
 TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
   const fs::path dir = test::scratch_dir("ui_gl_export") / "out";
-  ViewerOptions options;
-  options.export_dir = dir;
-  auto h = test::make_headless_viewer(options);
+  auto h = viewer_exporting_to(dir);
   REQUIRE_VIEWER(h);
   Viewer& v = h->viewer();
   const auto loaded = scene_with_maps(6);
-  v.show(loaded);
-  h->idle();
-  h->click("Export...");
-  h->idle();
+  open_export_dialog(*h, loaded);
   // The PLY sequence starts unticked (the slowest export), and so do the compact splat files: tick
   // the sequence and SPZ (the dialog's formats are --format's, splat/export_all.h), then export.
   h->click("PLY sequence of moving splats (splats_sequence/)");
@@ -255,15 +260,10 @@ TEST(UiGlExportDialog, ExportsEveryFormatThatReadsBack) {
 TEST(UiGlExportDialog, AFolderThatCannotBeWrittenIsAnErrorNamingIt) {
   const fs::path file = test::scratch_dir("ui_gl_export_error") / "a file";
   std::ofstream(file) << "not a folder";
-  ViewerOptions options;
-  options.export_dir = file / "out";
-  auto h = test::make_headless_viewer(options);
+  auto h = viewer_exporting_to(file / "out");
   REQUIRE_VIEWER(h);
   Viewer& v = h->viewer();
-  v.show(scene_with_maps());
-  h->idle();
-  h->click("Export...");
-  h->idle();
+  open_export_dialog(*h, scene_with_maps());
   h->click("Export");
   ASSERT_TRUE(h->step_until([&] { return !v.exporting() && !v.last_error().empty(); }, 30)) << v.status();
   EXPECT_NE(v.last_error().find(file.string()), std::string::npos) << v.last_error();
