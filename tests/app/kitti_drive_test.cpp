@@ -41,8 +41,8 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
   std::printf("[ kitti-seq1 ] ATE %.3f m over %.1f m (%.2f %%), path ratio %.3f, first-to-last rotation %.2f deg (truth %.2f)\n",
               ate, path, 100 * ate / path, p["path_ratio"].get<double>(), p["end_rotation_deg"].get<double>(),
               truth["end_rotation_deg"].get<double>());
-  // The bundled model (stage lfg-small-camvid-2, trained on CamVid's labels too) measures 0.78 m (1.3 %;
-  // 0.80 m with fusion's confidence threshold at 0.1 before it was 0.2).
+  // The bundled model (stage lfg-small-camvid-2, trained on CamVid's labels too) measures 0.59 m (0.98 %)
+  // with each window's travel read off the road, 0.69 m (1.15 %) with the poses' own (--travel poses).
   // The synthetic-only model bundled before it measured 0.43 m (0.7 %) with each frame's depth tilt, 1.00 m
   // held to its depth; docs/training.md says why the real labels' model is bundled all the same.
   EXPECT_LT(ate, 0.015 * path);
@@ -50,6 +50,14 @@ TEST(KittiDrive, TheFusedTrajectoryFollowsTheRealDrive) {
   EXPECT_NEAR(p["path_ratio"].get<double>(), 1.0, 0.03);
   EXPECT_NEAR(p["end_rotation_deg"].get<double>(), truth["end_rotation_deg"].get<double>(), 2.0);
   EXPECT_NEAR(p["heading_net_deg"].get<double>(), truth["heading_net_deg"].get<double>(), 2.0);
+  // In metres, without the alignment's scale (issue 31's goals: the path within 5 % of the truth's, the
+  // ATE at most 3 % of it): the scene's metres come from calib.txt's camera height and each window's
+  // travel from the road's flow (`--travel road`). Measured 0.977 and 0.68 m (1.14 %); 0.649 and
+  // 10.8 % with the poses' own travel.
+  std::printf("[ kitti-seq1 ] in metres: path ratio %.3f, ATE %.3f m (%.2f %%)\n", p["path_ratio_unscaled"].get<double>(),
+              p["ate_unscaled"].get<double>(), 100 * p["ate_unscaled"].get<double>() / path);
+  EXPECT_NEAR(p["path_ratio_unscaled"].get<double>(), 1.0, 0.05);
+  EXPECT_LT(p["ate_unscaled"].get<double>(), 0.03 * path);
 
   // Forward: the camera moves along its own viewing axis on (nearly) every step.
   const test::DriveSteps d = test::drive_steps(fusion::load_scene(out / "run"));
