@@ -1,7 +1,6 @@
 #version 330 core
 // The sky map (recon/fusion/sky_map.h) seen through the camera: each fragment's world direction,
-// looked up in the equirectangular map. Its texels are full (alpha 1) or empty (all zero), so the
-// filtered texel is already premultiplied.
+// looked up in the equirectangular map, whose colours are premultiplied by its alpha (its edge fades).
 uniform mat3 u_ray;      // OpenCV pixel (u, v, 1) to world direction: the camera's rotation times K^-1
 uniform vec2 u_origin;   // the viewport's lower-left corner, window coordinates
 uniform float u_height;  // the camera's image height, pixels

@@ -210,7 +210,8 @@ void save_scene(const Scene4D& s, const std::filesystem::path& dir) {
   if (!sky.empty())
     j["sky"] = {{"array", "sky_rgba"}, {"projection", "equirectangular"}, {"width", sky.cols}, {"height", sky.rows},
                 {"axes", "world directions: column 0 at azimuth -180 deg, the first camera's forward (+z) at the middle "
-                         "column; row 0 straight up (-y), the last straight down; alpha 0 where no frame saw sky"}};
+                         "column; row 0 straight up (-y), the last straight down; colours premultiplied by alpha, 0 where no "
+                         "frame saw sky"}};
   j["counts"] = {{"static_points", s.static_cloud.size()}, {"predicted_points", s.predicted_cloud.size()},
                  {"dynamic_points", dynamic.size()}, {"instances", s.instances.size()}, {"cameras", s.cameras.size()}};
   j["windows"] = json::array();

@@ -72,6 +72,19 @@ cv::Mat SkyMapBuilder::finish() const {
     for (int row = top + 1; row < bottom; ++row)
       if (!map.at<cv::Vec4b>(row, col)[3]) map.at<cv::Vec4b>(row, col) = map.at<cv::Vec4b>(row - 1, col);
   }
+  // The edge fades over kFeatherTexels (premultiplied): a texel spans several pixels of a large view,
+  // and a hard edge drew the map's texel steps as a staircase against the background.
+  cv::Mat seen, distance;
+  cv::extractChannel(map, seen, 3);
+  cv::distanceTransform(seen, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  for (int row = 0; row < height_; ++row)
+    for (int col = 0; col < width_; ++col) {
+      const float d = distance.at<float>(row, col);
+      if (d <= 0 || d >= kFeatherTexels) continue;
+      auto& texel = map.at<cv::Vec4b>(row, col);
+      const float a = d / kFeatherTexels;
+      for (int c = 0; c < 4; ++c) texel[c] = cv::saturate_cast<uint8_t>(texel[c] * a);
+    }
   return map;
 }
 

@@ -8,9 +8,10 @@
 // Map convention (Scene4D::sky): CV_8UC4 RGBA, width 2 x height. A world direction d (OpenCV axes of
 // the first camera: x right, y down, z forward) has azimuth atan2(d.x, d.z), 0 straight ahead of the
 // first camera, and elevation asin(-d.y); column (azimuth + 180 deg) / 360 deg x width, row
-// (90 deg - elevation) / 180 deg x height (row 0 looks straight up). A texel frames saw as sky is the
-// mean colour of the sky pixels that fell in it, alpha 255; above a column's seen sky, and in its gaps,
-// texels take the nearest seen colour above them (up to the zenith); all others are all zero.
+// (90 deg - elevation) / 180 deg x height (row 0 looks straight up), premultiplied alpha. A texel frames
+// saw as sky is the mean colour of the sky pixels that fell in it, alpha 255; above a column's seen sky,
+// and in its gaps, texels take the nearest seen colour above them (up to the zenith); the map's edge
+// fades to alpha 0 over kFeatherTexels; all other texels are all zero.
 #include <Eigen/Core>
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -29,6 +30,7 @@ class SkyMapBuilder {
   // way, so every texel inside a frame's sky catches some of its pixels and the map has no pinholes),
   // at most kMaxWidth.
   static constexpr int kMaxWidth = 2048;
+  static constexpr float kFeatherTexels = 1.5f;
   explicit SkyMapBuilder(const Intrinsics& frame_intrinsics);
 
   // Adds the sky pixels of one W x H frame: IMAGE RGB (3 per pixel), LABELS the semantic argmax per

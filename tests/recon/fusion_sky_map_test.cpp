@@ -61,7 +61,7 @@ TEST(SkyMap, ATurnedCamerasSkyLandsAtItsWorldDirectionsWithoutPinholes) {
   ASSERT_EQ(map.type(), CV_8UC4);
   EXPECT_EQ(map.cols, 2 * map.rows);
   EXPECT_NEAR(map.cols, 2 * M_PI * 40, 2);  // half the frame's 80 pixels a radian
-  int seen = 0, inside = 0, holes = 0, above = 0;
+  int seen = 0, inside = 0, holes = 0, above = 0, edge = 0;
   for (int col = 0; col < map.cols; ++col) {
     int top = -1;  // the column's first texel seen by the frame
     for (int row = 0; row < map.rows; ++row) {
@@ -71,7 +71,11 @@ TEST(SkyMap, ATurnedCamerasSkyLandsAtItsWorldDirectionsWithoutPinholes) {
       const cv::Vec4b t = map.at<cv::Vec4b>(row, col);
       // Seen by the frame's eroded sky (rows 1..38, columns 1..158), give or take the texel's size.
       const bool in_view = u > -2 && u < w + 1 && v > -2 && v < 41;
-      if (t[3] && in_view) {
+      if (t[3] > 0 && t[3] < 255) {
+        // The fading edge: premultiplied, within its few texels of the map's empty part.
+        ++edge;
+        for (int ch = 0; ch < 3; ++ch) EXPECT_LE(t[ch], t[3]) << col << "," << row;
+      } else if (t[3] && in_view) {
         ++seen;
         if (top < 0) top = row;
         // At the frame's top edge a texel may be one carried up from the texel below: a texel's step more.
@@ -87,17 +91,19 @@ TEST(SkyMap, ATurnedCamerasSkyLandsAtItsWorldDirectionsWithoutPinholes) {
       // Well inside the eroded sky: every texel there caught pixels.
       if (u > 3 && u < w - 4 && v > 3 && v < 36) ++inside, holes += !t[3];
     }
-    if (top < 0) {
-      EXPECT_EQ(cv::countNonZero(map.col(col).reshape(1)), 0) << "column " << col << " saw no sky";
+    if (top < 0) {  // a column the frame saw no sky in holds at most the edge's fade
+      for (int row = 0; row < map.rows; ++row) EXPECT_LT(map.at<cv::Vec4b>(row, col)[3], 255) << col << "," << row;
       continue;
     }
     for (int row = 0; row < top; ++row, ++above)
-      EXPECT_EQ(map.at<cv::Vec4b>(row, col), map.at<cv::Vec4b>(top, col)) << "up to the zenith, column " << col;
+      if (map.at<cv::Vec4b>(top, col)[3] == 255 && map.at<cv::Vec4b>(row, col)[3] == 255)
+        EXPECT_EQ(map.at<cv::Vec4b>(row, col), map.at<cv::Vec4b>(top, col)) << "up to the zenith, column " << col;
   }
   EXPECT_GT(inside, 700);  // about 76 x 11 texels
   EXPECT_EQ(holes, 0);
   EXPECT_GE(seen, inside);
   EXPECT_GT(above, 76 * 30);  // the frame sees up to about 40 degrees: some 35 rows up to the zenith per column
+  EXPECT_GT(edge, 100);  // the edge fades
 }
 
 TEST(SkyMap, TheSegmentersEdgeStaysOutAndNoSkyIsNoMap) {

@@ -73,8 +73,8 @@ TEST(EvalPhotometric, AGroundTruthSceneAgreesWithItsHeldOutFramesAndAPileOfFrame
   EXPECT_FALSE(every["held_out"].get<bool>());
   EXPECT_EQ(every["frames_scored"], 12);
   // The sky map fills the sky, about 9 % of the image, that fusion's clouds leave out. Measured: whole
-  // image 23.41 dB with it, 19.47 dB without (the sky then scored at the frame's mean colour); coverage
-  // 0.986 against 0.907; the pile 20.63 dB; covered pixels 23.8 dB against 20.7 dB.
+  // image 23.30 dB with it, 19.47 dB without (the sky then scored at the frame's mean colour); coverage
+  // 0.985 against 0.907; the pile 20.61 dB; covered pixels 23.8 dB against 20.7 dB.
   EXPECT_GT(truth["mean_coverage"].get<double>(), 0.97);
   EXPECT_LT(no_sky["mean_coverage"].get<double>(), truth["mean_coverage"].get<double>() - 0.05);
   EXPECT_GT(figure(truth, "mean_psnr"), figure(no_sky, "mean_psnr") + 2.5);
