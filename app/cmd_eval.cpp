@@ -16,7 +16,7 @@
 #include "recon/metrics/scene_eval.h"
 #include "recon/prediction_io.h"
 #include "render/gl_context.h"
-#include "render/image_io.h"
+#include "recon/png_file.h"
 #include "render/scene_frame_agreement.h"
 
 namespace lfg::app {
@@ -81,7 +81,7 @@ void photometric(const EvalCommand& c) {
       render::scene_frame_agreement(r.scene, r.splats, c.scene, c.figure.empty() ? nullptr : &figure);
   if (!c.figure.empty()) {
     if (figure.empty()) throw file_error(c.scene, "no frame was scored, so there is no figure to write");
-    render::write_png(c.figure, figure);
+    write_png(c.figure, figure);
   }
   if (c.json) std::cout << metrics::photometric_report_json(report).dump(2) << "\n";
   else std::cout << metrics::photometric_report_table(report);

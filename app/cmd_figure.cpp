@@ -10,7 +10,7 @@
 #include "recon/clip.h"
 #include "recon/prediction_io.h"
 #include "render/figure_grid.h"
-#include "render/image_io.h"
+#include "recon/png_file.h"
 
 namespace lfg::app {
 namespace {
@@ -32,7 +32,7 @@ void run(const FigureCommand& opt) {
   options.window = opt.window;
   options.cell_width = opt.cell_width;
   const cv::Mat figure = render::make_figure(pred, clip ? &*clip : nullptr, ref ? &*ref : nullptr, options);
-  render::write_png(opt.out, figure);
+  write_png(opt.out, figure);
   std::cout << "wrote " << opt.out << " (" << figure.cols << "x" << figure.rows << ", window " << opt.window << " of "
             << pred.num_windows() << ")\n";
 }

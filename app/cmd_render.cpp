@@ -12,7 +12,7 @@
 #include "recon/fusion/scene_io.h"
 #include "render/camera_spec.h"
 #include "render/gl_context.h"
-#include "render/image_io.h"
+#include "recon/png_file.h"
 #include "render/renderer.h"
 #include "render/scene_video.h"
 #include "recon/scene_at_time.h"
@@ -100,7 +100,7 @@ void run_image(const RenderCommand& opt) {
   render::Renderer renderer;
   renderer.set_layers(drawn);
   const cv::Mat image = renderer.render_image(view.camera);
-  render::write_png(opt.out, image);
+  write_png(opt.out, image);
   std::cout << "wrote " << opt.out << " (" << size.width << "x" << size.height << ", t = " << time << " s, "
             << renderer.point_count() << " points, " << renderer.splat_count() << " splats; "
             << render::context_kind_name(context->kind()) << ": " << context->info().renderer << ")\n";

@@ -28,7 +28,7 @@
 #include "recon/npz.h"
 #include "recon/semantics.h"
 #include "render/color_maps.h"
-#include "render/image_io.h"
+#include "recon/png_file.h"
 
 namespace lfg::app {
 namespace {
@@ -83,12 +83,6 @@ Frames read_frames(const std::string& input, ClipOptions options) {
   return f;
 }
 
-void write_gray_png(const fs::path& path, const cv::Mat& gray) {
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", gray, bytes)) throw file_error(path.string(), "PNG encoding failed");
-  write_file_atomic(path, std::string(bytes.begin(), bytes.end()));
-}
-
 // The frame with each pixel's class colour blended in at one half.
 cv::Mat overlay(const cv::Mat& rgb, const cv::Mat& classes) {
   cv::Mat out(rgb.size(), CV_8UC3);
@@ -103,8 +97,8 @@ cv::Mat overlay(const cv::Mat& rgb, const cv::Mat& classes) {
 }
 
 void write_outputs(const fs::path& stem, const cv::Mat& rgb, const StreetSegmentation& s, bool logits) {
-  write_gray_png(stem.string() + ".classes.png", s.classes);
-  render::write_png(stem.string() + ".overlay.png", overlay(rgb, s.classes));
+  write_png(stem.string() + ".classes.png", s.classes);
+  write_png(stem.string() + ".overlay.png", overlay(rgb, s.classes));
   if (!logits) return;
   NpyArray a{npy_dtype<float>(), {1, kCityscapesClasses, s.height, s.width}, {}};
   a.data.resize(s.logits.size() * sizeof(float));

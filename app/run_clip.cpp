@@ -9,7 +9,7 @@
 #include "recon/atomic_file.h"
 #include "recon/disk_usage.h"
 #include "render/figure_grid.h"
-#include "render/image_io.h"
+#include "recon/png_file.h"
 
 namespace lfg::app {
 namespace fs = std::filesystem;
@@ -70,7 +70,7 @@ RunSummary run_clip(const pipeline::Models& models, const fs::path& clip_path, c
   print_exports(r, log);
   // The paper-style grid of the first window (RGB, depth, semantics, motion of its observed and predicted frames).
   const fs::path figure = out / "figure.png";
-  render::write_png(figure, render::make_figure(r.prediction, &r.clip, nullptr, render::FigureOptions{}));
+  write_png(figure, render::make_figure(r.prediction, &r.clip, nullptr, render::FigureOptions{}));
   std::fprintf(log, "wrote %s (window 0 of %d)\n", figure.string().c_str(), r.prediction.num_windows());
 
   RunSummary summary;

@@ -1,11 +1,10 @@
 #include "splat/colmap_export.h"
 
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
+#include "recon/png_file.h"
 #include "splat/camera_poses.h"
 #include "splat/number_text.h"
 
@@ -41,14 +40,6 @@ void write_points3d(const fs::path& path, const PointCloud& cloud) {
   }
   file.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
   file.commit();
-}
-
-void write_image(const fs::path& path, const cv::Mat& rgb) {
-  cv::Mat bgr = rgb;
-  if (rgb.channels() == 3) cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", bgr, png)) throw file_error(path.string(), "PNG encoding failed");
-  write_file_atomic(path, std::string(png.begin(), png.end()));
 }
 
 }  // namespace
@@ -102,7 +93,7 @@ ColmapSummary write_colmap_model(const fs::path& root, const Scene4D& scene, con
   for (const SceneCamera* camera : cameras) {
     if (!options.write_images || camera->image.empty()) continue;
     if (summary.images_written == 0) ensure_writable_dir(images);
-    write_image(images / colmap_image_name(camera->frame_index), camera->image);
+    write_png(images / colmap_image_name(camera->frame_index), camera->image);
     ++summary.images_written;
   }
   write_file_atomic(sparse / "cameras.txt", cameras_txt);

@@ -4,6 +4,7 @@
 
 #include "recon/atomic_file.h"
 #include "recon/error.h"
+#include "recon/png_file.h"
 #include "splat/camera_poses.h"
 #include "splat/gltf_splats.h"
 #include "splat/ply_3dgs.h"
@@ -92,6 +93,22 @@ uint64_t sequence_bytes(const Scene4D& scene, const GaussianScene& splats, const
   return bytes;
 }
 
+namespace {
+
+// The sky map's colours back from premultiplied to straight alpha, what a PNG reader expects.
+cv::Mat straight_alpha(const cv::Mat& premultiplied) {
+  cv::Mat out = premultiplied.clone();
+  for (int row = 0; row < out.rows; ++row)
+    for (int col = 0; col < out.cols; ++col) {
+      auto& texel = out.at<cv::Vec4b>(row, col);
+      if (texel[3] == 0 || texel[3] == 255) continue;
+      for (int c = 0; c < 3; ++c) texel[c] = cv::saturate_cast<uint8_t>(texel[c] * 255.0 / texel[3]);
+    }
+  return out;
+}
+
+}  // namespace
+
 std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& splats, const fs::path& dir,
                                      const ExportOptions& options) {
   ensure_writable_dir(dir);
@@ -154,6 +171,11 @@ std::vector<ExportedFile> export_all(const Scene4D& scene, const GaussianScene& 
   if (options.glb && (!scene.static_cloud.empty() || !scene.cameras.empty())) {
     write_glb(dir / "scene.glb", scene, options.glb_options);
     out.push_back({dir / "scene.glb", "glTF binary, cloud and camera frustums"});
+  }
+  if (options.sky && !scene.sky.empty()) {
+    write_png(dir / "sky.png", straight_alpha(scene.sky));
+    out.push_back({dir / "sky.png", "sky map, equirectangular RGBA " + std::to_string(scene.sky.cols) + "x" +
+                                        std::to_string(scene.sky.rows)});
   }
   if (options.tum && !scene.cameras.empty()) {
     const size_t observed = write_tum_trajectory(dir / "trajectory_observed.txt", scene, false);

@@ -12,6 +12,8 @@
 //   scene.glb              cloud and camera frustums
 //   trajectory_observed.txt, trajectory_predicted.txt           TUM trajectories
 //   colmap/                sparse/0/{cameras,images,points3D}.txt and images/
+//   sky.png                the scene's sky map (recon/fusion/sky_map.h), equirectangular RGBA with straight
+//                          alpha, as three.js, Blender and others take an environment or background image
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -28,7 +30,7 @@ namespace lfg::splat {
 struct ExportOptions {
   int sh_degree = 3;  // 3 = the exact INRIA layout; 0 writes no f_rest (smaller, for tolerant viewers)
   bool splat_ply = true, splat_binary = true, sequence = true, point_clouds = true, glb = true, tum = true,
-       colmap = true;
+       colmap = true, sky = true;
   // The compact standard forms, off by default (the defaults are the files every earlier run wrote).
   bool splat_spz = false, splat_sog = false, splat_gltf = false, splat_lod = false;
   // Each sequence frame also holds every static splat, for players that show one file at a time. Off by

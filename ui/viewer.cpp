@@ -4,10 +4,9 @@
 
 #include <chrono>
 #include <ctime>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "recon/atomic_file.h"
+#include "recon/png_file.h"
 #include "recon/error.h"
 #include "ui/panels/export_dialog.h"
 #include "ui/panels/frame_panel.h"
@@ -57,13 +56,11 @@ std::string exception_text(const std::exception_ptr& error) {
   }
 }
 
-// PNG bytes of an RGBA image, written atomically (on a worker thread: never file IO on the UI thread).
-std::string write_png(const cv::Mat& rgba, const std::filesystem::path& path) {
-  cv::Mat bgr;
-  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", bgr, bytes)) throw file_error(path.string(), "PNG encoding failed");
-  write_file_atomic(path, std::string(bytes.begin(), bytes.end()));
+// The view's RGB as a PNG (on a worker thread: never file IO on the UI thread).
+std::string write_screenshot(const cv::Mat& rgba, const std::filesystem::path& path) {
+  cv::Mat rgb;
+  cv::cvtColor(rgba, rgb, cv::COLOR_RGBA2RGB);
+  write_png(path, rgb);
   return path.string();
 }
 
@@ -272,7 +269,7 @@ void Viewer::take_screenshot() {
   const std::time_t now = std::time(nullptr);
   std::strftime(name, sizeof name, "lfg4d-%Y%m%d-%H%M%S.png", std::localtime(&now));
   const auto path = options_.screenshot_dir / name;
-  screenshot_job_.start([rgba, path](Progress&) { return write_png(rgba, path); }, "screenshot");
+  screenshot_job_.start([rgba, path](Progress&) { return write_screenshot(rgba, path); }, "screenshot");
 }
 
 void Viewer::frame(double dt) {

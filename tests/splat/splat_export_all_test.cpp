@@ -2,8 +2,10 @@
 // the scene's points and the moving object at each frame.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 
 #include "recon/error.h"
@@ -36,6 +38,33 @@ TEST(SplatExportAll, WritesEveryFormatAndNoTemporaryFiles) {
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
   EXPECT_EQ(fs::file_size(dir / "splats_static.splat"), 32 * scene.static_cloud.size());
   EXPECT_EQ(read_3dgs_ply(dir / "splats_static.ply").gaussians.size(), scene.static_cloud.size());
+}
+
+// A scene with a sky map writes it as sky.png, straight alpha (its map is premultiplied): a full texel
+// as it is, a fading one with its colour back, an empty one transparent.
+TEST(SplatExportAll, TheSkyMapIsAnEquirectangularPngWithStraightAlpha) {
+  Scene4D scene = test::small_scene();
+  scene.sky = cv::Mat(4, 8, CV_8UC4, cv::Scalar::all(0));
+  scene.sky.at<cv::Vec4b>(0, 3) = {100, 150, 200, 255};
+  scene.sky.at<cv::Vec4b>(1, 3) = {50, 75, 100, 128};  // half faded: (100, 150, 200) premultiplied
+  const fs::path dir = test::scratch_dir("export_sky") / "out";
+  const std::vector<ExportedFile> files = export_all(scene, init_from_scene(scene), dir);
+  ASSERT_TRUE(std::any_of(files.begin(), files.end(), [](const ExportedFile& f) { return f.path.filename() == "sky.png"; }));
+  const cv::Mat bgra = cv::imread((dir / "sky.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(bgra.type(), CV_8UC4);
+  ASSERT_EQ(bgra.size(), scene.sky.size());
+  EXPECT_EQ(bgra.at<cv::Vec4b>(0, 3), cv::Vec4b(200, 150, 100, 255));
+  const cv::Vec4b faded = bgra.at<cv::Vec4b>(1, 3);
+  EXPECT_NEAR(faded[0], 200, 2);
+  EXPECT_NEAR(faded[1], 150, 2);
+  EXPECT_NEAR(faded[2], 100, 2);
+  EXPECT_EQ(faded[3], 128);
+  EXPECT_EQ(bgra.at<cv::Vec4b>(3, 0)[3], 0);
+  ExportOptions without;
+  without.sky = false;
+  const fs::path other = test::scratch_dir("export_no_sky") / "out";
+  export_all(scene, init_from_scene(scene), other, without);
+  EXPECT_FALSE(fs::exists(other / "sky.png"));
 }
 
 TEST(SplatExportAll, SequenceHasOneFilePerFrameWithTheObjectInPlace) {

@@ -73,7 +73,8 @@ void ExportDialog::draw(PanelContext& context) {
                                                   {"point-cloud PLY (cloud_*.ply)", &o.point_clouds},
                                                   {"GLB with frustums (scene.glb)", &o.glb},
                                                   {"TUM trajectories (trajectory_*.txt)", &o.tum},
-                                                  {"COLMAP text model (colmap/)", &o.colmap}};
+                                                  {"COLMAP text model (colmap/)", &o.colmap},
+                                                  {"sky map (sky.png)", &o.sky}};
   for (const auto& [label, enabled] : others) {
     ImGui::Checkbox(label, enabled);
     context.remember_item(label);
