@@ -59,10 +59,10 @@ struct LayerOptions {
   }
 };
 
-// The layers of `render`'s --draw auto and --overlays auto (and of the viewer's exported video): through
-// a frame's camera, or one that rides with the ego car as a follow path does (THROUGH_FRAME), splats
-// and no overlays, where points leave gaps and frustums would frame the image; points and overlays
-// from anywhere else.
-LayerOptions automatic_layers(bool through_frame);
+// FROM with the overlays and the drawing of `render`'s --overlays auto and --draw auto (the viewer's
+// exported video starts from the view's layers): through a frame's camera, or one that rides with the
+// ego car as a follow path does (THROUGH_FRAME), splats and no overlays, where points leave gaps and
+// frustums would frame the image; points and overlays from anywhere else.
+LayerOptions automatic_layers(bool through_frame, LayerOptions from = {});
 
 }  // namespace lfg::render

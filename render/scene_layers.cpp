@@ -145,8 +145,7 @@ void add_instances(LineLayer& lines, const Scene4D& scene, const VisibleAt& visi
 
 }  // namespace
 
-LayerOptions automatic_layers(bool through_frame) {
-  LayerOptions layers;
+LayerOptions automatic_layers(bool through_frame, LayerOptions layers) {
   layers.cameras = layers.trajectory = layers.grid = layers.instances = !through_frame;
   layers.as_splats = through_frame;
   return layers;

@@ -31,10 +31,8 @@ void ExportDialog::advance_video(PanelContext& context) {
     while (!video_job_->finished() && std::chrono::steady_clock::now() < until);
     if (video_job_->finished()) {
       const render::SceneVideoResult r = video_job_->commit();
-      const auto size = kVideoSizes[video_size_];
-      video_written_ = video_path_.filename().string() + ": H.264 video, " + std::to_string(r.frames) + " frames at " +
-                       std::to_string(kVideoRates[video_fps_]) + " fps, " + std::to_string(size[0]) + "x" +
-                       std::to_string(size[1]) + ", follow camera (by " + r.encoder + ")";
+      video_written_ = video_path_.filename().string() + ": H.264 video, " + std::to_string(r.frames) + " frames " +
+                       video_format_ + ", follow camera (by " + r.encoder + ")";
       video_job_.reset();
       video_scene_.reset();
     }
@@ -119,19 +117,13 @@ void ExportDialog::draw(PanelContext& context) {
         v.height = kVideoSizes[video_size_][1];
         v.fps = kVideoRates[video_fps_];
         v.path = render::parse_camera_path("follow", context.scene->scene);
-        // The view's colouring and filters, through the follow camera's automatic layers.
-        const render::LayerOptions& shown = context.state.layers;
-        v.layers = render::automatic_layers(true);
-        v.layers.color = shown.color;
-        v.layers.hidden_classes = shown.hidden_classes;
-        v.layers.confidence_threshold = shown.confidence_threshold;
-        v.layers.max_distance = shown.max_distance;
-        v.layers.splat_scale = shown.splat_scale;
-        v.layers.sky = shown.sky;
+        // What the view shows (colouring, classes, filters, sky), seen as the follow camera sees.
+        v.layers = render::automatic_layers(true, context.state.layers);
         video_path_ = std::filesystem::path(folder_) / "follow.mp4";
         video_scene_ = context.scene;
         video_job_ = std::make_unique<render::SceneVideo>(video_scene_->scene, video_scene_->splats, v, video_path_);
         video_written_.clear();
+        video_format_ = std::string("at ") + kVideoRateLabels[video_fps_] + ", " + kVideoSizeLabels[video_size_];
         context.state.exporting_video = true;
       } catch (const std::exception& e) {
         context.error = e.what();

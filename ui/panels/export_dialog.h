@@ -33,6 +33,7 @@ class ExportDialog final : public Panel {
   std::shared_ptr<const LoadedScene> video_scene_;  // what the running video shows, held alive
   std::unique_ptr<render::SceneVideo> video_job_;
   std::filesystem::path video_path_;
+  std::string video_format_;   // the running video's rate and size ("at 30 fps, 960x540"): the combos may change
   std::string video_written_;  // what the last video was, for the dialog's list
 };
 
