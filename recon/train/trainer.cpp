@@ -161,11 +161,16 @@ struct Trainer::Impl {
     dir = o.checkpoint_dir.empty() ? fs::path(o.out.string() + ".train") : o.checkpoint_dir;
     ensure_writable_dir(dir);
     net = net::Pi3Net(c.model);
+    // The random start goes through the weights file (one generator for every rank), named as the
+    // temporary it is: a run killed while it exists leaves no file that looks like an output, and the
+    // next run, resumed or not, removes it.
+    const fs::path tmp = dir / ("random-init-" + std::to_string(rank()) + ".safetensors.tmp");
+    std::error_code no_leftover;
+    fs::remove(tmp, no_leftover);
     if (!c.init.empty()) {
       net::Pi3Net start = net::load_net(c.init);
       copy_weights(start, net, c.init.string());
     } else {
-      const fs::path tmp = dir / ("random-init-" + std::to_string(rank()) + ".safetensors");
       write_random_weights(tmp, c.model, c.init_seed);
       net::Pi3Net start = net::load_net(tmp);
       copy_weights(start, net, tmp.string());

@@ -137,7 +137,12 @@ TEST(TrainTrainer, ResumingGivesTheSameStepsAsAnUninterruptedRun) {
   }
   part.stop_after = 0;
   part.resume = true;
+  // What a run killed while it wrote its random start leaves (the suite's SIGKILL test once caught one,
+  // under the final-looking name it then had): the resumed run removes it.
+  const auto leftover = dir / "part.safetensors.train" / "random-init-0.safetensors.tmp";
+  std::ofstream(leftover) << "a killed run's random start";
   Trainer second(config, part);
+  EXPECT_FALSE(std::filesystem::exists(leftover));
   EXPECT_EQ(second.step(), 2);
   second.run();
   EXPECT_EQ(second.step(), 4);
