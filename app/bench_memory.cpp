@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "app/bench.h"
 #include "app/commands.h"
 #include "app/number_checks.h"
+#include "pipeline/clip_parts.h"
 #include "recon/atomic_file.h"
 #include "recon/error.h"
 #include "recon/synth/world.h"
@@ -38,6 +40,7 @@ struct BenchMemoryOptions {
   std::string size = "518x294";
   std::string work;
   bool no_view = false;
+  int part_frames = pipeline::kDefaultPartFrames;
 };
 
 std::vector<double> parse_minutes(const std::string& text) {
@@ -108,11 +111,14 @@ void run_bench_memory(const BenchMemoryOptions& o) {
     const std::string name = "clip-" + std::to_string(frames);
     const fs::path clip = work / (name + ".mp4"), out = work / name;
     write_looped_clip(loop, frames, o.hz, clip);
-    const double run = peak_of_child({"run", clip.string(), "--out", out.string(), "--hz", std::to_string(o.hz)},
+    const double run = peak_of_child({"run", clip.string(), "--out", out.string(), "--hz", std::to_string(o.hz),
+                                      "--part-frames", std::to_string(o.part_frames)},
                                      work / (name + ".run.log"));
+    // The viewer opens at the clip's last second: a clip in parts loads its first part, then its last.
+    const double last_second = std::max(0.0, minutes[i] * 60 - 1);
     const double view = o.no_view ? 0
                                   : peak_of_child({"view", out.string(), "--screenshot", (work / (name + ".png")).string(),
-                                                   "--gl", "osmesa", "--frames", "3"},
+                                                   "--gl", "osmesa", "--frames", "3", "--time", std::to_string(last_second)},
                                                   work / (name + ".view.log"));
     if (!keep) {
       fs::remove_all(out);
@@ -147,6 +153,9 @@ void add_bench_memory(CLI::App& bench) {
   cmd->add_option("--frame-size", o->size, "Frame size WxH")->capture_default_str();
   cmd->add_option("--work", o->work, "Keep the clips, outputs and logs in this folder (default: a new one in the system's temporary folder, removed as it goes)");
   cmd->add_flag("--no-view", o->no_view, "Measure run only");
+  cmd->add_option("--part-frames", o->part_frames, "run's --part-frames (0: every clip one scene, the way before parts)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([o] { run_bench_memory(*o); });
 }
 

@@ -27,6 +27,12 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
   add_model_clip_flags(cmd, o.clip_flags);
   add_half_flag(cmd, o.half);
   add_fuse_options(cmd, o.fuse);
+  cmd.add_option("--part-frames", o.parts.frames,
+                 "A clip longer than this many sampled frames runs in parts of this many, each its own scene folder "
+                 "(OUT/part-000, ...; OUT/parts.json indexes them, and `lfg4d view OUT` opens them), so memory stays "
+                 "that of one part; 0 = always one scene")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 namespace {
@@ -62,23 +68,31 @@ RunSummary run_clip(const pipeline::Models& models, const fs::path& clip_path, c
   options.half = o.half;
   options.remove_cache_when_done = true;
   ensure_writable_dir(out);
-  const pipeline::Result r = pipeline::run(pipeline::Input::clip_file(clip_path), options, models);
-  const PredictStats& stats = r.predict_stats;
-  std::fprintf(log, "predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
-               stats.computed, stats.seconds, stats.reused, r.clip.size(), r.clip.source.c_str());
-  print_fusion(r, options, log);
-  print_exports(r, log);
-  // The paper-style grid of the first window (RGB, depth, semantics, motion of its observed and predicted frames).
-  const fs::path figure = out / "figure.png";
-  write_png(figure, render::make_figure(r.prediction, &r.clip, nullptr, render::FigureOptions{}));
-  std::fprintf(log, "wrote %s (window 0 of %d)\n", figure.string().c_str(), r.prediction.num_windows());
+  const pipeline::ClipRun run = pipeline::run_clip_in_parts(
+      clip_path, options, o.parts, models, {}, [&](int part, const pipeline::Result& r) {
+        const PredictStats& stats = r.predict_stats;
+        if (part >= 0) std::fprintf(log, "part %d:\n", part);
+        std::fprintf(log, "predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
+                     stats.computed, stats.seconds, stats.reused, r.clip.size(), r.clip.source.c_str());
+        print_fusion(r, options, log);
+        print_exports(r, log);
+        if (part > 0) return;  // the figure is the clip's first window's
+        // The paper-style grid of the first window (RGB, depth, semantics, motion of its observed and predicted frames).
+        const fs::path figure = out / "figure.png";
+        write_png(figure, render::make_figure(r.prediction, &r.clip, nullptr, render::FigureOptions{}));
+        std::fprintf(log, "wrote %s (window 0 of %d)\n", figure.string().c_str(), r.prediction.num_windows());
+      });
+  if (run.in_parts)
+    std::fprintf(log, "the clip ran in %zu parts of at most %d frames, each its own scene folder; %s indexes them\n",
+                 run.index.parts.size(), run.index.part_frames, (out / pipeline::kPartsIndexFile).string().c_str());
 
   RunSummary summary;
-  summary.frames = static_cast<int>(r.clip.size());
-  summary.windows = stats.windows;
-  summary.computed = stats.computed;
-  summary.reused = stats.reused;
-  summary.predict_seconds = stats.seconds;
+  summary.frames = run.frames;
+  summary.parts = run.in_parts ? static_cast<int>(run.index.parts.size()) : 0;
+  summary.windows = run.predict.windows;
+  summary.computed = run.predict.computed;
+  summary.reused = run.predict.reused;
+  summary.predict_seconds = run.predict.seconds;
   summary.bytes = report_sizes(out, log);
   return summary;
 }

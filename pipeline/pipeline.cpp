@@ -356,6 +356,7 @@ class Run {
     const fusion::FuseOptions options = with_camera_height(o_.fuse, result_.prediction);
     const auto start = Clock::now();
     result_.scene = fusion::fuse_prediction(result_.prediction, options, &result_.fuse_report);
+    if (cb_.on_fused) cb_.on_fused(result_.scene);
     const double fusion_seconds = seconds_since(start);
     for (const auto& w : result_.fuse_report.warnings) spdlog::warn("{}", w);
     result_.prediction_error = fusion::instance_prediction_errors(result_.scene);

@@ -127,6 +127,9 @@ struct Callbacks {
   // kPartialSeconds, or every 4 fusion times when fusing takes longer, so streaming costs the
   // prediction at most a fifth of its time.
   std::function<void(std::shared_ptr<const PartialScene>)> on_partial;
+  // Right after fusion, before anything is saved or made from the scene: may change it (a long clip's
+  // part is moved into the clip's world, pipeline/clip_parts.h).
+  std::function<void(Scene4D&)> on_fused;
 };
 inline constexpr double kPartialSeconds = 1.0;
 

@@ -64,6 +64,10 @@ void add_frame(Clip& clip, const cv::Mat& bgr, int k, const std::string& where) 
   clip.add(rgb, k);
 }
 
+std::string past_the_end(int first_tick) {
+  return "holds no sampled frame " + std::to_string(first_tick) + " (the clip ends before it)";
+}
+
 // The grid rate actually used: 0 (every frame) when sampling would not drop frames.
 double grid_hz(double hz, double fps) { return hz > 0 && fps > 0 && hz < fps ? hz : 0.0; }
 
@@ -79,10 +83,12 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
   Clip clip;
   clip.source = path.string();
   if (!fs::exists(path)) throw file_error(clip.source, "no such file or folder");
-  // Ticks 0, 1, ... while their source frame is below `count`, at most max_frames of them.
+  if (options.first_tick < 0) throw file_error(clip.source, "a negative first frame");
+  // The end of the ticks first_tick, first_tick + 1, ... whose source frame is below `count`, at most
+  // max_frames of them.
   auto ticks = [&](int count) {
-    int n = static_cast<int>(sample_indices(count, clip.fps, clip.hz).size());
-    return options.max_frames > 0 ? std::min(n, options.max_frames) : n;
+    const int n = static_cast<int>(sample_indices(count, clip.fps, clip.hz).size());
+    return options.max_frames > 0 ? std::min(n, options.first_tick + options.max_frames) : n;
   };
   if (fs::is_directory(path)) {
     std::vector<fs::path> files;
@@ -98,10 +104,11 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
     }
     clip.hz = grid_hz(options.hz, clip.fps);
     clip.source_frames = static_cast<int>(files.size());
-    for (int k = 0, n = ticks(clip.source_frames); k < n; ++k) {
+    for (int k = options.first_tick, n = ticks(clip.source_frames); k < n; ++k) {
       const fs::path& file = files[clip.frame_of_tick(k)];
       add_frame(clip, cv::imread(file.string(), cv::IMREAD_UNCHANGED), k, file.string());
     }
+    if (clip.frames.empty()) throw file_error(clip.source, past_the_end(options.first_tick));
     clip.intrinsics = options.intrinsics;
     if (const fs::path calib = find_calib_beside(path); !clip.intrinsics.valid() && !calib.empty()) {
       clip.intrinsics = read_projection_calib(calib);
@@ -123,16 +130,20 @@ Clip load_clip(const fs::path& path, const ClipOptions& options) {
   // The frame count in the container can be wrong; decode sequentially and pick the sampled ones.
   const int reported = static_cast<int>(video.get(cv::CAP_PROP_FRAME_COUNT));
   const int wanted = ticks(std::max(reported, 1) * 2 + 1000);
-  int next = 0;
+  int next = options.first_tick;
+  const int first_index = clip.frame_of_tick(next);
   cv::Mat frame;
   int index = 0;
+  for (; index < first_index && next < wanted && video.grab(); ++index) {
+  }  // frames before the range are demuxed, not converted
   for (; next < wanted && video.read(frame); ++index)
     if (index == clip.frame_of_tick(next)) {
       add_frame(clip, frame, next, clip.source);
       ++next;
     }
   clip.source_frames = std::max(index, reported);
-  if (clip.frames.empty()) throw file_error(clip.source, "video holds no decodable frames");
+  if (clip.frames.empty())
+    throw file_error(clip.source, options.first_tick > 0 ? past_the_end(options.first_tick) : "video holds no decodable frames");
   clip.intrinsics = options.intrinsics;
   return clip;
 }

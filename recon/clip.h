@@ -24,7 +24,9 @@ struct ClipOptions {
   double hz = 0;          // sampling rate; 0 keeps every frame
   double fps = 0;         // frame rate of a folder of images (0: kDefaultFolderFps, with a warning); for a
                           // video only used when its container states no rate
-  int max_frames = 0;     // 0 = no limit (after sampling)
+  int first_tick = 0;     // the first sampled frame kept (a long clip's later segment); ticks, times and
+                          // source indices stay the clip's own
+  int max_frames = 0;     // 0 = no limit (after sampling, from first_tick)
   Intrinsics intrinsics;  // the camera's, in source pixels; invalid: a calib.txt beside a folder of
                           // frames (recon/camera_calibration.h) if there is one, else unknown
 };

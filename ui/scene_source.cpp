@@ -39,7 +39,10 @@ LoadedScene loaded(pipeline::Result r) {
 
 InputKind classify_input(const fs::path& path) {
   if (!fs::exists(path)) throw file_error(path.string(), "no such file or folder");
-  if (fs::is_directory(path)) return fs::exists(path / "scene.json") ? InputKind::SceneFolder : InputKind::Clip;
+  if (fs::is_directory(path)) {
+    if (fs::exists(path / "scene.json")) return InputKind::SceneFolder;
+    return pipeline::is_parts_folder(path) ? InputKind::Parts : InputKind::Clip;
+  }
   if (lower_extension(path) == ".npz") return InputKind::Prediction;
   return InputKind::Clip;  // anything else is handed to the video decoder, which names what is wrong
 }
@@ -60,6 +63,10 @@ LoadedScene load_input(const fs::path& path, const SceneLoadOptions& options, Pr
           break;
         }
       return out;
+    }
+    case InputKind::Parts: {
+      auto index = std::make_shared<const pipeline::PartsIndex>(pipeline::load_parts_index(path));
+      return load_part(path, std::move(index), 0, options, progress);
     }
     case InputKind::Prediction: {
       progress.set(0.01, "reading the prediction");
@@ -86,6 +93,17 @@ LoadedScene load_input(const fs::path& path, const SceneLoadOptions& options, Pr
     }
   }
   throw file_error(path.string(), "cannot open");
+}
+
+LoadedScene load_part(const fs::path& dir, std::shared_ptr<const pipeline::PartsIndex> index, int part,
+                      const SceneLoadOptions& options, Progress& progress) {
+  const fs::path folder = dir / index->parts.at(static_cast<size_t>(part)).dir;
+  if (classify_input(folder) != InputKind::SceneFolder) throw file_error(folder.string(), "holds no scene.json");
+  LoadedScene out = load_input(folder, options, progress);
+  out.parts = std::move(index);
+  out.parts_dir = dir;
+  out.part = part;
+  return out;
 }
 
 LoadedScene from_scene(Scene4D scene, std::string source) {

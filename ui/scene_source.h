@@ -1,6 +1,7 @@
 #pragma once
-// What `lfg4d view` opens: a scene folder (fuse/run output), a prediction or ground truth .npz, or a
-// video / folder of frames (run through the model first). Each is a run of the pipeline
+// What `lfg4d view` opens: a scene folder (fuse/run output), a long clip's parts folder (`run` output,
+// pipeline/clip_parts.h: one part at a time), a prediction or ground truth .npz, or a video / folder of
+// frames (run through the model first). Each is a run of the pipeline
 // (pipeline/pipeline.h) up to the splats, on a worker thread (ui/background_job.h).
 #include <filesystem>
 #include <functional>
@@ -8,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "pipeline/clip_parts.h"
 #include "pipeline/pipeline.h"
 #include "recon/clip.h"
 #include "recon/prediction.h"
@@ -18,8 +20,8 @@
 
 namespace lfg::ui {
 
-enum class InputKind { SceneFolder, Prediction, Clip };
-// Throws lfg::Error naming PATH when it does not exist or is none of the three.
+enum class InputKind { SceneFolder, Parts, Prediction, Clip };
+// Throws lfg::Error naming PATH when it does not exist or is none of the four.
 InputKind classify_input(const std::filesystem::path& path);
 
 struct LoadedScene {
@@ -30,6 +32,11 @@ struct LoadedScene {
   // whole prediction of a long clip does not fit in memory. Null when the folder has none.
   std::shared_ptr<const PredictionFrames> prediction_file;
   splat::GaussianScene splats;
+  // One part of a long clip: the clip's index of parts, their folder, and which part this is. The
+  // viewer loads another part when the cursor leaves this one's time. Null for a scene in one piece.
+  std::shared_ptr<const pipeline::PartsIndex> parts;
+  std::filesystem::path parts_dir;
+  int part = -1;
 };
 
 // How what the viewer opens becomes a scene: `lfg4d view`'s flags (the same fusion and refinement as
@@ -51,6 +58,11 @@ struct SceneLoadOptions {
 // Loads PATH into a scene with splats. Throws lfg::Error naming PATH, and Cancelled when PROGRESS is
 // cancelled.
 LoadedScene load_input(const std::filesystem::path& path, const SceneLoadOptions& options, Progress& progress);
+
+// Part PART of the parts folder DIR that INDEX describes, as a scene folder. Throws lfg::Error naming
+// the part's folder, and Cancelled.
+LoadedScene load_part(const std::filesystem::path& dir, std::shared_ptr<const pipeline::PartsIndex> index, int part,
+                      const SceneLoadOptions& options, Progress& progress);
 
 // A scene that was already fused (tests, synthetic scenes, benchmarks): only the splats are made.
 LoadedScene from_scene(Scene4D scene, std::string source);

@@ -32,7 +32,7 @@ Timeline::Timeline(std::vector<TimelineTick> ticks) : ticks_(std::move(ticks)) {
   for (auto& [window, span] : spans) windows_.push_back(span);
 }
 
-Timeline Timeline::from_scene(const Scene4D& scene, const Clip* decoded) {
+Timeline Timeline::from_scene(const Scene4D& scene, const Clip* decoded, const std::vector<TimelineTick>& elsewhere) {
   std::vector<TimelineTick> ticks;
   if (!scene.cameras.empty()) {
     for (const auto& cam : scene.cameras)
@@ -41,14 +41,15 @@ Timeline Timeline::from_scene(const Scene4D& scene, const Clip* decoded) {
     for (const auto& frame : scene.dynamic_frames)
       ticks.push_back({frame.time, frame.frame_index, frame.is_future, frame.predicted_from, 0});
   }
-  if (decoded) {
-    std::set<int> observed;
-    for (const auto& tick : ticks)
-      if (!tick.is_future) observed.insert(tick.frame_index);
+  std::set<int> observed;
+  for (const auto& tick : ticks)
+    if (!tick.is_future) observed.insert(tick.frame_index);
+  if (decoded)
     for (size_t i = 0; i < decoded->size(); ++i)
       if (!observed.count(decoded->frame_index[i]))
         ticks.push_back({decoded->time[i], decoded->frame_index[i], false, -1, -1, true});
-  }
+  for (const TimelineTick& tick : elsewhere)
+    if (tick.waiting && !observed.count(tick.frame_index)) ticks.push_back(tick);
   return Timeline(std::move(ticks));
 }
 

@@ -15,7 +15,11 @@ struct TimelineTick {
   bool is_future = false;
   int predicted_from = -1;  // future frames: the last observed frame of their window
   int window = 0;
-  bool waiting = false;  // a decoded frame of a clip still being predicted that no window holds yet
+  // A frame the scene shown does not hold: a decoded frame of a clip still being predicted that no
+  // window holds yet, or (part >= 0) a frame of another part of a long clip (pipeline/clip_parts.h),
+  // loaded when the cursor reaches it.
+  bool waiting = false;
+  int part = -1;
 };
 
 // One model window on the axis: observed frames in [start, observed_end], predicted ones after it.
@@ -30,8 +34,10 @@ class Timeline {
   explicit Timeline(std::vector<TimelineTick> ticks);
   // Ticks from the scene's cameras (its trajectory); from its dynamic frames when it has no cameras.
   // While a clip is predicted, DECODED (when set) adds a waiting tick for each decoded frame that no
-  // observed camera of the scene holds yet, so the axis spans the whole clip from the start.
-  static Timeline from_scene(const Scene4D& scene, const Clip* decoded = nullptr);
+  // observed camera of the scene holds yet, so the axis spans the whole clip from the start; ELSEWHERE
+  // adds the waiting ticks of a long clip's other parts, less the frames the scene holds.
+  static Timeline from_scene(const Scene4D& scene, const Clip* decoded = nullptr,
+                             const std::vector<TimelineTick>& elsewhere = {});
 
   const std::vector<TimelineTick>& ticks() const { return ticks_; }  // sorted by (time, is_future)
   const std::vector<WindowSpan>& windows() const { return windows_; }  // waiting ticks belong to none

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <set>
 #include <opencv2/imgproc.hpp>
 
 #include "recon/png_file.h"
@@ -112,7 +113,31 @@ void Viewer::add_panel(std::unique_ptr<Panel> panel) {
 
 Timeline Viewer::current_timeline() const {
   static const Scene4D no_scene;
-  return Timeline::from_scene(scene_ ? scene_->scene : no_scene, decoded_.get());
+  std::vector<TimelineTick> elsewhere;
+  if (scene_ && scene_->parts) {
+    std::set<int> listed;  // a frame two parts share is the later part's (PartsIndex::part_at)
+    const auto& parts = scene_->parts->parts;
+    for (int k = static_cast<int>(parts.size()) - 1; k >= 0; --k)
+      for (size_t i = 0; i < parts[k].times.size(); ++i)
+        if (k != scene_->part && listed.insert(parts[k].frame_index[i]).second)
+          elsewhere.push_back({parts[k].times[i], parts[k].frame_index[i], false, -1, -1, true, k});
+  }
+  return Timeline::from_scene(scene_ ? scene_->scene : no_scene, decoded_.get(), elsewhere);
+}
+
+void Viewer::follow_parts() {
+  if (!scene_ || !scene_->parts || load_job_.running()) return;
+  const int wanted = scene_->parts->part_at(state_.timeline.time());
+  if (wanted == scene_->part || wanted == part_failed_) return;
+  part_failed_ = wanted;  // until it is shown
+  stream_ = Stream::Scene;  // this clip is on screen: what the load brings keeps the camera and the cursor
+  const auto dir = scene_->parts_dir;
+  const auto index = scene_->parts;
+  const SceneLoadOptions load = options_.load;
+  load_job_.start([dir, index, wanted, load](Progress& p) { return load_part(dir, index, wanted, load, p); },
+                  index->parts[wanted].dir);
+  status_ = "loading part " + std::to_string(wanted) + " of " + std::to_string(index->parts.size()) + " (" +
+            index->parts[wanted].dir + ")";
 }
 
 void Viewer::show_decoded(std::shared_ptr<const Clip> frames) {
@@ -191,7 +216,8 @@ float Viewer::timeline_y() const {
   return axis ? axis->cy() : 0;
 }
 
-bool Viewer::busy() const { return load_job_.running() || view_->busy(); }
+// A finished load counts until a frame has shown it (a part of a long clip can load within one frame).
+bool Viewer::busy() const { return load_job_.running() || load_job_.done() || view_->busy(); }
 
 bool Viewer::animating() const {
   return busy() || state_.timeline.clock().playing() || export_job_.running() || screenshot_job_.running() ||
@@ -221,8 +247,11 @@ void Viewer::poll_jobs() {
     decoded_.reset();  // the load is over: no frame waits for the model any more
     if (loaded) {
       const bool streamed = stream_ == Stream::Scene;
+      const bool other_part = streamed && scene_ && loaded->parts && loaded->part != scene_->part;
+      if (other_part) state_.selection = {};  // an object of the part before is not this part's
       show_streamed(std::make_shared<const LoadedScene>(std::move(*loaded)));
-      if (streamed) status_ = "opened " + scene_->source;
+      if (other_part) part_failed_ = -1;
+      if (streamed) status_ = "opened " + scene_->source + (scene_->parts ? ", part " + std::to_string(scene_->part) : "");
     } else if (stream_ != Stream::None) {  // cancelled or failed: what was shown stays, less the waiting frames
       const double t = state_.timeline.time();
       state_.timeline.set_timeline(current_timeline());
@@ -277,6 +306,7 @@ void Viewer::frame(double dt) {
   poll_jobs();
   handle_keys();
   state_.timeline.update(dt);
+  follow_parts();
   visible_ = scene_ ? visible_at(scene_->scene, state_.timeline.time(), state_.timeline.preference(),
                                  state_.timeline.timeline().period())
                     : VisibleAt{};

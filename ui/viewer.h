@@ -58,7 +58,7 @@ class Viewer {
   const Progress* load_progress() const { return load_job_.progress(); }
   bool has_scene() const { return scene_ != nullptr; }
   const LoadedScene* scene() const { return scene_.get(); }  // what is shown (while streaming: so far)
-  bool busy() const;  // loading, or layers being rebuilt
+  bool busy() const;  // loading (or a load not shown yet), or layers being rebuilt
   // Frames change on their own (playing, loading, rebuilding, exporting, saving a screenshot): the
   // window loop keeps drawing; otherwise it may wait for input.
   bool animating() const;
@@ -112,7 +112,12 @@ class Viewer {
   std::shared_ptr<const Clip> decoded_;
   void show_decoded(std::shared_ptr<const Clip> frames);
   void show_streamed(std::shared_ptr<const LoadedScene> scene);
-  Timeline current_timeline() const;  // of scene_ and decoded_
+  Timeline current_timeline() const;  // of scene_ (and the other parts of its clip) and decoded_
+  // A long clip in parts: loads the part holding the cursor's time once the cursor leaves the part
+  // shown. The part shown stays on screen meanwhile (memory holds at most two parts); the camera, the
+  // cursor and the measurements stay (every part is in the clip's one world).
+  void follow_parts();
+  int part_failed_ = -1;  // the part whose load failed last: not tried again until another is shown
   std::vector<std::string> recent_;
   bool frame_pending_ = false;  // fit the orbit view to the scene once the view's size is known
   std::map<std::string, ItemRect> items_;

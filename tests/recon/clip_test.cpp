@@ -76,6 +76,23 @@ TEST(Clip, FolderFpsGivesTimesAndTheGridOfTheRate) {
   EXPECT_EQ(load_clip(dir, first).frame_index, (std::vector<int>{0, 3, 5}));
 }
 
+TEST(Clip, ALaterPartKeepsTheClipsOwnTicksTimesAndFrames) {
+  const auto dir = write_numbered_frames("clip_first_tick", 16);
+  ClipOptions part;  // ticks 4, 5 of the 25 fps folder at 10 Hz: frames 10 and 13
+  part.fps = 25;
+  part.hz = 10;
+  part.first_tick = 4;
+  part.max_frames = 2;
+  const Clip clip = load_clip(dir, part);
+  EXPECT_EQ(clip.tick, (std::vector<int>{4, 5}));
+  EXPECT_EQ(clip.frame_index, (std::vector<int>{10, 13}));
+  EXPECT_NEAR(clip.time[0], 0.4, 1e-12);
+  EXPECT_EQ(clip.frames[1].at<cv::Vec3b>(0, 0)[2], 13);
+  part.first_tick = 7;  // frame 18: past the folder's 16
+  const std::string message = test::expect_file_error([&] { load_clip(dir, part); }, dir.string());
+  EXPECT_NE(message.find("ends before"), std::string::npos) << message;
+}
+
 TEST(Clip, FolderWithoutFpsAssumesTheDefault) {
   const auto dir = write_numbered_frames("clip_no_fps", 4);
   const Clip clip = load_clip(dir);  // logs a warning naming the folder and --fps
@@ -156,4 +173,14 @@ TEST(Clip, RealDashcamClipDecodesIgnoringAudio) {
   EXPECT_EQ(clip.frame_index[1], 13);  // 12.5 rounds away from zero
   EXPECT_EQ(clip.tick[1], 1);
   EXPECT_NEAR(clip.time[1], 13 / clip.fps, 1e-12);  // the frame's own time, not the tick's 0.5 s
+
+  // A later part of the video decodes the frames the whole clip has there.
+  ClipOptions later = options;
+  later.first_tick = 15;
+  const Clip part = load_clip(path, later);
+  ASSERT_EQ(part.size(), 3u);
+  EXPECT_EQ(part.frame_index, (std::vector<int>(clip.frame_index.begin() + 15, clip.frame_index.end())));
+  cv::Mat diff;
+  cv::absdiff(part.frames[0], clip.frames[15], diff);
+  EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0);
 }

@@ -15,7 +15,9 @@ std::string cursor_caption(const Timeline& timeline, int tick, double t) {
     std::snprintf(text, sizeof text, "t = %.2f s", t);
   } else {
     const TimelineTick& k = timeline.ticks()[tick];
-    if (k.waiting)
+    if (k.waiting && k.part >= 0)
+      std::snprintf(text, sizeof text, "t = %.2f s  frame %d  in part %d of the clip, loading", t, k.frame_index, k.part);
+    else if (k.waiting)
       std::snprintf(text, sizeof text, "t = %.2f s  frame %d  decoded, waiting for the model", t, k.frame_index);
     else if (k.is_future)
       std::snprintf(text, sizeof text, "t = %.2f s  frame %d  PREDICTED from frame %d (window %d)", t, k.frame_index,
