@@ -7,6 +7,7 @@
 
 #include "app/commands.h"
 #include "app/fusion_flags.h"
+#include "pipeline/clip_parts.h"
 #include "pipeline/pipeline.h"
 #include "recon/error.h"
 #include "recon/fusion/scene_io.h"
@@ -40,7 +41,10 @@ void per_window(const EvalCommand& c) {
 void whole_clip(const EvalCommand& c) {
   const metrics::GroundTruth truth = metrics::load_ground_truth(c.gt);
   metrics::SceneEvalReport report;
-  if (!c.scene.empty()) {
+  if (!c.scene.empty() && pipeline::is_parts_folder(c.scene)) {
+    // A long clip in parts: the whole clip's path; each part's cloud is scored alone (--scene DIR/part-NNN).
+    report = metrics::evaluate_whole_clip(pipeline::parts_trajectory(c.scene), truth, c.scene, "parts", nullptr);
+  } else if (!c.scene.empty()) {
     const Scene4D scene = fusion::load_scene(c.scene);
     report = metrics::evaluate_whole_clip(metrics::scene_trajectory(scene), truth, c.scene, "scene", &scene.static_cloud);
   } else {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -83,6 +84,24 @@ PartsIndex load_parts_index(const fs::path& dir) {
     index.parts.push_back(std::move(part));
   }
   return index;
+}
+
+std::vector<metrics::TrajectoryFrame> parts_trajectory(const fs::path& dir) {
+  const PartsIndex index = load_parts_index(dir);
+  std::vector<std::pair<double, int>> frames;  // (time, frame) of every part's frames, by time
+  for (const ClipPart& p : index.parts)
+    for (size_t i = 0; i < p.times.size(); ++i) frames.emplace_back(p.times[i], p.frame_index[i]);
+  std::sort(frames.begin(), frames.end());
+  const fs::path file = dir / "trajectory_observed.txt";
+  std::vector<metrics::TrajectoryFrame> out;
+  for (const metrics::TimedPose& pose : metrics::read_tum_trajectory(file)) {
+    // The file's times are printed to microseconds at least; the frames are a frame period apart.
+    auto it = std::lower_bound(frames.begin(), frames.end(), std::make_pair(pose.time - 1e-4, -1));
+    if (it == frames.end() || std::abs(it->first - pose.time) > 1e-4)
+      throw file_error(file.string(), "no part holds a frame at " + std::to_string(pose.time) + " s");
+    out.push_back({it->second, pose.time, pose.cam_to_world});
+  }
+  return out;
 }
 
 namespace {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "pipeline/pipeline.h"
+#include "recon/metrics/trajectory_io.h"
 
 namespace lfg::pipeline {
 
@@ -50,6 +51,11 @@ void save_parts_index(const PartsIndex& index, const std::filesystem::path& dir)
 // Throws lfg::Error naming the file when it is missing or malformed, or names a part folder outside DIR.
 PartsIndex load_parts_index(const std::filesystem::path& dir);
 bool is_parts_folder(const std::filesystem::path& dir);
+
+// The whole clip's camera path of the parts folder DIR (its trajectory_observed.txt), each pose with the
+// frame parts.json gives its time: what `lfg4d eval --scene DIR` scores. Throws lfg::Error naming the
+// file at fault, or a time no part holds.
+std::vector<metrics::TrajectoryFrame> parts_trajectory(const std::filesystem::path& dir);
 
 struct PartsOptions {
   // Sampled frames per part; 0: the whole clip is one scene. The last part may run a quarter longer

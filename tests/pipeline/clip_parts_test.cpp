@@ -96,6 +96,14 @@ TEST(ClipParts, APartsRunPutsEveryCameraWhereTheWholeClipAsOneSceneDoes) {
   }
   EXPECT_GT(path, 10.0);
   EXPECT_LT(worst, 0.01 * path) << "worst camera " << worst << " m off the one scene's, over a " << path << " m path";
+
+  // What `eval --scene` scores: each pose of the whole path with its frame.
+  const std::vector<metrics::TrajectoryFrame> scored = parts_trajectory(cut.scene_dir);
+  ASSERT_EQ(scored.size(), 30u);
+  for (int k = 0; k < 30; ++k) {
+    EXPECT_EQ(scored[k].frame_index, k);
+    EXPECT_LT((scored[k].cam_to_world.topRightCorner<3, 1>() - b[k].second).norm(), 1e-5);
+  }
 }
 
 TEST(ClipParts, AClipThatFitsInOnePartIsOneSceneAsBefore) {
