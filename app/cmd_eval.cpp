@@ -2,6 +2,7 @@
 // window (--pred P.npz --gt G.npz); whole clip (--scene DIR, or --pred P.npz --whole-clip, against a
 // gt.npz, a KITTI poses.txt or a TUM trajectory); and photometric (--scene DIR --photometric: the
 // scene against its own frames, for a clip without ground truth).
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -44,6 +45,11 @@ void whole_clip(const EvalCommand& c) {
   if (!c.scene.empty() && pipeline::is_parts_folder(c.scene)) {
     // A long clip in parts: the whole clip's path; each part's cloud is scored alone (--scene DIR/part-NNN).
     report = metrics::evaluate_whole_clip(pipeline::parts_trajectory(c.scene), truth, c.scene, "parts", nullptr);
+    auto& notes = report.notes;
+    notes.erase(std::remove_if(notes.begin(), notes.end(), [](const std::string& n) { return n.rfind("static cloud", 0) == 0; }),
+                notes.end());
+    notes.push_back("static cloud accuracy/completeness skipped: each part of a long clip has its own cloud (score one with --scene " +
+                    c.scene + "/part-NNN)");
   } else if (!c.scene.empty()) {
     const Scene4D scene = fusion::load_scene(c.scene);
     report = metrics::evaluate_whole_clip(metrics::scene_trajectory(scene), truth, c.scene, "scene", &scene.static_cloud);

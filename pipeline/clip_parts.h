@@ -23,9 +23,10 @@
 
 namespace lfg::pipeline {
 
-// One minute at 10 Hz: `run` peaks at about 6.6 GB on a minute of 518x294 frames, under the 8 GB a
-// long clip has to stay within (docs/performance.md).
-inline constexpr int kDefaultPartFrames = 600;
+// 50 s at 10 Hz. `run` peaked at 7.0 GB on one scene of 616 frames (the highway looped to a minute) and
+// at 6.9 GB on parts of 600 (a last part of 662): a part of 500, and a last part of up to 625, stays
+// well under the 8 GB a long clip has to stay within (docs/performance.md).
+inline constexpr int kDefaultPartFrames = 500;
 
 struct ClipPart {
   std::string dir;                 // its scene folder, relative to the parts folder

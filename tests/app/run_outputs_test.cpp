@@ -4,6 +4,7 @@
 // run prints each output's size and the total.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -47,4 +48,30 @@ TEST(RunOutputs, DefaultFolderIsAtMostFiveTimesTheStaticPly) {
   ASSERT_NE(total_line, std::string::npos) << output;
   EXPECT_NE(output.substr(total_line, output.find('\n', total_line) - total_line).find(byte_text(total)), std::string::npos)
       << output;
+}
+
+// A clip longer than --part-frames runs in parts (pipeline/clip_parts.h): a scene folder per part, the
+// index, the whole clip's trajectory, and `eval --scene` on the parts folder scores the whole path.
+TEST(RunOutputs, ALongClipRunsInPartsThatEvalScoresAsOneDrive) {
+  const fs::path dir = test::scratch_dir("run_parts");
+  ASSERT_EQ(test::run_command(test::lfg4d_binary().string() + " synth --frames 40 --frame-size 112x56 --out " + dir.string()), 0);
+  std::string output;
+  const fs::path out = dir / "out";
+  ASSERT_EQ(test::run_command(test::lfg4d_binary().string() + " run " + (dir / "clip.mp4").string() + " --out " +
+                                  out.string() + " --part-frames 16 --semantics model --no-export --threads 1",
+                              &output),
+            0)
+      << output;
+  EXPECT_NE(output.find("the clip ran in 3 parts of at most 16 frames"), std::string::npos) << output;
+  for (const char* part : {"part-000", "part-001", "part-002"}) EXPECT_TRUE(fs::exists(out / part / "scene.json")) << part;
+  EXPECT_FALSE(fs::exists(out / "scene.json"));
+  EXPECT_TRUE(fs::exists(out / "figure.png"));
+  ASSERT_EQ(test::run_command(test::lfg4d_binary().string() + " eval --scene " + out.string() + " --gt " +
+                                  (dir / "gt.npz").string() + " --json",
+                              &output),
+            0)
+      << output;
+  const nlohmann::json report = nlohmann::json::parse(output.substr(output.find('{')));
+  EXPECT_EQ(report["source_kind"], "parts");
+  EXPECT_EQ(report["frames"], 40) << "every frame once, the ones two parts share too";
 }
