@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "pipeline/clip_parts.h"
 #include "pipeline/pipeline.h"
 #include "recon/error.h"
 #include "recon/fusion/scene_io.h"
@@ -63,6 +64,14 @@ splat::GaussianScene load_splats(const RenderCommand& opt, const std::shared_ptr
   return file;
 }
 
+// The scene folder drawn at TIME: --scene itself, or for a long clip's parts folder (pipeline/clip_parts.h)
+// the part holding TIME.
+std::filesystem::path scene_folder_at(const RenderCommand& opt, double time) {
+  if (!pipeline::is_parts_folder(opt.scene)) return opt.scene;
+  const pipeline::PartsIndex index = pipeline::load_parts_index(opt.scene);
+  return std::filesystem::path(opt.scene) / index.parts[index.part_at(time)].dir;
+}
+
 // The viewer's layer options and rules (render/scene_layers.h), so each picture is its 3D view.
 // THROUGH_FRAME: the camera is a frame's own (or rides with the ego car, as a follow path does), where
 // overlays would frame the image and points leave black gaps between them.
@@ -85,7 +94,8 @@ render::LayerOptions layer_options(const RenderCommand& opt, bool through_frame)
 
 void run_image(const RenderCommand& opt) {
   const Size size = parse_size(opt.size, "--image-size");
-  const auto loaded = std::make_shared<const Scene4D>(fusion::load_scene(opt.scene));
+  const auto loaded =
+      std::make_shared<const Scene4D>(fusion::load_scene(scene_folder_at(opt, std::isnan(opt.time) ? 0.0 : opt.time)));
   const Scene4D& scene = *loaded;
   const render::CameraChoice view =
       render::parse_camera_spec(opt.camera, scene, std::isnan(opt.time) ? 0.0 : opt.time, size.width, size.height);
@@ -106,11 +116,8 @@ void run_image(const RenderCommand& opt) {
             << render::context_kind_name(context->kind()) << ": " << context->info().renderer << ")\n";
 }
 
-void run_video(const RenderCommand& opt) {
-  const auto started = std::chrono::steady_clock::now();
-  const Size size = parse_size(opt.size, "--image-size");
-  const auto loaded = std::make_shared<const Scene4D>(fusion::load_scene(opt.scene));
-  const Scene4D& scene = *loaded;
+// The video's options from the flags; the camera path's distances measured on SCENE.
+render::SceneVideoOptions video_options(const RenderCommand& opt, const Size& size, const Scene4D& scene) {
   render::SceneVideoOptions video;
   video.width = size.width;
   video.height = size.height;
@@ -120,24 +127,83 @@ void run_video(const RenderCommand& opt) {
   video.layers = layer_options(opt, video.path.kind == render::CameraPath::Kind::Follow);
   video.lod_pixels = opt.lod_pixels;
   video.timeline = !opt.no_time;
-  const splat::GaussianScene gaussians = video.layers.as_splats ? load_splats(opt, loaded) : splat::GaussianScene{};
+  return video;
+}
+
+// One scene's video, or a long clip's parts one after the other into one file: each part draws the
+// frames in its own time (pipeline::PartsIndex::part_at), loaded when its first frame comes and released
+// after its last, so memory holds one part. The path's distances are measured on the first part.
+void run_video(const RenderCommand& opt) {
+  const auto started = std::chrono::steady_clock::now();
+  const Size size = parse_size(opt.size, "--image-size");
+  const bool in_parts = pipeline::is_parts_folder(opt.scene);
+  pipeline::PartsIndex index;
+  if (in_parts) index = pipeline::load_parts_index(opt.scene);
+  else index.parts.push_back({});  // the scene itself: one stretch, every frame
+  auto folder = [&](size_t k) { return in_parts ? std::filesystem::path(opt.scene) / index.parts[k].dir : std::filesystem::path(opt.scene); };
+  auto scene = std::make_shared<const Scene4D>(fusion::load_scene(folder(0)));
+  render::SceneVideoOptions video = video_options(opt, size, *scene);
+  auto [t0, t1] = render::timeline_span(*scene);
+  int total = 0;
+  if (in_parts) {
+    t0 = index.parts.front().start();
+    t1 = index.parts.back().times.back();
+    const double duration = opt.duration > 0 ? opt.duration : t1 - t0;
+    if (!(duration > 0)) throw file_error(opt.scene, "its parts have no timeline to play; give --duration SECONDS");
+    total = std::max(1, static_cast<int>(std::lround(duration * opt.fps)));
+  }
   auto context = render::create_offscreen_context(render::parse_context_kind(opt.gl));
   std::unique_ptr<train::ProgressBar> bar;
-  const render::SceneVideoResult r =
-      render::render_scene_video(scene, gaussians, video, opt.video, [&](int done, int total, double t) {
-        if (!bar) bar = std::make_unique<train::ProgressBar>(total, 0, true);
-        char status[48];
-        std::snprintf(status, sizeof status, "frames  t = %.2f s", t);
-        bar->update(done, status);
-        return true;
-      });
+  auto progress = [&](int done, int frames, double t) {
+    if (!bar) bar = std::make_unique<train::ProgressBar>(frames, 0, true);
+    char status[48];
+    std::snprintf(status, sizeof status, "frames  t = %.2f s", t);
+    bar->update(done, status);
+  };
+  render::SceneVideoResult r;
+  if (!in_parts) {
+    const splat::GaussianScene gaussians = video.layers.as_splats ? load_splats(opt, scene) : splat::GaussianScene{};
+    r = render::render_scene_video(*scene, gaussians, video, opt.video, [&](int done, int frames, double t) {
+      progress(done, frames, t);
+      return true;
+    });
+  } else {
+    H264Writer writer(opt.video, size.width, size.height, opt.fps);
+    size_t splats = 0;
+    int first = 0;
+    for (size_t k = 0; k < index.parts.size(); ++k) {
+      // This part's frames: up to the first frame at or after the next part's start.
+      int end = total;
+      if (k + 1 < index.parts.size())
+        for (int i = first; i < total; ++i)
+          if (t0 + (t1 - t0) * (total > 1 ? static_cast<double>(i) / (total - 1) : 0.0) >=
+              index.parts[k + 1].start() - kTimeEpsilon) {
+            end = i;
+            break;
+          }
+      if (end == first) continue;
+      if (k > 0) scene = std::make_shared<const Scene4D>(fusion::load_scene(folder(k)));
+      const splat::GaussianScene gaussians = video.layers.as_splats ? load_splats(opt, scene) : splat::GaussianScene{};
+      video.stretch = {t0, t1, total, first, end};
+      render::SceneVideo part(*scene, gaussians, video, writer);
+      while (!part.finished()) progress(first + part.done() + 1, total, part.render_next());
+      const render::SceneVideoResult done = part.result();
+      splats += done.splats_per_frame * static_cast<size_t>(done.frames);
+      r.frames += done.frames;
+      r.points = done.points;
+      first = end;
+    }
+    writer.commit();
+    r.splats_per_frame = r.frames > 0 ? splats / static_cast<size_t>(r.frames) : 0;
+    r.encoder = writer.encoder_name();
+  }
   if (bar) bar->finish();
-  const auto [t0, t1] = render::timeline_span(scene);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::printf("wrote %s (%d frames at %g fps, %dx%d, t = %.2f..%.2f s, %zu splats a frame on average, %zu points; %s; "
-              "H.264 by %s) in %.1f s\n",
-              opt.video.c_str(), r.frames, opt.fps, size.width, size.height, t0, t1, r.splats_per_frame, r.points,
-              context->info().renderer.c_str(), r.encoder, seconds);
+  std::printf("wrote %s (%d frames at %g fps, %dx%d, t = %.2f..%.2f s%s, %zu splats a frame on average, %zu points; "
+              "%s; H.264 by %s) in %.1f s\n",
+              opt.video.c_str(), r.frames, opt.fps, size.width, size.height, t0, t1,
+              in_parts ? (", " + std::to_string(index.parts.size()) + " parts").c_str() : "", r.splats_per_frame,
+              r.points, context->info().renderer.c_str(), r.encoder, seconds);
 }
 
 void run(const RenderCommand& opt) {

@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 #include <opencv2/imgproc.hpp>
 
 #include "recon/error.h"
 #include "recon/scene_at_time.h"
-#include "recon/video_writer.h"
 #include "render/gl_api.h"
 #include "render/renderer.h"
 #include "render/scene_layers.h"
@@ -45,34 +45,76 @@ struct SceneVideo::State {
   const splat::GaussianScene& gaussians;
   SceneVideoOptions options;
   double t0 = 0, t1 = 0, period = 0;
+  int total = 0, first = 0;  // frames of the whole video, and this scene's first
   SceneScale scale;
   Renderer renderer;
   StaticLayers fixed;
   std::unique_ptr<ViewLod> lod;  // null: every static splat stays on the GPU from the start
-  H264Writer writer;
+  std::unique_ptr<H264Writer> own_writer;  // null: the caller's
+  H264Writer& writer;
   size_t drawn_splats = 0;
 
-  State(const Scene4D& s, const splat::GaussianScene& g, const SceneVideoOptions& o, const std::filesystem::path& out)
-      : scene(s), gaussians(g), options(o), writer(out, o.width, o.height, o.fps) {}
+  State(const Scene4D& s, const splat::GaussianScene& g, const SceneVideoOptions& o, std::unique_ptr<H264Writer> own,
+        H264Writer& w)
+      : scene(s), gaussians(g), options(o), own_writer(std::move(own)), writer(w) {}
 };
+
+namespace {
+
+void check_options(const SceneVideoOptions& o) {
+  if (!(o.fps > 0) || !(o.fps <= 240)) throw Error("--fps must be within (0, 240]");
+  if (o.duration < 0) throw Error("--duration must be 0 (the clip's own length) or more");
+  const auto& s = o.stretch;
+  if (s.frames > 0 && !(s.first_frame >= 0 && s.first_frame <= s.end_frame && s.end_frame <= s.frames))
+    throw Error("a video's stretch must lie within its frames");
+}
+
+// The whole video's frame count over the timeline span T0..T1 (the scene's, unless a stretch says).
+int video_frames(const SceneVideoOptions& o, double t0, double t1) {
+  const double duration = o.duration > 0 ? o.duration : t1 - t0;
+  if (!(duration > 0)) throw Error("--video: the scene has no timeline to play; give --duration SECONDS");
+  return std::max(1, static_cast<int>(std::lround(duration * o.fps)));
+}
+
+}  // namespace
 
 SceneVideo::SceneVideo(const Scene4D& scene, const splat::GaussianScene& gaussians, const SceneVideoOptions& o,
                        const std::filesystem::path& out) {
-  if (!(o.fps > 0) || !(o.fps <= 240)) throw Error("--fps must be within (0, 240]");
-  if (o.duration < 0) throw Error("--duration must be 0 (the clip's own length) or more");
+  check_options(o);
   const auto [t0, t1] = timeline_span(scene);
-  const double duration = o.duration > 0 ? o.duration : t1 - t0;
-  if (!(duration > 0)) throw Error("--video: the scene has no timeline to play; give --duration SECONDS");
-  frames_ = std::max(1, static_cast<int>(std::lround(duration * o.fps)));
-  state_ = std::make_unique<State>(scene, gaussians, o, out);
+  video_frames(o, t0, t1);  // refuses a scene without a timeline before the file is made
+  auto writer = std::make_unique<H264Writer>(out, o.width, o.height, o.fps);
+  H264Writer& w = *writer;
+  state_ = std::make_unique<State>(scene, gaussians, o, std::move(writer), w);
+  start(scene, o);
+}
+
+SceneVideo::SceneVideo(const Scene4D& scene, const splat::GaussianScene& gaussians, const SceneVideoOptions& o,
+                       H264Writer& writer) {
+  check_options(o);
+  state_ = std::make_unique<State>(scene, gaussians, o, nullptr, writer);
+  start(scene, o);
+}
+
+void SceneVideo::start(const Scene4D& scene, const SceneVideoOptions& o) {
   State& v = *state_;
-  v.t0 = t0;
-  v.t1 = t1;
+  const SceneVideoOptions::Stretch& stretch = o.stretch;
+  if (stretch.frames > 0) {
+    v.t0 = stretch.t0;
+    v.t1 = stretch.t1;
+    v.total = stretch.frames;
+    v.first = stretch.first_frame;
+    frames_ = stretch.end_frame - stretch.first_frame;
+  } else {
+    std::tie(v.t0, v.t1) = timeline_span(scene);
+    v.total = frames_ = video_frames(o, v.t0, v.t1);
+  }
+  const double t_first = v.total > 1 ? v.t0 + (v.t1 - v.t0) * v.first / (v.total - 1) : v.t0;
   v.scale = measure_scene(scene);
   v.period = frame_period(scene);
   v.fixed = build_static_layers(
-      scene, &gaussians, o.layers, depth_origin(scene, visible_at(scene, t0, FramePreference::Observed, v.period), v.scale),
-      v.scale);
+      scene, &v.gaussians, o.layers,
+      depth_origin(scene, visible_at(scene, t_first, FramePreference::Observed, v.period), v.scale), v.scale);
   constexpr int kLodLevels = 4;
   SceneLayers base;
   if (o.lod_pixels > 0 && !v.fixed.splats.empty())
@@ -96,7 +138,8 @@ double SceneVideo::render_next() {
   glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vertex_array);
   glGetIntegerv(GL_VIEWPORT, viewport);
   // The clip's span stretched over the video: first frame at t0, last at t1.
-  const double u = frames_ > 1 ? static_cast<double>(done_) / (frames_ - 1) : 0.0;
+  const int frame = v.first + done_;
+  const double u = v.total > 1 ? static_cast<double>(frame) / (v.total - 1) : 0.0;
   const double t = v.t0 + (v.t1 - v.t0) * u;
   const VisibleAt visible = visible_at(v.scene, t, FramePreference::Observed, v.period);
   TimeLayers moving = build_time_layers(v.scene, &v.gaussians, o.layers, visible, t, -1, v.scale);
@@ -128,7 +171,13 @@ double SceneVideo::render_next() {
 
 SceneVideoResult SceneVideo::commit() {
   State& v = *state_;
+  if (!v.own_writer) throw Error("a video drawn into its caller's writer is committed by its caller");
   v.writer.commit();
+  return result();
+}
+
+SceneVideoResult SceneVideo::result() const {
+  const State& v = *state_;
   SceneVideoResult r;
   r.frames = done_;
   r.splats_per_frame = done_ > 0 ? v.drawn_splats / static_cast<size_t>(done_) : 0;

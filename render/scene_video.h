@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "recon/scene.h"
+#include "recon/video_writer.h"
 #include "render/camera_path.h"
 #include "render/layer_options.h"
 #include "splat/gaussian.h"
@@ -25,6 +26,13 @@ struct SceneVideoOptions {
   // draws every splat. Measured on the highway: 29 dB against every splat, a third of the time of 16 (36 dB).
   float lod_pixels = 32;
   bool timeline = true;           // "t = 3.20 s" and a bar of the clip's span, bottom left
+  // The stretch of a longer video this scene draws (a long clip in parts, each drawing the frames in
+  // its own time, pipeline/clip_parts.h): frames [first_frame, end_frame) of `frames` spread over the
+  // timeline span t0..t1. frames 0: the scene's own span, stretched over `duration`, every frame.
+  struct Stretch {
+    double t0 = 0, t1 = 0;
+    int frames = 0, first_frame = 0, end_frame = 0;
+  } stretch;
 };
 
 struct SceneVideoResult {
@@ -43,6 +51,9 @@ class SceneVideo {
   // and duration 0, and a frame size or an encoder that H264Writer refuses (naming OUT).
   SceneVideo(const Scene4D& scene, const splat::GaussianScene& gaussians, const SceneVideoOptions& options,
              const std::filesystem::path& out);
+  // Its frames into WRITER, which the caller finishes and commits (a video of several scenes).
+  SceneVideo(const Scene4D& scene, const splat::GaussianScene& gaussians, const SceneVideoOptions& options,
+             H264Writer& writer);
   ~SceneVideo();
   SceneVideo(const SceneVideo&) = delete;
   SceneVideo& operator=(const SceneVideo&) = delete;
@@ -53,11 +64,15 @@ class SceneVideo {
   // Draws and encodes the next frame, and binds back the framebuffer, program, vertex array and
   // viewport that were bound; returns its timeline time.
   double render_next();
-  // After the last frame: checks that the file decodes to every frame and renames it to OUT.
+  // What was drawn so far.
+  SceneVideoResult result() const;
+  // After the last frame: checks that the file decodes to every frame and renames it to OUT (a video
+  // with its own writer only).
   SceneVideoResult commit();
 
  private:
   struct State;
+  void start(const Scene4D& scene, const SceneVideoOptions& options);
   std::unique_ptr<State> state_;
   int frames_ = 0, done_ = 0;
 };

@@ -70,6 +70,40 @@ TEST(RenderVideo, SixtyFramesAskedForAreSixtyFramesOfTheSize) {
   EXPECT_EQ(count_video_frames(dir / "keys.mp4"), 10);
 }
 
+// A long clip's parts folder (pipeline/clip_parts.h) is one video: each part draws the frames in its own
+// time. Part 0 (cameras 0, 1) has a grey road, part 1 (cameras 1, 2, from t = 1 s) a red one.
+TEST(RenderVideo, ALongClipsPartsAreOneVideoEachPartDrawingItsOwnTime) {
+  LFG_REQUIRE_FILE(test::lfg4d_binary());
+  const auto dir = test::scratch_dir("render_video_parts");
+  for (int k = 0; k < 2; ++k) {
+    Scene4D part = drive_scene();
+    part.cameras.erase(part.cameras.begin() + (k == 0 ? 2 : 0));
+    if (k == 1)
+      for (auto& c : part.static_cloud.color) c = {200, 30, 30};
+    fusion::save_scene(part, dir / "clip" / ("part-00" + std::to_string(k)));
+  }
+  std::ofstream(dir / "clip" / "parts.json") << R"({"format": "lfg4d-parts", "version": 1, "part_frames": 2,
+      "shared_frames": 1, "parts": [{"dir": "part-000", "first_tick": 0, "ticks": 2, "times": [0, 1], "frame_index": [0, 1]},
+                                    {"dir": "part-001", "first_tick": 1, "ticks": 2, "times": [1, 2], "frame_index": [1, 2]}]})";
+  std::string output;
+  ASSERT_EQ(test::run_command(test::lfg4d_binary().string() + " render --gl osmesa --scene " + (dir / "clip").string() +
+                                  " --image-size 160x96 --video " + (dir / "clip.mp4").string() + " --fps 10 --no-time",
+                              &output),
+            0)
+      << output;
+  EXPECT_NE(output.find("20 frames at 10 fps"), std::string::npos) << output;
+  EXPECT_NE(output.find("2 parts"), std::string::npos) << output;
+  ASSERT_EQ(count_video_frames(dir / "clip.mp4"), 20);
+  // Frames 0..10 are before t = 1 s (u = i / 19 of 2 s: frame 10 is 1.05 s, part 1's), the rest after.
+  cv::VideoCapture video((dir / "clip.mp4").string(), cv::CAP_FFMPEG);
+  cv::Mat frame;
+  for (int i = 0; video.read(frame); ++i) {
+    const cv::Vec3b road = frame.at<cv::Vec3b>(frame.rows - 10, frame.cols / 2);  // BGR, the road below the camera
+    if (i < 10) EXPECT_LT(std::abs(road[2] - road[1]), 30) << "frame " << i << " is part 0's grey road: " << road;
+    else EXPECT_GT(road[2] - road[1], 80) << "frame " << i << " is part 1's red road: " << road;
+  }
+}
+
 TEST(RenderVideo, RefusesBadPathsAndSizesInOneLine) {
   LFG_REQUIRE_FILE(test::lfg4d_binary());
   const auto dir = test::scratch_dir("render_video_bad");
