@@ -1,6 +1,8 @@
 #include "app/run_clip.h"
 
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -71,7 +73,12 @@ RunSummary run_clip(const pipeline::Models& models, const fs::path& clip_path, c
   const pipeline::ClipRun run = pipeline::run_clip_in_parts(
       clip_path, options, o.parts, models, {}, [&](int part, const pipeline::Result& r) {
         const PredictStats& stats = r.predict_stats;
-        if (part >= 0) std::fprintf(log, "part %d:\n", part);
+        if (part >= 0) {
+          // The process's peak so far, part by part: what a long clip's parts keep it to.
+          rusage usage{};
+          getrusage(RUSAGE_SELF, &usage);
+          std::fprintf(log, "part %d (peak memory so far %s):\n", part, byte_text(1024ull * usage.ru_maxrss).c_str());
+        }
         std::fprintf(log, "predicted %d windows (%d computed in %.1f s, %d reused) from %zu frames of %s\n", stats.windows,
                      stats.computed, stats.seconds, stats.reused, r.clip.size(), r.clip.source.c_str());
         print_fusion(r, options, log);
