@@ -21,7 +21,7 @@ batch::RunnerFactory run_clip_factory(const RunOptions& options) {
   };
 }
 
-batch::Fingerprinter run_fingerprinter(const RunOptions& options, const CLI::App& cmd) {
+std::string run_options_text(const CLI::App& cmd) {
   static const std::set<std::string> ignored = {"--out", "--shard", "--shards", "--jobs", "--threads", "--model", "--help"};
   std::string values;
   for (const CLI::Option* opt : cmd.get_options()) {
@@ -32,6 +32,11 @@ batch::Fingerprinter run_fingerprinter(const RunOptions& options, const CLI::App
     for (const std::string& v : opt->results()) values += v + ",";
     values += "\n";
   }
+  return values;
+}
+
+batch::Fingerprinter run_fingerprinter(const RunOptions& options, const CLI::App& cmd) {
+  const std::string values = run_options_text(cmd);
   const std::string weights = load_predictor(options.model).info().fingerprint;
   return [weights, values](const batch::ClipEntry& clip) { return batch::clip_fingerprint(clip, weights, values); };
 }

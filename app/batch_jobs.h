@@ -15,5 +15,8 @@ batch::RunnerFactory run_clip_factory(const RunOptions& options);
 // change a result: all but the batch's own (--out, --shard, --shards, --jobs), --threads and --model (its
 // weights are fingerprinted by content).
 batch::Fingerprinter run_fingerprinter(const RunOptions& options, const CLI::App& cmd);
+// The options of CMD as text, as they were given (defaults named so), less those that do not change
+// what a clip's run writes (--out, --threads, the batch's sharding; --model is the weights' fingerprint).
+std::string run_options_text(const CLI::App& cmd);
 
 }  // namespace lfg::app

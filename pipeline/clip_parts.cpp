@@ -11,6 +11,7 @@
 #include "recon/error.h"
 #include "recon/file_read.h"
 #include "recon/fusion/move_scene.h"
+#include "recon/fusion/scene_io.h"
 #include "recon/json_integer.h"
 #include "recon/scene_at_time.h"
 #include "splat/tum_export.h"
@@ -39,6 +40,7 @@ void save_parts_index(const PartsIndex& index, const fs::path& dir) {
                   {"part_frames", index.part_frames},
                   {"shared_frames", index.shared_frames},
                   {"metres_per_unit", index.metres_per_unit},
+                  {"fingerprint", index.fingerprint},
                   {"parts", parts}};
   write_file_atomic(dir / kPartsIndexFile, j.dump() + "\n");
 }
@@ -57,6 +59,7 @@ PartsIndex load_parts_index(const fs::path& dir) {
   index.part_frames = j["part_frames"].get<int>();
   index.shared_frames = j["shared_frames"].get<int>();
   if (j.contains("metres_per_unit") && j["metres_per_unit"].is_number()) index.metres_per_unit = j["metres_per_unit"];
+  if (j.contains("fingerprint") && j["fingerprint"].is_string()) index.fingerprint = j["fingerprint"];
   for (const json& p : j["parts"]) {
     const std::string where = "part " + std::to_string(index.parts.size());
     if (!p.is_object() || !p.contains("dir") || !p["dir"].is_string()) throw bad(where + " names no folder");
@@ -151,6 +154,26 @@ std::string part_name(int k) {
   return name;
 }
 
+// The parts a run with FINGERPRINT wrote into OUT before (a run killed, or rerun), up to the first
+// whose folder is not whole; none when OUT holds another run's parts or none.
+std::vector<ClipPart> parts_written(const fs::path& out, const std::string& fingerprint, int size, int shared) {
+  if (fingerprint.empty() || !is_parts_folder(out)) return {};
+  PartsIndex before;
+  try {
+    before = load_parts_index(out);
+  } catch (const Error& e) {
+    spdlog::warn("{}: not resumed: {}", out.string(), e.what());
+    return {};
+  }
+  if (before.fingerprint != fingerprint || before.part_frames != size || before.shared_frames != shared) return {};
+  std::vector<ClipPart> kept;
+  for (ClipPart& p : before.parts) {
+    if (!fs::exists(out / p.dir / "scene.json") || !fs::exists(out / p.dir / "scene.npz")) break;
+    kept.push_back(std::move(p));
+  }
+  return kept;
+}
+
 void add_stats(PredictStats& sum, const PredictStats& s) {
   sum.windows += s.windows;
   sum.computed += s.computed;
@@ -193,9 +216,33 @@ ClipRun run_clip_in_parts(const fs::path& path, const Options& options, const Pa
   run.index.source = path.string();
   run.index.part_frames = size;
   run.index.shared_frames = shared;
+  run.index.fingerprint = parts.fingerprint;
   ClipTrajectory trajectory;
   Eigen::Matrix4f joint = Eigen::Matrix4f::Identity();  // this part's first camera, in the clip's world
-  for (int k = 0;; ++k) {
+  // The parts a run of the same clip, weights and options wrote before stay; the clip goes on after them.
+  int k0 = 0;
+  for (ClipPart& p : parts_written(out, parts.fingerprint, size, shared)) {
+    const Scene4D scene = fusion::load_scene(out / p.dir);
+    trajectory.add_part(scene, p.frame_index.front());
+    const SceneCamera* next = observed_camera(scene, p.frame_index[p.ticks - shared]);
+    if (!next) break;
+    joint = next->cam_to_world;
+    if (k0 == 0) run.index.metres_per_unit = scene.metres_per_unit;
+    run.frames += p.ticks - (k0 == 0 ? 0 : shared);
+    spdlog::info("{}: part {} ({}) was written by a run of the same clip, weights and options: kept", path.string(), k0, p.dir);
+    run.index.parts.push_back(std::move(p));
+    ++k0;
+  }
+  if (k0 > 0) {
+    const ClipPart& p = run.index.parts.back();
+    clip = frames_from(options.decode, p.first_tick + p.ticks - shared);
+    if (static_cast<int>(clip.size()) <= shared) {  // the clip ended with that part: the run was whole
+      save_parts_index(run.index, out);
+      trajectory.write(out);
+      return run;
+    }
+  }
+  for (int k = k0;; ++k) {
     const bool last = static_cast<int>(clip.size()) <= longest;
     if (!last) keep_first(clip, size);
     const int first_tick = clip.tick.front(), first_frame = clip.frame_index.front();

@@ -41,6 +41,7 @@ struct PartsIndex {
   int part_frames = 0;             // sampled frames per part
   int shared_frames = 0;           // frames each part shares with the one before
   double metres_per_unit = 0;      // the first part's (each part's scene.json states its own)
+  std::string fingerprint;         // PartsOptions::fingerprint of the run that wrote it
   std::vector<ClipPart> parts;
   // The part the viewer shows at time T: the last one starting at or before it (the first before them all).
   int part_at(double t) const;
@@ -64,6 +65,10 @@ struct PartsOptions {
   // windows' road heights, and a few windows make a poor median (the highway in parts of 80 frames left
   // a 13-frame tail whose last step came out 4 times the others).
   int frames = kDefaultPartFrames;
+  // What the run is made from (the clip, the weights, the options; `run` takes batch's fingerprint,
+  // recon/batch/fingerprint.h). A rerun into a folder whose parts.json records the same one keeps the
+  // parts written there and goes on from the next. Empty: every part is run again.
+  std::string fingerprint;
 };
 
 struct ClipRun {

@@ -133,6 +133,37 @@ TEST(ClipParts, TheLastPartTakesATailShorterThanAQuarterPart) {
   EXPECT_EQ(run.frames, 30);
 }
 
+TEST(ClipParts, ARerunOfTheSameRunKeepsThePartsWrittenAndGoesOnFromTheNext) {
+  SyntheticClip clip("clip_parts_resume", 30);
+  const Options o = written_to(clip, clip.dir / "out");
+  PartsOptions parts{12, "run A"};
+  GroundTruthModel first(clip.synth.gt);
+  run_clip_in_parts(clip.frames, o, parts, given(first));
+  EXPECT_EQ(first.runs, 3);
+  const auto whole = tum_centres(o.scene_dir / "trajectory_observed.txt");
+
+  // Killed after part 1: part 2 is gone, the index lists parts 0 and 1.
+  PartsIndex index = load_parts_index(o.scene_dir);
+  fs::remove_all(o.scene_dir / index.parts[2].dir);
+  index.parts.pop_back();
+  save_parts_index(index, o.scene_dir);
+  GroundTruthModel again(clip.synth.gt);
+  const ClipRun resumed = run_clip_in_parts(clip.frames, o, parts, given(again));
+  EXPECT_EQ(again.runs, 1) << "only part 2 runs";
+  EXPECT_EQ(resumed.frames, 30);
+  EXPECT_EQ(load_parts_index(o.scene_dir).parts.size(), 3u);
+  const auto after = tum_centres(o.scene_dir / "trajectory_observed.txt");
+  ASSERT_EQ(after.size(), whole.size());
+  for (size_t k = 0; k < whole.size(); ++k) EXPECT_LT((after[k].second - whole[k].second).norm(), 1e-4) << "frame " << k;
+
+  GroundTruthModel done(clip.synth.gt);
+  run_clip_in_parts(clip.frames, o, parts, given(done));
+  EXPECT_EQ(done.runs, 0) << "a whole run is kept whole";
+  GroundTruthModel other(clip.synth.gt);
+  run_clip_in_parts(clip.frames, o, PartsOptions{12, "run B"}, given(other));
+  EXPECT_EQ(other.runs, 3) << "another run's parts are not this run's";
+}
+
 TEST(ClipParts, AMalformedIndexIsRefusedNamingItsFile) {
   const fs::path dir = test::scratch_dir("clip_parts_index");
   auto refused = [&](const std::string& text, const std::string& what) {
