@@ -7,14 +7,15 @@
 
 namespace lfg::app {
 
-batch::RunnerFactory run_clip_factory(const RunOptions& options) {
-  return [options](int) -> batch::ClipRunner {
+batch::RunnerFactory run_clip_factory(const RunOptions& options, const batch::Fingerprinter& fingerprint) {
+  return [options, fingerprint](int) -> batch::ClipRunner {
     auto predictor = std::make_shared<Predictor>(load_predictor(options.model));
     const pipeline::LoadSegmenter segmenter = options.semantics.loader();  // each job its own, loaded on first use
-    return [options, predictor, segmenter](const batch::ClipEntry& clip, const std::filesystem::path& out, int threads,
-                                           std::FILE* log) {
+    return [options, predictor, segmenter, fingerprint](const batch::ClipEntry& clip, const std::filesystem::path& out,
+                                                        int threads, std::FILE* log) {
       RunOptions o = options;
       o.model.threads = threads;
+      o.parts.fingerprint = fingerprint(clip);  // a long clip's parts in its partial folder resume, as `run`'s do
       const RunSummary s = run_clip({pipeline::given(*predictor), segmenter}, clip.source, o, out, log);
       return batch::ClipFigures{s.frames, s.windows};
     };

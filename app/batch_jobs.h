@@ -8,8 +8,9 @@
 
 namespace lfg::app {
 
-// Each job loads the weights once and runs its clips with run_clip, logging to the clip's run.log.
-batch::RunnerFactory run_clip_factory(const RunOptions& options);
+// Each job loads the weights once and runs its clips with run_clip, logging to the clip's run.log; a clip
+// run in parts records FINGERPRINT(clip), so its parts resume in its partial folder.
+batch::RunnerFactory run_clip_factory(const RunOptions& options, const batch::Fingerprinter& fingerprint);
 
 // Fingerprints clips under the weights `options` name and the values of every option of `cmd` that can
 // change a result: all but the batch's own (--out, --shard, --shards, --jobs), --threads and --model (its

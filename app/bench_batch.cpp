@@ -36,7 +36,7 @@ double clips_per_hour(const std::vector<batch::ClipEntry>& clips, int jobs, cons
   options.jobs = jobs;
   options.threads = c.run.model.threads;
   const batch::BatchResult r = batch::run_batch(clips, batch::shard_positions(clips.size(), {}), {}, fingerprint,
-                                                run_clip_factory(c.run), options);
+                                                run_clip_factory(c.run, fingerprint), options);
   if (r.count("done") != static_cast<int>(clips.size()))
     throw Error("bench batch: " + std::to_string(r.count("failed")) + " clips failed (run lfg4d batch to see why)");
   const double rate = clips.size() * 3600.0 / r.seconds;

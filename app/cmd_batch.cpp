@@ -47,8 +47,9 @@ void run_batch_command(const BatchCommand& c, const CLI::App& cmd) {
   options.out = c.out;
   options.jobs = c.jobs;
   options.threads = c.run.model.threads;
-  const batch::BatchResult result = batch::run_batch(clips, positions, shard, run_fingerprinter(c.run, cmd),
-                                                     run_clip_factory(c.run), options);
+  const batch::Fingerprinter fingerprint = run_fingerprinter(c.run, cmd);
+  const batch::BatchResult result =
+      batch::run_batch(clips, positions, shard, fingerprint, run_clip_factory(c.run, fingerprint), options);
   std::cout << batch::summary_table(result);
   const std::filesystem::path summary = batch::summary_path(c.out, shard);
   write_file_atomic(summary, batch::summary_json(result).dump(1) + "\n");
