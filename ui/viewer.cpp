@@ -87,6 +87,7 @@ Viewer::~Viewer() {
 
 void Viewer::open(const std::filesystem::path& path) {
   error_.clear();
+  part_failed_ = -1;  // a part of the clip before
   remember_recent(recent_, path);
   SceneLoadOptions load = options_.load;
   stream_ = Stream::None;
@@ -178,6 +179,7 @@ void Viewer::show_streamed(std::shared_ptr<const LoadedScene> scene) {
 void Viewer::show(LoadedScene scene) { show(std::make_shared<const LoadedScene>(std::move(scene))); }
 
 void Viewer::show(std::shared_ptr<const LoadedScene> scene) {
+  part_failed_ = -1;  // a part of the scene before
   scene_ = std::move(scene);
   view_->set_scene(scene_);
   state_.timeline.set_timeline(current_timeline());
