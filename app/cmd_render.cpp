@@ -139,7 +139,6 @@ void run_video(const RenderCommand& opt) {
   const bool in_parts = pipeline::is_parts_folder(opt.scene);
   pipeline::PartsIndex index;
   if (in_parts) index = pipeline::load_parts_index(opt.scene);
-  else index.parts.push_back({});  // the scene itself: one stretch, every frame
   auto folder = [&](size_t k) { return in_parts ? std::filesystem::path(opt.scene) / index.parts[k].dir : std::filesystem::path(opt.scene); };
   auto scene = std::make_shared<const Scene4D>(fusion::load_scene(folder(0)));
   render::SceneVideoOptions video = video_options(opt, size, *scene);
