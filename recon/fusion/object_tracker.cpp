@@ -24,8 +24,9 @@ struct ObjectTracker::Track {
   double last_time = 0;
   float radius = 0;
   int missed = 0;
-  int identity = -1;  // ObservedObject::identity of its clusters; -1: matched by the gate
+  int identity = -1;  // ObservedObject::identity of its clusters (the latest); -1: matched by the gate
   std::array<int, 7> votes{};
+  Eigen::Vector3f colour = Eigen::Vector3f::Zero();  // mean RGB of its latest cluster
 
   Eigen::Vector3f predicted(double t) const { return last_centroid + velocity * static_cast<float>(t - last_time); }
   void integrate(const PointCloud& world, const Eigen::Matrix4f& object_to_world) {
@@ -38,6 +39,25 @@ struct ObjectTracker::Track {
     index = std::make_unique<PointIndex>(model.to_cloud().position);
   }
 };
+
+namespace {
+
+Eigen::Vector3f mean_colour(const PointCloud& points) {
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  for (const auto& c : points.color) sum += Eigen::Vector3f(c[0], c[1], c[2]);
+  return points.size() ? Eigen::Vector3f(sum / static_cast<float>(points.size())) : sum;
+}
+
+uint8_t majority(const std::array<int, 7>& votes) {
+  return static_cast<uint8_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+}
+
+}  // namespace
+
+float ObjectTracker::gate(const Track& tr, const ObservedObject& obj) const {
+  const float reach = tr.times.size() < 2 ? options_.first_step_voxels * voxel_size_ : 0.0f;
+  return options_.gate_radii * std::max(tr.radius, obj.radius) + voxel_size_ + reach;
+}
 
 ObjectTracker::ObjectTracker(float voxel_size, const ObjectTrackOptions& options)
     : voxel_size_(voxel_size), options_(options) {}
@@ -99,23 +119,41 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
         taken[t] = true;
         break;
       }
+  // Identities new in this frame may continue identity tracks lost for a while (nothing of theirs seen
+  // in this frame); clusters without an identity pair with the tracks matched by the gate.
+  std::vector<bool> lost(tracks_.size(), false);
   for (size_t t = 0; t < tracks_.size(); ++t) {
     const Track& tr = *tracks_[t];
-    if (tr.missed > options_.max_missed || tr.identity >= 0) continue;
+    lost[t] = tr.identity >= 0 && !taken[t] && tr.missed <= options_.max_missed &&
+              std::none_of(objects.begin(), objects.end(), [&](const ObservedObject& o) { return o.identity == tr.identity; });
+  }
+  std::vector<Pair> continued;
+  for (size_t t = 0; t < tracks_.size(); ++t) {
+    const Track& tr = *tracks_[t];
+    if (tr.missed > options_.max_missed || (tr.identity >= 0 && !lost[t])) continue;
     for (size_t o = 0; o < objects.size(); ++o) {
-      if (objects[o].identity >= 0) continue;
-      const float d = (tr.predicted(time) - objects[o].centroid).norm();
-      const float reach = tr.times.size() < 2 ? options_.first_step_voxels * voxel_size_ : 0.0f;
-      if (d < options_.gate_radii * std::max(tr.radius, objects[o].radius) + voxel_size_ + reach)
+      const ObservedObject& obj = objects[o];
+      if ((obj.identity >= 0) != (tr.identity >= 0) || track_of[o] >= 0) continue;
+      const float d = (tr.predicted(time) - obj.centroid).norm();
+      if (d >= gate(tr, obj)) continue;
+      if (tr.identity < 0) {
         pairs.push_back({d, static_cast<int>(t), static_cast<int>(o)});
+      } else if (obj.label == majority(tr.votes) &&
+                 (mean_colour(obj.points) - tr.colour).cwiseAbs().maxCoeff() <= options_.continue_colour) {
+        continued.push_back({d, static_cast<int>(t), static_cast<int>(o)});
+      }
     }
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
-  for (const Pair& p : pairs)
-    if (!taken[p.track] && track_of[p.object] < 0) {
-      taken[p.track] = true;
-      track_of[p.object] = p.track;
-    }
+  auto assign = [&](std::vector<Pair>& candidates) {
+    std::sort(candidates.begin(), candidates.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
+    for (const Pair& p : candidates)
+      if (!taken[p.track] && track_of[p.object] < 0) {
+        taken[p.track] = true;
+        track_of[p.object] = p.track;
+      }
+  };
+  assign(continued);
+  assign(pairs);
   for (size_t t = 0; t < tracks_.size(); ++t)
     if (!taken[t]) ++tracks_[t]->missed;
 
@@ -168,6 +206,8 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
     tr.last_time = time;
     tr.radius = obj.radius;
     tr.missed = 0;
+    tr.identity = obj.identity;
+    tr.colour = mean_colour(obj.points);
     if (obj.label < tr.votes.size()) ++tr.votes[obj.label];
     tr.integrate(obj.points, pose);
   }
@@ -227,7 +267,7 @@ std::vector<DynamicInstance> ObjectTracker::instances(std::vector<int>& instance
     instance_of_track[t] = static_cast<int>(out.size());
     DynamicInstance inst;
     inst.id = static_cast<int>(out.size());
-    inst.label = static_cast<uint8_t>(std::max_element(tr.votes.begin(), tr.votes.end()) - tr.votes.begin());
+    inst.label = majority(tr.votes);
     inst.points = tr.model.to_cloud();
     inst.times = tr.times;
     inst.frame_index = tr.frame_index;

@@ -6,7 +6,10 @@
 // instance with one point set (object frame) and one pose per frame, not 30 blobs. A cluster that
 // knows its object already (ObservedObject::identity: the geometric motion's track, followed by
 // optical flow through every frame) joins that object's track whatever the gate says: flow sees the
-// same car across a window boundary where the chained 3D positions jump.
+// same car across a window boundary where the chained 3D positions jump. And when flow loses a car
+// for a frame or two (its outline flickers, it merges with another car or parts from it), the new
+// identity that turns up where the lost one would be now, in its class and colour, continues that
+// object: one car, one instance.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -26,6 +29,10 @@ struct ObjectTrackOptions {
   int icp_iterations = 25;
   int icp_points = 2000;    // cluster points used per ICP iteration (evenly subsampled)
   int min_frames = 2;       // shorter tracks are not instances
+  // A new identity continues a lost one (unseen for at most max_missed frames, of its class) when its
+  // centroid lies in the lost one's gate and their mean colours differ by at most this (0-255, the
+  // largest channel difference): a red car lost behind a grey one is not continued by the grey one.
+  float continue_colour = 40.0f;
 };
 
 // One cluster of one frame, in world coordinates.
@@ -61,6 +68,8 @@ class ObjectTracker {
   Eigen::Matrix4f pose_at(const Track& track, double time) const;
   // ICP from `initial`; cost = mean squared distance of the closest 70 % of the pairs at the end.
   Eigen::Matrix4f fit_pose(const Track& track, const PointCloud& points, const Eigen::Matrix4f& initial, float& cost) const;
+  // How far from its predicted centroid a cluster may lie to be the track's.
+  float gate(const Track& track, const ObservedObject& object) const;
   float voxel_size_;
   ObjectTrackOptions options_;
   std::vector<std::unique_ptr<Track>> tracks_;
