@@ -1,9 +1,9 @@
 // Geometric motion on the real highway clip end to end (`lfg4d run --motion geometric`, the bundled
-// model and its own semantics): the cars passing in the left lanes move, the rest of the frames does
-// not. Skipped, saying so, when the clip is absent. The issue's goals (issue 30): at least half of
-// the vehicle pixels moving, at most 5 % of the others, fewer than 3 spurious moving objects; the
-// first two hold (measured 0.86 and 0.0002), the third does not yet: the passing cars come apart into
-// many short tracks (82 instances), so the count is printed, not asserted.
+// model and the default semantics, the street teacher's): the cars passing in the left lanes move,
+// the rest of the frames does not. Skipped, saying so, when the clip is absent. The issue's goals
+// (issue 30): at least half of the vehicle pixels moving, at most 5 % of the others, fewer than 3
+// spurious moving objects; the first two hold, the third does not yet: the passing cars come apart
+// into many short tracks (54 instances on 2026-12-25), so the count is printed, not asserted.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
