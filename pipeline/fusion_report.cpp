@@ -40,7 +40,7 @@ nlohmann::json motion_json(const fusion::FuseReport& f) {
   for (const auto& t : f.motion_tracks)
     j["tracks"].push_back({{"id", t.id}, {"label", t.label}, {"first_frame", t.first_frame}, {"last_frame", t.last_frame},
                            {"frames", t.frames}, {"steps", t.steps}, {"contact_steps", t.contact_steps},
-                           {"residual_px", t.residual_px}, {"speed_mps", t.speed_mps}, {"moving", t.moving}});
+                           {"residual_px", t.residual_px}, {"speed_mps", t.speed_mps}, {"moving", t.moving}, {"part_of", t.part_of}});
   return j;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "recon/fusion/object_regions.h"
 #include "recon/fusion/rigid_flow.h"
@@ -78,6 +79,28 @@ cv::Mat static_guide(const AlignedFrame& a, const FrameRegions& r, const RigidFl
   return guide;
 }
 
+// Pairs of FRAME's regions that touch (4-neighbours) and whose median depths differ by at most RATIO.
+std::vector<std::pair<int, int>> touching_parts(const FrameRegions& r, float ratio) {
+  std::vector<float> depth;
+  for (const auto& d : r.depth) depth.push_back(median(d));
+  std::vector<std::pair<int, int>> pairs;
+  const int w = r.labels.cols, h = r.labels.rows;
+  auto check = [&](int a, int b) {
+    if (a <= 0 || b <= 0 || a == b) return;
+    const float za = depth[a - 1], zb = depth[b - 1];
+    if (za > 0 && zb > 0 && std::max(za, zb) <= ratio * std::min(za, zb)) pairs.push_back(std::minmax(a - 1, b - 1));
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int l = r.labels.at<int>(y, x);
+      if (x + 1 < w) check(l, r.labels.at<int>(y, x + 1));
+      if (y + 1 < h) check(l, r.labels.at<int>(y + 1, x));
+    }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
 struct TrackSteps {
   std::vector<float> residual, speed;
   std::array<int, kNumClasses> votes{};
@@ -103,6 +126,7 @@ GeometricMotionResult geometric_motion(int count, const std::function<AlignedFra
   };
   std::vector<std::vector<std::vector<uint32_t>>> pixels(count);  // per frame, per region
   std::vector<std::vector<int>> track_of(count);                  // per frame, per region
+  std::vector<std::vector<std::pair<int, int>>> touching(count);  // per frame, regions of one object (touching_parts)
   std::vector<TrackSteps> steps;
   // Frame K's regions that no region of the frame before followed into start tracks of their own.
   auto add_frame = [&](int k, const AlignedFrame& a, const FrameRegions& r) {
@@ -180,10 +204,12 @@ GeometricMotionResult geometric_motion(int count, const std::function<AlignedFra
         track_of[k + 1][l.to] = track_of[k][l.from];
       }
     add_frame(k + 1, next, next_r);
+    touching[k] = touching_parts(cur_r, o.part_depth_ratio);
     pixels[k] = std::move(cur_r.pixels);
     std::swap(cur, next);
     std::swap(cur_r, next_r);
   }
+  touching[count - 1] = touching_parts(cur_r, o.part_depth_ratio);
   pixels[count - 1] = std::move(cur_r.pixels);
 
   for (size_t t = 0; t < result.tracks.size(); ++t) {
@@ -196,9 +222,54 @@ GeometricMotionResult geometric_motion(int count, const std::function<AlignedFra
     const float need = track.steps > 0 ? std::max(1.0f, static_cast<float>(o.min_steps) / track.steps) : 0.0f;
     track.moving = track.steps > 0 && track.residual_px > need * o.min_residual_px && track.speed_mps > need * o.min_speed_mps;
   }
-  for (int k = 0; k < count; ++k)
-    for (size_t r = 0; r < pixels[k].size(); ++r)
-      if (result.tracks[track_of[k][r]].moving) result.moving[k].push_back({track_of[k][r], std::move(pixels[k][r])});
+  // Moving tracks whose regions touch, at like depths, in at least half of the frames both are seen
+  // in are parts of one object: the depth cut split a car (its side from its back, its wheels from its
+  // body), and each part got a track of its own. They become one object under the first track's number.
+  std::vector<int> root(result.tracks.size());
+  for (size_t t = 0; t < root.size(); ++t) root[t] = static_cast<int>(t);
+  auto find = [&](int t) {
+    while (root[t] != t) t = root[t] = root[root[t]];
+    return t;
+  };
+  std::map<std::pair<int, int>, std::pair<int, int>> together;  // track pair -> (frames touching, frames both seen)
+  for (int k = 0; k < count; ++k) {
+    std::vector<int> seen;
+    for (int t : track_of[k])
+      if (result.tracks[t].moving) seen.push_back(t);
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    for (size_t i = 0; i < seen.size(); ++i)
+      for (size_t j = i + 1; j < seen.size(); ++j) ++together[{seen[i], seen[j]}].second;
+    std::vector<std::pair<int, int>> pairs;
+    for (const auto& [a, b] : touching[k]) {
+      const int ta = track_of[k][a], tb = track_of[k][b];
+      if (ta != tb && result.tracks[ta].moving && result.tracks[tb].moving) pairs.push_back(std::minmax(ta, tb));
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    for (const auto& pair : pairs) ++together[pair].first;
+  }
+  for (const auto& [pair, n] : together)
+    if (n.first > 0 && 2 * n.first >= n.second) {
+      const int a = find(pair.first), b = find(pair.second);
+      root[std::max(a, b)] = std::min(a, b);
+    }
+  for (int k = 0; k < count; ++k) {
+    std::map<int, size_t> slot;  // object -> its region in result.moving[k]
+    for (size_t r = 0; r < pixels[k].size(); ++r) {
+      if (!result.tracks[track_of[k][r]].moving) continue;
+      const int object = find(track_of[k][r]);
+      auto [it, fresh] = slot.emplace(object, result.moving[k].size());
+      if (fresh) {
+        result.moving[k].push_back({object, std::move(pixels[k][r])});
+        continue;
+      }
+      std::vector<uint32_t>& merged = result.moving[k][it->second].pixels;
+      merged.insert(merged.end(), pixels[k][r].begin(), pixels[k][r].end());
+      std::sort(merged.begin(), merged.end());
+    }
+  }
+  for (size_t t = 0; t < root.size(); ++t) result.tracks[t].part_of = find(static_cast<int>(t));
   return result;
 }
 

@@ -19,7 +19,9 @@
 //     is the flow's and the cameras' noise; the speed floor keeps near things, whose pixels move
 //     most for a given depth error, from moving at walking pace; a track of fewer than min_steps
 //     steps needs both floors times min_steps / steps. Metres: the road plane's height is
-//     camera_height_m.
+//     camera_height_m;
+//  6. parts: moving tracks whose regions touch at like depths in most of their common frames are one
+//     object (the depth cut of step 1 split it), one region per frame under one track number.
 // A car alongside at the camera's speed has no flow; standing on the road beside the camera, the
 // static world would have it stream past: it moves. A parked car streams past as the static world does.
 // What the rule cannot see: motion along the line of sight (a car straight ahead pulling away), whose
@@ -45,6 +47,10 @@ struct GeometricMotionOptions {
   float depth_jump = 0.05f;      // object_regions.h
   int min_pixels = 20;
   float link_share = 0.3f;
+  // Two moving tracks whose regions touch in at least half of the frames both are seen in, at median
+  // depths at most this ratio apart, are one object (the depth cut split it): its parts' regions are
+  // one region under one track number.
+  float part_depth_ratio = 1.3f;
   // A track of fewer steps than this needs more to move: both floors times min_steps / steps. A region
   // the segmenter shows for a frame or two has one or two residuals, too few for a median to mean much
   // on real video (on the highway clip 94 of 113 moving tracks were such, at 1-2 m/s), yet a car that
@@ -65,6 +71,7 @@ struct MotionTrack {
   int contact_steps = 0;              // steps whose depth came from the road
   float residual_px = 0, speed_mps = 0;  // medians over its steps
   bool moving = false;
+  int part_of = 0;                    // the track whose object it is part of (itself, unless merged)
 };
 
 struct GeometricMotionResult {

@@ -3,7 +3,8 @@
 // the rest of the frames does not. Skipped, saying so, when the clip is absent. The issue's goals
 // (issue 30): at least half of the vehicle pixels moving, at most 5 % of the others, fewer than 3
 // spurious moving objects; the first two hold, the third does not yet: the passing cars come apart
-// into many short tracks (54 instances on 2026-12-25), so the count is printed, not asserted.
+// into short tracks (25 instances on 2026-12-25, about half of them fragments or spurious), so the
+// count is printed, not asserted.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -39,6 +40,9 @@ TEST(HighwayMotion, ThePassingCarsMoveAndTheRoadDoesNot) {
   EXPECT_GE(vehicles, 0.5);
   EXPECT_LE(others, 0.05);
   EXPECT_GT(scene.instances.size(), 0u);
+  // The tracker's continuation and the geometric parts rule took the count from 67 to 25 (54 with the
+  // continuation alone): more than 40 means one of them stopped working.
+  EXPECT_LE(scene.instances.size(), 40u);
   // No object jumps across the scene (the scene is in metres, from the assumed 1.5 m camera): every one
   // under 100 m/s. A sliver too small to fit once sent objects to the world's origin and back, 15 of them
   // at 120 to 1,900 m/s (recon/fusion/object_tracker.cpp); now the fastest is a two-pose fragment at

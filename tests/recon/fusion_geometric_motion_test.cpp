@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <map>
 #include <random>
+#include <set>
 
 #include "recon/fusion/aligned_frame.h"
 #include "recon/fusion/filters.h"
@@ -65,13 +66,14 @@ FlowField true_flow(const FixtureScene& w, const Prediction& gt, int k, float ba
 
 struct Verdicts {
   std::map<int, double> moving_share;  // per box instance: of its pixels (all frames), the share called moving
-  std::map<int, int> tracks;           // per box instance: tracks its pixels fell into (in frames it is wholly seen)
+  // Per frame, per moving region: the box instances whose pixels it holds.
+  std::vector<std::vector<std::set<int>>> region_boxes;
 };
 
 // Geometric motion over the street; DEPTH_NOISE: relative Gaussian noise on every pixel's depth;
 // ALONGSIDE_DEPTH: the factor on the depth of the car alongside (a model's mistake).
-Verdicts run(float depth_noise, float bad_flow, const GeometricMotionOptions& options = {}, float alongside_depth = 1) {
-  const FixtureScene w = street();
+Verdicts run(float depth_noise, float bad_flow, const GeometricMotionOptions& options = {}, float alongside_depth = 1,
+             const FixtureScene& w = street()) {
   const Prediction gt = w.render();
   Prediction noisy = gt;
   std::mt19937 rng(5);
@@ -96,8 +98,14 @@ Verdicts run(float depth_noise, float bad_flow, const GeometricMotionOptions& op
   std::map<int, std::pair<size_t, size_t>> seen;  // instance -> (moving, all)
   for (size_t k = 0; k < gt.frames.size(); ++k) {
     std::vector<uint8_t> moving(gt.pixels(), 0);
-    for (const auto& r : result.moving[k])
-      for (uint32_t i : r.pixels) moving[i] = 1;
+    v.region_boxes.emplace_back();
+    for (const auto& r : result.moving[k]) {
+      v.region_boxes.back().emplace_back();
+      for (uint32_t i : r.pixels) {
+        moving[i] = 1;
+        if (gt.frames[k].instance[i] > 0) v.region_boxes.back().back().insert(gt.frames[k].instance[i]);
+      }
+    }
     for (size_t i = 0; i < gt.pixels(); ++i)
       if (const int id = gt.frames[k].instance[i]; id > 0) {
         seen[id].first += moving[i];
@@ -175,6 +183,40 @@ TEST(GeometricMotion, TheRoadPutsACarThatTheModelSeesFarAwayBesideTheCamera) {
   model_depth.road_contact = false;
   EXPECT_LT(run(0, 0, model_depth, 100).moving_share.at(1), 0.1);
   EXPECT_GT(run(0, 0, {}, 100).moving_share.at(1), 0.9);
+}
+
+// A car alongside with a roof box (instance 5, set 0.4 m further out and 1 m back, so the depth cut
+// parts it from the car: 19 % deeper where their sides meet in the image, 25 % where their backs do) is
+// one moving object: one region a frame holding both. Without the parts rule (a depth ratio of 1), two.
+TEST(GeometricMotion, TheDepthCutsPartsOfOneMovingCarAreOneObject) {
+  FixtureScene w = street();
+  w.boxes.push_back({{-3.2f, -1.9f, 6.4f}, {0.7f, 0.3f, 1.4f}, {0, 0, 10}, 1, 5});
+  // Per frame where both move: how many moving regions hold pixels of the car or its roof box.
+  auto regions_of_the_car = [](const Verdicts& v) {
+    std::vector<int> counts;
+    for (const auto& regions : v.region_boxes) {
+      int holding = 0;
+      bool car = false, roof = false;
+      for (const auto& boxes : regions) {
+        car = car || boxes.count(1);
+        roof = roof || boxes.count(5);
+        holding += boxes.count(1) || boxes.count(5);
+      }
+      if (car && roof) counts.push_back(holding);
+    }
+    return counts;
+  };
+  const Verdicts merged = run(0, 0, {}, 1, w);
+  EXPECT_GT(merged.moving_share.at(1), 0.9);
+  EXPECT_GT(merged.moving_share.at(5), 0.9);
+  const std::vector<int> one = regions_of_the_car(merged);
+  EXPECT_GE(one.size(), 10u) << "the car and its roof box moving together in most of the 12 frames";
+  EXPECT_EQ(one, std::vector<int>(one.size(), 1));
+  GeometricMotionOptions apart;
+  apart.part_depth_ratio = 1;
+  const std::vector<int> two = regions_of_the_car(run(0, 0, apart, 1, w));
+  EXPECT_GE(two.size(), 10u);
+  EXPECT_EQ(two, std::vector<int>(two.size(), 2));
 }
 
 }  // namespace
