@@ -304,16 +304,27 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       return out;
     });
 
-  // The geometric method beside the predicted frames' fusion: flow between every two observed frames.
+  auto held_out = [&](size_t k) {
+    return o.hold_out_every >= 2 && k % o.hold_out_every == static_cast<size_t>(o.hold_out_every - 1);
+  };
+  // The geometric method beside the predicted frames' fusion: flow between every two observed frames
+  // that are not held out (a held-out frame's image decides nothing in the scene, not even what moves).
   GeometricMotionResult geometric;
+  std::vector<int> geometric_index(observed.size(), -1);  // observed frame -> its place in `geometric`
   if (use_geometry) {
+    std::vector<const PredictedFrame*> used;
     std::vector<double> times;
-    for (auto* f : observed) times.push_back(f->time);
+    for (size_t k = 0; k < observed.size(); ++k)
+      if (!held_out(k)) {
+        geometric_index[k] = static_cast<int>(used.size());
+        used.push_back(observed[k]);
+        times.push_back(observed[k]->time);
+      }
     auto flow = [&](int k, const cv::Mat& guide) {
-      return guided_flow(gray_image(*observed[k], p.width, p.height), gray_image(*observed[k + 1], p.width, p.height),
+      return guided_flow(gray_image(*used[k], p.width, p.height), gray_image(*used[k + 1], p.width, p.height),
                          guide, o.geometric.max_flow_error);
     };
-    geometric = geometric_motion(static_cast<int>(observed.size()), [&](int k) { return align(*observed[k]); }, flow,
+    geometric = geometric_motion(static_cast<int>(used.size()), [&](int k) { return align(*used[k]); }, flow,
                                  times, o.geometric);
     report.motion_tracks = geometric.tracks;
   }
@@ -330,7 +341,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
     if (counts.kept == 0) report.warnings.push_back(frame_name(*observed[k]) + ": no usable pixel (" + counts.summary() + ")");
     report.observed += counts;
     scene.cameras.push_back(camera_of(p, a));
-    if (o.hold_out_every >= 2 && k % o.hold_out_every == static_cast<size_t>(o.hold_out_every - 1)) {
+    if (held_out(k)) {
       scene.cameras.back().held_out = true;
       ++report.held_out_frames;
       continue;
@@ -339,7 +350,7 @@ Scene4D fuse_prediction(const Prediction& p, const FuseOptions& o, FuseReport* r
       if (!sky) sky.emplace(a.intrinsics);
       sky->add(observed[k]->image.data(), a.labels.data(), a.width, a.height, a.intrinsics, a.cam_to_world);
     }
-    const Regions* regions = use_geometry ? &geometric.moving[k] : nullptr;
+    const Regions* regions = geometric_index[k] >= 0 ? &geometric.moving[geometric_index[k]] : nullptr;
     moving_mask(a, regions, moving);
     report.out_of_grid += fuse_static(statics, a, moving);
     const size_t moving_count = static_cast<size_t>(std::count(moving.begin(), moving.end(), 1));

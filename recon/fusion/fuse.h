@@ -32,10 +32,13 @@ struct FuseOptions {
   // Held-out frames, for scoring the scene against frames it was not built from (`lfg4d eval --scene
   // DIR --photometric`): with K >= 2, every K-th observed frame (the K-th, 2K-th, ... by time) adds
   // nothing to the static cloud or the moving things; its camera and image stay, marked held_out.
-  // The chain still uses every frame: held out is what the scene shows, not what the model saw.
-  // 0 holds out nothing.
+  // The chain still uses every frame: held out is what the scene shows, not what the model saw. The
+  // geometric motion check's flow skips them (from the frame before to the frame after), so what moves
+  // is decided without their images. 0 holds out nothing.
   int hold_out_every = 0;
-  MotionSource motion = MotionSource::Model;  // measured: docs/fusion-and-outputs.md, "Moving objects"
+  // Both by measurement (docs/fusion-and-outputs.md, "Where motion comes from"): the motion head finds
+  // nothing on real video, the geometric check the highway's passing cars; on ground truth the head's.
+  MotionSource motion = MotionSource::Both;
   // Metres: the scene is scaled so that the camera rides this far above the road (metric_scale.h);
   // camera_height_from says why (recorded as Scene4D::scale_from). 0 keeps the model's units. Ground
   // truth is in metres already and is never scaled.

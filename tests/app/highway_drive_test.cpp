@@ -6,10 +6,13 @@
 // along the drive, and the drive stays nearly straight. Skipped, saying so, when the clip is absent.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "recon/file_read.h"
 #include "recon/fusion/scene_io.h"
+#include "recon/instance_track.h"
+#include "recon/semantics.h"
 #include "tests/common/drive_steps.h"
 #include "tests/common/test_support.h"
 
@@ -55,9 +58,31 @@ TEST(HighwayDrive, TheRoadScalesEveryWindowTheDriveGoesStraightOnAndFewThingsMov
   // `--depth-tilt 0`). docs/fusion-and-outputs.md, pose refinement.
   EXPECT_LT(d.end_rotation_deg, 10.0);
 
-  // The real-data issue's goal: fewer than 10 spurious moving objects. The bundled model finds none (the
-  // synthetic-only model before it, 137: its motion head marked a band along the horizon in every window).
-  // It misses the cars truly passing too, which this cannot see.
-  std::printf("[ highway ] %zu moving objects\n", scene.instances.size());
-  EXPECT_LT(scene.instances.size(), 10u);
+  // The real-data issue's goal: fewer than 10 spurious moving objects. With the default `--motion both`
+  // (issue 30) the geometric check finds the passing cars, so the count holds real ones too: 25 objects on
+  // 2026-12-25 (the head alone finds none, and missed the passing cars). Every car on this road drives
+  // along it, so an object whose track leaves the drive's direction by more than 30 degrees is spurious,
+  // and so is a "person" (none walks on this highway): measured 6 (the right verge's posts, and short
+  // tracks across the lanes).
+  const SceneCamera* first_camera = nullptr;
+  const SceneCamera* last_camera = nullptr;
+  for (const SceneCamera& c : scene.cameras) {
+    if (c.is_future) continue;
+    if (!first_camera) first_camera = &c;
+    last_camera = &c;
+  }
+  ASSERT_TRUE(first_camera && last_camera);
+  const Eigen::Vector3f drive =
+      (last_camera->cam_to_world.topRightCorner<3, 1>() - first_camera->cam_to_world.topRightCorner<3, 1>()).normalized();
+  int spurious = 0;
+  for (const DynamicInstance& object : scene.instances) {
+    const InstanceTrack t = instance_track(object);
+    const Eigen::Vector3f moved = t.path.back() - t.path.front();
+    const bool along = moved.norm() > 0 && moved.normalized().dot(drive) > std::cos(30.0 * M_PI / 180.0);
+    spurious += object.label == static_cast<uint8_t>(SemanticClass::Person) || !along;
+  }
+  std::printf("[ highway ] %zu moving objects, %d of them spurious (across the drive, or people)\n",
+              scene.instances.size(), spurious);
+  EXPECT_GT(scene.instances.size(), 0u);
+  EXPECT_LT(spurious, 10);
 }
