@@ -119,18 +119,15 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
         taken[t] = true;
         break;
       }
-  // Identities new in this frame may continue identity tracks lost for a while (nothing of theirs seen
-  // in this frame); clusters without an identity pair with the tracks matched by the gate.
-  std::vector<bool> lost(tracks_.size(), false);
-  for (size_t t = 0; t < tracks_.size(); ++t) {
-    const Track& tr = *tracks_[t];
-    lost[t] = tr.identity >= 0 && !taken[t] && tr.missed <= options_.max_missed &&
-              std::none_of(objects.begin(), objects.end(), [&](const ObservedObject& o) { return o.identity == tr.identity; });
-  }
+  // Identities new in this frame may continue identity tracks lost for a while (those not taken above:
+  // nothing of theirs is seen in this frame); clusters without an identity pair with the tracks matched
+  // by the gate.
+  std::vector<Eigen::Vector3f> colours;
+  for (const ObservedObject& obj : objects) colours.push_back(mean_colour(obj.points));
   std::vector<Pair> continued;
   for (size_t t = 0; t < tracks_.size(); ++t) {
     const Track& tr = *tracks_[t];
-    if (tr.missed > options_.max_missed || (tr.identity >= 0 && !lost[t])) continue;
+    if (tr.missed > options_.max_missed || taken[t]) continue;
     for (size_t o = 0; o < objects.size(); ++o) {
       const ObservedObject& obj = objects[o];
       if ((obj.identity >= 0) != (tr.identity >= 0) || track_of[o] >= 0) continue;
@@ -139,7 +136,7 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
       if (tr.identity < 0) {
         pairs.push_back({d, static_cast<int>(t), static_cast<int>(o)});
       } else if (obj.label == majority(tr.votes) &&
-                 (mean_colour(obj.points) - tr.colour).cwiseAbs().maxCoeff() <= options_.continue_colour) {
+                 (colours[o] - tr.colour).cwiseAbs().maxCoeff() <= options_.continue_colour) {
         continued.push_back({d, static_cast<int>(t), static_cast<int>(o)});
       }
     }
@@ -207,7 +204,7 @@ std::vector<int> ObjectTracker::add_frame(int frame_index, double time, const st
     tr.radius = obj.radius;
     tr.missed = 0;
     tr.identity = obj.identity;
-    tr.colour = mean_colour(obj.points);
+    tr.colour = colours[o];
     if (obj.label < tr.votes.size()) ++tr.votes[obj.label];
     tr.integrate(obj.points, pose);
   }
